@@ -4,8 +4,8 @@ once per test session."""
 import numpy as np
 import pytest
 
-from exurail.contact_search import contact_search
-from exurail.setup import WheelsetTrack
+from exurail.geometry.contact_search import contact_search
+from exurail.geometry.placement import WheelsetTrack
 
 DATA = __import__("pathlib").Path(__file__).resolve().parent / "exurail" / "data" / "profiles"
 

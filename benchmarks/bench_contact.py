@@ -12,13 +12,14 @@ import time
 
 import numpy as np
 
-from exurail.contact_forces import N_OUT, many_wheelsets, material_vector, wheelset_kernel
-from exurail.hertz import hertz_ellipse
-from exurail.kalker import kalker_coefficients
-from exurail.methods import N_GEOMETRY, make_method
-from exurail.normal_force import normal_forces
-from exurail.polach import polach
-from exurail.setup import WheelsetTrack
+from exurail.methods.contact_forces import N_OUT, many_wheelsets, material_vector, wheelset_kernel
+from exurail.mechanics.hertz import hertz_ellipse
+from exurail.mechanics.kalker import kalker_coefficients
+from exurail.methods.constrained import N_GEOMETRY
+from exurail.methods import make_method
+from exurail.mechanics.normal_force import normal_forces
+from exurail.mechanics.polach import polach
+from exurail.geometry.placement import WheelsetTrack
 
 
 def best_of(fn, n, repeats=5):

@@ -11,9 +11,10 @@ import time
 
 import numpy as np
 
-import exurail.wheelset as W
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+import exurail.mbs.wheelset as W
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 
 def main():

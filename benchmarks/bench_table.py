@@ -9,9 +9,9 @@ import time
 
 import numpy as np
 
-from exurail.contact_search import contact_search
-from exurail.setup import WheelsetTrack
-from exurail.tables import ContactTable
+from exurail.geometry.contact_search import contact_search
+from exurail.geometry.placement import WheelsetTrack
+from exurail.geometry.tables import ContactTable
 
 
 def main(repeats: int = 3):

@@ -1,9 +1,12 @@
 """exurail: railway wheel-rail contact for the Exudyn multibody engine.
 
-Layers: a pure-NumPy physics core (profiles, contact search, tables, fits, conicity, Hertz,
-Kalker, Polach, creepages, normal forces, track irregularities) that never imports Exudyn; the
-Exudyn adapter :mod:`exurail.wheelset`; and the chain on top (scenario runner, plots, command
-line). SI units everywhere inside; millimetres only in profile files.
+Layered subpackages, each importing only from its own or a lower rank (checked by
+``tests/test_architecture.py``): :mod:`exurail.errors` (0); :mod:`exurail.geometry`,
+:mod:`exurail.mechanics`, :mod:`exurail.track` (1); :mod:`exurail.methods`,
+:mod:`exurail.vehicle` (2); :mod:`exurail.outputs`, :mod:`exurail.modelfile`,
+:mod:`exurail.rigs` (3); :mod:`exurail.mbs`, the only one that imports Exudyn (4);
+:mod:`exurail.scenarios` (5); :mod:`exurail.cli` (6). Ranks 0-2 import neither Exudyn nor
+matplotlib. SI units everywhere inside; millimetres only in profile files.
 """
 
 __version__ = "0.1.0"
@@ -15,7 +18,8 @@ def _numba_cache_dir():
     over every source file of the package. numba itself invalidates a cached function only when
     its own file changes, not when a kernel it calls in another module does (measured: a changed
     ``contact_forces.contact_kernel`` kept running in the cached ``wheelset._generalized``), so
-    a cache per source state is the safe one. Where that folder cannot be written, a per-user
+    a cache per source state is the safe one. The walk covers every subpackage; each file
+    enters with its path relative to the package. Where that folder cannot be written, a per-user
     folder in the temporary directory. A ``NUMBA_CACHE_DIR`` set by the user is kept."""
     import hashlib
     import os
@@ -29,8 +33,9 @@ def _numba_cache_dir():
     for root, _dirs, files in sorted(os.walk(here)):
         for f in sorted(files):
             if f.endswith(".py"):
-                with open(os.path.join(root, f), "rb") as fh:
-                    h.update(f.encode() + fh.read())
+                path = os.path.join(root, f)
+                with open(path, "rb") as fh:
+                    h.update(os.path.relpath(path, here).replace(os.sep, "/").encode() + fh.read())
     tag = h.hexdigest()[:16]
 
     def writable(folder):

@@ -9,13 +9,13 @@ import math
 import numpy as np
 import pytest
 
-from exurail import stats
+from exurail.outputs import stats
 from exurail.cli import main
-from exurail.compare import (METHODS, SIMPLIFIED, evaluate_findings, peak_and_impulse,
-                             summarise_profile)
+from exurail.scenarios.compare import (METHODS, SIMPLIFIED, evaluate_findings, peak_and_impulse,
+                                       summarise_profile)
 from exurail.errors import ModelFileError
-from exurail.model import load_model
-from exurail.runner import irregularities_for
+from exurail.modelfile import load_model
+from exurail.scenarios.run import irregularities_for
 
 
 # ------------------------------------------------------------------ the contract, as written

@@ -4,7 +4,7 @@ implementations, offsets from unequal radii, range errors."""
 import numpy as np
 import pytest
 
-from exurail.conicity import (conicity_of_track, en15302_tolerance, equivalent_conicity)
+from exurail.geometry.conicity import conicity_of_track, en15302_tolerance, equivalent_conicity
 from exurail.errors import InputError, TableRangeError
 
 Y = np.linspace(-0.012, 0.012, 2401)

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from exurail.contact_search import contact_search
+from exurail.geometry.contact_search import contact_search
 from exurail.errors import SetupError, TableRangeError
-from exurail.setup import WheelsetTrack
-from exurail.tables import ContactTable
+from exurail.geometry.placement import WheelsetTrack
+from exurail.geometry.tables import ContactTable
 
 
 def _min_gaps(track, y, ga, roll, z, n=20001):

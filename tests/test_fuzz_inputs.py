@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from exurail.errors import ExurailError
-from exurail.model import SCHEMA, load_model
-from exurail.profile_io import read_profile, write_profile_csv
-from exurail.profiles import WHEEL, s1002, uic60
+from exurail.modelfile import SCHEMA, load_model
+from exurail.geometry.readers import read_profile, write_profile_csv
+from exurail.geometry.profiles import WHEEL, s1002, uic60
 
 N_PROFILE_FILES = 1200
 N_MODEL_FILES = 240
@@ -336,8 +336,8 @@ def _model_mutations(base_lines, rng, tmp_path):
 
 
 def test_fuzz_model_files(tmp_path):
-    from exurail.model import default_model_path
-    from exurail.runner import build_track
+    from exurail.modelfile import default_model_path
+    from exurail.scenarios.run import build_track
     base = default_model_path().read_text(encoding="utf-8").splitlines()
     outcome = Counter()
     tracks_built = 0

@@ -83,8 +83,9 @@ def test_wheel_installs_and_runs_the_main_job_from_an_empty_folder():
             assert list((home / ".cache" / "exurail" / "numba").rglob("*.nbi"))
             # no writable home either: the kernels still import (a per-user temporary cache)
             env2 = dict(env, HOME="/proc/no-home", XDG_CACHE_HOME="/proc/no-home")
-            res = _run(as_user + [str(py), "-c", "import os, exurail.wheelset, exurail.runner; "
-                                  "print(os.environ['NUMBA_CACHE_DIR'])"], 300, cwd=work, env=env2)
+            res = _run(as_user + [str(py), "-c", "import os, exurail.mbs.wheelset, "
+                                  "exurail.scenarios.run; print(os.environ['NUMBA_CACHE_DIR'])"],
+                       300, cwd=work, env=env2)
             assert "exurail-numba-" in res.stdout
         # the same case from the repository gives the same file, byte for byte
         from exurail.cli import main

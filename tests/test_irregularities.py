@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from exurail.errors import InputError, ModelFileError
-from exurail.irregularities import Irregularities, band_rms, generate, none, read_csv
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.track.irregularities import Irregularities, band_rms, generate, none, read_csv
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 
 def test_model_keys_parse_and_refuse():
@@ -47,8 +48,8 @@ def test_generated_from_x0_with_fade_in():
 def test_add_wheelset_outside_the_data_is_refused():
     import exudyn as exu
     from exurail.methods import make_method
-    from exurail.setup import WheelsetTrack
-    from exurail.wheelset import add_wheelset
+    from exurail.geometry.placement import WheelsetTrack
+    from exurail.mbs.wheelset import add_wheelset
     mbs = exu.SystemContainer().AddSystem()
     with pytest.raises(InputError, match="within the irregularity data"):
         add_wheelset(mbs, make_method("conicity", WheelsetTrack()), none(20.0), 5.0, x0=25.0)
@@ -59,8 +60,8 @@ def test_two_wheelsets_at_their_own_x_behave_as_each_alone():
     irregularity set, move as each does alone: a wheelset can be placed at any x."""
     import exudyn as exu
     from exurail.methods import make_method
-    from exurail.setup import WheelsetTrack
-    from exurail.wheelset import add_wheelset, install_pre_step, simulation_settings
+    from exurail.geometry.placement import WheelsetTrack
+    from exurail.mbs.wheelset import add_wheelset, install_pre_step, simulation_settings
     irr = generate(80.0, "low", 5)
     method = make_method("conicity", WheelsetTrack())
 

@@ -6,8 +6,10 @@ import os
 
 import pytest
 
-import exurail.cli as cli
-from exurail.cli import build_parser, main
+import exurail.cli.conicity as conicity_command
+from exurail.cli import main
+from exurail.cli.options import emit_json
+from exurail.cli.parser import build_parser
 
 
 def _commands():
@@ -62,9 +64,9 @@ def test_json_sends_every_other_write_to_stderr(monkeypatch, capfd):
     def noisy(args):
         print("a log line")
         os.write(1, b"compiled code on fd 1\n")
-        cli.emit_json(args, {"ok": True})
+        emit_json(args, {"ok": True})
         return 0
-    monkeypatch.setattr(cli, "cmd_conicity", noisy)
+    monkeypatch.setattr(conicity_command, "cmd_conicity", noisy)
     assert main(["conicity", "--amplitude", "0.003", "--json"]) == 0
     out = capfd.readouterr()
     assert json.loads(out.out) == {"ok": True}

@@ -7,15 +7,16 @@ import numpy as np
 import pytest
 
 from exurail.cli import main
-from exurail.contact_forces import N_OUT, many_wheelsets, material_vector
-from exurail.creepage import creepages
+from exurail.methods.contact_forces import N_OUT, many_wheelsets, material_vector
+from exurail.mechanics.creepage import creepages
 from exurail.errors import InputError, LiftOffError, TableRangeError
-from exurail.hertz import hertz_ellipse
-from exurail.kalker import kalker_coefficients
-from exurail.methods import GEOMETRY_KEYS, make_method
-from exurail.normal_force import normal_forces
-from exurail.polach import polach
-from exurail.rig import rig_forces
+from exurail.mechanics.hertz import hertz_ellipse
+from exurail.mechanics.kalker import kalker_coefficients
+from exurail.methods.constrained import GEOMETRY_KEYS
+from exurail.methods import make_method
+from exurail.mechanics.normal_force import normal_forces
+from exurail.mechanics.polach import polach
+from exurail.rigs.contact import rig_forces
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +61,7 @@ def test_methods_agree_on_the_conicity_at_3mm(methods):
     """The LUT's and the conicity method's delta_r have about the same equivalent conicity at
     3 mm (S1002/60E1 has a contact jump at 0.2 mm, so they differ point by point near the
     centre)."""
-    from exurail.conicity import equivalent_conicity
+    from exurail.geometry.conicity import equivalent_conicity
     y = np.linspace(-0.006, 0.006, 1201)
     lam = {n: equivalent_conicity(y, m.geometry(y)["dr_m"], 0.003, "harmonic")
            for n, m in methods.items()}
@@ -79,7 +80,7 @@ def test_range_errors_name_the_position(methods):
 
 
 def test_conicity_method_uses_exurails_own_figures(methods, track):
-    from exurail.conicity import conicity_of_track
+    from exurail.geometry.conicity import conicity_of_track
     lam, _ = conicity_of_track(track, 0.003)
     assert methods["conicity"].conicity == pytest.approx(lam)
     m2 = make_method("conicity", track, conicity=0.2, contact_angle=0.05)

@@ -4,8 +4,8 @@ import pytest
 
 from exurail.errors import InputError, ModelFileError
 from exurail.methods import make_method
-from exurail.model import load_model
-from exurail.runner import build_method, build_track
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track
 
 
 def test_conicity_contact_angles_key(tmp_path):

@@ -36,9 +36,9 @@ def test_kernels_are_compiled_before_the_timed_solve():
     """In a fresh process, every kernel the solve calls has a compiled signature when the timer
     starts (so ``real_time_factor`` excludes compilation)."""
     code = textwrap.dedent("""
-        import exurail.runner as R, exurail.wheelset as W
+        import exurail.mbs.simulate as S, exurail.scenarios.run as R, exurail.mbs.wheelset as W
         seen = {}
-        orig = R._warm_up
+        orig = S._warm_up
         def spy(mbs, c, constrained):
             orig(mbs, c, constrained)
             if constrained:
@@ -46,12 +46,12 @@ def test_kernels_are_compiled_before_the_timed_solve():
             else:
                 names = ("_ref_generalized", "_ref_jacobian")
             seen.update({n: len(getattr(W, n).signatures) for n in names})
-        R._warm_up = spy
-        from exurail.model import load_model
+        S._warm_up = spy
+        from exurail.modelfile import load_model
         m = load_model().set(["distance_m=0.3"])
         tr = R.build_track(m, "new")
         irr = R.irregularities_for(m)
-        r = R.simulate(m, tr, R.build_method("conicity", tr, m), irr, "new", progress=False)
+        r = S.simulate(m, tr, R.build_method("conicity", tr, m), irr, "new", progress=False)
         assert r.status == "complete", r.message
         print(seen)
         assert seen and all(v > 0 for v in seen.values()), seen
@@ -78,7 +78,7 @@ KERNEL_WORKER = """
 import json, sys, time
 from pathlib import Path
 import numpy as np
-from exurail.tables import ContactTable, _lut_vector, packed_layout
+from exurail.geometry.tables import ContactTable, _lut_vector, packed_layout
 sync, me, n = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3])
 y = np.linspace(-0.002, 0.002, 5); ga = np.zeros(1)
 data = {c: (np.zeros((1, 5)) if c.startswith(("jump", "has2", "droll_qe", "dz_qe"))

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from exurail.errors import ProfileError
-from exurail.profile_io import read_profile, write_profile_csv
-from exurail.profiles import (s1002, s1002_function_mm, s1002_shape_figures, s1002_worn,
-                              uic60, uic60_construction, uic60_depth_mm)
+from exurail.geometry.readers import read_profile, write_profile_csv
+from exurail.geometry.profiles import (s1002, s1002_function_mm, s1002_shape_figures, s1002_worn,
+                                       uic60, uic60_construction, uic60_depth_mm)
 
 
 def test_s1002_sections_are_continuous_and_tread_slopes_match():
@@ -44,7 +44,7 @@ def test_curvature_sign_convention():
 
 
 def test_worn_profile_is_a_documented_function_of_the_new():
-    from exurail.profiles import WORN_S1002, worn_s1002_function
+    from exurail.geometry.profiles import WORN_S1002, worn_s1002_function
     w = s1002_worn()
     y = np.array([0.03, 0.045])                          # far field side: unworn
     new = s1002_function_mm(y * 1e3) * 1e-3
@@ -125,12 +125,12 @@ def test_lateral_coordinate_going_back(tmp_path):
 
 
 def test_wheel_without_flange(tmp_path):
-    from exurail.setup import WheelsetTrack
+    from exurail.geometry.placement import WheelsetTrack
     y = np.linspace(-60, 60, 121)
     p = _csv(tmp_path, "y_mm,z_mm\n" + "".join(f"{a},{-a / 40}\n" for a in y))
     with pytest.raises(ProfileError, match=f"{p.name}.*no flange"):   # the reader refuses it
         read_profile(p, "wheel")
-    from exurail.profiles import Profile
+    from exurail.geometry.profiles import Profile
     w = Profile("wheel", y * 1e-3, -y * 1e-3 / 40, name="cone")   # and so does the set-up
     with pytest.raises(ProfileError, match="no flange"):
         WheelsetTrack(wheel_left=w)

@@ -7,9 +7,10 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from exurail.compare import run_sweep, sweep_case
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.scenarios.compare import run_sweep, sweep_case
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 
 def test_short_reference_run_has_free_z_roll_and_contact_columns():
@@ -40,7 +41,8 @@ def test_sweep_case_and_any_executor():
 
 
 def test_reference_fits_the_method_contract(track):
-    from exurail.methods import GEOMETRY_KEYS, make_method
+    from exurail.methods.constrained import GEOMETRY_KEYS
+    from exurail.methods import make_method
     ref = make_method("reference", track)
     lut = make_method("lut", track, y_range=(-0.005, 0.005), ga_range=(0.0, 0.0))
     y = np.linspace(-0.004, 0.004, 9)

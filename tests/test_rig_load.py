@@ -10,7 +10,7 @@ import pytest
 from exurail.cli import main
 from exurail.errors import InadmissibleBalanceError, InputError, LiftOffError, TableRangeError
 from exurail.methods import make_method
-from exurail.rig import rig_forces
+from exurail.rigs.contact import rig_forces
 
 Q = 50e3
 KW = dict(yaw=0.0, lateral_velocity=0.0, speed=5.0, spin_rate=10.87, wheel_load=Q)

@@ -1,4 +1,4 @@
-"""Load sharing among several contact points (exurail.normal_force.share_load): eq. 9 with one
+"""Load sharing among several contact points (exurail.mechanics.normal_force.share_load): eq. 9 with one
 point per wheel, continuity where a second point comes into contact, failures reported by
 status (never NaN), and the wrapper's input checks."""
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from exurail.errors import InputError, LiftOffError
-from exurail.normal_force import (SHARE_BAD_INPUT, SHARE_MOMENT, SHARE_NO_LOAD, SHARE_OK,
-                                  contact_point_terms, normal_force_kernel, share_load,
-                                  shared_normal_forces)
+from exurail.mechanics.normal_force import (SHARE_BAD_INPUT, SHARE_MOMENT, SHARE_NO_LOAD, SHARE_OK,
+                                            contact_point_terms, normal_force_kernel, share_load,
+                                            shared_normal_forces)
 
 W = 1813.0 * 9.81
 E, NU = 2.1e11, 0.3

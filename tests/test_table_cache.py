@@ -1,4 +1,4 @@
-"""The on-disk contact-table cache (exurail.cache): hits give the built table, any change of
+"""The on-disk contact-table cache (exurail.geometry.cache): hits give the built table, any change of
 input gives a new entry, a damaged entry is rebuilt, concurrent builders all get a valid table."""
 
 import json
@@ -9,9 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from exurail.cache import ENV_VAR, cache_dir, cached_table, data_digest
-from exurail.setup import WheelsetTrack
-from exurail.tables import ContactTable
+from exurail.geometry.cache import ENV_VAR, cache_dir, cached_table, data_digest
+from exurail.geometry.placement import WheelsetTrack
+from exurail.geometry.tables import ContactTable
 
 GRID = dict(y_range=(-0.004, 0.004), ga_range=(0.0, 0.0), step_y=2e-4, step_ga=1e-3)
 
@@ -61,7 +61,7 @@ def test_any_changed_input_gives_a_new_entry(folder, track, change):
     elif change == "smoothing":
         other = WheelsetTrack(wheel_left=track.wheel_left.smoothed(1e-9))
     else:
-        from exurail.profiles import s1002_worn
+        from exurail.geometry.profiles import s1002_worn
         other = WheelsetTrack(wheel_right=s1002_worn())
     t = cached_table(other, **grid)
     assert t.meta["cache"]["hit"] is False
@@ -103,8 +103,8 @@ def test_an_unwritable_folder_still_gives_the_table(tmp_path, monkeypatch, track
 WORKER = """
 import json, sys, time
 from pathlib import Path
-from exurail.cache import cached_table, data_digest
-from exurail.setup import WheelsetTrack
+from exurail.geometry.cache import cached_table, data_digest
+from exurail.geometry.placement import WheelsetTrack
 track = WheelsetTrack()                      # everything imported and set up, then a barrier:
 sync, me, n = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3])
 (sync / me).touch()

@@ -4,12 +4,12 @@ LUT kernel's second-point outputs."""
 import numpy as np
 import pytest
 
-from exurail.contact_search import contact_search
+from exurail.geometry.contact_search import contact_search
 from exurail.errors import InputError
-from exurail.methods import GEOMETRY_KEYS, LUTMethod
-from exurail.tables import (GAP2_NONE, N_LUT_OUT, NOMINAL_WHEEL_LOAD, SECOND_COLUMNS,
-                            SIDE_COLUMNS, ContactTable, lut_output_keys, lut_point_forces,
-                            packed_layout)
+from exurail.methods.constrained import GEOMETRY_KEYS, LUTMethod
+from exurail.geometry.tables import (GAP2_NONE, N_LUT_OUT, NOMINAL_WHEEL_LOAD, SECOND_COLUMNS,
+                                     SIDE_COLUMNS, ContactTable, lut_output_keys, lut_point_forces,
+                                     packed_layout)
 
 
 @pytest.fixture(scope="module")

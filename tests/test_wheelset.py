@@ -11,8 +11,10 @@ import pytest
 
 from exurail.cli import main
 from exurail.errors import ModelFileError, InputError
-from exurail.model import SCHEMA, load_model
-from exurail.runner import COLUMNS, build_method, build_track, irregularities_for, simulate
+from exurail.modelfile import SCHEMA, load_model
+from exurail.outputs.results import COLUMNS
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from exurail.conicity import equivalent_conicity, klingel_ode
-from exurail.contact_search import contact_search
-from exurail.profiles import circular_rail, conical_wheel
-from exurail.setup import WheelsetTrack
+from exurail.geometry.conicity import equivalent_conicity, klingel_ode
+from exurail.geometry.contact_search import contact_search
+from exurail.geometry.profiles import circular_rail, conical_wheel
+from exurail.geometry.placement import WheelsetTrack
 
 Y = np.linspace(-0.012, 0.012, 2401)
 

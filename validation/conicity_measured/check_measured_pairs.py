@@ -14,11 +14,12 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from exurail.conicity import conicity_of_track, en15302_tolerance, equivalent_conicity, klingel
-from exurail.contact_search import contact_search
+from exurail.geometry.conicity import (conicity_of_track, en15302_tolerance, equivalent_conicity,
+                                       klingel)
+from exurail.geometry.contact_search import contact_search
 from exurail.errors import TableRangeError
-from exurail.profiles import s1002_worn
-from exurail.setup import WheelsetTrack
+from exurail.geometry.profiles import s1002_worn
+from exurail.geometry.placement import WheelsetTrack
 
 B0R0 = 0.75 * 0.46
 Y = np.arange(-0.014, 0.014 + 1e-9, 2e-5)

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from exurail.cli import main
-from exurail.expfit import SideFit
+from exurail.geometry.expfit import SideFit
 from exurail.methods import make_method
-from exurail.model import load_model
-from exurail.normal_force import normal_force_kernel
-from exurail.rig import rig_forces
-from exurail.runner import PROFILES, build_method, build_track
+from exurail.modelfile import load_model
+from exurail.mechanics.normal_force import normal_force_kernel
+from exurail.rigs.contact import rig_forces
+from exurail.scenarios.run import PROFILES, build_method, build_track
 
 W = 1813.0 * 9.81                      # gravity only (the source study's wheelset)
 H = 1e-6                               # finite-difference step of the reported z [m]

@@ -17,11 +17,11 @@ where the miss is far beyond the tolerance, so that a change that fixes them is 
 import numpy as np
 import pytest
 
-from exurail.conicity import equivalent_conicity
-from exurail.contact_search import contact_search
+from exurail.geometry.conicity import equivalent_conicity
+from exurail.geometry.contact_search import contact_search
 from exurail.methods import make_method
-from exurail.profiles import s1002_worn
-from exurail.setup import WheelsetTrack
+from exurail.geometry.profiles import s1002_worn
+from exurail.geometry.placement import WheelsetTrack
 
 AMPLITUDES_MM = (1, 2, 3, 4, 5)
 PROFILES = ("new", "worn")

@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 MASS, G = 1813.0, 9.81
 

@@ -14,10 +14,10 @@ import pytest
 import exudyn as exu
 
 from exurail.errors import SimulationError
-from exurail.irregularities import Irregularities
+from exurail.track.irregularities import Irregularities
 from exurail.methods import make_method
-from exurail.setup import WheelsetTrack
-from exurail.wheelset import add_wheelset, install_pre_step, simulation_settings
+from exurail.geometry.placement import WheelsetTrack
+from exurail.mbs.wheelset import add_wheelset, install_pre_step, simulation_settings
 
 sys.path.insert(0, str(Path(__file__).parent))
 from rigid_release import rigid_release  # noqa: E402

@@ -22,8 +22,9 @@ PROFILES = ("new", "worn")
 
 def case(args):
     seed, profile, sets = args
-    from exurail.model import load_model
-    from exurail.runner import build_method, build_track, irregularities_for, simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.mbs.simulate import simulate
     model = load_model().set([f"irregularity_seed={seed}", *sets])
     track = build_track(model, profile)
     irr = irregularities_for(model)

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import make_interp_spline
 
-from exurail.contact_search import contact_search
+from exurail.geometry.contact_search import contact_search
 
 
 def rigid_release(track, y0, t_end=0.1, mass=1813.0, inertia_roll=1120.0, gravity=9.81,

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from exurail.hertz import hertz_coefficients, hertz_ellipse
+from exurail.mechanics.hertz import hertz_coefficients, hertz_ellipse
 
 HERE = Path(__file__).parent
 E, NU = 2.1e11, 0.3

@@ -6,9 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from exurail.irregularities import Irregularities, generate
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.track.irregularities import Irregularities, generate
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 # --- the ORE B176 spectra as published (written out here, independently of the package) -----
 W_C, W_R, W_S = 0.8246, 0.0206, 0.4380          # rad/m

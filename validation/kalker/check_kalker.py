@@ -1,7 +1,7 @@
 """Validation: Kalker's creep coefficients against the published table, typed separately.
 
 The reference data are the CSV files beside this check, transcribed from exurail's specification
-(DATA.md section 5), not taken from ``exurail/kalker.py``: ``kalker_table_e3.csv`` (Table E.3,
+(DATA.md section 5), not taken from ``exurail/mechanics/kalker.py``: ``kalker_table_e3.csv`` (Table E.3,
 Poisson's ratio 0, 0.25, 0.5) and ``kalker_nu030.csv`` (nu = 0.30, interpolated in DATA.md with
 CONTACT's rule). The code's own embedded table (``kalker_table()``) is not used here.
 """
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from exurail.kalker import kalker_coefficients
+from exurail.mechanics.kalker import kalker_coefficients
 
 HERE = Path(__file__).parent
 NUS = (0.0, 0.25, 0.5)

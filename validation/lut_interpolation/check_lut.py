@@ -22,8 +22,9 @@ Three kinds of bound, fixed before the numbers were looked at (README.md says wh
 import numpy as np
 import pytest
 
-from exurail.contact_search import contact_search
-from exurail.tables import JUMP_THRESHOLD, ContactTable, quasi_elastic, second_point_columns
+from exurail.geometry.contact_search import contact_search
+from exurail.geometry.tables import (JUMP_THRESHOLD, ContactTable, quasi_elastic,
+                                     second_point_columns)
 
 #: (median, 95th percentile) bounds per quantity
 BOUNDS = {"r_left_m": (1e-7, 2e-5), "delta_left_rad": (1e-5, 2e-3), "roll_rad": (1e-6, 5e-6),

@@ -9,12 +9,12 @@ import math
 import numpy as np
 import pytest
 
-from exurail.contact_forces import N_OUT, material_vector
-from exurail.model import load_model
-from exurail.reference import EXTRA_KEYS, ReferenceModel, reference_kernel
-from exurail.runner import build_track
-from exurail.tables import (NOMINAL_WHEEL_LOAD, SIDE_COLUMNS, ContactTable, lut_output_keys,
-                            lut_point_forces)
+from exurail.methods.contact_forces import N_OUT, material_vector
+from exurail.modelfile import load_model
+from exurail.methods.reference import EXTRA_KEYS, ReferenceModel, reference_kernel
+from exurail.scenarios.run import build_track
+from exurail.geometry.tables import (NOMINAL_WHEEL_LOAD, SIDE_COLUMNS, ContactTable,
+                                     lut_output_keys, lut_point_forces)
 
 W = 2 * NOMINAL_WHEEL_LOAD          # vertical load of the unsuspended wheelset, m g
 E, NU = 2.1e11, 0.3

@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 from exurail.methods import make_method
-from exurail.profile_io import read_profile
-from exurail.rig import rig_forces
-from exurail.setup import WheelsetTrack
+from exurail.geometry.readers import read_profile
+from exurail.rigs.contact import rig_forces
+from exurail.geometry.placement import WheelsetTrack
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE.parents[1] / "exurail" / "data" / "profiles"

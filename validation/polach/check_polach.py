@@ -4,9 +4,9 @@ of the 2005 dry and wet curves."""
 import numpy as np
 import pytest
 
-from exurail.hertz import hertz_ellipse
-from exurail.kalker import kalker_coefficients
-from exurail.polach import POLACH_PRESETS, polach, polach_2005
+from exurail.mechanics.hertz import hertz_ellipse
+from exurail.mechanics.kalker import kalker_coefficients
+from exurail.mechanics.polach import POLACH_PRESETS, polach, polach_2005
 
 G, NU = 8.077e10, 0.3
 N = 50e3

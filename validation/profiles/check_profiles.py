@@ -4,9 +4,9 @@ profile files."""
 import numpy as np
 import pytest
 
-from exurail.profile_io import read_profile
-from exurail.profiles import s1002, s1002_function_mm, s1002_shape_figures
-from exurail.setup import WheelsetTrack
+from exurail.geometry.readers import read_profile
+from exurail.geometry.profiles import s1002, s1002_function_mm, s1002_shape_figures
+from exurail.geometry.placement import WheelsetTrack
 
 
 def test_s1002_shape_figures():

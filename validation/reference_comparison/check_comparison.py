@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exurail.compare import METHODS, evaluate_findings
-from exurail.contact_search import contact_search
-from exurail.model import load_model
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.scenarios.compare import METHODS, evaluate_findings
+from exurail.geometry.contact_search import contact_search
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 HERE = Path(__file__).parent
 

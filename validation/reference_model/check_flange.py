@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from exurail.contact_search import contact_search
-from exurail.model import load_model
-from exurail.reference import ReferenceModel
-from exurail.runner import build_track
+from exurail.geometry.contact_search import contact_search
+from exurail.modelfile import load_model
+from exurail.methods.reference import ReferenceModel
+from exurail.scenarios.run import build_track
 
 from flange_rigid import (W, elastic_lateral_equilibrium, energy, flange_episode, hertz_johnson,
                           rigid_lateral_equilibrium, rigid_release, rigid_slide,

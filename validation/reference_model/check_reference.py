@@ -6,12 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from exurail.contact_forces import N_OUT
-from exurail.contact_search import contact_search
-from exurail.contact_forces import material_vector
-from exurail.model import load_model
-from exurail.reference import EXTRA_KEYS, ReferenceModel, reference_kernel
-from exurail.runner import build_method, build_track, irregularities_for, simulate
+from exurail.methods.contact_forces import N_OUT
+from exurail.geometry.contact_search import contact_search
+from exurail.methods.contact_forces import material_vector
+from exurail.modelfile import load_model
+from exurail.methods.reference import EXTRA_KEYS, ReferenceModel, reference_kernel
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 M, G = 1813.0, 9.81
 
@@ -74,7 +75,7 @@ def test_static_load_sharing(ref, track):
 
 def _contacts(ref, y, z, roll):
     """The reference's own search at (y, z, roll): per contact (side, d_normal, cx, ky)."""
-    from exurail.reference import side_contacts
+    from exurail.methods.reference import side_contacts
     wheel, nwheel, rail, nrail, sp, _a = ref.kernel_args()
     found = []
     for side in (0, 1):
@@ -106,7 +107,7 @@ def test_sphere_formula_of_the_check():
 @pytest.mark.parametrize("y", [0.003, -0.004, 0.0075])
 def test_normal_law_is_hertz_by_johnsons_formula(ref, track, y):
     """Each contact's normal force is N(d) of Hertz's theory, computed here independently of
-    exurail.hertz (flange_rigid.hertz_johnson: Johnson's elliptic-integral equations solved by
+    exurail.mechanics.hertz (flange_rigid.hertz_johnson: Johnson's elliptic-integral equations solved by
     root finding) at the contact's curvatures and the reference's penetration: per side the sum
     over its contacts within 0.2 % (the reference interpolates a dense table of the same
     theory to 1e-7; the rest is the check's root-finding tolerance). Tread (3, -4 mm) and

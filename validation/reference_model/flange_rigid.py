@@ -14,7 +14,7 @@ difference.
   balance (3 equations).
 * :func:`hertz_johnson` - Hertz's elliptical contact as written in Johnson (1985) eqs.
   4.39-4.41 (a, b, p0 from the curvature sums; the approach ``delta = p0 b K(e) / E*``),
-  solved here by root finding, independently of :mod:`exurail.hertz`'s coefficient tables.
+  solved here by root finding, independently of :mod:`exurail.mechanics.hertz`'s coefficient tables.
 * :func:`simulate_every_step` - a reference run driven here, recording every solver step in
   the pre-step (not only the output samples).
 """
@@ -27,7 +27,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from exurail.contact_search import contact_search
+from exurail.geometry.contact_search import contact_search
 
 M, IX, GRAV = 1813.0, 1120.0, 9.81
 W = M * GRAV
@@ -132,10 +132,10 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     import exudyn as exu
     from exudyn.itemInterface import Force, MarkerNodePosition
 
-    from exurail.model import load_model
-    from exurail.runner import build_method, build_track, irregularities_for
-    from exurail.wheelset import (WheelsetParameters, add_reference_wheelset,
-                                  install_pre_step, simulation_settings)
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.vehicle.wheelset import WheelsetParameters
+    from exurail.mbs.wheelset import add_reference_wheelset, install_pre_step, simulation_settings
 
     model = load_model().set(["irregularities=none", f"distance_m={max(distance, 1.0)}",
                               f"reference_damping_spm={alpha}"])
@@ -175,7 +175,7 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     finally:
         exu.config.printToConsole = True
     a = np.array(rows)
-    from exurail.contact_forces import N_OUT
+    from exurail.methods.contact_forces import N_OUT
     return {"t": a[:, 0], "q": a[:, 1:7], "v": a[:, 7:13], "out": a[:, 13:13 + N_OUT],
             "extra": a[:, 13 + N_OUT:], "message": message, "track": track, "ref": ref, "contact": c}
 
@@ -189,7 +189,7 @@ def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gra
     by the reference's geometric search at the recorded (y, z, roll) and ``K`` from
     :func:`hertz_constant_johnson` (not from the reference's force law).
     Returns (kinetic, potential, elastic) arrays."""
-    from exurail.reference import side_contacts
+    from exurail.methods.reference import side_contacts
     ref, c = run["ref"], run["contact"]
     wheel, nwheel, rail, nrail, sp, _alpha = ref.kernel_args()
     q, v = run["q"], run["v"]
@@ -230,8 +230,8 @@ def elastic_lateral_equilibrium(ref, fy, y, z, roll, weight=W, young=2.1e11, poi
     """Static equilibrium of the reference's elastic contacts (frictionless, at rest) under a
     lateral force ``fy`` at the centre: Newton on (y', z, roll) for the lateral, vertical and roll
     balance, started at the rigid solution. Returns (y', z, roll, out, extra)."""
-    from exurail.contact_forces import N_OUT, material_vector
-    from exurail.reference import EXTRA_KEYS, reference_kernel
+    from exurail.methods.contact_forces import N_OUT, material_vector
+    from exurail.methods.reference import EXTRA_KEYS, reference_kernel
     mat = material_vector(young, poisson, friction=1e-9)
     x = np.array([y, z - 1e-5, roll])
 

@@ -5,8 +5,8 @@ import math
 import pytest
 
 from exurail.methods import make_method
-from exurail.normal_force import normal_forces
-from exurail.rig import rig_forces
+from exurail.mechanics.normal_force import normal_forces
+from exurail.rigs.contact import rig_forces
 
 M, GRAV = 1813.0, 9.81
 

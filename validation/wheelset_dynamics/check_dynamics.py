@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from exurail.methods import make_method
-from exurail.model import load_model
-from exurail.runner import PROFILES, build_method, build_track, irregularities_for, simulate
+from exurail.modelfile import load_model
+from exurail.scenarios.run import PROFILES, build_method, build_track, irregularities_for
+from exurail.mbs.simulate import simulate
 
 
 def wavelengths(x, y):
@@ -85,8 +86,8 @@ def test_static_equilibrium_at_rest_in_the_centre():
 def test_spin_rate_settles_to_v_over_r():
     import exudyn as exu
 
-    from exurail.irregularities import none
-    from exurail.wheelset import add_wheelset, install_pre_step, simulation_settings
+    from exurail.track.irregularities import none
+    from exurail.mbs.wheelset import add_wheelset, install_pre_step, simulation_settings
     model = load_model()
     track = build_track(model, "new")
     m = build_method("lut", track, model)

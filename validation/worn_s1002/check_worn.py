@@ -25,10 +25,10 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 from tune import TARGET, figures  # noqa: E402
 
-from exurail.contact_search import contact_search  # noqa: E402
-from exurail.profiles import (WORN_S1002, s1002_function_mm, s1002_shape_figures,  # noqa: E402
-                              s1002_worn, worn_s1002_function)
-from exurail.setup import WheelsetTrack  # noqa: E402
+from exurail.geometry.contact_search import contact_search  # noqa: E402
+from exurail.geometry.profiles import (WORN_S1002, s1002_function_mm,  # noqa: E402
+                                       s1002_shape_figures, s1002_worn, worn_s1002_function)
+from exurail.geometry.placement import WheelsetTrack  # noqa: E402
 
 #: the rail-facing part of the wheel starts at the new flange's tip [m]
 Y = np.arange(-0.070 + WORN_S1002["flange_wear"], 0.060, 1e-5)

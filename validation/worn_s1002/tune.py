@@ -1,4 +1,4 @@
-"""How the parameters of the synthetic worn S1002 (exurail.profiles.WORN_S1002) were chosen.
+"""How the parameters of the synthetic worn S1002 (exurail.geometry.profiles.WORN_S1002) were chosen.
 
 The source study's worn S1002 on 60E1 1/40 (gauge 1.435 m) had flange contact at about 8 mm
 lateral displacement, an equivalent conicity of about 0.174 at 3 mm amplitude and a contact
@@ -11,9 +11,9 @@ Run:  python validation/worn_s1002/tune.py   (about a minute). The check is chec
 import numpy as np
 from scipy.optimize import minimize
 
-from exurail.conicity import conicity_of_track
-from exurail.profiles import WORN_S1002, s1002_worn
-from exurail.setup import WheelsetTrack
+from exurail.geometry.conicity import conicity_of_track
+from exurail.geometry.profiles import WORN_S1002, s1002_worn
+from exurail.geometry.placement import WheelsetTrack
 
 TARGET = {"flange_contact_m": 0.008, "conicity_3mm": 0.174, "delta_3mm_rad": 0.128}
 FLANGE_ANGLE = 1.0  # rad: contact on the flange flank

@@ -1,0 +1,88 @@
+"""The ``exurail`` command line: the parser and :func:`main`; each command lives in its own
+module of :mod:`exurail.cli` (``add_command(sub)`` adds its sub-parser, ``cmd_<name>(args)``
+runs it) and the options they share in :mod:`exurail.cli.options`.
+
+Commands: ``geometry`` (contact table and figures), ``conicity`` (equivalent conicity),
+``rig`` (forces of one wheelset for prescribed kinematics), ``run`` (the source study's
+simulation), ``compare`` (the reference-model comparison), ``sweep``. Every error of input or
+computation ends with a one-paragraph message and a non-zero exit status, never a traceback.
+
+Every command takes ``--json``: stdout then holds only the command's JSON document (a command
+hands it over with :func:`exurail.cli.options.emit_json`); everything else it writes, Python's
+and compiled code's alike, goes to stderr while it runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+
+from ..errors import ExurailError
+from . import compare, conicity, geometry, rig, run, sweep
+
+#: the commands in the order of ``exurail --help``; each module adds its sub-parser
+COMMANDS = (geometry, conicity, rig, run, compare, sweep)
+
+
+@contextlib.contextmanager
+def _stdout_to_stderr():
+    """Send stdout to stderr, at the file-descriptor level too (compiled code, Exudyn)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    fd, saved = 1, None
+    try:
+        saved = os.dup(fd)
+        os.dup2(2, fd)
+    except OSError:                                 # no file descriptors 1, 2 to redirect
+        saved = None
+    try:
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        sys.stderr.flush()
+        if saved is not None:
+            os.dup2(saved, fd)
+            os.close(saved)
+
+
+# -------------------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    from .. import __version__
+
+    p = argparse.ArgumentParser(prog="exurail", description="Railway wheel-rail contact for "
+                                "Exudyn: contact geometry, conicity, contact forces, wheelset "
+                                "simulation.")
+    p.add_argument("--version", action="version", version=f"exurail {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    for command in COMMANDS:
+        command.add_command(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    as_json = bool(getattr(args, "json", False))
+    try:
+        with _stdout_to_stderr() if as_json else contextlib.nullcontext():
+            rc = int(args.func(args) or 0)
+    except ExurailError as exc:
+        print(f"exurail {args.command}: error: {exc}", file=sys.stderr)
+        rc = 1
+    except KeyboardInterrupt:
+        print("exurail: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        doc = getattr(args, "json_document", None)
+        if as_json and doc is not None:
+            print(json.dumps(doc, default=float))
+            sys.stdout.flush()
+    return rc
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,49 @@
+"""``exurail run``: the source study's wheelset simulation (the main job,
+:func:`exurail.scenarios.run.run`)."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from ..errors import SimulationError
+from ..methods.constrained import METHOD_NAMES
+from ..modelfile import load_model
+from ..scenarios.run import PROFILES, run
+from ..outputs.results import summary_markdown
+
+
+def add_command(sub):
+    p = sub.add_parser("run", help="the source study's wheelset simulation (the main job)")
+    p.add_argument("model", nargs="?", default=None,
+                   help="model file (TOML); default: models/single_wheelset/model.toml")
+    p.add_argument("--method", choices=METHOD_NAMES + ("reference", "all"), default="all",
+                   help="contact method; all = lut, expfit, conicity (the reference model is "
+                        "run by name or by 'exurail compare')")
+    p.add_argument("--profile", choices=PROFILES + ("all",), default="all")
+    p.add_argument("--out", default="results", help="output folder (results)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a model value, e.g. speed_mps=10 (repeatable)")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    from .options import add_json_option
+    add_json_option(p, "the summary.json written to the output folder")
+    p.set_defaults(func=cmd_run)
+
+
+def cmd_run(args) -> int:
+    model = load_model(args.model).set(args.set)
+    methods = METHOD_NAMES if args.method == "all" else (args.method,)
+    profiles = PROFILES if args.profile == "all" else (args.profile,)
+    t0 = time.perf_counter()
+    results = run(model, methods, profiles, args.out, progress=not args.quiet)
+    if getattr(args, "json", False):
+        from .options import emit_json
+        emit_json(args, json.loads((Path(args.out) / "summary.json").read_text()))
+    print(summary_markdown(results, model))
+    print(f"wrote {len(results)} runs to {args.out}/ in {time.perf_counter() - t0:.1f} s")
+    bad = [r for r in results if r.status != "complete"]
+    if bad:
+        raise SimulationError("; ".join(f"{r.profile}/{r.method}: {r.message}" for r in bad)
+                              + " (output so far kept in the .incomplete.csv files)")
+    return 0

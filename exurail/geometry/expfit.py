@@ -1,0 +1,209 @@
+"""Exponential fits of rolling radius and contact angle (Keck et al., Mechatronics 73, 2021).
+
+For the left wheel, with ``u = y' - ga/2``:
+
+    r(u)     = r1 + r2 exp(r3 u)
+    delta(u) = d1 exp(d2 u) + d3 exp(d4 u)
+
+the right wheel the same with ``u = -y' - ga/2`` (fitted on its own data when the two sides
+differ). The parameters are fitted with :func:`scipy.optimize.least_squares` to the contact
+search at ``ga = 0`` over the *fitted domain* ``u = -10 mm`` up to ``u_end`` = 2 mm past flange
+contact (where the contact angle first exceeds 1 rad), all parameters non-negative (monotone
+functions), weight 1 on the tread (up to 0.5 mm before flange contact) and
+:data:`FLANGE_WEIGHT` beyond: the fit is good on the tread and, as accepted by the source study,
+underestimates ``r`` and ``delta`` after flange contact.
+
+Choices that keep the fit bounded and honest over the method's whole range (+-15 mm):
+
+* **delta is pinned to the search at the end of its domain**: ``delta(u_end)`` equals the
+  search's contact angle there (the flange flank, 0.93 rad for new and worn S1002 on 60E1 1/40),
+  through the parameterisation ``d1 = delta_end f exp(-d2 u_end)``,
+  ``d3 = delta_end (1 - f) exp(-d4 u_end)``, ``0 <= f <= 1``. A monotone fit that meets the
+  search's falling flange branch at its end lies below the search everywhere past flange contact
+  (the accepted underestimate), cannot overshoot (the unconstrained fit of the new profile reached
+  1.58 rad at 8 mm and 292 rad at 15 mm) and cannot lose the flange (the unconstrained fit of the
+  worn profile had a second exponential of 8e-11 rad: no flange at all).
+* **beyond the fitted domain ``r`` and ``delta`` are held** at the fit's values at the ends of
+  its domain (``u < -10 mm`` and ``u > u_end``), not extrapolated. The held flange angle
+  (0.93 rad, 53 deg) keeps the flange normal's roll lever positive (it changes sign near 57 deg),
+  where the search's maximum (1.22 rad) would not. The search's falling branch (the contact
+  climbing the flange, 0.80 rad at 10 mm) is not followed: a sum of two exponentials cannot fall,
+  and a separate branch would make the fit a table.
+* a term of the fit that never contributes more than :data:`DEGENERATE_FRACTION` of the
+  function's largest value (delta) or of the data's rise (r) over the fitted domain is reported
+  as degenerate (:meth:`SideFit.degenerate`, in :meth:`ExpFit.report`; the unconstrained worn
+  fit's 8e-11 exp(354 u) reaches 3e-9 rad).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from .contact_search import contact_search
+from ..errors import ExurailError
+
+FLANGE_WEIGHT = 0.05
+FIT_PAST_FLANGE = 0.002
+FLANGE_ANGLE = 1.0
+U_MIN = -0.010
+#: The contact search range the fit sees (and the plot shows) [m].
+SEARCH_RANGE = 0.015
+#: A term never contributing more than this fraction of the function is degenerate.
+DEGENERATE_FRACTION = 1e-3
+#: The pinned flange angle must stay clear of pi/2 (cos delta > 0 in Hertz and the balance).
+DELTA_END_MAX = 1.4
+
+
+@dataclass(frozen=True)
+class SideFit:
+    """The fit of one side: parameters, residuals and the data it was fitted to."""
+
+    params: tuple          # r1, r2, r3, d1, d2, d3, d4 (m, m, 1/m, rad, 1/m, rad, 1/m)
+    u: np.ndarray          # the fitted domain's data
+    r_data: np.ndarray
+    delta_data: np.ndarray
+    tread: np.ndarray      # boolean mask of the tread region
+    flange_contact_u: float
+    u_all: np.ndarray = None      # the whole search range, for plots and checks
+    r_all: np.ndarray = None
+    delta_all: np.ndarray = None
+
+    @property
+    def domain(self) -> tuple:
+        """The fitted domain ``(u_min, u_end)`` [m]; r and delta are held beyond it."""
+        return float(self.u[0]), float(self.u[-1])
+
+    def r_unbounded(self, u):
+        r1, r2, r3 = self.params[:3]
+        return r1 + r2 * np.exp(r3 * np.asarray(u, dtype=float))
+
+    def delta_unbounded(self, u):
+        d1, d2, d3, d4 = self.params[3:]
+        u = np.asarray(u, dtype=float)
+        return d1 * np.exp(d2 * u) + d3 * np.exp(d4 * u)
+
+    def r(self, u):
+        """Rolling radius, held at the fit's values beyond the fitted domain."""
+        return self.r_unbounded(np.clip(u, *self.domain))
+
+    def delta(self, u):
+        """Contact angle, held at the fit's values beyond the fitted domain."""
+        return self.delta_unbounded(np.clip(u, *self.domain))
+
+    def degenerate(self) -> list:
+        """Terms whose largest contribution over the fitted domain is below DEGENERATE_FRACTION
+        of the function's largest value (delta; both terms are monotone, so at the domain's end)
+        or of the data's rise (r)."""
+        r1, r2, r3, d1, d2, d3, d4 = self.params
+        lo, hi = self.domain
+        out = []
+        total = float(self.delta_unbounded(hi))
+        for name, a, b in (("d1 exp(d2 u)", d1, d2), ("d3 exp(d4 u)", d3, d4)):
+            part = a * math.exp(b * hi)
+            if part < DEGENERATE_FRACTION * total:
+                out.append(f"delta term {name} = {a:.3g} exp({b:.4g} u) reaches only {part:.3g} "
+                           f"rad at u = {hi * 1e3:.2f} mm (fit {total:.3g} rad)")
+        rise = float(np.max(self.r_data) - np.min(self.r_data))
+        part = r2 * (math.exp(r3 * hi) - math.exp(r3 * lo))
+        if part < DEGENERATE_FRACTION * rise:
+            out.append(f"r term r2 exp(r3 u) rises by only {part:.3g} m over the domain (data "
+                       f"{rise:.3g} m)")
+        return out
+
+    def residuals(self) -> dict:
+        er = self.r(self.u) - self.r_data
+        ed = self.delta(self.u) - self.delta_data
+        t, f = self.tread, ~self.tread
+        rms = (lambda e, m: float(np.sqrt(np.mean(e[m] ** 2))) if m.any() else 0.0)
+        return {"r_rms_tread_m": rms(er, t), "r_rms_flange_m": rms(er, f),
+                "r_max_tread_m": float(np.max(np.abs(er[t]))),
+                "delta_rms_tread_rad": rms(ed, t), "delta_rms_flange_rad": rms(ed, f),
+                "delta_max_tread_rad": float(np.max(np.abs(ed[t]))),
+                "r_mean_error_flange_m": float(np.mean(er[f])) if f.any() else 0.0,
+                "delta_mean_error_flange_rad": float(np.mean(ed[f])) if f.any() else 0.0}
+
+
+@dataclass(frozen=True)
+class ExpFit:
+    left: SideFit
+    right: SideFit
+
+    def report(self) -> dict:
+        names = ("r1_m", "r2_m", "r3_1pm", "d1_rad", "d2_1pm", "d3_rad", "d4_1pm")
+        out = {}
+        for side, f in (("left", self.left), ("right", self.right)):
+            lo, hi = f.domain
+            out[side] = {"params": dict(zip(names, map(float, f.params))),
+                         "flange_contact_u_m": f.flange_contact_u,
+                         "fitted_domain_u_m": [lo, hi],
+                         "held_beyond_domain": {"r_low_m": float(f.r(lo)),
+                                                "delta_low_rad": float(f.delta(lo)),
+                                                "r_high_m": float(f.r(hi)),
+                                                "delta_high_rad": float(f.delta(hi))},
+                         "degenerate_terms": f.degenerate(), **f.residuals()}
+        return out
+
+
+def _fit_side(u_all, r_all, d_all, r0) -> SideFit:
+    m = u_all >= U_MIN
+    u, r, d = u_all[m], r_all[m], d_all[m]
+    on_flange = (u > 0) & (d > FLANGE_ANGLE)
+    if not on_flange.any():
+        raise ExurailError("expfit: no flange contact within the fitted range; cannot place the "
+                           "tread region")
+    u_fc = float(u[np.argmax(on_flange)])
+    keep = u <= u_fc + FIT_PAST_FLANGE
+    u, r, d = u[keep], r[keep], d[keep]
+    u_end, d_end = float(u[-1]), float(d[-1])
+    if not (0.0 < d_end <= DELTA_END_MAX):
+        raise ExurailError(f"expfit: the contact search's angle at the end of the fitted domain "
+                           f"(u = {u_end * 1e3:.2f} mm) is {d_end:.4g} rad; expected 0 ... "
+                           f"{DELTA_END_MAX} rad")
+    tread = u <= u_fc - 0.0005
+    w = np.where(tread, 1.0, FLANGE_WEIGHT)
+    # radius: r1 + r2 exp(r3 u), scaled residuals (mm)
+    rt = r[tread]
+    r3_0 = 400.0
+    p0 = [float(rt.min()), max(float(rt.max() - rt.min()), 1e-5) / math.exp(r3_0 * u_fc), r3_0]
+    fr = least_squares(lambda p: w * (p[0] + p[1] * np.exp(p[2] * u) - r) * 1e3, p0,
+                       bounds=([0.1, 0.0, 0.0], [2.0, 0.1, 5000.0]),
+                       x_scale=[1e-3, 1e-4, 100.0], max_nfev=4000)
+
+    # contact angle pinned to the search at u_end: (f, d2, d4) -> d1, d3 (module docstring)
+    def delta_of(q, uu):
+        return d_end * (q[0] * np.exp(q[1] * (uu - u_end))
+                        + (1.0 - q[0]) * np.exp(q[2] * (uu - u_end)))
+
+    best = None
+    for q0 in ([0.1, 100.0, 800.0], [0.3, 300.0, 2000.0], [0.05, 50.0, 400.0]):
+        fd = least_squares(lambda q: w * (delta_of(q, u) - d), q0,
+                           bounds=([0.0, 0.0, 0.0], [1.0, 5000.0, 5000.0]),
+                           x_scale=[0.1, 50.0, 100.0], max_nfev=8000)
+        if best is None or fd.cost < best.cost:
+            best = fd
+    f, d2, d4 = map(float, best.x)
+    d1 = d_end * f * math.exp(-d2 * u_end)
+    d3 = d_end * (1.0 - f) * math.exp(-d4 * u_end)
+    return SideFit(tuple(map(float, list(fr.x) + [d1, d2, d3, d4])), u, r, d, tread, u_fc,
+                   u_all, r_all, d_all)
+
+
+def fit_exponential(track, step: float = 2e-5) -> ExpFit:
+    """Fit both sides' exponential functions to the contact search of ``track`` at ``ga = 0``."""
+    n = int(round(SEARCH_RANGE / step))
+    y = step * np.arange(-n, n + 1)
+    res = contact_search(track, y, 0.0)
+    left = _fit_side(y, res["r_left_m"], res["delta_left_rad"], track.r0_left)
+    symmetric = (track.wheel_left.digest() == track.wheel_right.digest()
+                 and track.rail_left.digest() == track.rail_right.digest()
+                 and track.r0_left == track.r0_right
+                 and track.inclination_right == track.inclination)
+    if symmetric:                      # the right wheel uses the same functions (mirror)
+        return ExpFit(left, left)
+    right = _fit_side(-y[::-1], res["r_right_m"][::-1], res["delta_right_rad"][::-1],
+                      track.r0_right)
+    return ExpFit(left, right)

@@ -1,0 +1,2 @@
+"""The Exudyn layer (rank 4, the only package that imports Exudyn): the wheelset adapter
+(:mod:`~exurail.mbs.wheelset`) and one simulation of the scenario (:mod:`~exurail.mbs.simulate`)."""

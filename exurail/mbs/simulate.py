@@ -1,0 +1,152 @@
+"""One simulation of the source study's scenario in Exudyn: a system with one wheelset
+(:func:`exurail.mbs.wheelset.add_wheelset` or :func:`~exurail.mbs.wheelset.add_reference_wheelset`),
+integrated with generalized-alpha, the contact outputs recorded at the model's output interval.
+A run that stops early (derailment, lift-off, table range left, NaN, solver failure) keeps what
+it recorded and reports the time, position and cause in its :class:`~exurail.outputs.results.RunResult`."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..methods.contact_forces import OUT_KEYS
+from ..methods.reference import EXTRA_KEYS
+from ..errors import ExurailError, SimulationError
+from ..track.irregularities import Irregularities
+from ..modelfile import Model
+from ..modelfile import start_position
+from ..mechanics.polach import POLACH_PRESETS
+from ..outputs.progress import Progress
+from ..outputs.results import RunResult, _columns
+from ..geometry.placement import WheelsetTrack
+
+
+#: generalized-alpha spectral radius of the reference model (elastic contact, h = 0.5 ms)
+REFERENCE_RHO = 0.8
+
+
+#: what the constraint methods report in the reference model's extra columns
+_CONSTRAINT_EXTRA = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0])
+
+
+def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, profile: str = "",
+             progress: bool = True) -> RunResult:
+    """One simulation; never raises for a run that stops early (see :class:`RunResult`)."""
+    import exudyn as exu
+
+    from ..vehicle.wheelset import WheelsetParameters
+    from .wheelset import (add_reference_wheelset, add_wheelset, install_pre_step,
+                           simulation_settings)
+
+    t_setup = time.perf_counter()
+    params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
+                                inertia_yaw=model["inertia_yaw_kgm2"],
+                                inertia_spin=model["inertia_spin_kgm2"],
+                                gravity=model["gravity_mps2"], axle_load=model["axle_load_N"])
+    polach = None
+    friction = model["friction"]
+    if model["polach"] != "1999":
+        p = POLACH_PRESETS[model["polach"]]
+        polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
+        friction = p.mu0
+    speed = model["speed_mps"]
+    end_time = model["distance_m"] / speed
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    is_ref = method.name == "reference"
+    kw = {} if is_ref else dict(normal_forces=model["normal_forces"])
+    add = add_reference_wheelset if is_ref else add_wheelset
+    c = add(mbs, method, irr, speed, params, y0=model["y0_m"], yaw0=model["yaw0_rad"],
+            friction=friction, young=model["young_Pa"], poisson=model["poisson"], polach=polach,
+            x0=start_position(model, irr), **kw)
+    rows = []
+    dt_out = model["output_step_s"]
+    state = {"next": 0.0}
+    prog = Progress(f"run {profile}/{method.name}", enabled=progress)
+    import exudyn as _exu
+    coords, rates = _exu.OutputVariableType.Coordinates, _exu.OutputVariableType.Coordinates_t
+    x_irr, al_irr, ga_irr = irr.x, irr.al, irr.ga
+
+    def record(mbs_, t_call):
+        # Exudyn hands the pre-step the time at the end of the coming step but the state at its
+        # start: the state belongs to the time of the previous call (0 at the first)
+        t = state.get("t_state", 0.0)
+        state["t_state"] = t_call
+        if t + 1e-12 < state["next"]:
+            return True
+        state["next"] += dt_out
+        q = mbs_.GetNodeOutput(c.node, coords)
+        v = mbs_.GetNodeOutput(c.node, rates)
+        rows.append((t, *q, *v, *c.last, *extra_of(c)))
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            c.status = 7
+            raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
+                                  "is not finite (NaN)")
+        prog(t / end_time)
+        return True
+
+    def extra_of(cc):
+        return cc.last_extra if is_ref else _CONSTRAINT_EXTRA
+
+    install_pre_step(mbs, [c], record)
+    mbs.Assemble()
+    # the constraint methods integrate with spectral radius 0 (impulsive multipliers at contact
+    # jumps, validation/flange_contact); the reference with elastic contacts keeps 0.8
+    ss = (simulation_settings(end_time, model["reference_step_s"], spectral_radius=REFERENCE_RHO,
+                               initial_accelerations=False)
+          if is_ref else simulation_settings(end_time, model["step_s"]))
+    _warm_up(mbs, c, constrained=not is_ref)   # compile / load the kernels outside the timed solve
+    setup_s = time.perf_counter() - t_setup
+    status, message = "complete", ""
+    t0 = time.perf_counter()
+    exu.config.printToConsole = False   # Exudyn's own chatter; errors are reported below
+    try:
+        mbs.SolveDynamic(ss)
+    except Exception as exc:  # Exudyn wraps user-function errors in ModelError
+        cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
+        status = "incomplete"
+        message = str(cause) if isinstance(cause, ExurailError) else (
+            f"solver failure near t = {rows[-1][0] if rows else 0.0:.4f} s: "
+            f"{type(exc).__name__}: {str(exc).strip().splitlines()[-1] if str(exc).strip() else ''}")
+    finally:
+        exu.config.printToConsole = True
+    wall = time.perf_counter() - t0
+    if status == "complete":
+        # the last state (the pre-step of the final step is not called after it)
+        c.pre_step(mbs, end_time)
+        q = mbs.GetNodeOutput(c.node, coords)
+        v = mbs.GetNodeOutput(c.node, rates)
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c)))
+        prog(1.0)
+    elif progress:
+        prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
+    arr = np.array(rows) if rows else np.zeros((0, 13 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref)
+    simulated = float(data["t_s"][-1]) if arr.size else 0.0
+    return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
+
+
+def _warm_up(mbs, c, constrained: bool) -> None:
+    """Call every user function of the contact element once at the initial state, so that the
+    compiled kernels are compiled (or loaded from numba's cache) before the solve is timed: the
+    run's ``real_time_factor`` then measures the solver, not the compiler. The element's state
+    (lagged friction, outputs, call counters) is restored afterwards, so the run is unchanged;
+    a failure here is left for the solve to report in its usual way."""
+    saved = {k: np.copy(getattr(c, k)) for k in ("prev", "last", "last_extra") if hasattr(c, k)}
+    counters = (c.calls, c.jacobian_calls, c.status)
+    try:
+        import exudyn as exu
+        q = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates))
+        v = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates_t))
+        c.force(mbs, 0.0, c.contact_object, q, v)
+        c.jacobian(mbs, 0.0, c.contact_object, q, v, 1.0, 0.0)
+        if constrained:
+            c.constraint(mbs, 0.0, c.zroll_constraint, q, v, False)
+            c.constraint_jacobian(mbs, 0.0, c.zroll_constraint, q, v, False)
+    except ExurailError:
+        pass
+    finally:
+        for k, val in saved.items():
+            getattr(c, k)[...] = val
+        c.calls, c.jacobian_calls, c.status = counters

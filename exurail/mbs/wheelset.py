@@ -1,0 +1,965 @@
+"""The Exudyn adapter: a railway wheelset as an Exudyn rigid body whose wheel-rail forces come
+from a Python user function. Exudyn is imported only in :mod:`exurail.mbs`.
+
+:func:`add_wheelset` adds to an existing ``mbs``:
+
+* a ``NodeRigidBodyRxyz`` with the axle on the body's local z and the reference rotation
+  ``RotationMatrixX(pi/2)``: coordinates ``x, y, z, roll, yaw, spin`` with the spin as the
+  *third* Tait-Bryan angle, so the singular second angle is the yaw (EXUDYN.md: a spin on the
+  second angle passes the singularity every quarter turn). The axle points along ``-Y``, so the
+  spin coordinate *decreases* when rolling forward (spin rate ``Omega = -d(spin)/dt``);
+* an ``ObjectRigidBody`` (mass, inertias roll/yaw/spin) and gravity (plus an optional static
+  axle load) as loads;
+* ``x = V t`` as a ``CoordinateConstraint`` with offset user functions (exact with
+  generalized-alpha);
+* ``z`` and roll following the contact geometry, ``z = z(y', ga)``, ``roll = roll(y', ga)``, as an
+  ``ObjectConnectorCoordinateVector`` with constraint and Jacobian user functions (its Lagrange
+  multipliers carry what the geometry constraint needs beyond eq. 9: the inertia of the
+  prescribed z and roll motion; for every method z and roll are consistent with the contact
+  normals, :mod:`exurail.methods`);
+* the contact element: an ``ObjectGenericODE2`` over the node whose ``forceUserFunction`` returns
+  the generalised wheel-rail forces (normal forces by eq. 9 with every non-contact force on the
+  wheelset on its right-hand side, creep forces by Polach) from the compiled kernel of
+  :mod:`exurail.methods.contact_forces`, with an analytic-structure Jacobian computed by finite
+  differences inside the kernel (one Python call instead of twelve).
+
+The same contact element serves a wheelset in a bogie: pass ``external_force_z`` /
+``external_moment_x`` callables that return the suspension's vertical force and roll moment on the
+wheelset (they enter eq. 9) and connect the node with ordinary Exudyn connectors.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+import exudyn as exu
+from exudyn.itemInterface import (CoordinateConstraint, Force, MarkerNodeCoordinate,
+                                  MarkerNodeCoordinates, MarkerNodePosition, NodePointGround,
+                                  NodeRigidBodyRxyz, ObjectConnectorCoordinateVector,
+                                  ObjectGenericODE2, ObjectRigidBody)
+
+from ..methods.contact_forces import (BALANCE, I_LEFT, I_RIGHT, I_TAIL, N_TAIL, MULTIPLIER, N_OUT,
+                                      NORMAL_FORCE_MODES, SOFT_STATUS, STATUS, contact_kernel,
+                                      material_vector)
+from ..errors import InputError, SimulationError
+from ..track.irregularities import Irregularities, lookup_kernel
+from ..vehicle.wheelset import WheelsetParameters
+from ..methods.constrained import N_GEOMETRY, ContactMethod, geometry_kernel
+from ..methods.reference import (EXTRA_KEYS, MAX_PENETRATION, reference_forces, reference_kernel,
+                                 reference_search)
+
+HALF_PI = 0.5 * math.pi
+#: a contact angle above this is called a flange contact in messages [rad]
+FLANGE_ANGLE = 0.5
+#: flange climb: lift of the wheel beyond its height at the flange's steepest angle [m]
+CLIMB_LIFT = 0.005
+#: flange climb: distance over which Y/Q above Nadal's limit means derailment [m] (EN 14363)
+NADAL_DISTANCE = 2.0
+
+
+# -------------------------------------------------------------------------------------------
+# compiled per-step functions
+# -------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _to_generalized(q, out, res):
+    """Force and torque (track frame, ``out[0:6]``) -> generalised forces of (x, y, z, roll,
+    yaw, spin): ``Q = G^T tau`` with the columns of G ``X, Rx(a) Y, Rx(a) Ry(b) Z`` for
+    ``a = pi/2 + roll``, ``b = yaw``."""
+    a = HALF_PI + q[3]
+    ca, sa = math.cos(a), math.sin(a)
+    cb, sb = math.cos(q[4]), math.sin(q[4])
+    tx, ty, tz = out[3], out[4], out[5]
+    res[0] = out[0]
+    res[1] = out[1]
+    res[2] = out[2]
+    res[3] = tx
+    res[4] = ty * ca + tz * sa
+    res[5] = tx * sb - ty * sa * cb + tz * ca * cb
+
+
+@njit(cache=True)
+def _track_state(ix0, idx, ial, iga, q, q_t):
+    """Irregularities at the wheelset's x and its forward speed: (status, al, ga, dal/dx,
+    dga/dx, speed); status 10 beyond the irregularity data, 11 for a speed <= 0. ``q[0]`` is the
+    absolute x (the node's reference x plus its displacement), as in every kernel here."""
+    al, ga, dal, dga, ok = lookup_kernel(ix0, idx, ial, iga, q[0])
+    if not ok:
+        return 10, 0.0, 0.0, 0.0, 0.0, 0.0
+    if q_t[0] <= 0.0:
+        return 11, 0.0, 0.0, 0.0, 0.0, 0.0
+    return 0, al, ga, dal, dga, q_t[0]
+
+
+@njit(cache=True)
+def _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
+                 load_mx, prev, geo, out, res):
+    """Generalised contact forces on (x, y, z, roll, yaw, spin) into ``res``; returns the
+    kernel's status (10: beyond the irregularity data, 11: forward speed <= 0).
+
+    With :data:`MULTIPLIER` normal forces the z/roll constraint carries the contacts' vertical
+    force and roll moment (its multipliers are ``load_z, load_mx``) and, through its Jacobian,
+    the lateral force of the normal forces, ``-(dz/dy' F_z + droll/dy' M_x)``: the element
+    applies no z and roll force, and in y only the friction forces' lateral component plus the
+    part of that constraint force which belongs to the friction forces, ``dz/dy' F_z,fric +
+    droll/dy' M_x,fric`` (so the normal forces enter once, through the constraint, and the
+    friction forces once, here)."""
+    st, al, ga, dal, dga, speed = _track_state(ix0, idx, ial, iga, q, q_t)
+    if st != 0:
+        return st
+    y_rel = q[1] - al
+    vy_rel = q_t[1] - dal * speed
+    vga = dga * speed
+    st = contact_kernel(mode, kind, table, params, material, y_rel, ga, vy_rel, vga, q_t[1],
+                        q[4], q_t[4], -q_t[5], speed, load_z, load_mx, prev, geo, out)
+    if _hard(st):
+        return st
+    _to_generalized(q, out, res)
+    if mode == MULTIPLIER:
+        fy = out[I_LEFT + 10] + out[I_RIGHT + 10]
+        fz = out[I_LEFT + 11] + out[I_RIGHT + 11]
+        mx = out[I_TAIL + 5] + out[I_TAIL + N_TAIL + 5]
+        res[1] = fy + geo[3] * fz + geo[2] * mx
+        res[2] = 0.0
+        res[3] = 0.0
+    return st
+
+
+@njit(cache=True)
+def _hard(st):
+    return st != 0 and st != 3 and st != 4 and st != 12 and st != 13 and st != 14
+
+
+@njit(cache=True)
+def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
+              load_mx, prev, geo, out, f_q, f_qt, jac):
+    """``jac = -(f_q dQ/dq + f_qt dQ/dq_t)`` by one-sided differences (the multipliers held).
+
+    Every perturbed evaluation's status is checked: one that fails is replaced by the
+    difference on the other side, and the status returned if both fail. For y (the only
+    coordinate whose perturbation can cross a contact-point switch of the LUT, where the
+    geometry jumps) both sides are evaluated and the smaller difference taken, so no 1/h spike
+    from a switch enters the Jacobian."""
+    base = np.empty(6)
+    pert = np.empty(6)
+    pert2 = np.empty(6)
+    st = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
+                      load_mx, prev, geo, out, base)
+    if _hard(st):
+        return st
+    for i in range(6):
+        for j in range(6):
+            jac[i, j] = 0.0
+    qq = q.copy()
+    vv = q_t.copy()
+    for j in range(6):
+        if j != 0 and j != 2 and j != 3 and j != 5:      # forces do not depend on x, z, roll, spin
+            h = 1e-7
+            qq[j] = q[j] + h
+            s1 = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, qq, q_t,
+                              load_z, load_mx, prev, geo, out, pert)
+            use = 1
+            if _hard(s1) or j == 1:
+                qq[j] = q[j] - h
+                s2 = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, qq,
+                                  q_t, load_z, load_mx, prev, geo, out, pert2)
+                if _hard(s2):
+                    if _hard(s1):
+                        return s1
+                else:
+                    d1 = 0.0
+                    d2 = 0.0
+                    for i in range(6):
+                        d1 += (pert[i] - base[i]) ** 2
+                        d2 += (pert2[i] - base[i]) ** 2
+                    if _hard(s1) or d2 < d1:
+                        use = -1
+            qq[j] = q[j]
+            for i in range(6):
+                if use == 1:
+                    jac[i, j] -= f_q * (pert[i] - base[i]) / h
+                else:
+                    jac[i, j] -= f_q * (base[i] - pert2[i]) / h
+        if j != 2 and j != 3:                              # z_t, roll_t follow the geometry
+            h = 1e-6 * max(1.0, abs(q_t[j]))
+            vv[j] = q_t[j] + h
+            s1 = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, q, vv,
+                              load_z, load_mx, prev, geo, out, pert)
+            sgn = 1.0
+            if _hard(s1):
+                vv[j] = q_t[j] - h
+                sgn = -1.0
+                s1 = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, q, vv,
+                                  load_z, load_mx, prev, geo, out, pert)
+                if _hard(s1):
+                    return s1
+            vv[j] = q_t[j]
+            for i in range(6):
+                jac[i, j] -= f_qt * sgn * (pert[i] - base[i]) / h
+    return 0
+
+
+@njit(cache=True)
+def _constraint(kind, table, params, ix0, idx, ial, iga, q, geo, c, jac):
+    """z and roll constraints ``c = [z - z(y', ga), roll - roll(y', ga)]`` and their Jacobian;
+    ``q`` includes the reference coordinates. Returns a status."""
+    al, ga, dal, dga, ok = lookup_kernel(ix0, idx, ial, iga, q[0])
+    if not ok:
+        return 10
+    st = geometry_kernel(kind, table, params, q[1] - al, ga, geo)
+    if st != 0:
+        return st
+    c[0] = q[2] - geo[1]
+    c[1] = q[3] - HALF_PI - geo[0]
+    for j in range(6):
+        jac[0, j] = 0.0
+        jac[1, j] = 0.0
+    jac[0, 0] = -(-geo[3] * dal + geo[5] * dga)
+    jac[0, 1] = -geo[3]
+    jac[0, 2] = 1.0
+    jac[1, 0] = -(-geo[2] * dal + geo[4] * dga)
+    jac[1, 1] = -geo[2]
+    jac[1, 3] = 1.0
+    return 0
+
+
+# -------------------------------------------------------------------------------------------
+@dataclass
+class WheelsetContact:
+    """The contact element of one wheelset in an Exudyn system, and the items it created.
+
+    ``last`` holds the contact outputs (layout :data:`exurail.methods.contact_forces.OUT_KEYS`) at the
+    last converged state (updated by :meth:`pre_step`)."""
+
+    method: ContactMethod
+    irregularities: Irregularities
+    params: WheelsetParameters
+    speed: float
+    material: np.ndarray
+    node: int = -1
+    body: int = -1
+    contact_object: int = -1
+    x_constraint: int = -1
+    zroll_constraint: int = -1
+    external_force_z: object = None
+    external_moment_x: object = None
+    normal_forces: str = "multiplier"
+    liftoff_window: float = 0.03
+    x_ref: float = 0.0                # the node's reference x: absolute x = x_ref + q[0]
+    prev: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    last: np.ndarray = field(default_factory=lambda: np.zeros(N_OUT))
+    _geo: np.ndarray = field(default_factory=lambda: np.empty(N_GEOMETRY))
+    _out: np.ndarray = field(default_factory=lambda: np.zeros(N_OUT))
+    _res: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    _qa: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    _jac: np.ndarray = field(default_factory=lambda: np.zeros((6, 6)))
+    _c: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    _cj: np.ndarray = field(default_factory=lambda: np.zeros((2, 6)))
+    _lam: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    _started: bool = False
+    _t_last: float | None = None
+    _t_unl: float | None = None
+    _window: deque = field(default_factory=deque)
+    _window_s: float = 0.0
+    _n_raw: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    nadal_m: list = field(default_factory=lambda: [0.0, 0.0])
+    status: int = 0
+    calls: int = 0
+    jacobian_calls: int = 0
+
+    # -- data handed to the kernels -------------------------------------------------------
+    def __post_init__(self):
+        m = self.method
+        self._kargs = (m.kind, m.table, m.params)
+        self._irr = self.irregularities.arrays()
+        if self.normal_forces not in NORMAL_FORCE_MODES:
+            raise InputError(f"normal_forces = {self.normal_forces!r}: expected one of "
+                             f"{', '.join(NORMAL_FORCE_MODES)}")
+        self.mode = NORMAL_FORCE_MODES[self.normal_forces]
+        self._steep = steepest_flange(self.method)
+        self._steep_angle = steepest_flange_angle(self.method, self._steep)
+
+    def _absolute(self, q):
+        """The node's coordinates with the absolute x (Exudyn hands the force, its Jacobian and
+        the pre-step the displacement, the z/roll constraint reference + displacement)."""
+        qa = self._qa
+        qa[:] = q
+        qa[0] += self.x_ref
+        return qa
+
+    def _loads(self, mbs, t):
+        """``(load_z, load_mx)`` for the kernel: in ``balance`` mode every non-contact force on
+        the wheelset (gravity, axle load, the user's callables); in ``multiplier`` mode the
+        vertical force and roll moment the z/roll constraint carried at the last converged
+        state (minus its multipliers, read in the pre-step; at t = 0 from Exudyn's consistent
+        initial-acceleration solve).
+
+        Why the converged multipliers of the last step and not those of the current Newton
+        iterate: the creep forces scale with the normal forces, so with the current iterate's
+        multipliers the element's forces would depend on unknowns whose derivatives the
+        Jacobian cannot hold; Newton then converges linearly (contraction 0.3-0.7 per iteration
+        at a saturated flange contact, measured) and fails where the coupling gain exceeds one
+        (the flange root, where dz/dy' and droll/dy' exceed 10). With the last step's
+        multipliers the Jacobian is complete and Newton needs two iterations. What lags is the
+        load the contacts carry (by one step, h = 3 ms); normal and creep forces are still
+        solved together for it (:func:`exurail.methods.contact_forces.contact_kernel`), so the
+        mu tan(delta) instability of a lagged friction force does not arise."""
+        if self.mode == MULTIPLIER:
+            return -self._lam[0], -self._lam[1]
+        fz = -(self.params.mass * self.params.gravity + self.params.axle_load)
+        mx = 0.0
+        if self.external_force_z is not None:
+            fz += float(self.external_force_z(t))
+        if self.external_moment_x is not None:
+            mx += float(self.external_moment_x(t))
+        return fz, mx
+
+    def fail(self, status, t, q):
+        x, y = float(q[0]), float(q[1])
+        try:
+            al = float(np.interp(x, self.irregularities.x, self.irregularities.al))
+        except Exception:  # pragma: no cover - only for the message
+            al = 0.0
+        cause = STATUS.get(status, {10: "the run went beyond the irregularity data",
+                                    11: "the forward speed is not positive"}.get(
+                                        status, f"status {status}"))
+        where = f"y' = {(y - al) * 1e3:.3f} mm"
+        if status in (12, 13):
+            d = max(self._out[I_LEFT + 8], self._out[I_RIGHT + 8])
+            cause = (f"eq. 9 has no admissible solution at {where}"
+                     + (" (flange contact)" if d > FLANGE_ANGLE else "")
+                     + f": the quasi-static balance gives the {'left' if status == 12 else 'right'}"
+                       " wheel a normal force <= 0 (normal_forces = 'multiplier' includes the "
+                       "constraint reactions and holds through flange contact)")
+        self.status = status
+        raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {x:.3f} m, y = "
+                              f"{y * 1e3:.3f} mm ({where}): {cause}"
+                              + (" — derailment (the table range left)"
+                                 if status in (1, 2) else ""))
+
+    def _evaluate(self, mbs, t, q, q_t):
+        lz, lm = self._loads(mbs, t)
+        return _generalized(self.mode, *self._kargs, self.material, *self._irr, np.asarray(q),
+                            np.asarray(q_t), lz, lm, self.prev, self._geo, self._out, self._res)
+
+    # -- Exudyn user functions ------------------------------------------------------------
+    def force(self, mbs, t, itemNumber, q, q_t):
+        self.calls += 1
+        qa = self._absolute(q)
+        st = self._evaluate(mbs, t, qa, q_t)
+        if st != 0 and st not in SOFT_STATUS:
+            self.fail(st, t, qa)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        self.jacobian_calls += 1
+        lz, lm = self._loads(mbs, t)
+        qa = self._absolute(q)
+        st = _jacobian(self.mode, *self._kargs, self.material, *self._irr, qa,
+                       np.asarray(q_t), lz, lm, self.prev, self._geo, self._out, float(f_q),
+                       float(f_qt), self._jac)
+        if st != 0 and st not in SOFT_STATUS:
+            self.fail(st, t, qa)
+        return self._jac
+
+    def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        # q: reference + displacement (MarkerNodeCoordinates), so q[0] is the absolute x already
+        st = _constraint(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c, self._cj)
+        if st != 0:
+            self.fail(st, t, q)
+        return self._c
+
+    def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        st = _constraint(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c, self._cj)
+        if st != 0:
+            self.fail(st, t, q)
+        return self._cj
+
+    def pre_step(self, mbs, t):
+        """Evaluate the contact at the converged state of the last step: store its outputs and
+        what enters the next step (``balance``: the lateral friction force vectors for eq. 9;
+        ``multiplier``: the friction forces per unit normal force, the start of the joint
+        solution of normal and creep forces), and check for derailment (:meth:`_check_state`).
+        A soft status of a Newton iterate is judged here, at a converged state: eq. 9
+        inadmissible stops a ``balance`` run, a normal force <= 0 from the full balance
+        (``multiplier``) is a lift-off: a rigid-contact constraint cannot follow a wheel that
+        leaves its rail."""
+        q = self._absolute(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates))
+        q_t = mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates_t)
+        if self.mode == MULTIPLIER:
+            lam = mbs.GetObjectOutput(self.zroll_constraint, exu.OutputVariableType.Force)
+            # exactly zero multipliers are not a solved state (Exudyn reports them before its
+            # first solve and after a step that was repeated): keep the last converged ones
+            if self._started and not (float(lam[0]) == 0.0 and float(lam[1]) == 0.0):
+                self._lam[0], self._lam[1] = float(lam[0]), float(lam[1])
+            self._started = True
+        st = self._evaluate(mbs, t, q, q_t)
+        o = self._out
+        self.last[:] = o
+        self._n_raw[0], self._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
+        if st != 0 and not (self.mode == MULTIPLIER and st in (3, 4)):
+            self.fail(st, t, q)
+        if self.mode == MULTIPLIER:
+            self._unloading(t, q, st)
+            for k, base in ((0, I_LEFT), (2, I_RIGHT)):
+                nf = o[base]
+                self.prev[k] = o[base + 10] / nf if nf > 0 else 0.0
+                self.prev[k + 1] = o[base + 11] / nf if nf > 0 else 0.0
+        else:
+            self.prev[0] = o[I_LEFT + 10]
+            self.prev[1] = o[I_LEFT + 11]
+            self.prev[2] = o[I_RIGHT + 10]
+            self.prev[3] = o[I_RIGHT + 11]
+        self._check_state(t, q, q_t)
+        return True
+
+    def _unloading(self, t, q, st):
+        """Lift-off with ``multiplier`` normal forces. Where a wheel's normal force from the
+        full balance comes out negative, the rigid z/roll constraint is pulling the wheel onto
+        its rail; the kernel clamps the force at zero (no creep force). A step or two of it is
+        the integrator's rendering of an impact: at a kink of z(y') or roll(y') (a contact
+        jump) the multipliers are impulsive and alternate in sign for a few steps. So the run
+        stops as lift-off when the balance's normal force of a wheel, averaged over the last
+        ``liftoff_window`` seconds (default 0.03 s: ten steps of 3 ms, long against the
+        ringing, and short against the kinematic period of about 1.8 s), is negative (one or
+        both wheels)."""
+        dt = t - self._t_unl if self._t_unl is not None else 0.0
+        self._t_unl = t
+        w = self._window
+        w.append((dt, self._n_raw[0], self._n_raw[1]))
+        self._window_s += dt
+        while len(w) > 1 and self._window_s - w[0][0] >= self.liftoff_window:
+            self._window_s -= w.popleft()[0]
+        if st == 0 or self._window_s < self.liftoff_window - 1e-12:
+            return
+        means = [sum(e[0] * e[1 + side] for e in w) / self._window_s for side in range(2)]
+        if means[0] < 0.0 and means[1] < 0.0:
+            self._stop(t, q, "lift-off: both wheels are unloaded on a 30 ms mean (the wheelset "
+                             "leaves the rails)")
+        for side in range(2):
+            mean = means[side]
+            if mean < 0.0:
+                name = "left" if side == 0 else "right"
+                self.status = 3 + side
+                self._stop(t, q, f"lift-off: the {name} wheel's normal force from the full "
+                                 "balance (constraint reactions included) averages "
+                                 f"{mean:.0f} N over the last {self._window_s:.3f} s")
+
+    def _check_state(self, t, q, q_t):
+        """Derailment criteria at a converged state (MODEL.md §18, issue 8):
+
+        * flange climb: a contact beyond the flange's steepest angle with y' still increasing
+          and the wheel lifted by more than :data:`CLIMB_LIFT` above its height at the steepest
+          angle, or Y/Q above Nadal's limit (actual contact angle and friction) over
+          :data:`NADAL_DISTANCE` of travel."""
+        dt = t - self._t_last if self._t_last is not None else 0.0
+        self._t_last = t
+        if dt <= 0.0:
+            return
+        o = self._out
+        mu = float(self.material[3])
+        al, _ga, dal, _dga, _ok = lookup_kernel(*self._irr, float(q[0]))
+        y_rel = float(q[1]) - al
+        vy_rel = float(q_t[1]) - dal * float(q_t[0])
+        for side, base, tail, sgn in ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0)):
+            name = "left" if side == 0 else "right"
+            # flange climb by lift beyond the steepest flange angle
+            ys, lift0 = self._steep[side]
+            lift = float(o[7]) + sgn * self.method.track.b0 * float(o[6]) - lift0
+            if sgn * y_rel > sgn * ys and sgn * vy_rel > 0.0 and lift > CLIMB_LIFT:
+                self._stop(t, q, f"flange climb: the {name} wheel's contact is beyond the "
+                                 f"flange's steepest angle (y' = {ys * 1e3:.2f} mm), y' still "
+                                 f"increasing, and the wheel is lifted by {lift * 1e3:.2f} mm > "
+                                 f"{CLIMB_LIFT * 1e3:.0f} mm")
+            # Y/Q against Nadal's limit for the actual contact angle
+            qv = o[tail + 1]
+            yv = -sgn * o[tail]
+            delta = o[base + 8]
+            if qv > 0.0 and delta > FLANGE_ANGLE:
+                # Nadal's limit for the flange's steepest angle (the angle a climbing wheel must
+                # pass; at the flange root, delta ~ 0.6 rad, the limit of the actual angle would
+                # be 0.24 and call every flange-root contact a climb)
+                lim = nadal_limit(self._steep_angle[side], mu)
+                if yv / qv > lim:
+                    self.nadal_m[side] += self.speed * dt
+                    if self.nadal_m[side] > NADAL_DISTANCE:
+                        self._stop(t, q, f"flange climb: the {name} wheel's Y/Q = {yv / qv:.3f} "
+                                         f"has been above Nadal's limit {lim:.3f} (flange angle "
+                                         f"{self._steep_angle[side]:.3f} rad, friction {mu}; "
+                                         f"contact angle {delta:.3f} rad) for more than "
+                                         f"{NADAL_DISTANCE:.0f} m")
+                    continue
+            self.nadal_m[side] = 0.0
+
+    def _stop(self, t, q, cause):
+        self.status = 20
+        al = lookup_kernel(*self._irr, float(q[0]))[0]
+        raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
+                              f"{float(q[1]) * 1e3:.3f} mm (y' = {(float(q[1]) - al) * 1e3:.3f} "
+                              f"mm): {cause}")
+
+
+def steepest_flange(method):
+    """Per side ``(y', lift)``: the lateral position of the flange's steepest contact angle
+    (ideal track) and the wheel's height ``z +- b0 roll`` there (left: ``+``)."""
+    lo, hi = -0.015, 0.015
+    rng = getattr(method, "u_range", None)
+    if rng is not None:
+        lo, hi = max(lo, rng[0]), min(hi, rng[1])
+    ct = getattr(method, "contact_table", None)
+    if ct is not None:
+        lo, hi = max(lo, float(ct.y[0])), min(hi, float(ct.y[-1]))
+    y = np.linspace(lo, hi, 1201)
+    g = method.geometry(y, 0.0)
+    out = []
+    for sgn, key in ((1.0, "delta_left_rad"), (-1.0, "delta_right_rad")):
+        mask = sgn * y > 0
+        i = np.flatnonzero(mask)[int(np.argmax(g[key][mask]))]
+        out.append((float(y[i]), float(g["z_m"][i] + sgn * method.track.b0 * g["roll_rad"][i])))
+    return tuple(out)
+
+
+def steepest_flange_angle(method, steep):
+    """Per side the contact angle [rad] at the flange's steepest point (ideal track)."""
+    g = method.geometry(np.array([steep[0][0], steep[1][0]]), 0.0)
+    return (float(g["delta_left_rad"][0]), float(g["delta_right_rad"][1]))
+
+
+def nadal_limit(delta, friction):
+    """Nadal's limit ``(tan(delta) - mu) / (1 + mu tan(delta))`` of Y/Q for a flange contact
+    angle ``delta`` [rad] and friction coefficient ``mu`` (EN 14363; 1.12 at 70 deg, mu 0.4)."""
+    t = math.tan(delta)
+    return (t - friction) / (1.0 + friction * t)
+
+
+def _start(irr: Irregularities, x0):
+    """The start x (default: the first x of the irregularity data), checked against them."""
+    x0 = irr.x0 if x0 is None else float(x0)
+    end = irr.x0 + irr.length
+    if not (math.isfinite(x0) and irr.x0 - 1e-9 <= x0 <= end + 1e-9):
+        raise InputError(f"x0 = {x0!r} m: the wheelset must start within the irregularity data "
+                         f"({irr.source}: {irr.x0:g} ... {end:g} m)")
+    return x0
+
+
+def _add_body(mbs, c, x0, params, speed, z_ref, initial, spin0, vz0=0.0, vroll0=0.0):
+    """Node, rigid body, gravity and the x = V t constraint of a wheelset; returns the ground
+    node (for further constraints). ``vz0``, ``vroll0``: initial vertical and roll rates (those
+    of the z/roll constraint at the start, so that the initial state is consistent)."""
+    c.x_ref = float(x0)
+    c.node = mbs.AddNode(NodeRigidBodyRxyz(
+        referenceCoordinates=[x0, 0.0, z_ref, HALF_PI, 0.0, 0.0], initialCoordinates=initial,
+        initialVelocities=[speed, 0.0, float(vz0), float(vroll0), 0.0, -spin0]))
+    c.body = mbs.AddObject(ObjectRigidBody(
+        mass=params.mass, inertia=[params.inertia_roll, params.inertia_yaw, params.inertia_spin,
+                                   0.0, 0.0, 0.0], nodeNumber=c.node))
+    m_pos = mbs.AddMarker(MarkerNodePosition(nodeNumber=c.node))
+    mbs.AddLoad(Force(markerNumber=m_pos, loadVector=[0.0, 0.0, -(params.mass * params.gravity
+                                                                   + params.axle_load)]))
+    n_ground = mbs.AddNode(NodePointGround())
+    m_ground_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_ground, coordinate=0))
+    m_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=c.node, coordinate=0))
+    v = float(speed)
+    c.x_constraint = mbs.AddObject(CoordinateConstraint(
+        markerNumbers=[m_ground_c, m_x],
+        offsetUserFunction=lambda mbs_, t, i, lOffset: v * t,
+        offsetUserFunction_t=lambda mbs_, t, i, lOffset: v))
+    return n_ground
+
+
+def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, speed: float,
+                 params: WheelsetParameters = WheelsetParameters(), y0: float = 0.0,
+                 yaw0: float = 0.0, spin_rate0: float | None = None, friction: float = 0.4,
+                 young: float = 2.1e11, poisson: float = 0.3, polach: dict | None = None,
+                 external_force_z=None, external_moment_x=None,
+                 normal_forces: str = "multiplier", liftoff_window: float = 0.03,
+                 x0: float | None = None) -> WheelsetContact:
+    """Add a wheelset with its contact element to ``mbs`` and return it (with the item numbers
+    in ``.node``, ``.body``, ``.contact_object``, ``.x_constraint``, ``.zroll_constraint``).
+
+    ``x0``: start position along the track (absolute x; default: the first x of the
+    irregularity data; it must lie within them): the node's reference x, so that the absolute x
+    is ``x0 + V t`` in every user function and ``GetNodeOutput(node, Coordinates)[0]`` is the
+    displacement ``V t`` (several wheelsets of a vehicle: one ``x0`` each, one irregularity set
+    covering them all); ``y0``, ``yaw0``: initial lateral position (absolute, the track centre
+    line at ``x0`` is at ``al(x0)``) and yaw; ``spin_rate0``: initial spin rate (default
+    ``V / r0``); ``polach``: optional ``ka, ks, friction_ratio, friction_decay`` of the 2005
+    model; ``normal_forces``: ``"multiplier"`` (default: the normal forces follow from the z/roll
+    constraint's reactions, which include the inertia of the prescribed z and roll motion and
+    every force on the wheelset, suspension included) or ``"balance"`` (the source study's
+    eq. 9, with every non-contact force on its right-hand side: gravity, axle load, and the
+    callables ``external_force_z(t)`` / ``external_moment_x(t)``, which only this mode needs);
+    ``liftoff_window``: see :meth:`WheelsetContact._unloading`. Call
+    :func:`install_pre_step` once with all wheelsets of ``mbs`` before solving."""
+    if normal_forces not in NORMAL_FORCE_MODES:
+        raise InputError(f"normal_forces = {normal_forces!r}: expected one of "
+                         f"{', '.join(NORMAL_FORCE_MODES)}")
+    if normal_forces == "multiplier" and (external_force_z is not None
+                                          or external_moment_x is not None):
+        raise InputError("external_force_z / external_moment_x are for normal_forces = "
+                         "'balance' only: with 'multiplier' the constraint reactions already "
+                         "carry every force on the wheelset")
+    if not (math.isfinite(speed) and speed > 0):
+        raise InputError(f"speed = {speed!r} m/s must be positive")
+    for name, v in (("y0", y0), ("yaw0", yaw0)):
+        if not math.isfinite(v):
+            raise InputError(f"{name} = {v!r} must be finite")
+    x0 = _start(irregularities, x0)
+    pk = dict(polach or {})
+    mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
+                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0))
+    if pk:
+        raise InputError(f"unknown Polach parameter(s) {sorted(pk)}")
+    al0, ga0 = irregularities.at(x0)
+    g0 = method.geometry(0.0, 0.0)
+    gi = method.geometry(y0 - float(al0), float(ga0))
+    z_ref = float(g0["z_m"])
+    r0 = method.track.r0_left
+    spin0 = speed / r0 if spin_rate0 is None else spin_rate0
+    c = WheelsetContact(method=method, irregularities=irregularities, params=params,
+                        speed=float(speed), material=mat, external_force_z=external_force_z,
+                        external_moment_x=external_moment_x, normal_forces=normal_forces,
+                        liftoff_window=float(liftoff_window))
+    # consistent initial rates: z and roll follow (y - al(x), ga(x)) as x = V t moves on
+    _al, _ga, dal, dga, _ok = lookup_kernel(*irregularities.arrays(), float(x0))
+    vz0 = (-float(gi["dz_dy"]) * dal + float(gi["dz_dga"]) * dga) * speed
+    vroll0 = (-float(gi["droll_dy"]) * dal + float(gi["droll_dga"]) * dga) * speed
+    n_ground = _add_body(mbs, c, x0, params, speed, z_ref,
+                         [0.0, y0, float(gi["z_m"]) - z_ref, float(gi["roll_rad"]), yaw0, 0.0],
+                         spin0, vz0, vroll0)
+    # the load the contacts carry at t = 0 (multiplier normal forces): the frictionless rigid
+    # wheelset released at rest, m y_tt (1 + z'^2) + I_x roll'^2 y_tt = -z' W (MODEL.md §12;
+    # on the tread the static load W, 0). (Exudyn's initial-acceleration solve was measured to
+    # return 34 W with irregularities at the start: its constraint lacks the velocity terms.)
+    zp, rp = float(gi["dz_dy"]), float(gi["droll_dy"])
+    weight = params.mass * params.gravity + params.axle_load
+    ytt = -zp * weight / (params.mass * (1.0 + zp * zp) + params.inertia_roll * rp * rp)
+    c._lam[0] = -(weight + params.mass * zp * ytt)
+    c._lam[1] = -(params.inertia_roll * rp * ytt)
+    m_all = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=c.node))
+    m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=n_ground))
+    c.zroll_constraint = mbs.AddObject(ObjectConnectorCoordinateVector(
+        markerNumbers=[m_all, m_ground], scalingMarker0=np.zeros((2, 1)),
+        constraintUserFunction=c.constraint, jacobianUserFunction=c.constraint_jacobian))
+    c.contact_object = mbs.AddObject(ObjectGenericODE2(
+        nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(), forceUserFunction=c.force,
+        jacobianUserFunction=c.jacobian))
+    return c
+
+
+def install_pre_step(mbs, contacts, extra=None):
+    """One pre-step user function for all wheelsets (Exudyn has one per system); ``extra(mbs,
+    t)`` is called after them (for recording and progress) and may return False to stop."""
+    contacts = list(contacts)
+
+    def pre_step(mbs_, t):
+        for c in contacts:
+            c.pre_step(mbs_, t)
+        return True if extra is None else bool(extra(mbs_, t))
+    mbs.SetPreStepUserFunction(pre_step)
+    return pre_step
+
+
+def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float = 1e-6,
+                        initial_accelerations: bool = True,
+                        spectral_radius: float = 0.0, verbose: int = 0):
+    """Generalized-alpha settings suited to constraint-based contact (EXUDYN.md): fixed step
+    (3 ms resolves the 1.8 s kinematic period at 5 m/s by 600 steps; the implicit scheme is
+    stable for the creep relaxation time of about 0.7 ms, which it damps; with the conicity
+    method 3 ms and 2 ms agree within 0.02 mm over 20 s), modified Newton with the Jacobian
+    renewed every step and a relative tolerance of 1e-6, no solution file."""
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.endTime = end_time
+    ti.numberOfSteps = max(1, int(round(end_time / step)))
+    ti.verboseMode = verbose
+    ti.newton.useModifiedNewton = True
+    ti.newton.modifiedNewtonJacUpdatePerStep = True   # 3.8 instead of 6.6 iterations per step
+    ti.newton.relativeTolerance = newton_tol
+    # Newton needs two or three iterations per step on smooth stretches (the multipliers that
+    # load the contacts are those of the last step); the steps of an impact at a contact jump
+    # converge more slowly, so modified Newton is allowed to go on contracting there
+    ti.newton.modifiedNewtonContractivity = 0.95
+    ti.newton.maxModifiedNewtonIterations = 40
+    ti.newton.absoluteTolerance = 1e-8
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    # consistent initial accelerations and constraint multipliers (with multiplier normal
+    # forces the t = 0 normal forces come from this solve, not from an eq. 9 kick)
+    ti.generalizedAlpha.computeInitialAccelerations = initial_accelerations
+    ss.solution.file.write = False
+    ss.show.computationTime = False
+    ss.show.statistics = False
+    return ss
+
+
+# -------------------------------------------------------------------------------------------
+# the reference model: elastic contact, z and roll free
+# -------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _ref_generalized(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx, ial, iga, z_ref,
+                     q, q_t, out, extra, res):
+    st, al, ga, _dal, _dga, speed = _track_state(ix0, idx, ial, iga, q, q_t)
+    if st != 0:
+        return st
+    from_ref = reference_kernel(wheel, nwheel, rail, nrail, sp, alpha, material, q[1] - al, ga,
+                                z_ref + q[2], q[3], q_t[1], q_t[2], q_t[3], q[4], q_t[4],
+                                -q_t[5], speed, out, extra)
+    _to_generalized(q, out, res)
+    return from_ref
+
+
+@njit(cache=True)
+def _ref_generalized_velocity(found, ncont, alpha, material, ix0, idx, ial, iga, z_ref, q, q_t,
+                              out, extra, res):
+    """:func:`_ref_generalized` with the contacts of a previous search at the same positions
+    (only the velocities differ)."""
+    st, al, ga, _dal, _dga, speed = _track_state(ix0, idx, ial, iga, q, q_t)
+    if st != 0:
+        return st
+    from_ref = reference_forces(found, ncont, alpha, material, z_ref + q[2], q[3], q_t[1],
+                                q_t[2], q_t[3], q[4], q_t[4], -q_t[5], speed, out, extra)
+    _to_generalized(q, out, res)
+    return from_ref
+
+
+@njit(cache=True)
+def _ref_jacobian(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx, ial, iga, z_ref,
+                  q, q_t, out, extra, f_q, f_qt, jac):
+    base = np.empty(6)
+    pert = np.empty(6)
+    st = _ref_generalized(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx, ial, iga,
+                          z_ref, q, q_t, out, extra, base)
+    if st != 0 and st != 5 and st != 9:
+        return st
+    # the contacts at q (the velocity columns reuse them: the search depends on positions only)
+    found = np.zeros((2, 2, 11))
+    ncont = np.zeros(2, dtype=np.int64)
+    _s, al, ga, _dal, _dga, _v = _track_state(ix0, idx, ial, iga, q, q_t)
+    reference_search(wheel, nwheel, rail, nrail, sp, q[1] - al, ga, z_ref + q[2], q[3], found,
+                     ncont)
+    for i in range(6):
+        for j in range(6):
+            jac[i, j] = 0.0
+    qq = q.copy()
+    vv = q_t.copy()
+    for j in range(6):
+        if 1 <= j <= 4:
+            h = 1e-8
+            qq[j] = q[j] + h
+            sp_ = _ref_generalized(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx,
+                                   ial, iga, z_ref, qq, q_t, out, extra, pert)
+            qq[j] = q[j]
+            if sp_ != 0 and sp_ != 5 and sp_ != 9:
+                return sp_                    # a failed perturbed evaluation: no stale column
+            for i in range(6):
+                jac[i, j] -= f_q * (pert[i] - base[i]) / h
+        h = 1e-6 * max(1.0, abs(q_t[j]))
+        vv[j] = q_t[j] + h
+        sp_ = _ref_generalized_velocity(found, ncont, alpha, material, ix0, idx, ial, iga,
+                                        z_ref, q, vv, out, extra, pert)
+        vv[j] = q_t[j]
+        if sp_ != 0 and sp_ != 5 and sp_ != 9:
+            return sp_
+        for i in range(6):
+            jac[i, j] -= f_qt * (pert[i] - base[i]) / h
+    return st
+
+
+@dataclass
+class ReferenceContact(WheelsetContact):
+    """The contact element of the reference model (no z/roll constraint)."""
+
+    z_ref: float = 0.0
+    extra: np.ndarray = field(default_factory=lambda: np.zeros(len(EXTRA_KEYS)))
+    last_extra: np.ndarray = field(default_factory=lambda: np.zeros(len(EXTRA_KEYS)))
+    initial: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self._kargs = self.method.kernel_args()
+        self._irr = self.irregularities.arrays()
+
+    def force(self, mbs, t, itemNumber, q, q_t):
+        self.calls += 1
+        qa = self._absolute(q)
+        st = _ref_generalized(*self._kargs, self.material, *self._irr, self.z_ref,
+                              qa, np.asarray(q_t), self._out, self.extra, self._res)
+        if st not in (0, 5, 9):     # 5 and 9 at a Newton iterate: judged at the converged state
+            self.fail(st, t, qa)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        self.jacobian_calls += 1
+        qa = self._absolute(q)
+        st = _ref_jacobian(*self._kargs, self.material, *self._irr, self.z_ref, qa,
+                           np.asarray(q_t), self._out, self.extra, float(f_q), float(f_qt),
+                           self._jac)
+        if st not in (0, 5, 9):
+            self.fail(st, t, qa)
+        return self._jac
+
+    def pre_step(self, mbs, t):
+        q = self._absolute(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates))
+        q_t = mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates_t)
+        st = _ref_generalized(*self._kargs, self.material, *self._irr, self.z_ref,
+                              q, np.asarray(q_t), self._out, self.extra, self._res)
+        if st != 0:
+            self.fail(st, t, q)
+        if "error" in self.initial:         # no consistent initial state (after falling through)
+            self.status = 12
+            raise SimulationError(self.initial["error"])
+        self.last[:] = self._out
+        self.last_extra[:] = self.extra
+        return True
+
+    def fail(self, status, t, q):
+        if status == 9:
+            self.status = 9
+            raise SimulationError(
+                f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
+                f"{float(q[1]) * 1e3:.3f} mm: the penetration exceeds "
+                f"{MAX_PENETRATION * 1e3:.1f} mm — the wheel is falling through the rail")
+        if status == 8:
+            self.status = 8
+            raise SimulationError(
+                f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
+                f"{float(q[1]) * 1e3:.3f} mm: a wheel has left its rail (derailment)")
+        super().fail(status, t, q)
+
+
+def _rigid_slopes(track, y_rel, ga, direction):
+    """dz/dy' and droll/dy' of the rigid contact search at ``(y_rel, ga)``, one-sided in
+    ``direction`` (+1, -1; 0: central), so that a kink of the rigid geometry (the tread-flange
+    switch) is differenced on the side the wheelset moves to."""
+    from ..geometry.contact_search import contact_search
+    h = 1e-6
+    lo = y_rel - h if direction <= 0 else y_rel
+    hi = y_rel + h if direction >= 0 else y_rel
+    c = contact_search(track, np.array([lo, hi]), ga)
+    return ((c["z_m"][1] - c["z_m"][0]) / (hi - lo),
+            (c["roll_rad"][1] - c["roll_rad"][0]) / (hi - lo))
+
+
+def _initial_state(ref, material, irr, params, y0, yaw0, speed, spin0, z_ref, z_rigid,
+                   roll_rigid, x_start=None):
+    """Axle height and roll at which the elastic contacts start the wheelset consistently.
+
+    Released at rest at ``y0`` (yaw ``yaw0``, forward speed and spin as given), the contact
+    forces ``F(z, roll)`` must give accelerations that keep the wheels on the rigid contact
+    geometry: ``z'' = z'(y') y''`` and ``roll'' = roll'(y') y''`` with ``y'' = F_y / m`` and the
+    rigid search's slopes ``z'(y'), roll'(y')`` (one-sided towards the side ``F_y`` pushes to).
+    Two equations, two unknowns (z, roll):
+
+        F_z - W - m z'(y') F_y / m = 0,     M_x - I_x roll'(y') F_y / m = 0.
+
+    On the tread the slopes are small and this is the static balance (F_z = W, M_x = 0); on the
+    flange the static balance has no solution with both wheels in compression (eq. 9's tensile
+    force), while this one keeps both loaded with the released rigid wheelset's forces.
+    Returns ``(z, roll, info)``; where no consistent state exists ``info["error"]`` says so
+    and the run stops with it at its first step (:meth:`ReferenceContact.pre_step`)."""
+    out = np.zeros(N_OUT)
+    extra = np.zeros(len(EXTRA_KEYS))
+    res = np.zeros(6)
+    m, ix = params.mass, params.inertia_roll
+    weight = m * params.gravity + params.axle_load
+    x0, dx, al, ga = irr.arrays()
+    x_start = irr.x0 if x_start is None else float(x_start)
+    al0, ga0 = irr.at(x_start)
+    y_rel = y0 - float(al0)
+    kargs = ref.kernel_args()
+    v = np.array([speed, 0.0, 0.0, 0.0, 0.0, -spin0])
+
+    def forces(z, roll):
+        q = np.array([x_start, y0, z - z_ref, roll, yaw0, 0.0])
+        st = _ref_generalized(*kargs, material, x0, dx, al, ga, z_ref, q, v, out, extra, res)
+        return st, res.copy()
+
+    def residual(z, roll, zp, rp):
+        st, f = forces(z, roll)
+        return st, np.array([f[2] - weight - zp * f[1], f[3] - ix / m * rp * f[1]]), f
+
+    direction = 0
+    z, roll = z_rigid - 2e-5, roll_rigid
+    for attempt in range(3):
+        zp, rp = _rigid_slopes(ref.track, y_rel, float(ga0), direction)
+        z, roll = z_rigid - 2e-5, roll_rigid
+        ok = False
+        for _ in range(100):
+            st, r, f = residual(z, roll, zp, rp)
+            if st not in (0, 9):
+                break
+            if abs(r[0]) < 1e-7 * weight and abs(r[1]) < 1e-7 * weight:
+                ok = True
+                break
+            hz, hr = 1e-9, 1e-9
+            _s1, rz, _f1 = residual(z + hz, roll, zp, rp)
+            _s2, rr, _f2 = residual(z, roll + hr, zp, rp)
+            jac = np.column_stack([(rz - r) / hz, (rr - r) / hr])
+            if not np.all(np.isfinite(jac)) or abs(np.linalg.det(jac)) < 1e-30:
+                break
+            dz, dr = np.linalg.solve(jac, -r)
+            # damped: an approach change of at most 10 um or half the current penetration
+            limit = max(1e-5, 0.5 * max(extra[4], extra[5]))
+            scale = min(1.0, limit / max(abs(dz), abs(dr) * 0.75, 1e-300))
+            norm0 = np.max(np.abs(r))
+            for _ls in range(30):
+                st2, r2, _f = residual(z + scale * dz, roll + scale * dr, zp, rp)
+                if st2 in (0, 9) and np.max(np.abs(r2)) < norm0:
+                    break
+                scale *= 0.5
+            z, roll = z + scale * dz, roll + scale * dr
+        if not ok:
+            break
+        new_dir = int(np.sign(f[1])) if abs(f[1]) > 1e-6 * weight else 0
+        if new_dir == direction:
+            break
+        direction = new_dir
+    if not ok:
+        return z, roll, {"error": (
+            f"reference: no consistent initial state at y0 = {y0 * 1e3:.3f} mm (y' = "
+            f"{y_rel * 1e3:.3f} mm): the elastic contacts cannot start the wheelset on the rigid "
+            "contact geometry with both wheels in compression")}
+    info = {"dz_dy": zp, "droll_dy": rp, "y_acc": f[1] / m, "N_left": out[10],
+            "N_right": out[24], "N2_left": extra[0], "N2_right": extra[2],
+            "n_contacts_left": extra[6], "n_contacts_right": extra[7]}
+    if extra[6] < 1 or extra[7] < 1:
+        info["error"] = (f"reference: no consistent initial state at y0 = {y0 * 1e3:.3f} mm "
+                         f"(y' = {y_rel * 1e3:.3f} mm): a wheel is out of contact in it")
+    return z, roll, info
+
+
+def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: float,
+                           params: WheelsetParameters = WheelsetParameters(), y0: float = 0.0,
+                           yaw0: float = 0.0, spin_rate0: float | None = None,
+                           friction: float = 0.4, young: float = 2.1e11, poisson: float = 0.3,
+                           polach: dict | None = None,
+                           x0: float | None = None) -> ReferenceContact:
+    """Add a wheelset with the reference (online elastic) contact; ``z`` and roll free; ``x0``
+    as in :func:`add_wheelset`."""
+    from ..geometry.contact_search import contact_search
+    if not (math.isfinite(speed) and speed > 0):
+        raise InputError(f"speed = {speed!r} m/s must be positive")
+    x0 = _start(irregularities, x0)
+    pk = dict(polach or {})
+    mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
+                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0))
+    al0, ga0 = irregularities.at(x0)
+    rigid = contact_search(ref.track, np.array([y0 - float(al0)]), float(ga0))
+    rigid0 = contact_search(ref.track, np.array([0.0]), 0.0)
+    z_ref = float(rigid0["z_m"][0])
+    roll0 = float(rigid["roll_rad"][0])
+    spin0 = speed / ref.track.r0_left if spin_rate0 is None else spin_rate0
+    z_static, roll0, info = _initial_state(ref, mat, irregularities, params, y0, yaw0, speed,
+                                           spin0, z_ref, float(rigid["z_m"][0]), roll0, x0)
+    c = ReferenceContact(method=ref, irregularities=irregularities, params=params,
+                         speed=float(speed), material=mat, z_ref=z_ref)
+    c.initial = info
+    _add_body(mbs, c, x0, params, speed, z_ref,
+              [0.0, y0, z_static - z_ref, roll0, yaw0, 0.0], spin0)
+    c.contact_object = mbs.AddObject(ObjectGenericODE2(
+        nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(), forceUserFunction=c.force,
+        jacobianUserFunction=c.jacobian))
+    return c

@@ -1,0 +1,327 @@
+"""Normal forces from the wheelset's vertical and roll balance (the source study's eq. 9).
+
+With yaw taken as zero, the normal-force magnitudes ``f_L, f_R`` solve
+
+    [ n_L,z          n_R,z         ] [f_L]   [ -(F_cyL)_z - (F_cyR)_z - (F_ext)_z            ]
+    [ (u_L x n_L)_x  (u_R x n_R)_x ] [f_R] = [ -(u_L x F_cyL)_x - (u_R x F_cyR)_x - (M_ext)_x ]
+
+``n_s`` unit contact normals (from rail into wheel), ``u_s`` the contact points relative to the
+centre of mass, ``F_cys`` the lateral friction force vectors (of the previous time step, so
+normal and friction forces need no iteration), ``F_ext, M_ext`` every other force and moment on
+the wheelset about its centre of mass (gravity, axle load, suspension).
+
+Load sharing among several contact points (MODEL.md section 12, "Two contact points on one
+wheel"): :func:`share_load` distributes the vertical force and roll moment the contacts carry
+among up to four points (tread and flange of both wheels) by the small rigid offset of the
+wheelset that makes the Hertzian forces of the points' approaches balance them. With one point
+per wheel it is eq. 9's 2x2 mapping.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import math
+
+from numba import njit
+
+from ..errors import InputError, LiftOffError
+from .hertz import stiffness_kernel
+
+
+@njit(cache=True)
+def normal_force_kernel(nl, nr, ul, ur, fcl, fcr, fext_z, mext_x):
+    """Scalar kernel on 3-tuples; returns (f_L, f_R, ok) with ok False for a singular system."""
+    a11 = nl[2]
+    a12 = nr[2]
+    a21 = ul[1] * nl[2] - ul[2] * nl[1]
+    a22 = ur[1] * nr[2] - ur[2] * nr[1]
+    r1 = -fcl[2] - fcr[2] - fext_z
+    r2 = -(ul[1] * fcl[2] - ul[2] * fcl[1]) - (ur[1] * fcr[2] - ur[2] * fcr[1]) - mext_x
+    det = a11 * a22 - a12 * a21
+    if abs(det) < 1e-12:
+        return 0.0, 0.0, False
+    return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det, True
+
+
+def normal_forces(normal_left, normal_right, arm_left, arm_right, external_force,
+                  external_moment_x=0.0, friction_left=(0.0, 0.0, 0.0),
+                  friction_right=(0.0, 0.0, 0.0)):
+    """Normal-force magnitudes ``(f_L, f_R)`` [N] from eq. 9.
+
+    ``external_force`` is the 3-vector (or its z component) of all non-contact forces on the
+    wheelset, gravity included (``(0, 0, -m g)`` for a free wheelset). Raises
+    :class:`LiftOffError` if a normal force comes out zero or negative."""
+    vecs = {}
+    for name, v in (("normal_left", normal_left), ("normal_right", normal_right),
+                    ("arm_left", arm_left), ("arm_right", arm_right),
+                    ("friction_left", friction_left), ("friction_right", friction_right)):
+        arr = np.asarray(v, dtype=float)
+        if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+            raise InputError(f"normal_forces: '{name}' must be a finite 3-vector, got {v!r}")
+        vecs[name] = tuple(float(x) for x in arr)
+    fe = np.atleast_1d(np.asarray(external_force, dtype=float))
+    if not np.all(np.isfinite(fe)) or not np.isfinite(external_moment_x):
+        raise InputError("normal_forces: external force and moment must be finite")
+    fz = float(fe[2] if fe.size == 3 else fe[0])
+    fl, fr, ok = normal_force_kernel(vecs["normal_left"], vecs["normal_right"], vecs["arm_left"],
+                                     vecs["arm_right"], vecs["friction_left"],
+                                     vecs["friction_right"], fz, float(external_moment_x))
+    if not ok:
+        raise InputError("normal_forces: the vertical and roll balance is singular (both normals "
+                         "horizontal or both contacts on the axis)")
+    if fl <= 0 or fr <= 0:
+        side = "left" if fl <= 0 else "right"
+        raise LiftOffError(f"the {side} wheel lifts off: its normal force from the vertical and "
+                           f"roll balance is {min(fl, fr):.6g} N (left {fl:.6g} N, right "
+                           f"{fr:.6g} N)")
+    return fl, fr
+
+
+# -- load sharing among several contact points ------------------------------------------------
+
+#: Status codes of :func:`share_load`.
+SHARE_STATUS = {0: "ok",
+                1: "no vertical load to carry (fz <= 0): the wheelset lifts off",
+                2: "the roll moment cannot be carried by compressive contact forces at these "
+                   "points: a wheel lifts off",
+                3: "the load-sharing iteration did not converge",
+                4: "invalid contact point data (K <= 0, n_z <= 0, a non-finite value or "
+                   "n_points outside 1 ... len(K))",
+                5: "the rigid offset needed exceeds MAX_SHARE_OFFSET: the wheelset would tip "
+                   "onto a distant point, outside the small-offset model"}
+SHARE_OK, SHARE_NO_LOAD, SHARE_MOMENT, SHARE_NO_CONVERGENCE, SHARE_BAD_INPUT, SHARE_TIPPING = \
+    0, 1, 2, 3, 4, 5
+#: Largest normal displacement of a contact point the small-offset model accepts [m].
+MAX_SHARE_OFFSET = 1.0e-3
+#: Relative tolerance of the balance (vertical force relative to fz; roll moment relative to
+#: fz times the largest lever).
+SHARE_TOL = 1e-12
+#: The most contact points of one wheelset (tread and flange of both wheels).
+MAX_POINTS = 4
+
+
+@njit(cache=True)
+def _share_eval(x0, x1, fz, mx, K, nz, m, g, n):
+    """Potential, residual and Hessian of the sharing problem at the offset (x0, x1)."""
+    phi = fz * x0 + mx * x1
+    r0 = -fz
+    r1 = -mx
+    h00 = 0.0
+    h01 = 0.0
+    h11 = 0.0
+    for i in range(n):
+        p = -(nz[i] * x0 + m[i] * x1) - g[i]
+        if p > 0.0:
+            sp = math.sqrt(p)
+            f = K[i] * p * sp
+            phi += 0.4 * f * p
+            r0 += f * nz[i]
+            r1 += f * m[i]
+            k = 1.5 * K[i] * sp
+            h00 += k * nz[i] * nz[i]
+            h01 += k * nz[i] * m[i]
+            h11 += k * m[i] * m[i]
+    return phi, r0, r1, h00, h01, h11
+
+
+@njit(cache=True)
+def share_load(fz, mx, K, nz, m, g, n_points, out_N):
+    """Share a wheelset's vertical force and roll moment among its contact points.
+
+    Inputs per point ``i < n_points``: Hertz constant ``K[i]`` [N/m^1.5] (``N = K p^1.5``, from
+    the point's own curvatures, :func:`contact_point_terms`), the normal's vertical component
+    ``nz[i]`` (> 0), the roll lever ``m[i] = (u_i x n_i)_x`` [m] (``u_i`` the contact point
+    relative to the centre of mass, ``n_i`` the unit normal from the rail into the wheel) and
+    the tabulated normal gap ``g[i]`` [m] (0 for a point in rigid contact). ``fz`` [N] and
+    ``mx`` [N m]: the vertical force and roll moment about the centre of mass the contacts must
+    carry (for a free wheelset under gravity ``fz = m g``, ``mx = 0``; eq. 9's right-hand side).
+
+    Sign convention: ``(dz, dphi)`` is a small rigid displacement of the wheelset (``dz`` up,
+    ``dphi`` about X) from the rigid-contact position; the point's normal displacement is
+    ``n_z dz + m dphi`` (away from the rail), so its approach (positive: penetration) is
+    ``p_i = -(n_iz dz + m_i dphi) - g_i`` and its force ``N_i = K_i <p_i>^1.5``. The offset
+    solves ``sum_i N_i (n_iz, m_i) = (fz, mx)``; it minimises the convex potential
+    ``fz dz + mx dphi + sum_i 0.4 K_i <p_i>^2.5``, which has a minimiser exactly when
+    ``(fz, mx)`` lies strictly inside the cone of the vectors ``(n_iz, m_i)`` (all forces
+    compressive). Damped Newton iteration from the purely vertical offset that carries fz
+    (a monotone one-dimensional root), with a line search on the potential.
+
+    Writes ``out_N[:n_points]`` (zeros on failure, never NaN) and returns
+    ``(status, dz, dphi)``; status codes in :data:`SHARE_STATUS`.
+    """
+    for i in range(out_N.size):
+        out_N[i] = 0.0
+    n = n_points
+    if n < 1 or n > K.size or n > nz.size or n > m.size or n > g.size or n > out_N.size:
+        return SHARE_BAD_INPUT, 0.0, 0.0
+    if not (math.isfinite(fz) and math.isfinite(mx)):
+        return SHARE_BAD_INPUT, 0.0, 0.0
+    lev = 0.0
+    for i in range(n):
+        if not (math.isfinite(K[i]) and math.isfinite(nz[i]) and math.isfinite(m[i])
+                and math.isfinite(g[i])):
+            return SHARE_BAD_INPUT, 0.0, 0.0
+        if K[i] <= 0.0 or nz[i] <= 0.0 or g[i] < 0.0:
+            return SHARE_BAD_INPUT, 0.0, 0.0
+        lev = max(lev, abs(m[i]))
+    if fz <= 0.0:
+        return SHARE_NO_LOAD, 0.0, 0.0
+    # admissibility: (fz, mx) strictly inside the cone of the (n_iz, m_i)
+    ang = math.atan2(mx, fz)
+    amin = 10.0
+    amax = -10.0
+    for i in range(n):
+        a = math.atan2(m[i], nz[i])
+        amin = min(amin, a)
+        amax = max(amax, a)
+    if not (amin < ang < amax):
+        return SHARE_MOMENT, 0.0, 0.0
+    # start: vertical offset carrying fz with dphi = 0 (h(t) increasing in t = -dz)
+    t_lo = 1e30
+    t_hi = 1e30
+    for i in range(n):
+        t_lo = min(t_lo, g[i] / nz[i])
+        t_hi = min(t_hi, (g[i] + (fz / (K[i] * nz[i])) ** (2.0 / 3.0)) / nz[i])
+    for _ in range(200):
+        t = 0.5 * (t_lo + t_hi)
+        h = -fz
+        for i in range(n):
+            p = nz[i] * t - g[i]
+            if p > 0.0:
+                h += K[i] * p ** 1.5 * nz[i]
+        if h > 0.0:
+            t_hi = t
+        else:
+            t_lo = t
+        if t_hi - t_lo <= 1e-6 * t_hi:
+            break
+    x0 = -0.5 * (t_lo + t_hi)
+    x1 = 0.0
+    s1 = fz                       # residual scales
+    s2 = fz * max(lev, 1e-3)
+    phi, r0, r1, h00, h01, h11 = _share_eval(x0, x1, fz, mx, K, nz, m, g, n)
+    p_ref = t_hi                  # length scale for the step cap
+    converged = False
+    for _ in range(100):
+        res = max(abs(r0) / s1, abs(r1) / s2)
+        if res <= SHARE_TOL:
+            converged = True
+            break
+        tr = h00 + h11
+        if tr <= 0.0:
+            # no point in contact: move down along the applied load
+            d0 = -fz / (fz + abs(mx) / max(lev, 1e-3)) * p_ref
+            d1 = 0.0
+        else:
+            a00 = h00
+            a11 = h11
+            det = a00 * a11 - h01 * h01
+            if det <= 1e-12 * tr * tr:
+                a00 += 1e-6 * tr
+                a11 += 1e-6 * tr
+                det = a00 * a11 - h01 * h01
+            # Newton: H d = R (the gradient of the potential is -R)
+            d0 = (a11 * r0 - h01 * r1) / det
+            d1 = (a00 * r1 - h01 * r0) / det
+        # cap the change of any point's approach
+        dmax = 0.0
+        for i in range(n):
+            dmax = max(dmax, abs(nz[i] * d0 + m[i] * d1))
+        cap = 4.0 * p_ref
+        if dmax > cap:
+            d0 *= cap / dmax
+            d1 *= cap / dmax
+        slope = -(r0 * d0 + r1 * d1)      # directional derivative of the potential (< 0)
+        step = 1.0
+        accepted = False
+        for _ls in range(60):
+            y0 = x0 + step * d0
+            y1 = x1 + step * d1
+            phin, q0, q1, g00, g01, g11 = _share_eval(y0, y1, fz, mx, K, nz, m, g, n)
+            resn = max(abs(q0) / s1, abs(q1) / s2)
+            if phin <= phi + 1e-4 * step * slope or resn < (1.0 - 1e-4 * step) * res:
+                accepted = True
+                break
+            step *= 0.5
+        if not accepted:
+            break
+        x0, x1 = y0, y1
+        phi, r0, r1, h00, h01, h11 = phin, q0, q1, g00, g01, g11
+        pm = 0.0
+        for i in range(n):
+            pm = max(pm, -(nz[i] * x0 + m[i] * x1) - g[i])
+        p_ref = max(pm, 1e-9)
+    if not converged:
+        return SHARE_NO_CONVERGENCE, 0.0, 0.0
+    worst = 0.0
+    for i in range(n):
+        worst = max(worst, abs(nz[i] * x0 + m[i] * x1))
+    if worst > MAX_SHARE_OFFSET:
+        return SHARE_TIPPING, x0, x1
+    for i in range(n):
+        p = -(nz[i] * x0 + m[i] * x1) - g[i]
+        out_N[i] = K[i] * p ** 1.5 if p > 0.0 else 0.0
+    return SHARE_OK, x0, x1
+
+
+@njit(cache=True)
+def contact_point_terms(side_sign, delta, r, cy, cz, curv_y, young, poisson):
+    """``(K, n_z, m, ok)`` of one contact point for :func:`share_load`: Hertz constant from
+    the longitudinal curvature ``cos(delta)/r`` and the lateral curvature sum ``curv_y``
+    (wheel + rail, convex positive), the normal's Z component and the roll lever
+    ``(u x n)_x`` of the point ``u = (0, cy, cz)`` with the normal
+    ``n = (0, -side_sign sin(delta), cos(delta))`` (``side_sign`` +1 left, -1 right; the
+    convention of :mod:`exurail.methods.contact_forces`). ``ok`` is False for a non-positive curvature
+    sum (no Hertz contact) or a normal at or beyond the horizontal."""
+    cd = math.cos(delta)
+    ny = -side_sign * math.sin(delta)
+    lever = cy * cd - cz * ny
+    if not (curv_y > 0.0 and cd > 0.0 and r > 0.0):
+        return 0.0, cd, lever, False
+    k, _mx, _my, _ok = stiffness_kernel(cd / r, curv_y, young, poisson)
+    return k, cd, lever, True
+
+
+def shared_normal_forces(vertical_force, roll_moment, stiffness, normal_z, lever, gap):
+    """Normal forces [N] of up to :data:`MAX_POINTS` contact points sharing a wheelset's
+    vertical force [N] and roll moment [N m] (:func:`share_load`; one entry per point in the
+    arrays ``stiffness`` [N/m^1.5], ``normal_z``, ``lever`` [m] and ``gap`` [m]).
+
+    Returns ``(N, dz, dphi)``: the forces and the rigid offset [m, rad] of the wheelset from its
+    rigid-contact position. Raises :class:`InputError` for bad input and :class:`LiftOffError`
+    when the load cannot be carried by compressive forces (a wheel or the wheelset lifts off).
+    """
+    arrs = {}
+    for name, v in (("stiffness", stiffness), ("normal_z", normal_z), ("lever", lever),
+                    ("gap", gap)):
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+        if a.ndim != 1 or not np.all(np.isfinite(a)):
+            raise InputError(f"shared_normal_forces: '{name}' must be a 1-D array of finite "
+                             f"numbers, got {v!r}")
+        arrs[name] = np.ascontiguousarray(a)
+    n = arrs["stiffness"].size
+    if not (1 <= n <= MAX_POINTS) or any(a.size != n for a in arrs.values()):
+        raise InputError(f"shared_normal_forces: stiffness, normal_z, lever and gap must have "
+                         f"the same length, 1 ... {MAX_POINTS} (got "
+                         f"{[a.size for a in arrs.values()]})")
+    if np.any(arrs["stiffness"] <= 0):
+        raise InputError(f"shared_normal_forces: stiffness must be positive, got "
+                         f"{arrs['stiffness'].tolist()} N/m^1.5")
+    if np.any(arrs["normal_z"] <= 0) or np.any(arrs["normal_z"] > 1):
+        raise InputError(f"shared_normal_forces: normal_z must lie in (0, 1] (a contact normal "
+                         f"above the horizontal), got {arrs['normal_z'].tolist()}")
+    if np.any(arrs["gap"] < 0):
+        raise InputError(f"shared_normal_forces: gap must be >= 0 m, got {arrs['gap'].tolist()}")
+    for name, v in (("vertical_force", vertical_force), ("roll_moment", roll_moment)):
+        if not np.isfinite(float(v)):
+            raise InputError(f"shared_normal_forces: '{name}' must be finite, got {v!r}")
+    out = np.zeros(n)
+    st, dz, dphi = share_load(float(vertical_force), float(roll_moment), arrs["stiffness"],
+                              arrs["normal_z"], arrs["lever"], arrs["gap"], n, out)
+    if st in (SHARE_NO_LOAD, SHARE_MOMENT):
+        raise LiftOffError(f"load sharing: {SHARE_STATUS[st]} (vertical force "
+                           f"{float(vertical_force):.6g} N, roll moment "
+                           f"{float(roll_moment):.6g} N m, levers {arrs['lever'].tolist()} m)")
+    if st != SHARE_OK:
+        raise InputError(f"load sharing: {SHARE_STATUS[st]}")
+    return out, dz, dphi

@@ -1,0 +1,162 @@
+"""Polach's tangential wheel-rail force model.
+
+* O. Polach, "A fast wheel-rail forces calculation computer code", Vehicle System Dynamics 33
+  (suppl.) 1999, 728-739: creep forces with spin, for constant friction.
+* O. Polach, "Creep forces in simulations of traction vehicles running on adhesion limit",
+  Wear 258 (2005) 992-1000: reduction factors ``kA`` (adhesion area) and ``kS`` (slip area) and
+  friction falling with the slip velocity ``mu = mu0 ((1 - A) exp(-B w) + A)``.
+
+With creepages ``sx, sy``, spin ``phi`` [1/m], wheel load ``Q``, semi-axes ``a`` (rolling
+direction), ``b``, shear modulus ``G`` and Kalker's ``c11, c22, c23``:
+
+    s_yC = s_y + phi a   if |s_y + phi a| > |s_y|,  else  s_y
+    s_C = sqrt(s_x^2 + s_yC^2),   s = sqrt(s_x^2 + s_y^2)
+    c_jj = sqrt((c11 s_x / s)^2 + (c22 s_y / s)^2)
+    eps = G pi a b c_jj s_C / (4 Q mu)
+    F = (2 Q mu / pi) [kA eps / (1 + (kA eps)^2) + arctan(kS eps)]
+    spin: K_S = 1 + 6.3 (1 - exp(-a/b)),  eps_M = (8/3) G b sqrt(a b) c23 |s_yC| / (Q mu K_S)
+          d = (eps_M^2 - 1) / (eps_M^2 + 1),  K_M = |eps_M| (d^3/3 - d^2/2 + 1/6) - sqrt((1-d^2)^3)/3
+          F_yS = -(9/16) a Q mu K_M K_S phi / s_C
+
+and the force **on the wheel** is ``fx = -F s_x / s_C``, ``fy = -(F s_y / s_C + F_yS)``: it
+opposes the creepage (creepage = wheel velocity relative to the rail over V; spin = the wheel's
+angular velocity about the contact normal, pointing from rail into wheel, over V). Small
+creepage gives Kalker's linear forces ``-G a b c11 s_x`` and ``-G a b c22 s_y - G (a b)^1.5
+c23 phi`` (times ``(kA + kS)/2``); large creepage saturates at ``mu Q``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..errors import InputError, LiftOffError
+from .kalker import creep_coefficients
+
+
+@dataclass(frozen=True)
+class PolachParameters:
+    """Parameters of the Polach (2005) model; ``A = mu_inf / mu0``, ``B`` in s/m."""
+
+    ka: float = 1.0
+    ks: float = 1.0
+    mu0: float = 0.4
+    A: float = 1.0
+    B: float = 0.0
+    source: str = ""
+
+
+#: Published parameter sets (Polach 2005, Wear 258, Table 2) and the 1999 model at mu = 0.4.
+POLACH_PRESETS = {
+    "dry": PolachParameters(ka=1.00, ks=0.40, mu0=0.55, A=0.40, B=0.60,
+                            source="Polach (2005), Wear 258, Table 2, dry"),
+    "wet": PolachParameters(ka=0.30, ks=0.10, mu0=0.30, A=0.40, B=0.20,
+                            source="Polach (2005), Wear 258, Table 2, wet"),
+    "polach1999": PolachParameters(source="Polach (1999): kA = kS = 1, constant friction 0.4"),
+}
+
+
+@njit(cache=True)
+def polach_kernel(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11, c22, c23,
+                  ka, ks):
+    """Scalar kernel: force on the wheel ``(fx, fy)`` [N] and the friction used."""
+    syc = sy + spin * a
+    if abs(syc) <= abs(sy):
+        syc = sy
+    sc = math.sqrt(sx * sx + syc * syc)
+    if sc == 0.0:
+        return 0.0, 0.0, mu0
+    mu = mu0 * ((1.0 - ratio_a) * math.exp(-decay_b * speed * sc) + ratio_a)
+    s = math.sqrt(sx * sx + sy * sy)
+    if s > 0.0:
+        cjj = math.sqrt((c11 * sx / s) ** 2 + (c22 * sy / s) ** 2)
+    else:
+        cjj = c22
+    eps = 0.25 * shear * math.pi * a * b * cjj * sc / (q * mu)
+    kae = ka * eps
+    f = 2.0 * q * mu / math.pi * (kae / (1.0 + kae * kae) + math.atan(ks * eps))
+    fx = f * sx / sc
+    fy = f * sy / sc
+    if spin != 0.0:
+        kspin = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
+        em = 8.0 / 3.0 * shear * b * math.sqrt(a * b) * c23 * abs(syc) / (q * mu * kspin)
+        d = (em * em - 1.0) / (em * em + 1.0)
+        km = abs(em) * (d ** 3 / 3.0 - d * d / 2.0 + 1.0 / 6.0) - math.sqrt((1.0 - d * d) ** 3) / 3.0
+        fy += -9.0 / 16.0 * a * q * mu * km * kspin * spin / sc
+    return -fx, -fy, mu
+
+
+@njit(cache=True)
+def _vector(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, nu, ka, ks, fx, fy):
+    for i in range(sx.size):
+        c11, c22, c23 = creep_coefficients(a[i], b[i], nu)
+        fx[i], fy[i], _ = polach_kernel(sx[i], sy[i], spin[i], q[i], a[i], b[i], mu0, ratio_a,
+                                        decay_b, speed, shear, c11, c22, c23, ka, ks)
+
+
+def _validate(names_values):
+    for name, v in names_values:
+        if not np.all(np.isfinite(np.asarray(v, dtype=float))):
+            raise InputError(f"polach: argument '{name}' is NaN or infinite ({v!r})")
+
+
+def polach(creep_x, creep_y, spin, normal_force, a, b, friction=0.4, shear_modulus=8.077e10,
+           poisson=0.3, ka=1.0, ks=1.0, *, speed=0.0, friction_ratio=1.0, friction_decay=0.0):
+    """Polach tangential force on the wheel ``(fx, fy)`` [N], opposing the creepage.
+
+    Parameters
+    ----------
+    creep_x, creep_y : longitudinal and lateral creepage [-] (wheel relative to rail, over V)
+    spin : spin creepage [1/m]
+    normal_force : wheel load Q [N] (> 0; <= 0 raises :class:`LiftOffError`)
+    a, b : contact semi-axes [m], ``a`` in the rolling direction
+    friction : friction coefficient ``mu0``
+    shear_modulus, poisson : G [Pa] and Poisson's ratio (for Kalker's coefficients)
+    ka, ks : Polach (2005) reduction factors (1, 1: the 1999 model)
+    speed, friction_ratio, friction_decay : V [m/s], ``A = mu_inf/mu0`` and ``B`` [s/m] of the
+        falling friction ``mu = mu0 ((1 - A) exp(-B s_C V) + A)`` (default: constant friction)
+
+    Arrays broadcast; scalars give floats.
+    """
+    _validate([("creep_x", creep_x), ("creep_y", creep_y), ("spin", spin),
+               ("normal_force", normal_force), ("a", a), ("b", b), ("friction", friction),
+               ("shear_modulus", shear_modulus), ("poisson", poisson), ("ka", ka), ("ks", ks),
+               ("speed", speed), ("friction_ratio", friction_ratio),
+               ("friction_decay", friction_decay)])
+    if not (0.0 < friction <= 1.0):
+        raise InputError(f"polach: friction = {friction} must lie in (0, 1]")
+    if not (0.0 < ks <= ka <= 1.0):
+        raise InputError(f"polach: need 0 < ks <= ka <= 1 (got ka = {ka}, ks = {ks})")
+    if shear_modulus <= 0:
+        raise InputError(f"polach: shear_modulus = {shear_modulus} Pa must be positive")
+    arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float)
+                                 for v in (creep_x, creep_y, spin, normal_force, a, b)))
+    shape = arrs[0].shape
+    sx, sy, sp, q, aa, bb = (np.ascontiguousarray(v.ravel()) for v in arrs)
+    if np.any(q <= 0):
+        bad = float(q[np.argmax(q <= 0)])
+        raise LiftOffError(f"polach: normal force {bad:.6g} N <= 0: the wheel lifts off its rail")
+    if np.any(aa <= 0) or np.any(bb <= 0):
+        raise InputError(f"polach: semi-axes must be positive (a={a!r}, b={b!r})")
+    fx = np.empty(sx.size)
+    fy = np.empty(sx.size)
+    _vector(sx, sy, sp, q, aa, bb, float(friction), float(friction_ratio), float(friction_decay),
+            float(speed), float(shear_modulus), float(poisson), float(ka), float(ks), fx, fy)
+    if len(shape) == 0:
+        return float(fx[0]), float(fy[0])
+    return fx.reshape(shape), fy.reshape(shape)
+
+
+def polach_2005(creep_x, creep_y, spin, normal_force, a, b, speed, condition="dry",
+                shear_modulus=8.077e10, poisson=0.3):
+    """Polach (2005) with a published parameter set (``"dry"`` or ``"wet"``)."""
+    if condition not in POLACH_PRESETS:
+        raise InputError(f"polach_2005: condition must be one of {sorted(POLACH_PRESETS)}, "
+                         f"got {condition!r}")
+    p = POLACH_PRESETS[condition]
+    return polach(creep_x, creep_y, spin, normal_force, a, b, friction=p.mu0,
+                  shear_modulus=shear_modulus, poisson=poisson, ka=p.ka, ks=p.ks, speed=speed,
+                  friction_ratio=p.A, friction_decay=p.B)

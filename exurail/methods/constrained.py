@@ -1,0 +1,589 @@
+"""The constraint-based contact methods behind one contract.
+
+Every method turns the wheelset's lateral position relative to the track centre line ``y'`` and
+the gauge irregularity ``ga`` into the contact geometry of both sides: rolling radius, contact
+angle, contact point relative to the wheelset centre, lateral curvature sum (wheel + rail, for
+the Hertz ellipse), and the wheelset's roll and vertical position with their derivatives (so
+that ``z`` and roll, and their rates, follow the geometry). Methods are chosen by name:
+
+``lut``
+    Lookup tables from the offline contact search (:mod:`exurail.geometry.tables`), interpolated with
+    jump handling; curvatures from the table at every query.
+``expfit``
+    Keck et al. (Mechatronics 73, 2021): ``r(u) = r1 + r2 exp(r3 u)``,
+    ``delta(u) = d1 exp(d2 u) + d3 exp(d4 u)`` with ``u = y' - ga/2`` on the left and
+    ``u = -y' - ga/2`` on the right, fitted by least squares to the contact search at ``ga = 0``,
+    weighted to the tread, delta pinned to the search at the end of the fitted domain and both
+    held beyond it (:mod:`exurail.geometry.expfit`). Contact angles in the track frame.
+``conicity``
+    Conical wheels: ``r = r0 + lambda u``; ``lambda`` is the equivalent conicity at 3 mm
+    amplitude and ``delta0`` the contact angle at 3 mm, both from exurail's own contact search
+    (overridable). Contact angles (model key ``conicity_contact_angles``):
+
+    * ``rolled`` (default): ``delta0`` relative to the wheelset, i.e. ``delta0 + roll`` (left)
+      and ``delta0 - roll`` (right) in the track frame, as for a cone on a rail
+      (``validation/conicity``), with ``z`` and roll consistent with the normals (below):
+      ``roll ~ delta0 y' / b0``, ``z ~ z0 + sigma lambda y'^2 / (2 b0)`` with the effective
+      ``sigma = delta0 / lambda`` (0.54 new, 0.80 worn; the search's roll gives 0.20 and 0.81);
+      wavelength 9.059 m (new) and 9.296 m (worn), Klingel with the roll term
+      ``sqrt(1 + sigma r0 lambda / b0)`` (LUT 8.861 / 8.968 m).
+    * ``constant`` (the source study, MODEL.md section 7): ``delta_L = delta_R =
+      delta0`` in the track frame, ``z`` and roll constant (their values of the centred
+      wheelset), contact points fixed on the wheels at ``+-b0``. The frictionless balance then
+      loads both wheels alike and the normals' lateral components cancel, as the constant ``z``
+      requires (residual second order: 0.2 N new, 0.5 N worn, from the unequal radii in the
+      roll levers). Because the wheelset does not roll, no contact angle is held while the axle
+      tilts (which would tilt the spin axis against the normals and add a spurious lateral
+      spin force); its kinematic wavelength is Klingel's (8.769 m new, 8.849 m worn against
+      8.769 / 8.848 m). But each contact on its own is not closed by the motion (only the
+      symmetric sum is): the normals' lateral resultant ``(N_R - N_L) sin(delta0)`` of unequal
+      normal forces (roll moments of friction, suspension, roll inertia) is not the
+      ``-(sum N n_z) dz/dy' - (sum M) droll/dy' = 0`` the constraint implies, so explicit normal
+      forces and constraint multipliers would act differently; and without a height gradient
+      the wheelset has no gravitational stiffness (on the default scenario of seed 1 it
+      wanders to y' = 8.8 mm where ``rolled`` stays within 5.4 mm). Hence ``rolled`` is the
+      default.
+
+Curvatures of methods 2-3 are constant in both directions (:func:`longitudinal_curvature`):
+lateral the wheel + rail curvature sum of the search at ``y' = 0``, longitudinal
+``cos(delta(0)) / r(0)`` of the method at the centre (the fit's; ``cos(delta0) / r0``), so the
+Hertz semi-axis ratio is constant and ``a, b ~ N^(1/3)``.
+
+Height and roll of methods 2-3 (except ``constant``) follow from the contact condition, not from
+the radii: the contact points are the lowest points of the rolled wheels (arm ``b0 - u`` along
+the rolled axle, the rolling radius perpendicular to it) and each contact must stay closed,
+``n_y du + n_z dz + (u x n)_x droll = 0`` per side (:func:`consistent_rates`, a 2x2 system at
+every ``y'``); ``z(y')`` and ``roll(y')`` are integrated from it at ``ga = 0`` and tabulated
+(cubic Hermite in y' with the exact slopes on ga lines 0.2 mm apart, linear between them;
+:func:`consistent_table`). By
+virtual work the normal forces' lateral resultant is then ``-W dz/dy'`` for the frictionless
+balance of eq. 9 (``validation/expfit_conicity_geometry``). ``z = (r_L + r_R)/2`` with
+``roll = sigma (r_L - r_R) / (2 b0)``, used before, gave the new profile's fit
+``dz/dy' = 0.23`` at 3 mm where its normals imply 0.035 (now 0.042, the search's 0.042).
+
+The geometry vector of one query (:data:`GEOMETRY_KEYS`) is filled by :func:`geometry_kernel`,
+which the per-step force kernel calls directly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..geometry.contact_search import contact_search
+from ..geometry.conicity import conicity_of_track
+from ..errors import ExurailError, InputError, SetupError, TableRangeError
+from ..geometry.placement import WheelsetTrack
+from ..geometry.tables import SIDE_COLUMNS, ContactTable, lut_kernel
+
+METHOD_NAMES = ("lut", "expfit", "conicity")
+LUT, EXPFIT, CONICITY = 0, 1, 2
+
+#: Order of the geometry vector.
+GEOMETRY_KEYS = ("roll_rad", "z_m", "droll_dy", "dz_dy", "droll_dga", "dz_dga",
+                 "r_left_m", "delta_left_rad", "cy_left_m", "cz_left_m", "curv_y_left_1pm",
+                 "r_right_m", "delta_right_rad", "cy_right_m", "cz_right_m", "curv_y_right_1pm",
+                 # the second contact point of each wheel (LUT only; has2 = 0 elsewhere): its
+                 # radius, angle, position, lateral curvature sum and normal gap
+                 "r2_left_m", "delta2_left_rad", "cy2_left_m", "cz2_left_m",
+                 "curv_y2_left_1pm", "gap2_left_m", "has2_left",
+                 "r2_right_m", "delta2_right_rad", "cy2_right_m", "cz2_right_m",
+                 "curv_y2_right_1pm", "gap2_right_m", "has2_right")
+#: start of the second-point block of a side in the geometry vector: I_SECOND + 7 side
+I_SECOND = 16
+N_GEOMETRY = len(GEOMETRY_KEYS)
+# the LUT branch of geometry_kernel reads the table's side columns in the order of
+# tables.SIDE_COLUMNS: r 0, delta 1, curv_wheel 2, curv_rail 3, ywheel 4, yrail 5, cy 6, cz 7
+if not (len(SIDE_COLUMNS) == 8 and SIDE_COLUMNS[6].startswith("cy_")):  # pragma: no cover
+    raise RuntimeError("exurail.methods: the LUT column order no longer matches tables.py")
+
+
+#: EXPFIT parameter layout: 0-6 left fit, 7-13 right fit, 14 b0, 15-16 lateral curvature sums
+#: (left, right), 17-18 the method's u range, 19-20 constant longitudinal curvatures, 21-22 the
+#: left fit's domain (held beyond), 23-24 the right fit's; then the height and roll table.
+EXP_HEADER = 25
+#: CONICITY parameter layout: 0-1 r0 (left, right), 2 lambda, 3 delta0, 4 b0, 5-6 lateral
+#: curvature sums, 7-8 the u range, 9 contact angles (0 rolled, 1 constant), 10-11 constant
+#: longitudinal curvatures; then the height and roll table.
+CON_HEADER = 12
+#: Height and roll table (after the header): ny, y0, dy, nga, ga0, dga, then for each ga line
+#: ga0 + j dga the ny values each of z, dz/dy', roll, droll/dy' on the grid y0 + k dy.
+TABLE_HEAD = 6
+CONTACT_ANGLES = ("rolled", "constant")
+
+
+@njit(cache=True)
+def longitudinal_curvature(kind, params, delta, r, side):
+    """The wheel's longitudinal curvature for the Hertz ellipse: ``cos(delta) / r`` of the
+    current contact for the LUT; for methods 2-3 the constant value of the method at y' = 0
+    (``cos(delta(0)) / r(0)`` of the fit; ``cos(delta0) / r0`` for the conicity method), so
+    that their ellipse semi-axis ratio is constant (MODEL.md sections 6, 7, 9)."""
+    if kind == 1:
+        return params[19 + side]
+    if kind == 2:
+        return params[10 + side]
+    return math.cos(delta) / r
+
+
+@njit(cache=True)
+def _sides(kind, params, ul, ur, roll, out):
+    """Per-side geometry of methods 2-3 at ``(u_L, u_R)`` for the wheelset roll ``roll`` into
+    ``out[6:16]`` (order of :data:`GEOMETRY_KEYS`)."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    if kind == 1:
+        b0 = params[14]
+        for side in range(2):
+            off = 7 * side
+            u = ul if side == 0 else ur
+            uc = min(max(u, params[21 + 2 * side]), params[22 + 2 * side])   # held beyond
+            base = 6 + 5 * side
+            out[base] = params[off] + params[off + 1] * math.exp(params[off + 2] * uc)
+            out[base + 1] = (params[off + 3] * math.exp(params[off + 4] * uc)
+                             + params[off + 5] * math.exp(params[off + 6] * uc))
+            out[base + 4] = params[15 + side]
+        al, ar = b0 - ul, b0 - ur
+    else:
+        b0 = params[4]
+        out[6] = params[0] + params[2] * ul
+        out[11] = params[1] + params[2] * ur
+        out[10] = params[5]
+        out[15] = params[6]
+        if params[9] == 0.0:
+            # rolled: delta0 relative to the wheelset, as for a cone on a rail
+            out[7] = params[3] + roll
+            out[12] = params[3] - roll
+            al, ar = b0 - ul, b0 - ur
+        else:
+            # constant (the source study): delta0 in the track frame, contact points fixed on
+            # the wheels at +-b0 (so the frictionless balance loads both wheels alike)
+            out[7] = params[3]
+            out[12] = params[3]
+            al, ar = b0, b0
+    # contact points: the lowest points of the rolled wheels, arm along the axle and the radius
+    # perpendicular to it (the spin about the rolled axle then gives no spurious longitudinal
+    # slip)
+    out[8] = al * cr + out[6] * sr
+    out[9] = al * sr - out[6] * cr
+    out[13] = -ar * cr + out[11] * sr
+    out[14] = -ar * sr - out[11] * cr
+
+
+@njit(cache=True)
+def consistent_rates(kind, params, y, ga, roll, tmp):
+    """``(det, dz/dy', droll/dy', dz/dga, droll/dga)`` that keep both contacts closed (rigid
+    contact, first order): per side ``n_y du + n_z dz + (u x n)_x droll = 0`` in the normal and
+    arm of that side at ``(y', ga, roll)`` (``tmp``: work array of N_GEOMETRY). With these
+    rates the normal forces' lateral resultant equals ``-(sum N n_z) dz/dy' - (sum N (u x n)_x)
+    droll/dy'`` for any normal forces (virtual work)."""
+    _sides(kind, params, y - 0.5 * ga, -y - 0.5 * ga, roll, tmp)
+    sl, cl = math.sin(tmp[7]), math.cos(tmp[7])
+    sr, cr = math.sin(tmp[12]), math.cos(tmp[12])
+    ml = tmp[8] * cl + tmp[9] * sl
+    mr = tmp[13] * cr - tmp[14] * sr
+    det = cl * mr - cr * ml
+    if det == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    return (det, (sl * mr + ml * sr) / det, -(cl * sr + cr * sl) / det,
+            0.5 * (ml * sr - sl * mr) / det, 0.5 * (cr * sl - cl * sr) / det)
+
+
+@njit(cache=True)
+def _hermite(params, iv, ip, i, t, dy):
+    """Cubic Hermite value and slope on cell ``i`` at ``t`` in [0, 1] from the values at
+    ``params[iv:]`` and the slopes at ``params[ip:]``."""
+    t2, t3 = t * t, t * t * t
+    v0, v1 = params[iv + i], params[iv + i + 1]
+    p0, p1 = params[ip + i] * dy, params[ip + i + 1] * dy
+    v = (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * p0 + (-2 * t3 + 3 * t2) * v1 \
+        + (t3 - t2) * p1
+    d = (6 * t2 - 6 * t) * v0 + (3 * t2 - 4 * t + 1) * p0 + (-6 * t2 + 6 * t) * v1 \
+        + (3 * t2 - 2 * t) * p1
+    return v, d / dy
+
+
+@njit(cache=True)
+def _height_roll(params, h, y, ga):
+    """z, roll and their derivatives from the table at ``params[h:]``: cubic Hermite in y'
+    (values and exact slopes at the nodes) on the two neighbouring ga lines, linear between
+    them. Returns ``(status, z, roll, dz/dy', droll/dy', dz/dga, droll/dga)``, status 1 for y'
+    and 2 for ga outside the table."""
+    ny, y0, dy = int(params[h]), params[h + 1], params[h + 2]
+    nga, ga0, dga = int(params[h + 3]), params[h + 4], params[h + 5]
+    s = (y - y0) / dy
+    if not (s >= 0.0 and s <= ny - 1):
+        return 1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    q = (ga - ga0) / dga
+    if not (q >= 0.0 and q <= nga - 1):
+        return 2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    i = min(int(math.floor(s)), ny - 2)
+    t = s - i
+    j = min(int(math.floor(q)), max(nga - 2, 0))
+    w = q - j if nga > 1 else 0.0
+    b0 = h + TABLE_HEAD + 4 * ny * j
+    z0, dz0 = _hermite(params, b0, b0 + ny, i, t, dy)
+    r0, dr0 = _hermite(params, b0 + 2 * ny, b0 + 3 * ny, i, t, dy)
+    if nga == 1:
+        return 0, z0, r0, dz0, dr0, 0.0, 0.0
+    b1 = b0 + 4 * ny
+    z1, dz1 = _hermite(params, b1, b1 + ny, i, t, dy)
+    r1, dr1 = _hermite(params, b1 + 2 * ny, b1 + 3 * ny, i, t, dy)
+    return (0, (1.0 - w) * z0 + w * z1, (1.0 - w) * r0 + w * r1, (1.0 - w) * dz0 + w * dz1,
+            (1.0 - w) * dr0 + w * dr1, (z1 - z0) / dga, (r1 - r0) / dga)
+
+
+@njit(cache=True)
+def geometry_kernel(kind, table, params, y, ga, out):
+    """Geometry of one query into ``out`` (order :data:`GEOMETRY_KEYS`); returns a status:
+    0 ok, 1 y' outside the method's range, 2 ga outside it.
+
+    ``params``: for LUT ``[y0, dy, ga0, dga, ...]``; for EXPFIT and CONICITY the layouts of
+    :data:`EXP_HEADER` and :data:`CON_HEADER`, followed by the height and roll table."""
+    for k in range(16, 30):
+        out[k] = 0.0
+    if kind == 0:
+        # lut_kernel's output: the 22 primary/roll/z values read here, then the second-point
+        # block (tables.lut_output_keys); never longer than the packed table's columns
+        tmp = np.empty(table.shape[2])
+        st = lut_kernel(table, params[0], params[1], params[2], params[3], 8, y, ga, tmp)
+        if st != 0:
+            return st
+        out[0] = tmp[16]
+        out[1] = tmp[17]
+        out[2] = tmp[18]
+        out[3] = tmp[19]
+        out[4] = tmp[20]
+        out[5] = tmp[21]
+        for side in range(2):
+            s0 = side * 8
+            base = 6 + side * 5
+            out[base] = tmp[s0 + 0]
+            out[base + 1] = tmp[s0 + 1]
+            out[base + 2] = tmp[s0 + 6]
+            out[base + 3] = tmp[s0 + 7]
+            out[base + 4] = tmp[s0 + 2] + tmp[s0 + 3]
+            # second point: lut_output_keys' block r2, delta2, curv_wheel2, curv_rail2,
+            # ywheel2, yrail2, cy2, cz2, g2, has2 after the 22 primary/roll/z values
+            t0 = 22 + side * 10
+            b2 = 16 + side * 7
+            out[b2] = tmp[t0]
+            out[b2 + 1] = tmp[t0 + 1]
+            out[b2 + 2] = tmp[t0 + 6]
+            out[b2 + 3] = tmp[t0 + 7]
+            out[b2 + 4] = tmp[t0 + 2] + tmp[t0 + 3]
+            out[b2 + 5] = tmp[t0 + 8]
+            out[b2 + 6] = tmp[t0 + 9]
+        return 0
+    ul = y - 0.5 * ga
+    ur = -y - 0.5 * ga
+    if kind == 1:
+        umin, umax, h = params[17], params[18], EXP_HEADER
+    else:
+        umin, umax, h = params[7], params[8], CON_HEADER
+    if ul < umin or ul > umax or ur < umin or ur > umax:
+        return 1
+    # z and roll consistent with the normals and arms (see ContactMethod docs)
+    st, z, roll, dz, droll, dzg, drollg = _height_roll(params, h, y, ga)
+    if st != 0:
+        return st
+    _sides(kind, params, ul, ur, roll, out)
+    out[0] = roll
+    out[1] = z
+    out[2] = droll
+    out[3] = dz
+    out[4] = drollg
+    out[5] = dzg
+    return 0
+
+
+@njit(cache=True)
+def _geometry_vector(kind, table, params, y, ga, out, status):
+    for n in range(y.size):
+        status[n] = geometry_kernel(kind, table, params, y[n], ga[n], out[n])
+
+
+class ContactMethod:
+    """A contact method: ``geometry(y, ga)`` for arrays, and the data of the per-step kernel
+    (:attr:`kind`, :attr:`table`, :attr:`params`)."""
+
+    name = ""
+    kind = -1
+
+    def __init__(self, track: WheelsetTrack):
+        self.track = track
+        self.table = np.zeros((1, 1, 1))
+        self.params = np.zeros(1)
+
+    def range_text(self) -> str:
+        raise NotImplementedError
+
+    def describe(self) -> dict:
+        return {"method": self.name}
+
+    def geometry(self, y, ga=0.0) -> dict:
+        """Contact geometry at ``(y', ga)`` [m] (broadcast); dict keyed by
+        :data:`GEOMETRY_KEYS` plus ``dr_m``. Raises :class:`TableRangeError` outside the
+        method's range and :class:`InputError` for NaN."""
+        y, ga = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(ga, dtype=float))
+        if not (np.all(np.isfinite(y)) and np.all(np.isfinite(ga))):
+            raise InputError(f"{self.name}: y and ga must be finite (NaN given)")
+        out = np.empty((y.size, N_GEOMETRY))
+        st = np.zeros(y.size, dtype=np.int64)
+        _geometry_vector(self.kind, self.table, self.params, np.ascontiguousarray(y.ravel()),
+                         np.ascontiguousarray(ga.ravel()), out, st)
+        if np.any(st != 0):
+            i = int(np.argmax(st != 0))
+            raise TableRangeError(
+                f"{self.name}: wheelset position y' = {y.ravel()[i] * 1e3:.3f} mm, ga = "
+                f"{ga.ravel()[i] * 1e3:.3f} mm is outside the method's range ({self.range_text()})")
+        res = {k: out[:, n].reshape(y.shape) for n, k in enumerate(GEOMETRY_KEYS)}
+        res["dr_m"] = res["r_left_m"] - res["r_right_m"]
+        return res
+
+
+#: Grid steps of the height and roll table of methods 2-3 [m] and its ga range.
+TABLE_STEP = 2e-5
+TABLE_STEP_GA = 2e-4
+TABLE_GA_RANGE = (-0.010, 0.010)
+
+
+@njit(cache=True)
+def _rk4(kind, header, x, roll, h, along_ga, tmp):
+    """One classical Runge-Kutta step of (z, roll) along y' (at ga = x[1]) or along ga (at
+    y' = x[0]); returns (dz, droll, min det)."""
+    k = np.empty((4, 2))
+    dets = 1.0
+    for st in range(4):
+        c = 0.0 if st == 0 else (0.5 if st < 3 else 1.0)
+        rr = roll if st == 0 else roll + c * h * k[st - 1, 1]
+        yy, gg = (x[0], x[1] + c * h) if along_ga else (x[0] + c * h, x[1])
+        det, zy, ry, zg, rg = consistent_rates(kind, header, yy, gg, rr, tmp)
+        dets = min(dets, -det)
+        if along_ga:
+            k[st, 0], k[st, 1] = zg, rg
+        else:
+            k[st, 0], k[st, 1] = zy, ry
+    return (h * (k[0, 0] + 2 * k[1, 0] + 2 * k[2, 0] + k[3, 0]) / 6.0,
+            h * (k[0, 1] + 2 * k[1, 1] + 2 * k[2, 1] + k[3, 1]) / 6.0, dets)
+
+
+@njit(cache=True)
+def _integrate_table(kind, header, ny, dy, nga, ga0, dga, z0, roll0, cols):
+    """Fill ``cols[j, 0:4, :]`` (z, dz/dy', roll, droll/dy' on ga line j): along ga at y' = 0
+    from (z0, roll0) at ga = 0, then along y' from y' = 0 on every line. Returns the smallest
+    -det met (<= 0: singular) and where."""
+    tmp = np.empty(N_GEOMETRY)
+    n_half = (ny - 1) // 2
+    x = np.empty(2)
+    worst, wy, wg = 1.0, 0.0, 0.0
+    seeds = np.empty((nga, 2))
+    j0 = int(round(-ga0 / dga))
+    seeds[j0, 0], seeds[j0, 1] = z0, roll0
+    for direction in (1, -1):
+        zz, rr = z0, roll0
+        j = j0
+        while 0 <= j + direction < nga:
+            x[0], x[1] = 0.0, ga0 + j * dga
+            dz, dr, d = _rk4(kind, header, x, rr, direction * dga, True, tmp)
+            zz += dz
+            rr += dr
+            j += direction
+            seeds[j, 0], seeds[j, 1] = zz, rr
+            if d < worst:
+                worst, wy, wg = d, x[0], x[1]
+    for j in range(nga):
+        ga = ga0 + j * dga
+        cols[j, 0, n_half], cols[j, 2, n_half] = seeds[j, 0], seeds[j, 1]
+        for direction in (1, -1):
+            zz, rr = seeds[j, 0], seeds[j, 1]
+            for k in range(n_half):
+                i = n_half + direction * k
+                x[0], x[1] = (i - n_half) * dy, ga
+                dz, dr, d = _rk4(kind, header, x, rr, direction * dy, False, tmp)
+                zz += dz
+                rr += dr
+                cols[j, 0, i + direction], cols[j, 2, i + direction] = zz, rr
+                if d < worst:
+                    worst, wy, wg = d, x[0], x[1]
+        for i in range(ny):
+            det, zy, ry, zg, rg = consistent_rates(kind, header, (i - n_half) * dy, ga,
+                                                   cols[j, 2, i], tmp)
+            cols[j, 1, i], cols[j, 3, i] = zy, ry
+            if -det < worst:
+                worst, wy, wg = -det, (i - n_half) * dy, ga
+    return worst, wy, wg
+
+
+def consistent_table(kind, header, y_max, step=TABLE_STEP, ga_range=TABLE_GA_RANGE,
+                     step_ga=TABLE_STEP_GA, constant=False) -> np.ndarray:
+    """The height and roll table of methods 2-3 (layout :data:`TABLE_HEAD`): ``z(y', ga)`` and
+    ``roll(y', ga)`` integrated (classical Runge-Kutta) from :func:`consistent_rates` along
+    ga at y' = 0 and then along y' on every ga line, so that z and the contact arms are
+    consistent with the normals; started at ``z0 = (r_L + r_R)/2``, ``roll0 = (r_L - r_R)/(2
+    b0)`` of the centred wheelset. ``constant``: z and roll held at these values (the conicity
+    method with constant contact angles)."""
+    header = np.ascontiguousarray(header, dtype=float)
+    n_half = int(round(y_max / step))
+    ny = 2 * n_half + 1
+    j_lo, j_hi = int(round(ga_range[0] / step_ga)), int(round(ga_range[1] / step_ga))
+    if not j_lo <= 0 <= j_hi:
+        raise InputError(f"methods 2-3: the ga range {ga_range} m must contain 0")
+    nga = j_hi - j_lo + 1
+    ga0 = j_lo * step_ga
+    tmp = np.empty(N_GEOMETRY)
+    _sides(kind, header, 0.0, 0.0, 0.0, tmp)
+    b0 = header[14] if kind == EXPFIT else header[4]
+    z0, roll0 = 0.5 * (tmp[6] + tmp[11]), (tmp[6] - tmp[11]) / (2.0 * b0)
+    cols = np.zeros((nga, 4, ny))
+    if constant:
+        cols[:, 0], cols[:, 2] = z0, roll0
+    else:
+        worst, wy, wg = _integrate_table(kind, header, ny, float(step), nga, float(ga0),
+                                         float(step_ga), z0, roll0, cols)
+        # -det is about 2 b0 cos(delta); a sign change means the two contacts cannot both close
+        if not worst > 1e-3 * b0:
+            raise SetupError(f"methods 2-3: the rigid contact geometry is singular at y' = "
+                             f"{wy * 1e3:.3f} mm, ga = {wg * 1e3:.3f} mm (determinant "
+                             f"{-worst:.3g} m of the two contacts' normal and roll-lever system)")
+    return np.concatenate([[float(ny), -n_half * float(step), float(step), float(nga),
+                            float(ga0), float(step_ga)], cols.ravel()])
+
+
+def _centre_curvatures(track):
+    c = contact_search(track, np.array([0.0]), 0.0)
+    return (float(c["curv_wheel_left_1pm"][0] + c["curv_rail_left_1pm"][0]),
+            float(c["curv_wheel_right_1pm"][0] + c["curv_rail_right_1pm"][0]))
+
+
+class LUTMethod(ContactMethod):
+    """Lookup tables from the offline contact search."""
+
+    name, kind = "lut", LUT
+
+    def __init__(self, track, table: ContactTable | None = None, y_range=(-0.015, 0.015),
+                 ga_range=(-0.010, 0.010), step_y=5e-5, step_ga=1e-3, progress=None):
+        super().__init__(track)
+        if table is None:     # from the on-disk cache, or built and cached (exurail.geometry.cache)
+            from ..geometry.cache import cached_table
+            table = cached_table(track, y_range, ga_range, step_y, step_ga, progress)
+        elif not table.matches(track):
+            raise InputError("lut: the given contact table was built for another set-up "
+                             f"(table input hash {table.meta.get('input_hash')})")
+        self.contact_table = table
+        packed, _ = table.packed()
+        self.table = packed
+        y0, dy, ga0, dga = table.grid()
+        self.params = np.array([y0, dy, ga0, dga])
+
+    def range_text(self):
+        t = self.contact_table
+        return (f"table y' = {t.y[0] * 1e3:.1f} ... {t.y[-1] * 1e3:.1f} mm, ga = "
+                f"{t.ga[0] * 1e3:.1f} ... {t.ga[-1] * 1e3:.1f} mm")
+
+    def describe(self):
+        return {"method": "lut", "table_input_hash": self.contact_table.meta["input_hash"],
+                "grid": self.contact_table.meta["grid"]}
+
+
+def _check_bounded(method, u_range):
+    """Methods 2-3 must stay physical over their whole range: |delta| < pi/2 (cos delta > 0 in
+    Hertz and the balance) and rolling radii within half and twice r0."""
+    y = np.linspace(0.5 * (u_range[0] - u_range[1]), 0.5 * (u_range[1] - u_range[0]), 1201)
+    g = method.geometry(y, 0.0)
+    for side, r0 in (("left", method.track.r0_left), ("right", method.track.r0_right)):
+        d, r = g[f"delta_{side}_rad"], g[f"r_{side}_m"]
+        if not (np.all(np.cos(d) > 0) and np.all(np.abs(d) < 0.5 * np.pi)):
+            i = int(np.argmax(np.abs(d)))
+            raise ExurailError(f"{method.name}: contact angle {d[i]:.4g} rad ({side}) at y' = "
+                               f"{y[i] * 1e3:.2f} mm: not below pi/2")
+        if not np.all((r > 0.5 * r0) & (r < 2.0 * r0)):
+            i = int(np.argmax(np.abs(r - r0)))
+            raise ExurailError(f"{method.name}: rolling radius {r[i]:.4g} m ({side}) at y' = "
+                               f"{y[i] * 1e3:.2f} mm: outside {0.5 * r0:.3g} ... {2 * r0:.3g} m")
+
+
+class ExpFitMethod(ContactMethod):
+    """Analytic exponential functions fitted to the contact search (see :mod:`exurail.geometry.expfit`),
+    held at the fit's values beyond the fitted domain; z and roll consistent with the normals
+    (:func:`consistent_table`); constant curvatures (lateral from the search at y' = 0,
+    longitudinal ``cos(delta(0)) / r(0)`` of the fit)."""
+
+    name, kind = "expfit", EXPFIT
+
+    def __init__(self, track, fit=None, u_range=(-0.015, 0.015)):
+        from ..geometry.expfit import fit_exponential
+        super().__init__(track)
+        self.fit = fit or fit_exponential(track)
+        kyl, kyr = _centre_curvatures(track)
+        fl, fr = self.fit.left, self.fit.right
+        kxl = float(np.cos(fl.delta(0.0)) / fl.r(0.0))
+        kxr = float(np.cos(fr.delta(0.0)) / fr.r(0.0))
+        p = list(fl.params) + list(fr.params)
+        self.u_range = u_range
+        header = np.array(p + [track.b0, kyl, kyr, u_range[0], u_range[1], kxl, kxr,
+                               *fl.domain, *fr.domain])
+        self.params = np.concatenate([header, consistent_table(
+            EXPFIT, header, 0.5 * (u_range[1] - u_range[0]))])
+        self.longitudinal_curvatures = (kxl, kxr)
+        _check_bounded(self, u_range)
+
+    def range_text(self):
+        return f"|y' -+ ga/2| within {self.u_range[0] * 1e3:.0f} ... {self.u_range[1] * 1e3:.0f} mm"
+
+    def describe(self):
+        return {"method": "expfit", **self.fit.report(),
+                "longitudinal_curvature_1pm": list(self.longitudinal_curvatures)}
+
+
+class ConicityMethod(ContactMethod):
+    """Constant equivalent conicity and contact angle (``contact_angles``: see the module
+    docstring); constant curvatures (lateral from the search at y' = 0, longitudinal
+    ``cos(delta0) / r0``)."""
+
+    name, kind = "conicity", CONICITY
+
+    def __init__(self, track, conicity: float | None = None, contact_angle: float | None = None,
+                 amplitude: float = 0.003, u_range=(-0.015, 0.015),
+                 contact_angles: str = "rolled"):
+        super().__init__(track)
+        if contact_angles not in CONTACT_ANGLES:
+            raise InputError(f"conicity method: contact_angles = {contact_angles!r}; expected "
+                             f"{' or '.join(CONTACT_ANGLES)}")
+        if conicity is None or contact_angle is None:
+            lam, (y, res) = conicity_of_track(track, amplitude, "klingel")
+            i = int(np.argmin(np.abs(y - amplitude)))
+            conicity = lam if conicity is None else conicity
+            contact_angle = (float(res["delta_left_rad"][i]) if contact_angle is None
+                             else contact_angle)
+        for name, v, lo, hi in (("conicity", conicity, 0.0, 1.0),
+                                ("contact_angle_rad", contact_angle, -0.5, 1.3)):
+            if not (np.isfinite(v) and lo < v <= hi):
+                raise InputError(f"conicity method: {name} = {v!r} is outside {lo} ... {hi}")
+        self.conicity = float(conicity)
+        self.contact_angle = float(contact_angle)
+        self.contact_angles = contact_angles
+        self.amplitude = amplitude
+        self.u_range = u_range
+        kyl, kyr = _centre_curvatures(track)
+        kxl = math.cos(self.contact_angle) / track.r0_left
+        kxr = math.cos(self.contact_angle) / track.r0_right
+        constant = contact_angles == "constant"
+        header = np.array([track.r0_left, track.r0_right, self.conicity, self.contact_angle,
+                           track.b0, kyl, kyr, u_range[0], u_range[1], float(constant),
+                           kxl, kxr])
+        self.params = np.concatenate([header, consistent_table(
+            CONICITY, header, 0.5 * (u_range[1] - u_range[0]), constant=constant)])
+        self.longitudinal_curvatures = (kxl, kxr)
+        #: sigma in roll = sigma lambda y' / b0 near the centre (0 with constant angles)
+        self.roll_coefficient = float(self.geometry(0.0)["droll_dy"]) * track.b0 / self.conicity
+        _check_bounded(self, u_range)
+
+    def range_text(self):
+        return f"|y' -+ ga/2| within {self.u_range[0] * 1e3:.0f} ... {self.u_range[1] * 1e3:.0f} mm"
+
+    def describe(self):
+        return {"method": "conicity", "conicity": self.conicity,
+                "contact_angle_rad": self.contact_angle, "amplitude_m": self.amplitude,
+                "contact_angles": self.contact_angles, "roll_coefficient": self.roll_coefficient,
+                "longitudinal_curvature_1pm": list(self.longitudinal_curvatures)}

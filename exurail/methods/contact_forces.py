@@ -1,0 +1,502 @@
+"""The wheel-rail contact element of one wheelset: from its state to forces and moments.
+
+For a constraint-based method (``lut``, ``expfit``, ``conicity``) the per-step kernel
+:func:`wheelset_kernel`
+
+1. takes the contact geometry at ``(y', ga)`` from the method (``z`` and roll follow it, their
+   rates from its derivatives and ``dy'/dt``, ``dga/dt``);
+2. solves the vertical and roll balance (:mod:`exurail.mechanics.normal_force`, eq. 9) for the normal
+   forces, with the lateral friction forces of the previous step;
+3. computes the creepages from rigid-body kinematics (:mod:`exurail.mechanics.creepage`), the Hertz
+   ellipse (:mod:`exurail.mechanics.hertz`), Kalker's coefficients and Polach's forces;
+4. returns the resultant force and moment on the wheelset about its centre of mass, in the
+   track frame (X forward, Y left, Z up), and per side the contact quantities.
+
+Contact frame per side: ``t_x`` = X, ``n`` from the rail into the wheel
+(``(0, -sin d_L, cos d_L)`` left, ``(0, sin d_R, cos d_R)`` right), ``t_y = n x t_x``.
+Forces are those **on the wheel**.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..mechanics.creepage import contact_frame, creepage_kernel
+from ..mechanics.hertz import semi_axes
+from ..mechanics.kalker import creep_coefficients
+from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_curvature
+from ..mechanics.normal_force import contact_point_terms, share_load
+# a second contact point takes part in the load sharing below this normal gap [m] (a farther
+# point would let the wheelset tip onto it)
+from ..geometry.tables import SHARE_GAP_MAX
+from ..mechanics.polach import polach_kernel
+
+#: Per-side output quantities, in order.
+SIDE_KEYS = ("N", "fx", "fy", "creep_x", "creep_y", "spin", "a", "b", "delta", "r",
+             "friction_Y", "friction_Z", "contact_y", "contact_z")
+N_SIDE = len(SIDE_KEYS)
+#: Layout of the kernel's output vector.
+#: Per-side quantities appended after both sides (so the older offsets stay): the resultant of
+#: all the side's contact forces on the wheel in the track frame (Y, Z), the normal force and
+#: contact angle of the side's second contact point (0 where there is none), and the normal
+#: force of the balance before clamping at zero (negative: the constraint pulls the wheel onto
+#: its rail; with two points the side's sum), and the roll moment about the centre of mass of
+#: the side's friction forces.
+TAIL_SIDE_KEYS = ("force_Y", "force_Z", "N2", "delta2", "N_balance", "friction_Mx")
+OUT_KEYS = (("Fx", "Fy", "Fz", "Mx", "My", "Mz", "roll", "z", "roll_rate", "z_rate")
+            + tuple(f"{k}_left" for k in SIDE_KEYS) + tuple(f"{k}_right" for k in SIDE_KEYS)
+            + tuple(f"{k}_{s}" for s in ("left", "right") for k in TAIL_SIDE_KEYS))
+N_OUT = len(OUT_KEYS)
+I_LEFT = 10
+I_RIGHT = 10 + N_SIDE
+#: start of the tail block of a side: ``I_TAIL + side * len(TAIL_SIDE_KEYS)``
+I_TAIL = 10 + 2 * N_SIDE
+N_TAIL = len(TAIL_SIDE_KEYS)
+
+#: How the normal forces are obtained (model key ``normal_forces``).
+BALANCE, MULTIPLIER = 0, 1
+NORMAL_FORCE_MODES = {"balance": BALANCE, "multiplier": MULTIPLIER}
+
+#: Status codes of :func:`wheelset_kernel`.
+STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
+          2: "gauge irregularity outside the contact method's range",
+          3: "the left wheel lifts off (its normal force from the full balance, constraint "
+             "reactions included, is <= 0)",
+          4: "the right wheel lifts off (its normal force from the full balance, constraint "
+             "reactions included, is <= 0)",
+          5: "non-Hertzian contact (lateral curvature sum <= 0)",
+          6: "singular vertical and roll balance",
+          7: "non-finite value in the contact computation",
+          14: "the normal and creep forces did not converge in 30 joint iterations",
+          12: "eq. 9 has no admissible solution: the quasi-static vertical and roll balance "
+              "gives the left wheel a normal force <= 0",
+          13: "eq. 9 has no admissible solution: the quasi-static vertical and roll balance "
+              "gives the right wheel a normal force <= 0"}
+#: Statuses that a Newton iterate may pass through: the force evaluation carries on (no creep
+#: force on a wheel whose normal force is <= 0), and only the converged state of a step (the
+#: pre-step) is judged.
+SOFT_STATUS = (3, 4, 12, 13, 14)
+#: Relative singularity criterion of the 2x2 normal-force balance (|det| against the product of
+#: the column norms).
+SINGULAR_RTOL = 1e-9
+
+#: Material and friction parameter vector: young, poisson, shear, mu0, A, B, ka, ks.
+N_MATERIAL = 8
+
+
+def material_vector(young=2.1e11, poisson=0.3, shear_modulus=None, friction=0.4,
+                    friction_ratio=1.0, friction_decay=0.0, ka=1.0, ks=1.0) -> np.ndarray:
+    g = young / (2 * (1 + poisson)) if shear_modulus is None else shear_modulus
+    return np.array([young, poisson, g, friction, friction_ratio, friction_decay, ka, ks],
+                    dtype=float)
+
+
+@njit(cache=True)
+def angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate):
+    """Wheelset angular velocity (track frame): spin about the rolled and yawed axle
+    ``(-sin(yaw) cos(roll), cos(yaw) cos(roll), sin(roll))``, roll rate about the yawed X,
+    yaw rate about Z."""
+    cps, sps = math.cos(yaw), math.sin(yaw)
+    cph, sph = math.cos(roll), math.sin(roll)
+    return (-spin_rate * sps * cph + roll_rate * cps, spin_rate * cps * cph + roll_rate * sps,
+            spin_rate * sph + yaw_rate)
+
+
+@njit(cache=True)
+def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, material):
+    """One contact's tangential forces from its normal force ``nf``, curvature sums
+    ``cx, ky``, contact point ``p`` relative to the centre, unit normal ``n`` and the body's
+    velocity (forward ``speed``, ``vy``, ``vz``) and angular velocity ``w``: creepages, Hertz
+    ellipse, Kalker, Polach. Returns ``(fx, fy, xi_x, xi_y, phi, a, b, Fx, Fy, Fz, fr_Y,
+    fr_Z)``: contact-plane forces, creepages, semi-axes, the total force vector on the wheel
+    (normal + friction) and the friction force's track Y and Z components."""
+    young, nu, shear = material[0], material[1], material[2]
+    xi_x, xi_y, phi = creepage_kernel(speed, vy, vz, wx, wy, wz, px, py, pz, nx, ny, nz, speed)
+    a, b, _d, _k, _ok = semi_axes(nf, cx, ky, young, nu)
+    c11, c22, c23 = creep_coefficients(a, b, nu)
+    fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
+                                material[5], speed, shear, c11, c22, c23, material[6],
+                                material[7])
+    tx0, tx1, tx2, ty0, ty1, ty2 = contact_frame(nx, ny, nz)
+    return (fx, fy, xi_x, xi_y, phi, a, b, nf * nx + fx * tx0 + fy * ty0,
+            nf * ny + fx * tx1 + fy * ty1, nf * nz + fx * tx2 + fy * ty2,
+            fx * tx1 + fy * ty1, fx * tx2 + fy * ty2)
+
+
+@njit(cache=True)
+def store_contact(out, base, fx, fy, xi_x, xi_y, phi, a, b):
+    """Write one contact's creep forces, creepages and semi-axes into a side's outputs."""
+    out[base + 1] = fx
+    out[base + 2] = fy
+    out[base + 3] = xi_x
+    out[base + 4] = xi_y
+    out[base + 5] = phi
+    out[base + 6] = a
+    out[base + 7] = b
+
+
+@njit(cache=True)
+def side_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, material):
+    """:func:`creep_force` for a loaded contact, zeros for ``nf <= 0`` (an unloaded contact)."""
+    if nf <= 0.0:
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, material)
+
+
+
+
+@njit(cache=True)
+def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, speed, load_z,
+                     load_mx, prev, out):
+    """Contact forces where a wheel has a second contact point (MODEL.md §12, "Two contact
+    points on one wheel"): the points of both wheels share the load by the small rigid offset
+    (dz, dphi) of :func:`exurail.mechanics.normal_force.share_load`, each with its own Hertz constant
+    (from its curvatures), normal and tabulated gap; each point gets its own ellipse, creepages
+    and Polach forces. The load shared is ``load_z, load_mx`` minus the friction forces' share
+    (iterated with the creep forces, relaxed; ``multiplier``) or eq. 9's right-hand side with
+    the last step's friction (``balance``). Fills ``out`` (per side the larger point as the
+    primary, the other in ``N2``/``delta2``) and returns the status, or -1 if the sharing has no
+    solution (the caller then falls back to one point per wheel, whose balance names the
+    lift-off)."""
+    young, nu = material[0], material[1]
+    K = np.zeros(4)
+    nzs = np.zeros(4)
+    lev = np.zeros(4)
+    gap = np.zeros(4)
+    px = np.zeros(4)
+    py = np.zeros(4)
+    pz = np.zeros(4)
+    ny = np.zeros(4)
+    dl = np.zeros(4)
+    rr = np.zeros(4)
+    ky = np.zeros(4)
+    sd = np.zeros(4, dtype=np.int64)
+    npt = 0
+    for side in range(2):
+        sgn = 1.0 if side == 0 else -1.0
+        b1 = 6 + 5 * side
+        b2 = I_SECOND + 7 * side
+        for k in range(2):
+            if k == 0:
+                r, d, cy, cz, kyy, g = geo[b1], geo[b1 + 1], geo[b1 + 2], geo[b1 + 3], \
+                    geo[b1 + 4], 0.0
+            else:
+                if not (geo[b2 + 6] > 0.5 and geo[b2 + 5] < SHARE_GAP_MAX):
+                    continue
+                r, d, cy, cz, kyy, g = geo[b2], geo[b2 + 1], geo[b2 + 2], geo[b2 + 3], \
+                    geo[b2 + 4], max(geo[b2 + 5], 0.0)
+            kk, c, lv, ok = contact_point_terms(sgn, d, r, cy, cz, kyy, young, nu)
+            if not ok:
+                if k == 0:
+                    return 5
+                continue
+            K[npt] = kk
+            nzs[npt] = c
+            lev[npt] = lv
+            gap[npt] = g
+            px[npt] = -cy * sps
+            py[npt] = cy * cps
+            pz[npt] = cz
+            ny[npt] = -sgn * math.sin(d)
+            dl[npt] = d
+            rr[npt] = r
+            ky[npt] = kyy
+            sd[npt] = side
+            npt += 1
+    nf = np.zeros(4)
+    fzf = 0.0
+    mxf = 0.0
+    if mode == BALANCE:
+        fz_s = -prev[1] - prev[3] - load_z
+        mx_s = -(geo[8] * cps * prev[1] - geo[9] * prev[0]) \
+            - (geo[13] * cps * prev[3] - geo[14] * prev[2]) - load_mx
+    else:
+        fz_s, mx_s = load_z, load_mx
+    res = np.zeros((4, 12))
+    tol = 1e-9 * (abs(load_z) + abs(load_mx) + 1.0)
+    for it in range(60):
+        st, _dz, _dp = share_load(fz_s - fzf, mx_s - mxf, K, nzs, lev, gap, npt, nf)
+        if st != 0:
+            return -1
+        nfz = 0.0
+        nmx = 0.0
+        for i in range(npt):
+            rs = side_force(nf[i], math.cos(dl[i]) / rr[i], ky[i], px[i], py[i], pz[i], 0.0,
+                            ny[i], nzs[i], vy, z_rate, wx, wy, wz, speed, material)
+            for j in range(12):
+                res[i, j] = rs[j]
+            nfz += rs[11]
+            nmx += py[i] * rs[11] - pz[i] * rs[10]
+        if mode == BALANCE:
+            break
+        if abs(nfz - fzf) + abs(nmx - mxf) < tol:
+            break
+        a = 1.0 if it < 2 else 0.5
+        fzf += a * (nfz - fzf)
+        mxf += a * (nmx - mxf)
+    fx_t = 0.0
+    fy_t = 0.0
+    fz_t = 0.0
+    mx_t = 0.0
+    my_t = 0.0
+    mz_t = 0.0
+    for side in range(2):
+        base = I_LEFT if side == 0 else I_RIGHT
+        tail = I_TAIL + side * N_TAIL
+        ip = -1
+        i2 = -1
+        for i in range(npt):
+            if sd[i] == side:
+                if ip < 0 or nf[i] > nf[ip]:
+                    if ip >= 0:
+                        i2 = ip
+                    ip = i
+                else:
+                    i2 = i
+        ntot = 0.0
+        for i in range(npt):
+            if sd[i] != side:
+                continue
+            fvx, fvy, fvz, fr_y, fr_z = res[i, 7], res[i, 8], res[i, 9], res[i, 10], res[i, 11]
+            fx_t += fvx
+            fy_t += fvy
+            fz_t += fvz
+            mx_t += py[i] * fvz - pz[i] * fvy
+            my_t += pz[i] * fvx - px[i] * fvz
+            mz_t += px[i] * fvy - py[i] * fvx
+            out[base + 10] += fr_y
+            out[base + 11] += fr_z
+            out[tail] += fvy
+            out[tail + 1] += fvz
+            out[tail + 5] += py[i] * fr_z - pz[i] * fr_y
+            ntot += nf[i]
+        if ntot <= 0.0:
+            return -1       # a wheel unloaded: the 2x2 balance gives its signed normal force
+        out[base] = nf[ip]
+        out[base + 8] = dl[ip]
+        out[base + 9] = rr[ip]
+        out[base + 12] = py[ip]
+        out[base + 13] = pz[ip]
+        store_contact(out, base, res[ip, 0], res[ip, 1], res[ip, 2], res[ip, 3], res[ip, 4],
+                      res[ip, 5], res[ip, 6])
+        out[tail + 4] = ntot
+        if i2 >= 0:
+            out[tail + 2] = nf[i2]
+            out[tail + 3] = dl[i2]
+    out[0] = fx_t
+    out[1] = fy_t
+    out[2] = fz_t
+    out[3] = mx_t
+    out[4] = my_t
+    out[5] = mz_t
+    for k in range(N_OUT):
+        if not math.isfinite(out[k]):
+            return 7
+    return 0
+
+
+@njit(cache=True)
+def solve_2x2(a11, a12, a21, a22, r1, r2):
+    """``(x1, x2, ok)`` of a 2x2 system; ``ok`` False where |det| is below
+    :data:`SINGULAR_RTOL` times the product of the column norms (a relative criterion)."""
+    det = a11 * a22 - a12 * a21
+    scale = math.sqrt(a11 * a11 + a21 * a21) * math.sqrt(a12 * a12 + a22 * a22)
+    if not (abs(det) > SINGULAR_RTOL * scale):
+        return 0.0, 0.0, False
+    return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det, True
+
+
+@njit(cache=True)
+def wheelset_kernel(kind, table, params, material, y_rel, ga, vy_rel, vga, vy, yaw, yaw_rate,
+                    spin_rate, speed, fext_z, mext_x, prev_fric, geo, out):
+    """Forces on one wheelset with the normal forces of eq. 9 (the source study's method);
+    see :func:`contact_kernel` (``mode`` = :data:`BALANCE`)."""
+    return contact_kernel(BALANCE, kind, table, params, material, y_rel, ga, vy_rel, vga, vy,
+                          yaw, yaw_rate, spin_rate, speed, fext_z, mext_x, prev_fric, geo, out)
+
+
+@njit(cache=True)
+def contact_kernel(mode, kind, table, params, material, y_rel, ga, vy_rel, vga, vy, yaw,
+                   yaw_rate, spin_rate, speed, load_z, load_mx, prev, geo, out):
+    """Forces on one wheelset; fills ``out`` (layout :data:`OUT_KEYS`), returns a status.
+
+    ``y_rel, ga``: lateral position relative to the track centre line and gauge irregularity;
+    ``vy_rel, vga``: their time derivatives; ``vy``: absolute lateral velocity; ``yaw``,
+    ``yaw_rate``; ``spin_rate`` (positive rolling forward); ``speed`` V; ``geo``: work array of
+    length N_GEOMETRY. The normal forces, by ``mode``:
+
+    :data:`BALANCE` (eq. 9, MODEL.md §12)
+        ``load_z, load_mx`` are the vertical force and roll moment of everything else on the
+        wheelset (gravity included) and ``prev = (Y_L, Z_L, Y_R, Z_R)`` the lateral friction
+        force vectors of the previous step, which enter the balance (no iteration). A normal
+        force <= 0 gives status 12 / 13 (eq. 9 inadmissible); it is applied as it is (no creep
+        force where it is <= 0).
+    :data:`MULTIPLIER`
+        ``load_z, load_mx`` are the vertical force and roll moment (about the centre of mass,
+        track frame) that the contacts carry — the reactions of the z/roll geometry constraint,
+        which contain the inertia of the prescribed motion and every force on the wheelset.
+        The normal forces and the creep forces are solved together: the creep force of each
+        side is written as ``N_s phi_s`` with ``phi_s`` its force per unit normal force, the
+        2x2 balance ``sum (N_s (n_s + phi_s))_z = load_z``, ``sum (u_s x N_s (n_s + phi_s))_x =
+        load_mx`` is solved for N, the creep forces recomputed at the new N, until N changes by
+        less than 1e-9 of the load (``prev`` holds ``phi`` of the last step as the start). No
+        lag, so a saturated flange contact (mu tan(delta) > 1) stays stable. A normal force
+        <= 0 gives status 3 / 4 (no creep force there; the output keeps the signed value, which
+        the pre-step judges as lift-off on a 30 ms mean)."""
+    st = geometry_kernel(kind, table, params, y_rel, ga, geo)
+    if st != 0:
+        return st
+    roll, z = geo[0], geo[1]
+    roll_rate = geo[2] * vy_rel + geo[4] * vga
+    z_rate = geo[3] * vy_rel + geo[5] * vga
+    for k in range(N_OUT):
+        out[k] = 0.0
+    out[6] = roll
+    out[7] = z
+    out[8] = roll_rate
+    out[9] = z_rate
+    cps, sps = math.cos(yaw), math.sin(yaw)
+    # contact points (yaw applied to the zero-yaw geometry) and normals
+    ulx, uly, ulz = -geo[8] * sps, geo[8] * cps, geo[9]
+    urx, ury, urz = -geo[13] * sps, geo[13] * cps, geo[14]
+    dl, dr = geo[7], geo[12]
+    nly, nlz = -math.sin(dl), math.cos(dl)
+    nry, nrz = math.sin(dr), math.cos(dr)
+    wx, wy, wz = angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate)
+    kyl, kyr = geo[10], geo[15]
+    if not (kyl > 0.0 and kyr > 0.0):
+        return 5
+    if not (math.isfinite(load_z) and math.isfinite(load_mx)):
+        return 7
+    if (geo[I_SECOND + 6] > 0.5 and geo[I_SECOND + 5] < SHARE_GAP_MAX) or \
+            (geo[I_SECOND + 13] > 0.5 and geo[I_SECOND + 12] < SHARE_GAP_MAX):
+        st2 = two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, speed,
+                               load_z, load_mx, prev, out)
+        if st2 >= 0:
+            return st2
+        for k in range(10, N_OUT):      # the sharing failed: fall back to one point per wheel
+            out[k] = 0.0
+    # roll levers of the normals, (u x n)_x = u_y n_z - u_z n_y
+    ml = uly * nlz - ulz * nly
+    mr = ury * nrz - urz * nry
+    status = 0
+    f_l = 0.0
+    f_r = 0.0
+    if mode == BALANCE:
+        r1 = -prev[1] - prev[3] - load_z
+        r2 = -(uly * prev[1] - ulz * prev[0]) - (ury * prev[3] - urz * prev[2]) - load_mx
+        f_l, f_r, ok = solve_2x2(nlz, nrz, ml, mr, r1, r2)
+        if not ok:
+            return 6
+        if f_l <= 0.0:
+            status = 12
+        elif f_r <= 0.0:
+            status = 13
+        res_l = side_force(f_l, longitudinal_curvature(kind, params, dl, geo[6], 0), kyl, ulx, uly, ulz, 0.0, nly, nlz, vy,
+                           z_rate, wx, wy, wz, speed, material)
+        res_r = side_force(f_r, longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury, urz, 0.0, nry, nrz, vy,
+                           z_rate, wx, wy, wz, speed, material)
+    else:
+        # friction per unit normal force (track Y, Z) of each side, started from the last step
+        ply, plz, pry, prz = prev[0], prev[1], prev[2], prev[3]
+        tol = 1e-9 * (abs(load_z) + abs(load_mx) + 1.0)
+        res_l = side_force(0.0, 1.0, 1.0, ulx, uly, ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz,
+                           speed, material)
+        res_r = res_l
+        for it in range(30):
+            a11 = nlz + plz
+            a12 = nrz + prz
+            a21 = uly * a11 - ulz * (nly + ply)
+            a22 = ury * a12 - urz * (nry + pry)
+            n_l, n_r, ok = solve_2x2(a11, a12, a21, a22, load_z, load_mx)
+            if not ok:
+                return 6
+            res_l = side_force(n_l, longitudinal_curvature(kind, params, dl, geo[6], 0), kyl, ulx, uly, ulz, 0.0, nly, nlz, vy,
+                               z_rate, wx, wy, wz, speed, material)
+            res_r = side_force(n_r, longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury, urz, 0.0, nry, nrz, vy,
+                               z_rate, wx, wy, wz, speed, material)
+            done = abs(n_l - f_l) + abs(n_r - f_r) < tol
+            f_l, f_r = n_l, n_r
+            if done:
+                break
+            if it == 29 and abs(n_l - f_l) + abs(n_r - f_r) > 1e-6 * (abs(load_z) + 1.0):
+                return 14
+            if f_l > 0.0:
+                ply, plz = res_l[10] / f_l, res_l[11] / f_l
+            if f_r > 0.0:
+                pry, prz = res_r[10] / f_r, res_r[11] / f_r
+        if f_l <= 0.0:
+            status = 3
+        elif f_r <= 0.0:
+            status = 4
+    fx_t = 0.0
+    fy_t = 0.0
+    fz_t = 0.0
+    mx_t = 0.0
+    my_t = 0.0
+    mz_t = 0.0
+    for side in range(2):
+        if side == 0:
+            ux, uy, uz, nf, base, tail, res, delta = ulx, uly, ulz, f_l, I_LEFT, I_TAIL, res_l, dl
+            r = geo[6]
+        else:
+            ux, uy, uz, nf, base, tail, res, delta = urx, ury, urz, f_r, I_RIGHT, I_TAIL + N_TAIL, \
+                res_r, dr
+            r = geo[11]
+        (fx, fy, xi_x, xi_y, phi, a, b, fvx, fvy, fvz, fr_y, fr_z) = res
+        out[base + 8] = delta
+        out[base + 9] = r
+        out[base + 12] = uy
+        out[base + 13] = uz
+        # the normal force the constraint applies, negative for the instants where it pulls the
+        # wheel onto its rail (an impact's rendering by the integrator; no creep force there):
+        # so that the outputs' impulses are those that act on the wheelset
+        out[base] = nf
+        out[tail + 4] = nf
+        if nf <= 0.0:
+            ny_s = -math.sin(delta) if side == 0 else math.sin(delta)
+            nz_s = math.cos(delta)
+            fy_t += nf * ny_s
+            fz_t += nf * nz_s
+            mx_t += uy * nf * nz_s - uz * nf * ny_s
+            my_t += -ux * nf * nz_s
+            mz_t += ux * nf * ny_s
+            out[tail] = nf * ny_s
+            out[tail + 1] = nf * nz_s
+        else:
+            fx_t += fvx
+            fy_t += fvy
+            fz_t += fvz
+            mx_t += uy * fvz - uz * fvy
+            my_t += uz * fvx - ux * fvz
+            mz_t += ux * fvy - uy * fvx
+            store_contact(out, base, fx, fy, xi_x, xi_y, phi, a, b)
+            out[base + 10] = fr_y                    # friction force, track Y
+            out[base + 11] = fr_z                    # friction force, track Z
+            out[tail] = fvy                          # all contact forces on the wheel, track Y
+            out[tail + 1] = fvz                      # ... and Z
+            out[tail + 5] = uy * fr_z - uz * fr_y
+    out[0] = fx_t
+    out[1] = fy_t
+    out[2] = fz_t
+    out[3] = mx_t
+    out[4] = my_t
+    out[5] = mz_t
+    for k in range(N_OUT):
+        if not math.isfinite(out[k]):
+            return 7
+    return status
+
+
+@njit(cache=True)
+def many_wheelsets(kind, table, params, material, states, prev_fric, out, status):
+    """Vectorised over wheelsets: ``states[k] = (y_rel, ga, vy_rel, vga, vy, yaw, yaw_rate,
+    spin_rate, speed, fext_z, mext_x)``; one call for all contacts of a vehicle or train."""
+    geo = np.empty(N_GEOMETRY)
+    for k in range(states.shape[0]):
+        s = states[k]
+        status[k] = wheelset_kernel(kind, table, params, material, s[0], s[1], s[2], s[3], s[4],
+                                    s[5], s[6], s[7], s[8], s[9], s[10], prev_fric[k], geo, out[k])

@@ -1,0 +1,427 @@
+"""The reference contact model ("online elastic"), the stand-in for a commercial code.
+
+At every evaluation the contact points are searched **online** on the real profiles for the
+wheelset's current lateral position, height and roll (yaw is neglected in the geometry, as in the
+offline search): on each side the vertical gap between the rolled wheel profile and the rail is
+sampled every 0.1 mm, and every local gap minimum with penetration is a contact — so a wheel can
+touch at its tread and its flange at once. Each contact is elastic:
+
+* normal force Hertzian in the penetration along the normal, with Hunt-Crossley damping,
+  ``N = K_H d^(3/2) (1 + 3/2 alpha d_dot)``, ``K_H`` from the local curvatures
+  (:func:`exurail.mechanics.hertz.stiffness_kernel`); ``d = -gap cos(delta)``;
+* creepages from the rigid-body kinematics at the contact point, the Hertz ellipse from ``N``,
+  Kalker's coefficients and Polach's forces, exactly as for the constraint methods.
+
+``z`` and roll are free coordinates: the normal forces follow from the penetrations, not from
+the vertical and roll balance, so the model shows what the constraint methods cannot (force
+peaks at contact jumps, two-point contact, unloading). The per-evaluation work is a compiled
+kernel (:func:`reference_kernel`), like the constraint methods' contact element.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .contact_forces import (I_TAIL, N_OUT, N_TAIL, OUT_KEYS, angular_velocity, creep_force,
+                             store_contact)
+from ..errors import InputError
+from ..mechanics.hertz import stiffness_kernel
+from ..geometry.placement import RAIL_GRID_STEP, WheelsetTrack
+
+#: Wheel sampling of the online search [m].
+ONLINE_STEP = 1e-4
+#: Hunt-Crossley damping coefficient [s/m] (light damping: about 1 % of critical for the
+#: vertical wheelset mode on Hertzian springs).
+HUNT_CROSSLEY_ALPHA = 0.5
+#: Minimum lateral separation of two contact points on one wheel [m].
+SEPARATION = 1.5e-3
+#: Penetration beyond which the wheel is taken as falling through the rail [m].
+MAX_PENETRATION = 1.0e-3
+#: Extra per-side outputs of the reference model: second contact point.
+EXTRA_KEYS = ("N2_left", "delta2_left", "N2_right", "delta2_right", "d_left", "d_right",
+              "n_contacts_left", "n_contacts_right")
+
+
+class ReferenceModel:
+    """Sampled profiles of both sides for the online search (side frames of
+    :mod:`exurail.geometry.placement`)."""
+
+    name = "reference"
+
+    def __init__(self, track: WheelsetTrack, alpha: float = HUNT_CROSSLEY_ALPHA):
+        if not (math.isfinite(alpha) and alpha >= 0):
+            raise InputError(f"reference: damping alpha = {alpha!r} s/m must be >= 0")
+        self.track = track
+        self.alpha = float(alpha)
+        wheel, rail = [], []
+        for side in (track.left, track.right):
+            w = side.wheel
+            n = int(math.floor((w.y_max - w.y_min) / ONLINE_STEP)) + 1
+            s = w.y_min + ONLINE_STEP * np.arange(n)
+            wheel.append(np.stack([s, w.height(s), w.height(s, 1), w.height(s, 2)]))
+            q = side.q_grid0 + RAIL_GRID_STEP * np.arange(side.z_grid.size)
+            rail.append(np.stack([side.z_grid, side.rail_z(q, 1), side.rail_z(q, 2)]))
+        nw = max(a.shape[1] for a in wheel)
+        nr = max(a.shape[1] for a in rail)
+        self.wheel = np.full((2, 4, nw), np.nan)
+        self.rail = np.full((2, 3, nr), np.nan)
+        self.nwheel = np.array([a.shape[1] for a in wheel], dtype=np.int64)
+        self.nrail = np.array([a.shape[1] for a in rail], dtype=np.int64)
+        for k in range(2):
+            self.wheel[k, :, :self.nwheel[k]] = wheel[k]
+            self.rail[k, :, :self.nrail[k]] = rail[k]
+        sides = (track.left, track.right)
+        self.side_params = np.array([[s.b, s.r0, s.q_grid0, RAIL_GRID_STEP] for s in sides])
+
+    def describe(self) -> dict:
+        return {"method": "reference", "online_step_m": ONLINE_STEP,
+                "hunt_crossley_alpha_s_per_m": self.alpha}
+
+    def geometry(self, y, ga=0.0) -> dict:
+        """The contract of the contact methods (:mod:`exurail.methods`): the contact geometry
+        at ``(y', ga)`` in the rigid limit, which is where the online search of the elastic
+        model sits at vanishing penetration (the main contact of each side; the simulation
+        itself searches online at the current z and roll, with every penetrating point)."""
+        from ..geometry.contact_search import contact_search
+        from .constrained import GEOMETRY_KEYS
+        y, ga = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(ga, dtype=float))
+        h = 1e-6
+        c = contact_search(self.track, y, ga)
+        cy_p, cy_m = contact_search(self.track, y + h, ga), contact_search(self.track, y - h, ga)
+        cg_p, cg_m = contact_search(self.track, y, ga + h), contact_search(self.track, y, ga - h)
+        out = {"roll_rad": c["roll_rad"], "z_m": c["z_m"],
+               "droll_dy": (cy_p["roll_rad"] - cy_m["roll_rad"]) / (2 * h),
+               "dz_dy": (cy_p["z_m"] - cy_m["z_m"]) / (2 * h),
+               "droll_dga": (cg_p["roll_rad"] - cg_m["roll_rad"]) / (2 * h),
+               "dz_dga": (cg_p["z_m"] - cg_m["z_m"]) / (2 * h)}
+        for side in ("left", "right"):
+            out[f"r_{side}_m"] = c[f"r_{side}_m"]
+            out[f"delta_{side}_rad"] = c[f"delta_{side}_rad"]
+            out[f"cy_{side}_m"] = c[f"cy_{side}_m"]
+            out[f"cz_{side}_m"] = c[f"cz_{side}_m"]
+            out[f"curv_y_{side}_1pm"] = c[f"curv_wheel_{side}_1pm"] + c[f"curv_rail_{side}_1pm"]
+        zero = np.zeros(y.shape)
+        out = {k: out.get(k, zero) for k in GEOMETRY_KEYS}   # no second-point block here
+        out["dr_m"] = out["r_left_m"] - out["r_right_m"]
+        return out
+
+    def kernel_args(self):
+        return (self.wheel, self.nwheel, self.rail, self.nrail, self.side_params, self.alpha)
+
+
+@njit(cache=True)
+def _rail_at(rail, k, nr, q0, dq, q):
+    """Rail height, slope and second derivative at side-frame q (linear on the grid)."""
+    t = (q - q0) / dq
+    if t < 0.0 or t >= nr - 1:
+        return -1e30, 0.0, 0.0, False
+    i = int(t)
+    f = t - i
+    return (rail[k, 0, i] + f * (rail[k, 0, i + 1] - rail[k, 0, i]),
+            rail[k, 1, i] + f * (rail[k, 1, i + 1] - rail[k, 1, i]),
+            rail[k, 2, i] + f * (rail[k, 2, i + 1] - rail[k, 2, i]), True)
+
+
+@njit(cache=True)
+def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
+    """Up to two contacts of side k (offset o = +-y - ga/2, axle height z, side roll phi).
+
+    ``res[j] = (found, penetration_vertical, S, q, slope, curv_wheel, curv_rail, r, eta, zeta,
+    curv_interpenetration)``
+    for the deepest (j = 0) and the second (j = 1) gap minimum with penetration; the second's
+    penetration is its prominence (counted from the barrier between the two where that
+    penetrates: continuous where a second point emerges inside a penetrated patch).
+    Returns the number of contacts (0, 1, 2), or -1 if the wheel is off the rail."""
+    b, r0, q0, dq = sp[k, 0], sp[k, 1], sp[k, 2], sp[k, 3]
+    nw = nwheel[k]
+    nr = nrail[k]
+    c, s = math.cos(phi), math.sin(phi)
+    best_i = -1
+    best_g = 1e30
+    # first pass: global minimum of the gap
+    gprev2 = 1e30
+    gprev = 1e30
+    cand_i = np.empty(64, dtype=np.int64)
+    cand_g = np.empty(64)
+    g_all = np.empty(nw)
+    ncand = 0
+    any_on = False
+    for i in range(nw):
+        eta = b + wheel[k, 0, i]
+        zeta = -(r0 + wheel[k, 1, i])
+        q = o + eta * c - zeta * s
+        zr, _s1, _s2, ok = _rail_at(rail, k, nr, q0, dq, q)
+        if ok:
+            any_on = True
+            g = z + eta * s + zeta * c - zr
+        else:
+            g = 1e30
+        g_all[i] = g
+        # local minimum at i-1
+        if i >= 2 and gprev < gprev2 and gprev <= g and gprev < 0.0 and ncand < 64:
+            cand_i[ncand] = i - 1
+            cand_g[ncand] = gprev
+            ncand += 1
+        if g < best_g:
+            best_g = g
+            best_i = i
+        gprev2 = gprev
+        gprev = g
+    for j in range(2):
+        res[j, 0] = 0.0
+    if not any_on:
+        return -1
+    if best_g >= 0.0:
+        return 0
+    # the deepest minimum is the main contact; the second is the other local minimum of the
+    # largest prominence: its penetration counted from the barrier (the highest gap between it
+    # and the main contact) where that barrier penetrates too, so that a second point that
+    # emerges inside one penetrated patch starts with zero force instead of jumping in
+    picks = np.full(2, -1, dtype=np.int64)
+    picks[0] = best_i
+    second = 0.0
+    barrier2 = 0.0
+    for m in range(ncand):
+        im = cand_i[m]
+        if (abs(wheel[k, 0, im] - wheel[k, 0, best_i]) <= SEPARATION
+                or -cand_g[m] <= second):
+            continue
+        lo_i, hi_i = (im, best_i) if im < best_i else (best_i, im)
+        gmax = -1e30
+        for ii in range(lo_i, hi_i + 1):
+            if g_all[ii] > gmax:
+                gmax = g_all[ii]
+        bar = -gmax if gmax < 0.0 else 0.0          # penetration of the barrier (>= 0)
+        prom = -cand_g[m] - bar
+        if prom > second:
+            second = prom
+            barrier2 = bar
+            picks[1] = im
+    n = 0
+    for j in range(2):
+        i = picks[j]
+        if i < 0:
+            continue
+        # parabolic refinement on (i-1, i, i+1)
+        sw = wheel[k, 0, i]
+        f0, f1, f2 = wheel[k, 1, i], wheel[k, 2, i], wheel[k, 3, i]
+        if 0 < i < nw - 1:
+            gs = np.empty(3)
+            for m in range(3):
+                eta = b + wheel[k, 0, i - 1 + m]
+                zeta = -(r0 + wheel[k, 1, i - 1 + m])
+                q = o + eta * c - zeta * s
+                zr, _a, _b, ok = _rail_at(rail, k, nr, q0, dq, q)
+                gs[m] = z + eta * s + zeta * c - zr if ok else 1e30
+            den = gs[0] - 2.0 * gs[1] + gs[2]
+            if den > 0.0 and gs[0] < 1e29 and gs[2] < 1e29:
+                t = 0.5 * (gs[0] - gs[2]) / den
+                if t > 1.0:
+                    t = 1.0
+                if t < -1.0:
+                    t = -1.0
+                h = wheel[k, 0, 1] - wheel[k, 0, 0]
+                sw = sw + t * h
+                f0 = f0 + t * h * f1
+                f1 = f1 + t * h * f2
+        eta = b + sw
+        zeta = -(r0 + f0)
+        q = o + eta * c - zeta * s
+        zr, r1, r2, ok = _rail_at(rail, k, nr, q0, dq, q)
+        if not ok:
+            continue
+        g = z + eta * s + zeta * c - zr
+        if j == 1:
+            g = g + barrier2
+        if g >= 0.0:
+            continue
+        res[n, 0] = 1.0
+        res[n, 1] = -g
+        res[n, 2] = sw
+        res[n, 3] = q
+        res[n, 4] = r1
+        res[n, 5] = -f2 / (1.0 + f1 * f1) ** 1.5
+        res[n, 6] = -r2 / (1.0 + r1 * r1) ** 1.5
+        res[n, 7] = r0 + f0
+        res[n, 8] = eta
+        res[n, 9] = zeta
+        # curvature sum of the interpenetration: the width of the penetrated patch around the
+        # minimum (zero crossings of the sampled gap at the contact's own level, interpolated)
+        # fitted by a parabola in the contact plane, ky_i = 8 d_n / w^2. It equals the local
+        # curvature sum of a Hertzian contact and stays finite in a conformal one (the S1002
+        # throat arc R13 on the 60E1 gauge corner R13, where the local sum is zero).
+        level = -barrier2 if j == 1 else 0.0
+        depth = -g
+        il = i
+        while il > 0 and g_all[il - 1] < level:
+            il -= 1
+        ir = i
+        while ir < nw - 1 and g_all[ir + 1] < level:
+            ir += 1
+        hs = wheel[k, 0, 1] - wheel[k, 0, 0]
+        s_l = wheel[k, 0, il]
+        if il > 0 and g_all[il] < level:
+            s_l -= hs * (level - g_all[il]) / (g_all[il - 1] - g_all[il])
+        s_r = wheel[k, 0, ir]
+        if ir < nw - 1 and g_all[ir] < level:
+            s_r += hs * (level - g_all[ir]) / (g_all[ir + 1] - g_all[ir])
+        width = (s_r - s_l) * math.sqrt(1.0 + f1 * f1)
+        cosd = 1.0 / math.sqrt(1.0 + r1 * r1)
+        res[n, 10] = 8.0 * depth * cosd / (width * width) if width > 0.0 else 0.0
+        n += 1
+    return n
+
+
+@njit(cache=True)
+def reference_kernel(wheel, nwheel, rail, nrail, sp, alpha, material, y_rel, ga, z, roll,
+                     vy, vz, roll_rate, yaw, yaw_rate, spin_rate, speed, out, extra):
+    """Elastic two-point contact forces on one wheelset; fills ``out`` (layout of
+    :data:`exurail.methods.contact_forces.OUT_KEYS`; per side the deepest contact, with the normal and
+    friction forces summed over the side's contacts) and ``extra`` (:data:`EXTRA_KEYS`).
+    Returns 0, 5 (non-Hertzian contact: a curvature sum <= 0 or an ellipse beyond the Hertz
+    table, never clamped; the forces are those of the other contacts, so that a Newton iterate
+    stays defined, and the converged state stops the run), 7 (a non-finite value), 8 (a wheel
+    off the rail) or 9 (penetration beyond MAX_PENETRATION): the status codes of
+    :data:`exurail.methods.contact_forces.STATUS`."""
+    found = np.zeros((2, 2, 11))
+    ncont = np.zeros(2, dtype=np.int64)
+    if reference_search(wheel, nwheel, rail, nrail, sp, y_rel, ga, z, roll, found, ncont) != 0:
+        return 8
+    return reference_forces(found, ncont, alpha, material, z, roll, vy, vz, roll_rate, yaw,
+                            yaw_rate, spin_rate, speed, out, extra)
+
+
+@njit(cache=True)
+def reference_search(wheel, nwheel, rail, nrail, sp, y_rel, ga, z, roll, found, ncont):
+    """The online search of both sides (positions only): ``found[side]`` as ``res`` of
+    :func:`side_contacts`, ``ncont[side]`` the number of contacts. Returns 0 or 8 (a wheel off
+    the rail)."""
+    for side in range(2):
+        sgn = 1.0 if side == 0 else -1.0
+        o = sgn * y_rel - 0.5 * ga
+        n = side_contacts(wheel, nwheel, rail, nrail, sp, side, o, z, sgn * roll, found[side])
+        if n < 0:
+            return 8
+        ncont[side] = n
+    return 0
+
+
+@njit(cache=True)
+def reference_forces(found, ncont, alpha, material, z, roll, vy, vz, roll_rate, yaw, yaw_rate,
+                     spin_rate, speed, out, extra):
+    """Forces of the contacts found by :func:`reference_search` at the given velocities (the
+    part of :func:`reference_kernel` after the search; the Jacobian's velocity columns reuse
+    one search). Same outputs and statuses."""
+    young, nu = material[0], material[1]
+    for i in range(out.size):
+        out[i] = 0.0
+    for i in range(extra.size):
+        extra[i] = 0.0
+    out[6] = roll
+    out[7] = z
+    out[8] = roll_rate
+    out[9] = vz
+    cps, sps = math.cos(yaw), math.sin(yaw)
+    wx, wy, wz = angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate)
+    status = 0
+    nonhertz = False
+    for side in range(2):
+        sgn = 1.0 if side == 0 else -1.0
+        res = found[side]
+        n = ncont[side]
+        base = 10 + side * 14
+        extra[6 + side] = n
+        ntot = 0.0
+        n_main = 0.0
+        fy_track = 0.0
+        fz_track = 0.0
+        tail = I_TAIL + side * N_TAIL
+        for j in range(n):
+            pen_v = res[j, 1]
+            if pen_v > MAX_PENETRATION:
+                status = 9
+            slope = res[j, 4]
+            delta = math.atan(slope)          # side frame: positive towards the centre
+            cd, sd = math.cos(delta), math.sin(delta)
+            d = pen_v * cd
+            eta, zeta = res[j, 8], res[j, 9]
+            c_s, s_s = math.cos(sgn * roll), math.sin(sgn * roll)
+            lat = eta * c_s - zeta * s_s      # side frame, relative to the wheelset centre
+            ver = eta * s_s + zeta * c_s
+            # track frame: contact point (yaw applied) and normal (from rail into wheel)
+            px, py, pz = -sgn * lat * sps, sgn * lat * cps, ver
+            nx, ny, nz = 0.0, -sgn * sd, cd
+            r = res[j, 7]
+            # lateral curvature sum: the local one, or that of the interpenetration where it is
+            # larger (conformal contact); never clamped
+            ky = max(res[j, 5] + res[j, 6], res[j, 10])
+            cx = cd / r
+            if not (ky > 0.0 and cx > 0.0):
+                nonhertz = True               # non-Hertzian: as the constraint kernel
+                continue
+            kh, _mx, _my, hertz_ok = stiffness_kernel(cx, ky, young, nu)
+            if not hertz_ok:
+                nonhertz = True               # ellipse beyond the Hertz table: non-Hertzian
+                continue
+            # approach rate: the rate of the penetration of this (yaw-free) geometry, from the
+            # lateral, vertical and roll motion only; the spin's components of a yawed wheel
+            # (-spin sin(yaw) about X) roll the profile along itself and are no approach
+            vpy = vy - roll_rate * pz
+            vpz = vz + roll_rate * py
+            d_dot = -(vpy * ny + vpz * nz)
+            nf = kh * d ** 1.5 * (1.0 + 1.5 * alpha * d_dot)
+            if nf <= 0.0:
+                continue
+            (fx, fy, xi_x, xi_y, phi, a, b, fvx, fvy, fvz, fr_y,
+             fr_z) = creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed,
+                                 material)
+            out[0] += fvx
+            out[1] += fvy
+            out[2] += fvz
+            out[3] += py * fvz - pz * fvy
+            out[4] += pz * fvx - px * fvz
+            out[5] += px * fvy - py * fvx
+            ntot += nf
+            fy_track += fr_y
+            fz_track += fr_z
+            out[tail] += fvy
+            out[tail + 1] += fvz
+            out[tail + 5] += py * fr_z - pz * fr_y
+            if j == 0:
+                n_main = nf
+                store_contact(out, base, fx, fy, xi_x, xi_y, phi, a, b)
+                out[base + 8] = delta
+                out[base + 9] = r
+                out[base + 12] = py
+                out[base + 13] = pz
+                extra[4 + side] = d
+            else:
+                extra[2 * side] = nf
+                extra[2 * side + 1] = delta
+                out[tail + 2] = nf
+                out[tail + 3] = delta
+        # the side's deepest contact is its primary point (N_s), the others its second (N2_s)
+        out[base] = n_main
+        out[tail + 2] = ntot - n_main
+        out[tail + 4] = ntot
+        out[base + 10] = fy_track
+        out[base + 11] = fz_track
+    for i in range(out.size):
+        if not math.isfinite(out[i]):
+            return 7
+    for i in range(extra.size):
+        if not math.isfinite(extra[i]):
+            return 7
+    return 5 if nonhertz else status
+
+
+def check_layout():  # pragma: no cover - guards the hard-coded offsets above
+    if not (OUT_KEYS[10] == "N_left" and OUT_KEYS[24] == "N_right" and N_OUT == 50
+            and OUT_KEYS[I_TAIL] == "force_Y_left"):
+        raise RuntimeError("exurail.methods.reference: output layout changed in contact_forces")
+
+
+check_layout()

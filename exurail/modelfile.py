@@ -1,0 +1,240 @@
+"""Model description files (TOML, SI units, unknown keys rejected) and ``--set`` overrides.
+
+Every key carries its unit in its name and belongs to one section; ``--set KEY=VALUE`` names a
+key without its section (keys are unique across sections). :data:`SCHEMA` lists them with their
+meaning and admissible range; :func:`load_model` refuses a file with an unknown key, a wrong type
+or an impossible value, naming the key, before anything runs.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from .errors import ModelFileError
+from .geometry.placement import parse_inclination
+from .track.irregularities import Irregularities
+
+AUTO = "auto"
+
+#: key -> (section, type, default, (min, max) or None, meaning)
+SCHEMA = {
+    # wheelset
+    "mass_kg": ("wheelset", float, 1813.0, (1.0, 1e5), "wheelset mass"),
+    "inertia_roll_kgm2": ("wheelset", float, 1120.0, (0.1, 1e5), "roll inertia (about X)"),
+    "inertia_yaw_kgm2": ("wheelset", float, 1120.0, (0.1, 1e5), "yaw inertia (about Z)"),
+    "inertia_spin_kgm2": ("wheelset", float, 112.0, (0.1, 1e5), "spin inertia (about the axle)"),
+    "axle_load_N": ("wheelset", float, 0.0, (0.0, 1e7), "extra static vertical load on the axle"),
+    "gravity_mps2": ("wheelset", float, 9.81, (0.1, 100.0), "gravitational acceleration"),
+    # track and profiles
+    "rail": ("track", str, "uic60", None, "rail profile: uic60 or a file"),
+    "inclination": ("track", str, "1/40", None, "rail inclination (ratio), 0 if the file is inclined"),
+    "gauge_m": ("track", float, 1.435, (1.0, 1.8), "track gauge"),
+    "gauge_depth_m": ("track", float, 0.014, (0.0, 0.03), "gauge measuring depth"),
+    "flange_back_m": ("track", float, 1.360, (0.9, 1.8), "flange-back spacing"),
+    "r0_m": ("track", float, 0.46, (0.2, 0.8), "nominal rolling radius"),
+    "new": ("profiles", str, "s1002", None, "the 'new' wheel profile"),
+    "worn": ("profiles", str, "s1002-worn", None, "the 'worn' wheel profile"),
+    # contact
+    "friction": ("contact", float, 0.4, (0.01, 1.0), "friction coefficient (Polach mu0)"),
+    "young_Pa": ("contact", float, 2.1e11, (1e9, 1e12), "Young's modulus"),
+    "poisson": ("contact", float, 0.3, (0.0, 0.5), "Poisson's ratio"),
+    "polach": ("contact", str, "1999", None, "Polach model: 1999, dry or wet (2005 sets)"),
+    "conicity": ("contact", str, AUTO, None, "conicity method: lambda, or auto (EN 15302, 3 mm)"),
+    "contact_angle_rad": ("contact", str, AUTO, None, "conicity method: delta0, or auto (at 3 mm)"),
+    "conicity_contact_angles": ("contact", str, "rolled", None,
+                                "conicity method: rolled (delta0 +- roll, z and roll consistent "
+                                "with the normals) or constant (delta_L = delta_R = delta0, z and "
+                                "roll constant; the source study)"),
+    # scenario
+    "speed_mps": ("scenario", float, 5.0, (0.1, 150.0), "forward speed V"),
+    "distance_m": ("scenario", float, 150.0, (0.1, 1e5), "distance travelled"),
+    "y0_m": ("scenario", float, 0.0, (-0.01, 0.01), "initial lateral position"),
+    "yaw0_rad": ("scenario", float, 0.0, (-0.05, 0.05), "initial yaw angle"),
+    "irregularities": ("scenario", str, "default", None, "none, default, or a CSV (x_m,al_m,ga_m)"),
+    "irregularity_scale": ("scenario", float, 1.0, (0.0, 10.0),
+                           "factor on the irregularities' alignment and gauge"),
+    "irregularity_seed": ("scenario", int, 1, (0, 2**31 - 1),
+                          "seed of the default (generated) irregularities"),
+    "x0_m": ("scenario", str, AUTO, None,
+             "start position along the track (absolute x), or auto (the first x_m of the "
+             "irregularity data)"),
+    "step_s": ("scenario", float, 0.003, (1e-5, 0.01), "time step of generalized-alpha"),
+    "reference_step_s": ("scenario", float, 5e-4, (1e-5, 0.005),
+                         "time step for the reference model (elastic contact)"),
+    "reference_damping_spm": ("contact", float, 0.5, (0.0, 10.0),
+                              "Hunt-Crossley damping alpha of the reference model [s/m]"),
+    "output_step_s": ("scenario", float, 0.01, (1e-4, 1.0), "output interval"),
+    "normal_forces": ("contact", str, "multiplier", None,
+                      "constraint methods' normal forces: multiplier (the z/roll constraint "
+                      "reactions: inertia and every force included) or balance (eq. 9)"),
+}
+
+
+def default_model_path() -> Path:
+    """The packaged source-study model (``models/single_wheelset/model.toml``)."""
+    return Path(str(resources.files("exurail") / "data" / "models" / "single_wheelset" /
+                    "model.toml"))
+
+
+@dataclass
+class Model:
+    """A validated model: ``values`` maps every key of :data:`SCHEMA` to its value."""
+
+    values: dict
+    source: str = ""
+    name: str = "model"
+    notes: list = field(default_factory=list)
+
+    def __getitem__(self, key):
+        return self.values[key]
+
+    def optional_float(self, key):
+        v = self.values[key]
+        return None if v == AUTO else float(v)
+
+    def set(self, assignments) -> "Model":
+        """A copy with ``KEY=VALUE`` overrides (command line ``--set``)."""
+        vals = dict(self.values)
+        for a in assignments or []:
+            if "=" not in a:
+                raise ModelFileError(f"--set '{a}': expected KEY=VALUE (keys: {', '.join(SCHEMA)})")
+            k, v = (s.strip() for s in a.split("=", 1))
+            if k not in SCHEMA:
+                raise ModelFileError(f"--set: unknown key '{k}'; known keys: {', '.join(SCHEMA)}")
+            vals[k] = _convert(k, v, "--set")
+        m = Model(vals, self.source, self.name, list(self.notes))
+        m.check()
+        return m
+
+    def check(self):
+        v = self.values
+        where = self.source or "model"
+        if v["output_step_s"] < v["step_s"]:
+            raise ModelFileError(f"{where}: output_step_s = {v['output_step_s']} s is smaller than "
+                                 f"step_s = {v['step_s']} s")
+        if v["normal_forces"] not in ("multiplier", "balance"):
+            raise ModelFileError(f"{where}: normal_forces = '{v['normal_forces']}': expected "
+                                 "multiplier or balance")
+        if v["polach"] not in ("1999", "dry", "wet"):
+            raise ModelFileError(f"{where}: polach = '{v['polach']}': expected 1999, dry or wet")
+        if v["x0_m"] != AUTO and not (-1e6 <= float(v["x0_m"]) <= 1e6):
+            raise ModelFileError(f"{where}: x0_m = {v['x0_m']} is outside -1e6 ... 1e6 m")
+        for k in ("conicity", "contact_angle_rad"):
+            if v[k] != AUTO:
+                lo, hi = (0.0, 1.0) if k == "conicity" else (-0.5, 1.3)
+                if not (lo < float(v[k]) <= hi):
+                    raise ModelFileError(f"{where}: {k} = {v[k]} is outside {lo} ... {hi}")
+        from .geometry.readers import BUILTIN
+        for k, kind in (("rail", "rail"), ("new", "wheel"), ("worn", "wheel")):
+            spec = str(v[k]).strip()
+            b = BUILTIN.get(spec.lower())
+            if b is not None and b[0] != kind:
+                raise ModelFileError(f"{where}: {k} = '{spec}' is a {b[0]} profile; a {kind} "
+                                     f"profile was expected")
+            if b is None and not Path(spec).is_file():
+                names = ", ".join(n for n, (bk, _f) in BUILTIN.items() if bk == kind)
+                raise ModelFileError(f"{where}: {k} = '{spec}': no such {kind} profile (built-in: "
+                                     f"{names}; or the path of a profile file)")
+        if v["conicity_contact_angles"] not in ("constant", "rolled"):
+            raise ModelFileError(f"{where}: conicity_contact_angles = "
+                                 f"'{v['conicity_contact_angles']}': expected constant or rolled")
+        try:
+            parse_inclination(v["inclination"])
+        except Exception as exc:
+            raise ModelFileError(f"{where}: inclination = '{v['inclination']}': {exc}") from None
+        return self
+
+
+def _convert(key, raw, where):
+    section, typ, _default, rng, meaning = SCHEMA[key]
+    if typ is float:
+        try:
+            val = float(raw)
+        except (TypeError, ValueError):
+            raise ModelFileError(f"{where}: {key} = {raw!r} is not a number ({meaning}, SI units "
+                                 "as the key's suffix says)") from None
+        if isinstance(raw, bool) or not math.isfinite(val):
+            raise ModelFileError(f"{where}: {key} = {raw!r} must be a finite number")
+        lo, hi = rng
+        if not (lo <= val <= hi):
+            hint = ""
+            if key.endswith("_m") and lo <= val / 1000 <= hi:
+                hint = " (a value in millimetres? the key is in metres)"
+            elif key == "speed_mps" and lo <= val / 3.6 <= hi:
+                hint = " (km/h? the key is in m/s)"
+            raise ModelFileError(f"{where}: {key} = {val:g} is outside the admissible range "
+                                 f"{lo:g} ... {hi:g} ({meaning}){hint}")
+        return val
+    if typ is int:
+        try:
+            val = int(raw) if isinstance(raw, int) else int(str(raw).strip())
+        except (TypeError, ValueError):
+            raise ModelFileError(f"{where}: {key} = {raw!r} is not an integer "
+                                 f"({meaning})") from None
+        if isinstance(raw, bool) or not (rng[0] <= val <= rng[1]):
+            raise ModelFileError(f"{where}: {key} = {raw!r} must be an integer in {rng[0]} ... "
+                                 f"{rng[1]} ({meaning})")
+        return val
+    if key in ("conicity", "contact_angle_rad", "x0_m"):
+        if isinstance(raw, bool) or not isinstance(raw, (str, int, float)):
+            raise ModelFileError(f"{where}: {key} = {raw!r}: expected a number or 'auto'")
+        if str(raw).strip().lower() == AUTO:
+            return AUTO
+        try:
+            val = float(raw)
+        except (TypeError, ValueError):
+            raise ModelFileError(f"{where}: {key} = {raw!r}: expected a number or 'auto'") from None
+        if isinstance(raw, bool) or not math.isfinite(val):
+            raise ModelFileError(f"{where}: {key} = {raw!r}: expected a finite number or 'auto'")
+        return val
+    if not isinstance(raw, str):
+        raise ModelFileError(f"{where}: {key} = {raw!r} must be a string in quotes ({meaning})")
+    return str(raw)
+
+
+def load_model(path=None) -> Model:
+    """Read and validate a model file (default: the source study's single wheelset)."""
+    p = Path(path) if path is not None else default_model_path()
+    if not p.is_file():
+        raise ModelFileError(f"{p}: no such model file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelFileError(f"{p}: not a valid TOML file ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ModelFileError(f"{p}: not a text file in UTF-8 (byte {exc.start}: "
+                             f"{exc.object[exc.start:exc.start + 1]!r}); a TOML model file was "
+                             "expected") from None
+    except OSError as exc:
+        raise ModelFileError(f"{p}: cannot be read ({exc.strerror})") from None
+    vals = {k: spec[2] for k, spec in SCHEMA.items()}
+    sections = {spec[0] for spec in SCHEMA.values()} | {"model"}
+    name = p.parent.name
+    for sec, content in data.items():
+        if sec not in sections:
+            raise ModelFileError(f"{p}: unknown section [{sec}]; known: "
+                                 f"{', '.join(sorted(sections))}")
+        if not isinstance(content, dict):
+            raise ModelFileError(f"{p}: '{sec}' must be a section [{sec}]")
+        if sec == "model":
+            unknown = set(content) - {"name", "description"}
+            if unknown:
+                raise ModelFileError(f"{p}: unknown key(s) {sorted(unknown)} in [model]")
+            name = str(content.get("name", name))
+            continue
+        for k, raw in content.items():
+            if k not in SCHEMA or SCHEMA[k][0] != sec:
+                home = f" (it belongs in [{SCHEMA[k][0]}])" if k in SCHEMA else ""
+                raise ModelFileError(f"{p}: unknown key '{k}' in [{sec}]{home}; known keys of "
+                                     f"[{sec}]: {', '.join(x for x, s in SCHEMA.items() if s[0] == sec)}")
+            vals[k] = _convert(k, raw, f"{p}")
+    return Model(vals, str(p), name).check()
+
+
+def start_position(model: Model, irr: Irregularities) -> float:
+    """The wheelset's start x: ``x0_m``, or (auto) the first x of the irregularity data."""
+    return irr.x0 if model["x0_m"] == AUTO else float(model["x0_m"])

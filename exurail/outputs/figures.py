@@ -1,0 +1,158 @@
+"""Figures of the geometry, track and run results that physics and scenario modules hand over:
+track irregularities, exponential fits, creep curves, the three methods' contact geometry and
+the run comparison. matplotlib is imported only when a figure is drawn (:mod:`exurail.outputs.plots`)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..track.irregularities import Irregularities
+
+
+def plot_irregularities(irr: Irregularities, path, x_max=None):
+    from .plots import MM, plt, save
+    fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    x = irr.x
+    m = x <= (x_max if x_max is not None else x[-1]) + 1e-9
+    ax[0].plot(x[m], irr.al[m] * MM, color="C0",
+               label=f"RMS {np.sqrt(np.mean(irr.al[m] ** 2)) * MM:.2f} mm")
+    ax[0].legend(fontsize=8, loc="upper right")
+    ax[0].set_ylabel("alignment $al$ [mm]")
+    ax[1].plot(x[m], irr.ga[m] * MM, color="C1",
+               label=f"RMS {np.sqrt(np.mean(irr.ga[m] ** 2)) * MM:.2f} mm")
+    ax[1].legend(fontsize=8, loc="best")
+    ax[1].set_ylabel("gauge irregularity $ga$ [mm]")
+    ax[1].set_xlabel("distance along the track $x$ [m]")
+    ax[0].set_title(f"Track irregularities ({irr.source})", fontsize=9)
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    return save(fig, path)
+
+
+def plot_fit(fits: dict, path, u_range=(-0.015, 0.015)):
+    """Data against fit for several profiles (``{label: ExpFit}``): r and delta over the
+    method's whole range. Solid faint: contact search; dashed: the fit as the method uses it
+    (held beyond the fitted domain, whose ends are dotted); thin dash-dot: the unbounded
+    exponentials, to show what holding prevents."""
+    from .plots import MM, plt, save
+    fig, ax = plt.subplots(2, 1, figsize=(7.5, 8.0), sharex=True)
+    uu = np.linspace(u_range[0], u_range[1], 1501)
+    for k, (label, fit) in enumerate(fits.items()):
+        f = fit.left
+        c = f"C{k}"
+        ua = f.u_all if f.u_all is not None else f.u
+        ra = f.r_all if f.r_all is not None else f.r_data
+        da = f.delta_all if f.delta_all is not None else f.delta_data
+        ax[0].plot(ua * MM, ra * MM, color=c, lw=2.5, alpha=0.35,
+                   label=f"{label}: contact search")
+        ax[0].plot(uu * MM, f.r(uu) * MM, color=c, ls="--", label=f"{label}: fit (held beyond)")
+        ax[0].plot(uu * MM, f.r_unbounded(uu) * MM, color=c, ls="-.", lw=0.7,
+                   label=f"{label}: unbounded exponential")
+        ax[1].plot(ua * MM, da, color=c, lw=2.5, alpha=0.35, label=f"{label}: contact search")
+        ax[1].plot(uu * MM, f.delta(uu), color=c, ls="--", label=f"{label}: fit (held beyond)")
+        ax[1].plot(uu * MM, f.delta_unbounded(uu), color=c, ls="-.", lw=0.7,
+                   label=f"{label}: unbounded exponential")
+        for a in ax:
+            for x in f.domain:
+                a.axvline(x * MM, color=c, ls=":", lw=1)
+    ax[0].set_ylim(455, 495)
+    ax[1].set_ylim(-0.1, 1.6)
+    ax[1].axhline(math.pi / 2, color="k", lw=0.6)
+    ax[0].set_ylabel("rolling radius $r_L$ [mm]")
+    ax[1].set_ylabel(r"contact angle $\delta_L$ [rad] (line: $\pi/2$)")
+    ax[1].set_xlabel("$u = y' - ga/2$ [mm] (dotted: ends of the fitted domain)")
+    ax[0].set_title("Exponential fits of the left wheel's contact geometry")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="upper left")
+    return save(fig, path)
+
+
+def plot_creep_curves(contact: dict, speed, path, shear_modulus=None, poisson=0.3):
+    """Adhesion coefficient F/N over creepage for Polach 1999 and the 2005 dry and wet sets,
+    for the rig's contact ellipse and normal force."""
+    from .plots import plt, save
+    from ..mechanics.polach import POLACH_PRESETS, polach
+    nf, a, b = contact["normal_force_N"], contact["a_m"], contact["b_m"]
+    g = shear_modulus or 2.1e11 / (2 * (1 + poisson))
+    s = np.geomspace(1e-5, 0.2, 300)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    curves = [("Polach 1999, mu = 0.4", dict(friction=0.4))]
+    for name in ("dry", "wet"):
+        p = POLACH_PRESETS[name]
+        curves.append((f"Polach 2005 {name} (kA={p.ka}, kS={p.ks}, mu0={p.mu0})",
+                       dict(friction=p.mu0, ka=p.ka, ks=p.ks, friction_ratio=p.A,
+                            friction_decay=p.B, speed=speed)))
+    for label, kw in curves:
+        fx, _ = polach(s, 0.0, 0.0, nf, a, b, shear_modulus=g, poisson=poisson, **kw)
+        ax[0].plot(s * 100, -fx / nf, label=label)
+        _, fy = polach(0.0, s, 0.0, nf, a, b, shear_modulus=g, poisson=poisson, **kw)
+        ax[1].plot(s * 100, -fy / nf, label=label)
+    ax[0].set_xlabel("longitudinal creepage $\\xi_x$ [%]")
+    ax[0].set_ylabel("adhesion coefficient $-F_x / N$ [-]")
+    ax[1].set_xlabel("lateral creepage $\\xi_y$ [%]")
+    ax[1].set_ylabel("$-F_y / N$ [-]")
+    for x in ax:
+        x.set_xscale("log")
+        x.grid(True, which="both", alpha=0.3)
+        x.legend(fontsize=7)
+    fig.suptitle(f"Creep force over creepage: N = {nf / 1e3:.1f} kN, a = {a * 1e3:.2f} mm, "
+                 f"b = {b * 1e3:.2f} mm, V = {speed} m/s")
+    return save(fig, path)
+
+
+def plot_methods_geometry(track, path, y_max=0.009, methods=None):
+    """The three methods' rolling radius difference, contact angle and roll side by side
+    (``methods``: name -> built method, to reuse them)."""
+    from ..methods.registry import make_method
+    from .plots import MM, plt, save
+    y = np.linspace(-y_max, y_max, 721)
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    for k, name in enumerate(("lut", "expfit", "conicity")):
+        m = (methods or {}).get(name) or make_method(name, track)
+        g = m.geometry(y, 0.0)
+        ls = ("-", "--", ":")[k]
+        ax[0].plot(y * MM, g["dr_m"] * MM, ls=ls, label=name)
+        ax[1].plot(y * MM, g["delta_left_rad"], ls=ls, label=name)
+        ax[2].plot(y * MM, g["roll_rad"] * 1e3, ls=ls, label=name)
+    ax[0].set_ylabel(r"$\Delta r = r_L - r_R$ [mm]")
+    ax[1].set_ylabel(r"left contact angle $\delta_L$ [rad]")
+    ax[2].set_ylabel("wheelset roll [mrad]")
+    for x in ax:
+        x.set_xlabel("$y'$ [mm]")
+        x.grid(True, alpha=0.3)
+        x.legend(fontsize=8)
+    fig.suptitle(f"Contact geometry of the three methods: {track.wheel_left.name} on "
+                 f"{track.rail_left.name}")
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def plot_comparison(results, path, title):
+    """Lateral displacement, yaw, left lateral friction force and left normal force over
+    distance, the methods side by side."""
+    from .plots import plt, save
+    fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
+    spec = [("y_m", 1e3, "lateral displacement $y$ [mm]"), ("yaw_rad", 1e3, "yaw angle [mrad]"),
+            ("Fy_left_N", 1e-3, "left lateral friction force $F_{y,L}$ [kN]"),
+            ("N_left_N", 1e-3, "left wheel $N_L + N_{2,L}$ [kN]")]
+    styles = {"lut": ("C0", "-"), "expfit": ("C1", "--"), "conicity": ("C2", ":"),
+              "reference": ("k", "-")}
+    for r in results:
+        col, ls = styles.get(r.method, ("C3", "-"))
+        lab = r.method + ("" if r.status == "complete" else " (stopped early)")
+        for a, (k, s, _) in zip(ax, spec):
+            v = r.data[k] + (r.data["N2_left_N"] if k == "N_left_N" else 0.0)
+            a.plot(r.data["x_m"], v * s, color=col, ls=ls, lw=1.1, label=lab)
+    for a, (_, _, lab) in zip(ax, spec):
+        a.set_ylabel(lab)
+        a.grid(True, alpha=0.3)
+    if results and results[0].data["x_m"].size:
+        ax[0].plot(results[0].data["x_m"], results[0].data["al_m"] * 1e3, color="0.6", lw=0.8,
+                   label="alignment $al$")
+    ax[0].legend(fontsize=8, ncol=5)
+    ax[-1].set_xlabel("distance travelled $x$ [m]")
+    ax[0].set_title(title)
+    return save(fig, path)

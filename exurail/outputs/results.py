@@ -1,0 +1,200 @@
+"""Results of a run: the output columns (name -> source, meaning), :class:`RunResult`, the
+columns from the recorded rows, the CSV file and the Markdown summary table."""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..methods.contact_forces import OUT_KEYS
+from ..methods.reference import EXTRA_KEYS
+from ..modelfile import Model
+from ..geometry.readers import atomic_write_text
+
+
+_K = {k: i for i, k in enumerate(OUT_KEYS)}
+
+
+_E = {k: i for i, k in enumerate(EXTRA_KEYS)}
+
+
+#: Output columns: name -> (source, meaning). Source "q:i" is node coordinate i, "v:i" its rate,
+#: "o:key" a contact output, "irr:al|ga" the irregularity at x.
+COLUMNS = {
+    "t_s": ("t", "time"),
+    "x_m": ("q:0", "position along the track (absolute x: x0_m + V t)"),
+    "y_m": ("q:1", "lateral displacement of the wheelset centre (absolute, positive left)"),
+    "yaw_rad": ("q:4", "yaw angle"),
+    "N_left_N": ("o:N_left", "normal force of the left wheel's primary (larger) contact point "
+                 "(constraint methods: negative for the instants where the rigid constraint pulled "
+                 "the wheel onto its rail, the integrator's rendering of an impact)"),
+    "N_right_N": ("o:N_right", "normal force of the right wheel's primary contact point"),
+    "Fy_left_N": ("o:friction_Y_left", "lateral friction force in the track frame (Y), on the "
+                  "left wheel"),
+    "Fy_right_N": ("o:friction_Y_right", "lateral friction force in the track frame, on the right "
+                   "wheel"),
+    "y_rel_m": ("yrel", "lateral position relative to the track centre line, y - al"),
+    "al_m": ("irr:al", "alignment irregularity at x"),
+    "ga_m": ("irr:ga", "gauge irregularity at x"),
+    "z_m": ("o:z", "axle height (from the contact geometry)"),
+    "roll_rad": ("o:roll", "roll angle (from the contact geometry)"),
+    "spin_rate_radps": ("spin", "spin rate, positive rolling forward"),
+    "vy_mps": ("v:1", "lateral velocity"),
+    "vz_mps": ("o:z_rate", "vertical velocity of the axle (constraint methods: from the contact "
+               "geometry)"),
+    "yaw_rate_radps": ("v:4", "yaw rate"),
+    "delta_left_rad": ("o:delta_left", "contact angle, left"),
+    "delta_right_rad": ("o:delta_right", "contact angle, right"),
+    "r_left_m": ("o:r_left", "rolling radius, left"),
+    "r_right_m": ("o:r_right", "rolling radius, right"),
+    "creep_x_left": ("o:creep_x_left", "longitudinal creepage, left"),
+    "creep_y_left": ("o:creep_y_left", "lateral creepage, left"),
+    "spin_left_1pm": ("o:spin_left", "spin creepage, left [1/m]"),
+    "creep_x_right": ("o:creep_x_right", "longitudinal creepage, right"),
+    "creep_y_right": ("o:creep_y_right", "lateral creepage, right"),
+    "spin_right_1pm": ("o:spin_right", "spin creepage, right [1/m]"),
+    "fx_left_N": ("o:fx_left", "longitudinal creep force in the contact plane, left wheel"),
+    "fy_left_N": ("o:fy_left", "lateral creep force in the contact plane, left wheel"),
+    "fx_right_N": ("o:fx_right", "longitudinal creep force in the contact plane, right wheel"),
+    "fy_right_N": ("o:fy_right", "lateral creep force in the contact plane, right wheel"),
+    "a_left_m": ("o:a_left", "contact ellipse semi-axis along x, left"),
+    "b_left_m": ("o:b_left", "contact ellipse semi-axis across, left"),
+    "a_right_m": ("o:a_right", "contact ellipse semi-axis along x, right"),
+    "b_right_m": ("o:b_right", "contact ellipse semi-axis across, right"),
+    "n_contacts_left": ("n:left", "number of loaded contact points, left (0: the wheel is "
+                        "unloaded)"),
+    "n_contacts_right": ("n:right", "number of loaded contact points, right (0: unloaded)"),
+    "N2_left_N": ("o:N2_left", "normal force at the second (flange/tread) contact, left"),
+    "N2_right_N": ("o:N2_right", "normal force at the second contact, right"),
+    "penetration_left_m": ("e:d_left", "normal penetration of the main contact, left (reference)"),
+    "penetration_right_m": ("e:d_right", "normal penetration of the main contact, right"),
+    "Q_left_N": ("Q:left", "vertical force of all the left wheel's contact forces (normal and "
+                 "tangential) on the rail, positive downward"),
+    "Q_right_N": ("Q:right", "vertical force of the right wheel's contact forces on the rail, "
+                  "positive downward"),
+    "Y_left_N": ("Y:left", "lateral force of the left wheel's contact forces on the rail, "
+                 "positive pushing the rail outward (away from the track centre, +Y)"),
+    "Y_right_N": ("Y:right", "lateral force of the right wheel's contact forces on the rail, "
+                  "positive pushing the rail outward (-Y)"),
+}
+
+
+SUMMARY_QUANTITIES = ("y_m", "yaw_rad", "Fy_left_N", "N_left_N")
+
+
+@dataclass
+class RunResult:
+    profile: str
+    method: str
+    data: dict                       # column -> array
+    status: str = "complete"         # or "incomplete"
+    message: str = ""
+    wall_s: float = 0.0              # wall time of the solve
+    simulated_s: float = 0.0
+    setup_s: float = 0.0
+    files: list = field(default_factory=list)
+
+    @property
+    def rtf(self) -> float:
+        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("nan")
+
+    def stats(self) -> dict:
+        out = {}
+        for k in SUMMARY_QUANTITIES:
+            v = self.data[k]
+            if k == "N_left_N" and "N2_left_N" in self.data:
+                v = v + self.data["N2_left_N"]      # the wheel's normal load, all its points
+            if v.size == 0:
+                continue
+            out[k] = {"rms": float(np.sqrt(np.mean(v ** 2))), "std": float(np.std(v)),
+                      "peak": float(np.max(np.abs(v))), "mean": float(np.mean(v)),
+                      "min": float(np.min(v)), "max": float(np.max(v)),
+                      "range": float(np.max(v) - np.min(v))}
+        return out
+
+
+def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0) -> dict:
+    """Output columns from the recorded rows (node coordinates are displacements: the absolute
+    x adds the node's reference x, ``x_ref``)."""
+    out = {}
+    n_q = 6
+    for name, (src, _m) in COLUMNS.items():
+        if arr.size == 0:
+            out[name] = np.zeros(0)
+            continue
+        if src == "t":
+            out[name] = arr[:, 0]
+        elif src.startswith("q:"):
+            out[name] = arr[:, 1 + int(src[2:])]
+        elif src.startswith("v:"):
+            out[name] = arr[:, 1 + n_q + int(src[2:])]
+        elif src.startswith("o:"):
+            out[name] = arr[:, 1 + 2 * n_q + _K[src[2:]]]
+        elif src == "spin":
+            out[name] = -arr[:, 1 + n_q + 5]
+        elif src.startswith("e:"):
+            out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + _E[src[2:]]]
+        elif src[:2] in ("Q:", "Y:", "n:"):
+            side = src[2:]
+            o = lambda k: arr[:, 1 + 2 * n_q + _K[f"{k}_{side}"]]  # noqa: E731
+            if src[0] == "Q":          # force on the rail = - force on the wheel; down positive
+                out[name] = o("force_Z") + 0.0
+            elif src[0] == "Y":        # outward on the rail: +Y left, -Y right
+                out[name] = -o("force_Y") if side == "left" else o("force_Y") + 0.0
+            else:
+                out[name] = (o("N") > 0).astype(float) + (o("N2") > 0).astype(float)
+    if arr.size:
+        x = out["x_m"] + x_ref
+        out["al_m"] = np.interp(x, x_irr, al_irr)
+        out["ga_m"] = np.interp(x, x_irr, ga_irr)
+        out["y_rel_m"] = out["y_m"] - out["al_m"]
+        out["x_m"] = x
+    return out
+
+
+def write_csv(result: RunResult, out_dir: Path) -> Path:
+    name = f"{result.profile}_{result.method}"
+    path = out_dir / (f"{name}.csv" if result.status == "complete" else f"{name}.incomplete.csv")
+    cols = list(COLUMNS)
+    buf = io.StringIO()
+    buf.write(",".join(cols) + "\n")
+    if result.data["t_s"].size:
+        np.savetxt(buf, np.column_stack([result.data[c] for c in cols]), delimiter=",",
+                   fmt="%.9g")
+    atomic_write_text(path, buf.getvalue())
+    stale = out_dir / (f"{name}.incomplete.csv" if result.status == "complete" else f"{name}.csv")
+    if stale.exists():
+        stale.unlink()
+    return path
+
+
+def summary_markdown(results, model: Model) -> str:
+    lines = [f"# exurail run: {model.name}", "",
+             f"V = {model['speed_mps']} m/s, distance {model['distance_m']} m, friction "
+             f"{model['friction']}, Polach {model['polach']}, irregularities "
+             f"'{model['irregularities']}', generalized-alpha h = {model['step_s']} s.", "",
+             "| profile | method | status | y RMS / peak [mm] | yaw RMS / peak [mrad] | "
+             "Fy_L mean, std / range [kN] | N_L mean, std / peak [kN] | solve [s] | "
+             "real-time factor |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        s = r.stats()
+        if not s:
+            lines.append(f"| {r.profile} | {r.method} | {r.status} | | | | | | |")
+            continue
+        lines.append(
+            f"| {r.profile} | {r.method} | {r.status} | {s['y_m']['rms'] * 1e3:.3f} / "
+            f"{s['y_m']['peak'] * 1e3:.3f} | {s['yaw_rad']['rms'] * 1e3:.3f} / "
+            f"{s['yaw_rad']['peak'] * 1e3:.3f} | {s['Fy_left_N']['mean'] * 1e-3:.3f}, "
+            f"{s['Fy_left_N']['std'] * 1e-3:.3f} / {s['Fy_left_N']['range'] * 1e-3:.3f} | "
+            f"{s['N_left_N']['mean'] * 1e-3:.2f}, "
+            f"{s['N_left_N']['std'] * 1e-3:.3f} / {s['N_left_N']['peak'] * 1e-3:.2f} | "
+            f"{r.wall_s:.2f} | {r.rtf:.1f} |")
+    bad = [r for r in results if r.status != "complete"]
+    if bad:
+        lines += ["", "## Runs that stopped early", ""]
+        lines += [f"* {r.profile}/{r.method}: {r.message}" for r in bad]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,221 @@
+"""Contact test rig: the forces of one wheelset for prescribed kinematics.
+
+The wheelset sits at lateral position ``y`` and yaw ``psi`` on ideal track, moves forward at
+``V`` with lateral velocity ``vy`` and spin rate ``Omega``, loaded in one of two ways:
+
+``balance`` (default)
+    a vertical load ``FZ`` per wheel at the centre (``F_ext,z = -2 FZ``, no roll moment): the
+    normal forces come from the vertical and roll balance (eq. 9), so the load is shared
+    between the wheels by the contact geometry;
+``per-wheel``
+    each wheel carries the vertical force ``Q_s = FZ`` (the load case of the Manchester contact
+    benchmark): ``N_s = Q_s / (cos delta_s + f_Z,s / N_s)``, with ``f_Z,s`` the vertical
+    component of the wheel's creep force, i.e. the vertical resultant of normal and tangential
+    force equals ``FZ`` on each wheel. This is the balance of eq. 9 with the external roll
+    moment that keeps the two wheel loads equal (reported as ``external_roll_moment_Nm``).
+
+Normal and friction forces are iterated to a consistent solution: in ``balance`` the friction
+of one pass enters the balance of the next; in ``per-wheel`` the friction's vertical share
+``f_Z,s / N_s`` of one pass enters the next (it changes slowly with ``N_s``, so the iteration
+also converges on a saturated flange contact, where ``mu tan delta`` exceeds 1 and lagging the
+force itself would not). Like a tire test rig, it runs the contact element alone, with the same
+kernel the simulation calls every step (for ``per-wheel`` the kernel's eq. 9 is handed the
+external force and roll moment that give the prescribed normal forces).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..methods.contact_forces import (I_TAIL, N_TAIL, I_LEFT, I_RIGHT, N_OUT, SIDE_KEYS, STATUS,
+                                      material_vector, wheelset_kernel)
+from ..errors import InadmissibleBalanceError, InputError, LiftOffError, TableRangeError
+from ..geometry.tables import SHARE_GAP_MAX
+from ..methods.constrained import I_SECOND, N_GEOMETRY, ContactMethod, geometry_kernel
+
+#: Rig load cases (``--load``).
+LOAD_CASES = ("balance", "per-wheel")
+#: A contact angle above this [rad] (20 degrees) is called a flange contact in messages.
+FLANGE_ANGLE = 0.35
+
+RIG_KEYS = {"contact_angle_rad": "delta", "normal_force_N": "N", "fx_N": "fx", "fy_N": "fy",
+            "creep_x": "creep_x", "creep_y": "creep_y", "spin_1pm": "spin", "a_m": "a",
+            "b_m": "b", "rolling_radius_m": "r", "lateral_friction_track_N": "friction_Y",
+            "contact_y_m": "contact_y", "contact_z_m": "contact_z"}
+
+
+I_N2_LEFT, I_N2_RIGHT = I_TAIL + 2, I_TAIL + N_TAIL + 2
+
+
+def _two_point_sharing(geo) -> bool:
+    """Whether a wheel has a second contact point that shares the load (the kernel's test)."""
+    return bool(any(geo[I_SECOND + 7 * k + 6] > 0.5 and geo[I_SECOND + 7 * k + 5] < SHARE_GAP_MAX
+                    for k in (0, 1)))
+
+
+def raise_for_status(status: int, where: str, method: ContactMethod | None = None):
+    if status == 0:
+        return
+    text = STATUS.get(status, f"status {status}")
+    if status in (1, 2):
+        rng = f" ({method.range_text()})" if method is not None else ""
+        raise TableRangeError(f"{where}: {text}{rng}")
+    if status in (3, 4):
+        raise LiftOffError(f"{where}: {text}")
+    raise InputError(f"{where}: {text}")
+
+
+def _balance_message(y, out, status):
+    """The error of a ``balance`` rig whose eq. 9 gives a normal force <= 0."""
+    side = "left" if status in (3, 12) else "right"
+    base = I_LEFT if status in (3, 12) else I_RIGHT
+    d_l, d_r = out[I_LEFT + 8], out[I_RIGHT + 8]
+    flange = max(abs(d_l), abs(d_r)) > FLANGE_ANGLE
+    where = "flange contact" if flange else "tread contact"
+    return (f"eq. 9 has no admissible solution at y' = {y * 1e3:.3f} mm ({where}): the vertical "
+            f"and roll balance gives the {side} wheel a normal force of {out[base]:.6g} N "
+            f"(contact angles left {d_l:.4f} rad, right {d_r:.4f} rad); this is a quasi-static "
+            "balance without a solution, not a wheel lifting off; --load per-wheel prescribes "
+            "each wheel's vertical force instead")
+
+
+def _contact_vectors(geo, yaw):
+    """Contact points (yawed) and normals of both sides, exactly as the kernel forms them."""
+    cps, sps = np.cos(yaw), np.sin(yaw)
+    ul = (-geo[8] * sps, geo[8] * cps, geo[9])
+    ur = (-geo[13] * sps, geo[13] * cps, geo[14])
+    nl = (0.0, -np.sin(geo[7]), np.cos(geo[7]))
+    nr = (0.0, np.sin(geo[12]), np.cos(geo[12]))
+    return ul, ur, nl, nr
+
+
+def rig_forces(method: ContactMethod, y, yaw=0.0, lateral_velocity=0.0, speed=5.0,
+               spin_rate=None, wheel_load=None, friction=0.4, shear_modulus=None, poisson=0.3,
+               young=2.1e11, ka=1.0, ks=1.0, friction_ratio=1.0, friction_decay=0.0,
+               tol=1e-9, max_iter=100, load="balance") -> dict:
+    """Forces of one wheelset for prescribed kinematics (see module docstring).
+
+    ``spin_rate`` defaults to ``V / r0`` (pure rolling of the nominal radius); ``wheel_load``
+    [N] per wheel defaults to half the weight of the 1813 kg wheelset; ``load`` is
+    ``"balance"`` or ``"per-wheel"``. Returns ``{"left": {...}, "right": {...},
+    "total": {...}}``; each side has ``vertical_force_N`` (vertical resultant of its normal and
+    creep force as the force on the rail, positive downward) and ``lateral_force_N`` (lateral
+    resultant on the rail, positive pushing the rail outward)."""
+    if load not in LOAD_CASES:
+        raise InputError(f"rig: load = {load!r} is not a load case; choose one of "
+                         f"{', '.join(LOAD_CASES)}")
+    for name, v in (("y", y), ("yaw", yaw), ("lateral_velocity", lateral_velocity),
+                    ("speed", speed), ("friction", friction), ("poisson", poisson)):
+        if not np.isfinite(v):
+            raise InputError(f"rig: argument '{name}' is NaN or infinite ({v!r})")
+    if speed <= 0:
+        raise InputError(f"rig: speed = {speed} m/s must be positive")
+    if spin_rate is None:
+        spin_rate = speed / method.track.r0_left
+    if wheel_load is None:
+        wheel_load = 1813.0 * 9.81 / 2
+    if not (np.isfinite(spin_rate) and np.isfinite(wheel_load)):
+        raise InputError("rig: spin_rate and wheel_load must be finite")
+    if wheel_load <= 0:
+        if load == "per-wheel":
+            raise InputError(f"rig: --wheel-load = {wheel_load} N: the vertical force per "
+                             "wheel of --load per-wheel must be positive (a wheel pressed onto "
+                             "its rail)")
+        raise LiftOffError(f"rig: wheel load {wheel_load} N <= 0: the wheels lift off")
+    if not (0 < friction <= 1):
+        raise InputError(f"rig: friction = {friction} must lie in (0, 1]")
+    mat = material_vector(young, poisson, shear_modulus, friction, friction_ratio,
+                          friction_decay, ka, ks)
+    out = np.zeros(N_OUT)
+    geo = np.empty(N_GEOMETRY)
+    where = f"rig at y = {y * 1e3:.3f} mm"
+    st = geometry_kernel(method.kind, method.table, method.params, float(y), 0.0, geo)
+    raise_for_status(st, where, method)
+    for side, d in (("left", geo[7]), ("right", geo[12])):
+        if not abs(d) < 0.5 * np.pi:
+            raise TableRangeError(
+                f"{where}: the {method.name} geometry gives the {side} wheel a contact angle of "
+                f"{d:.4f} rad, outside -pi/2 ... pi/2: no wheel can touch its rail there (the "
+                "method is used beyond the domain where its geometry holds)")
+    if load == "balance":
+        prev = np.zeros(4)
+        last = np.zeros(4)
+        fext_z, mext_x = -2.0 * wheel_load, 0.0
+        for it in range(max_iter):
+            st = wheelset_kernel(method.kind, method.table, method.params, mat, float(y), 0.0,
+                                 float(lateral_velocity), 0.0, float(lateral_velocity),
+                                 float(yaw), 0.0, float(spin_rate), float(speed), fext_z, mext_x,
+                                 prev, geo, out)
+            if st in (3, 4, 12, 13):
+                raise InadmissibleBalanceError(f"{where}: " + _balance_message(y, out, st))
+            raise_for_status(st, where, method)
+            new = np.array([out[I_LEFT + 10], out[I_LEFT + 11], out[I_RIGHT + 10],
+                            out[I_RIGHT + 11]])
+            if np.max(np.abs(new - prev)) <= tol * max(1.0, wheel_load):
+                break
+            # an oscillating iteration (a flange contact's small roll lever) is halved
+            step = new - prev
+            prev = prev + (0.5 * step if it > 0 and np.dot(step, last) < 0 else step)
+            last = step
+        else:
+            raise InputError(f"rig: normal and friction forces did not converge in {max_iter} "
+                             "iterations")
+    else:
+        ul, ur, nl, nr = _contact_vectors(geo, float(yaw))
+        arm_l = ul[1] * nl[2] - ul[2] * nl[1]
+        arm_r = ur[1] * nr[2] - ur[2] * nr[1]
+        share = np.zeros(2)            # vertical creep force per unit normal force, per side
+        zero = np.zeros(4)
+        for it in range(max_iter):
+            den = np.array([nl[2], nr[2]]) + share
+            if np.any(den <= 0.0):
+                k = int(np.argmax(den <= 0.0))
+                side, d = ("left", geo[7]) if k == 0 else ("right", geo[12])
+                raise InputError(
+                    f"{where}: the {side} wheel cannot carry the vertical force of --load "
+                    f"per-wheel: cos(delta) + vertical creep share = {den[k]:.4g} <= 0 at the "
+                    f"contact angle {d:.4f} rad (the creep force pulls the wheel up its rail "
+                    "faster than the normal force can push it down: flange climb)")
+            f = wheel_load / den
+            # the kernel's eq. 9 (no friction term: prev = 0) returns exactly f for these
+            fext_z = -(nl[2] * f[0] + nr[2] * f[1])
+            mext_x = -(arm_l * f[0] + arm_r * f[1])
+            st = wheelset_kernel(method.kind, method.table, method.params, mat, float(y), 0.0,
+                                 float(lateral_velocity), 0.0, float(lateral_velocity),
+                                 float(yaw), 0.0, float(spin_rate), float(speed), fext_z, mext_x,
+                                 zero, geo, out)
+            raise_for_status(st, where, method)
+            got = np.array([out[I_LEFT] + out[I_N2_LEFT], out[I_RIGHT] + out[I_N2_RIGHT]])
+            # one point per wheel: eq. 9 returns f exactly; where a second point shares a
+            # wheel's load (LUT two-point bands) the elastic sharing moves the wheels' totals a
+            # little (their normals differ): within 2 %
+            two = _two_point_sharing(geo)
+            if np.max(np.abs(got - f)) > (2e-2 if two else 1e-9) * np.max(f):  # pragma: no cover
+                raise InputError(f"{where}: internal error: the kernel's normal forces "
+                                 f"{got.tolist()} differ from the prescribed {f.tolist()}")
+            new = np.array([out[I_LEFT + 11], out[I_RIGHT + 11]]) / f
+            q = f * np.array([nl[2], nr[2]]) + np.array([out[I_LEFT + 11], out[I_RIGHT + 11]])
+            if np.max(np.abs(q - wheel_load)) <= tol * wheel_load and it > 0:
+                break
+            share = new
+        else:
+            raise InputError(f"{where}: normal and creep forces of --load per-wheel did not "
+                             f"converge in {max_iter} iterations")
+    res = {}
+    for side, base, sgn in (("left", I_LEFT, 1.0), ("right", I_RIGHT, -1.0)):
+        vals = {k: float(out[base + i]) for i, k in enumerate(SIDE_KEYS)}
+        res[side] = {key: vals[src] for key, src in RIG_KEYS.items()}
+        d = vals["delta"]
+        # normal n = (0, -sgn sin d, cos d); the rail gets the opposite of the force on the
+        # wheel: Q = its downward, Y = its outward (+Y left, -Y right) component
+        # all the side's contact points (a second point in the LUT's two-point bands)
+        tail = I_TAIL + (0 if side == "left" else N_TAIL)
+        res[side]["vertical_force_N"] = float(out[tail + 1])
+        res[side]["lateral_force_N"] = float(-sgn * out[tail])
+        res[side]["normal_force2_N"] = float(out[tail + 2])
+    res["total"] = {"Fy_N": float(out[1]), "Fz_N": float(out[2]), "Mz_Nm": float(out[5]),
+                    "roll_rad": float(out[6]), "iterations": it + 1,
+                    "method": method.name, "load": load,
+                    "external_roll_moment_Nm": float(-out[3]),
+                    "two_point_sharing": _two_point_sharing(geo)}
+    return res

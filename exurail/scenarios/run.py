@@ -1,0 +1,127 @@
+"""The scenario runner: the source study's simulation for each profile and contact method, with
+its CSV outputs, figures and summary (the ``exurail run`` command is :mod:`exurail.cli.run`).
+
+For every (profile, method) pair it builds the set-up and the contact method, simulates
+(:func:`exurail.mbs.simulate.simulate`: an Exudyn system with one wheelset, integrated with
+generalized-alpha, the contact outputs recorded at the model's output interval) and writes
+``<profile>_<method>.csv`` (:mod:`exurail.outputs.results`). A run that stops early (derailment, lift-off, table range left, NaN,
+solver failure) keeps what it recorded in ``<profile>_<method>.incomplete.csv`` and is reported
+with the time, position and cause; the command then exits non-zero.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..errors import InputError, SetupError
+from ..geometry.placement import WheelsetTrack
+from ..geometry.readers import atomic_write_text, load_profile
+from ..mbs.simulate import simulate
+from ..methods.constrained import METHOD_NAMES
+from ..methods.registry import make_method
+from ..modelfile import AUTO, Model, start_position
+from ..outputs.figures import plot_comparison
+from ..outputs.results import summary_markdown, write_csv
+from ..track.irregularities import Irregularities, from_spec
+
+PROFILES = ("new", "worn")
+
+
+def build_track(model: Model, profile: str) -> WheelsetTrack:
+    if profile not in PROFILES:
+        raise InputError(f"profile must be one of {', '.join(PROFILES)} (or all), got {profile!r}")
+    wheel = load_profile(model[profile], "wheel")
+    rail = load_profile(model["rail"], "rail")
+    try:
+        return WheelsetTrack(wheel_left=wheel, rail_left=rail, r0_left=model["r0_m"],
+                             flange_back=model["flange_back_m"], gauge=model["gauge_m"],
+                             gauge_depth=model["gauge_depth_m"], inclination=model["inclination"])
+    except SetupError as exc:         # name the model file whose values make the set-up
+        raise SetupError(f"{model.source or model.name}: {exc}") from None
+
+
+def build_method(name: str, track: WheelsetTrack, model: Model, cache: dict | None = None):
+    key = (id(track), name)
+    if cache is not None and key in cache:
+        return cache[key]
+    if name == "reference":
+        m = make_method(name, track, alpha=model["reference_damping_spm"])
+    elif name == "conicity":
+        m = make_method(name, track, conicity=model.optional_float("conicity"),
+                        contact_angle=model.optional_float("contact_angle_rad"),
+                        contact_angles=model["conicity_contact_angles"])
+    else:
+        m = make_method(name, track)
+    if cache is not None:
+        cache[key] = m
+    return m
+
+
+def irregularities_for(model: Model) -> Irregularities:
+    """The model's irregularities: ``none`` and ``default`` generated from ``x0_m`` (0 for
+    auto) over ``distance_m``; a CSV as it is. Checks that the run, from its start x over
+    ``distance_m``, stays within the data."""
+    x_start = 0.0 if model["x0_m"] == AUTO else float(model["x0_m"])
+    irr = from_spec(model["irregularities"], model["distance_m"] + 1.0,
+                    seed=model["irregularity_seed"], x_start=x_start)
+    k = model["irregularity_scale"]
+    if k != 1.0:
+        irr = Irregularities(irr.x0, irr.dx, irr.al * k, irr.ga * k,
+                             source=f"{irr.source}, scaled by {k:g}")
+    end = irr.x0 + irr.length
+    x0 = start_position(model, irr)
+    if not (irr.x0 - 1e-9 <= x0 <= end + 1e-9):
+        raise InputError(f"x0_m = {x0:g} m lies outside the irregularity data ({irr.source}: "
+                         f"{irr.x0:g} ... {end:.3f} m)")
+    if x0 + model["distance_m"] > end + 1e-9:
+        raise InputError(f"distance_m = {model['distance_m']} m from x0_m = {x0:g} m goes beyond "
+                         f"the irregularity data ({irr.source}: {irr.x0:g} ... {end:.3f} m)")
+    return irr
+
+
+def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list:
+    """All (profile, method) runs with their files; returns the results."""
+    from ..outputs.figures import plot_irregularities
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    irr = irregularities_for(model)
+    plot_irregularities(irr, out / "irregularities.png",
+                        x_max=start_position(model, irr) + model["distance_m"])
+    results = []
+    fits = {}
+    for prof in profiles:
+        track = build_track(model, prof)
+        cache: dict = {}
+        prof_results = []
+        for name in methods:
+            meth = build_method(name, track, model, cache)
+            if name == "expfit":
+                fits[f"S1002 {prof}" if "s1002" in model[prof] else prof] = meth.fit
+            r = simulate(model, track, meth, irr, prof, progress)
+            r.files.append(write_csv(r, out))
+            prof_results.append(r)
+        if set(methods) == set(METHOD_NAMES):
+            from ..outputs.figures import plot_methods_geometry
+            plot_methods_geometry(track, out / f"{prof}_methods_geometry.png",
+                                  methods={n: build_method(n, track, model, cache)
+                                           for n in METHOD_NAMES})
+        plot_comparison(prof_results, out / f"{prof}_comparison.png",
+                        f"{track.wheel_left.name} on {track.rail_left.name}: "
+                        f"V = {model['speed_mps']} m/s, {model['distance_m']:g} m")
+        results += prof_results
+    if fits:
+        from ..outputs.figures import plot_fit
+        plot_fit(fits, out / "expfit.png")
+    summary = {"model": model.source, "values": model.values,
+               "irregularities": irr.source,
+               "exponential_fits": {k: f.report() for k, f in fits.items()},
+               "runs": [{"profile": r.profile, "method": r.method, "status": r.status,
+                         "message": r.message, "solve_wall_s": r.wall_s,
+                         "setup_wall_s": r.setup_s, "simulated_s": r.simulated_s,
+                         "real_time_factor": r.rtf, "stats": r.stats(),
+                         "csv": str(r.files[0].name)} for r in results]}
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))
+    atomic_write_text(out / "summary.md", summary_markdown(results, model))
+    return results
