@@ -1,6 +1,7 @@
 """The package's layers: every module imports only from its own or a lower rank, no two modules
-import each other (directly or round a longer cycle), and the pure layers import in a fresh
-interpreter where ``exudyn`` and ``matplotlib`` cannot be imported.
+import each other (directly or round a longer cycle), Exudyn is imported only in ``mbs`` and
+matplotlib only in ``outputs``, and the pure layers import in a fresh interpreter where
+``exudyn`` and ``matplotlib`` cannot be imported.
 
 Ranks, lowest first (issue 10, README "Layout"): ``errors`` (and any ``conventions``, and the
 package's own ``__init__``); ``geometry``, ``mechanics``, ``track``; ``methods``, ``vehicle``;
@@ -174,6 +175,30 @@ def test_the_cycle_finder_finds_cycles():
     assert _cycles({"a": ["b"], "b": ["a"], "c": []}) == [["a", "b"]]
     assert _cycles({"a": ["b"], "b": ["c"], "c": ["a"]}) == [["a", "b", "c"]]
     assert _cycles({"a": ["b"], "b": [], "c": ["a"]}) == []
+
+
+def _third_party(module: str) -> set:
+    """Top-level names of the packages outside exurail that ``module`` imports (anywhere)."""
+    f = MODULES[module]
+    tree = ast.parse(f.read_text(), str(f))
+    skip = _type_checking_nodes(tree)
+    out = set()
+    for node in ast.walk(tree):
+        if node in skip:
+            continue
+        if isinstance(node, ast.Import):
+            out.update(a.name.split(".")[0] for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            out.add(node.module.split(".")[0])
+    return out - {"exurail"}
+
+
+@pytest.mark.parametrize("library, home", [("exudyn", "exurail.mbs"),
+                                           ("matplotlib", "exurail.outputs")])
+def test_exudyn_only_in_mbs_and_matplotlib_only_in_outputs(library, home):
+    bad = [m for m in MODULES if library in _third_party(m)
+           and not (m == home or m.startswith(home + "."))]
+    assert not bad, f"{library} imported outside {home}: {bad}"
 
 
 @pytest.mark.parametrize("contract", [
