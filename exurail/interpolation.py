@@ -2,9 +2,18 @@
 
 :func:`hermite` is the cubic Hermite interpolant of samples ``v`` on a uniform grid of step ``h``
 with central-difference node slopes (one-sided at the ends): continuous in value and slope.
-Used where a quantity enters a constraint whose multipliers carry the contact load (the LUT's z
-and roll, the irregularities along x): there a slope jump at every grid point makes the
-constraint force jump (MODEL.md §12, the multiplier variant)."""
+Used where a quantity enters a constraint whose multipliers carry the contact load (the
+irregularities along x): there a slope jump at every grid point makes the constraint force jump
+(MODEL.md §12, the multiplier variant).
+
+:func:`hermite_monotone` is the same interpolant with the Fritsch-Butland node slopes (the
+harmonic mean of the two adjacent secants, zero where they differ in sign; Fritsch & Butland,
+SIAM J. Sci. Stat. Comput. 5 (1984) 300-304): C1 and free of overshoot, so monotone data give a
+monotone interpolant (Fritsch & Carlson 1980: node slopes within 3x the adjacent secants; the
+harmonic mean is within 2x). Used for the LUT's z(y') and roll(y'): at a contact jump (the
+flange root of new S1002 on 60E1, where dz/dy' rises from 0.4 to 12 within one 0.05 mm cell) the
+central-difference slope made z dip 22 um below its node values just before the jump, a
+potential well that held the wheelset at the flange root (measured, issue 8)."""
 
 from __future__ import annotations
 
@@ -20,6 +29,41 @@ def node_slope(v, i, h, n):
     if i >= n - 1:
         return (v[n - 1] - v[n - 2]) / h
     return (v[i + 1] - v[i - 1]) / (2.0 * h)
+
+
+@njit(cache=True)
+def monotone_slope(v, i, h, n):
+    """Fritsch-Butland slope [units of v per unit of x] of ``v`` at node ``i`` of ``n``: the
+    harmonic mean of the two adjacent secants where they have the same sign, 0 where they
+    differ (a local extremum of the data), one-sided at the ends."""
+    if i <= 0:
+        return (v[1] - v[0]) / h
+    if i >= n - 1:
+        return (v[n - 1] - v[n - 2]) / h
+    s0 = (v[i] - v[i - 1]) / h
+    s1 = (v[i + 1] - v[i]) / h
+    if s0 * s1 <= 0.0:
+        return 0.0
+    return 2.0 * s0 * s1 / (s0 + s1)
+
+
+@njit(cache=True)
+def _cubic(f0, f1, m0, m1, t, h):
+    t2 = t * t
+    t3 = t2 * t
+    val = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * f1
+           + (t3 - t2) * m1)
+    der = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * f1
+           + (3 * t2 - 2 * t) * m1) / h
+    return val, der
+
+
+@njit(cache=True)
+def hermite_monotone(v, i, t, h, n):
+    """``(value, derivative)`` of the monotone (Fritsch-Butland) cubic Hermite interpolant in
+    cell ``i`` at the fraction ``t`` in [0, 1]; ``h`` the grid step."""
+    return _cubic(v[i], v[i + 1], monotone_slope(v, i, h, n) * h,
+                  monotone_slope(v, i + 1, h, n) * h, t, h)
 
 
 @njit(cache=True)

@@ -72,7 +72,7 @@ from numba import njit
 from . import __version__
 from .contact_search import COLUMNS, SAMPLE_STEP, TWO_POINT_TOL, contact_search
 from .errors import ExurailError, InputError, TableRangeError
-from .interpolation import hermite
+from .interpolation import hermite_monotone
 from .normal_force import MAX_SHARE_OFFSET, contact_point_terms, share_load
 from .setup import WheelsetTrack
 
@@ -442,13 +442,15 @@ def lut_kernel(T, y0, dy, ga0, dga, ns, y, ga, out):
 @njit(cache=True)
 def _hermite(T, j, i, c, t, dy, ny):
     """Value and y'-derivative of column ``c`` in cell ``i`` of row ``j``
-    (:func:`exurail.interpolation.hermite`): continuous in value and slope, so the z/roll
+    (:func:`exurail.interpolation.hermite_monotone`): continuous in value and slope, so the z/roll
     constraint's Jacobian (dz/dy', droll/dy') does not jump at every cell boundary, as with
     linear interpolation (with multiplier normal forces the constraint's lateral force is
     dz/dy' times the carried vertical force: a slope jump of 1e-3 between cells was a 17 N jump
     in the lateral force, on which Newton oscillated). A kink of the rigid geometry (a contact
-    jump) is rounded over about one cell."""
-    return hermite(T[j, :, c], i, t, dy, ny)
+    jump) is rounded over about one cell, without overshoot (monotone node slopes: with
+    central differences z dipped 22 um before the flange root of new S1002, a well that held
+    the wheelset there)."""
+    return hermite_monotone(T[j, :, c], i, t, dy, ny)
 
 
 @njit(cache=True)

@@ -799,6 +799,9 @@ class ReferenceContact(WheelsetContact):
     def __post_init__(self):
         self._kargs = self.method.kernel_args()
         self._irr = self.irregularities.arrays()
+        self._steep = steepest_flange(self.method)
+        self._steep_angle = steepest_flange_angle(self.method, self._steep)
+        self._air = [0.0, 0.0]
 
     def force(self, mbs, t, itemNumber, q, q_t):
         self.calls += 1
@@ -831,7 +834,32 @@ class ReferenceContact(WheelsetContact):
             raise SimulationError(self.initial["error"])
         self.last[:] = self._out
         self.last_extra[:] = self.extra
+        self._flight(t, q)
+        self._check_state(t, q, q_t)
         return True
+
+    def _flight(self, t, q):
+        """Lift-off of the elastic model by the constraint methods' criterion
+        (:meth:`WheelsetContact._unloading`: a wheel's normal force not positive on a mean over
+        ``liftoff_window`` seconds). The elastic normal force cannot be negative, so this is a
+        wheel without any contact for that long: a flight. Shorter losses of contact (the
+        bounce of an impact) are part of the elastic model's answer and do not stop it. The
+        derailment criteria of :meth:`WheelsetContact._check_state` apply as to the
+        constraint methods."""
+        dt = t - self._t_unl if self._t_unl is not None else 0.0
+        self._t_unl = t
+        o = self._out
+        for side in range(2):
+            if o[I_TAIL + side * N_TAIL + 4] > 0.0:
+                self._air[side] = 0.0
+                continue
+            self._air[side] += dt
+            if self._air[side] >= self.liftoff_window - 1e-12:
+                name = "left" if side == 0 else "right"
+                self.status = 3 + side
+                self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
+                                 f"{self._air[side]:.3f} s (a flight; the criterion: no normal "
+                                 f"force on a mean over {self.liftoff_window:.3f} s)")
 
     def fail(self, status, t, q):
         if status == 9:

@@ -82,11 +82,6 @@ def test_multiplier_against_balance_on_the_tread():
     assert np.max(np.abs(m.data["N_left_N"] - b.data["N_left_N"])) > 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="issue 8 not met yet: with seeds 1-20, 12 of 120 runs "
-                   "stop (completion.json): new-S1002 LUT 10 of 20 at the flange-root corner "
-                   "y' = +-6.23 mm (lift-off of the other wheel or Y/Q above Nadal on a 30 ms / "
-                   "2 m basis: the rigid corner's impulsive multipliers), conicity 2 leave the "
-                   "+-15 mm range (no flange); seed 2 is among them")
 def test_three_realisations_complete():
     """Seeds 1-3 of the default spectrum (the CI-sized part of the twenty-seed check in
     ensemble_completion.py, whose committed completion.json holds all twenty): every
@@ -109,9 +104,11 @@ def test_committed_twenty_seed_completion():
     assert doc["seeds"] == list(range(1, 21)) and doc["runs"] == len(doc["results"]) == 120
     assert doc["completed"] == sum(r["status"] == "complete" for r in doc["results"])
     bad = [r for r in doc["results"] if r["status"] != "complete"]
-    # the state recorded (README.md, "Open"): 108 of 120 complete; the check fails if that
-    # changes in either direction, until the issue's criterion (all 120) is met
-    assert doc["completed"] == 108, (doc["completed"], bad)
+    # the state recorded (README.md, "Open"): 118 of 120 complete (the conicity method, which
+    # has no flange, leaves the +-15 mm range with seed 5 on both profiles); the check fails if
+    # that changes in either direction, until the issue's criterion (all 120) is met
+    assert doc["completed"] == 118, (doc["completed"], bad)
+    assert {(r["seed"], r["method"]) for r in bad} == {(5, "conicity")}, bad
 
 
 FLANGE_CASES = [("new", 0.0075), ("worn", 0.009)]
