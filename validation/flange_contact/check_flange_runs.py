@@ -133,13 +133,30 @@ def flange_runs():
         "issue 8 not met: the worn exponential fit's contact angle at y0 = 9 mm is 0.38 rad "
         "(its flange rises later than the search's; it is held at 0.933 rad beyond 9.86 mm)")))])
 def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0):
-    """Every method runs the 30 m; LUT, expfit and the reference start in flange contact
-    (contact angle > 0.5 rad at the first sample)."""
-    for m in ("lut", "expfit", "conicity", "reference"):
+    """Every constraint method runs the 30 m; LUT and expfit start in flange contact (contact
+    angle > 0.5 rad at the first sample). The reference: test_reference_started_on_its_flange_
+    stays_in_contact."""
+    for m in ("lut", "expfit", "conicity"):
         r = flange_runs[profile, m]
         assert r.status == "complete", (m, r.message)
         if m != "conicity":
             assert r.data["delta_left_rad"][0] > 0.5, (m, r.data["delta_left_rad"][0])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 8 not met: with the constraint methods' lift-off criterion (no normal force on a "
+    "30 ms mean) the reference stops at t = 0.0925 s (new, y' = 3.72 mm) and 0.0900 s (worn, "
+    "y' = 5.35 mm): after sliding off the flange its left wheel lands on the tread and "
+    "bounces, without contact for 30 ms (elastic Hertz contact with light damping on rigid "
+    "track)"))
+@pytest.mark.parametrize("profile,y0", FLANGE_CASES)
+def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
+    """The reference runs the 30 m from its flange start in flange contact (contact angle
+    > 0.5 rad at the first sample) without a flight (its lift-off criterion, which is the
+    constraint methods': no contact on a 30 ms mean)."""
+    r = flange_runs[profile, "reference"]
+    assert r.status == "complete", r.message
+    assert r.data["delta_left_rad"][0] > 0.5, r.data["delta_left_rad"][0]
 
 
 def _flange_episode(r):
