@@ -83,11 +83,6 @@ def test_multiplier_against_balance_on_the_tread():
     assert np.max(np.abs(m.data["N_left_N"] - b.data["N_left_N"])) > 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="issue 8 not met yet: with seeds 1-20, 12 of 120 runs "
-                   "stop (completion.json): new-S1002 LUT 10 of 20 at the flange-root corner "
-                   "y' = +-6.23 mm (lift-off of the other wheel or Y/Q above Nadal on a 30 ms / "
-                   "2 m basis: the rigid corner's impulsive multipliers), conicity 2 leave the "
-                   "+-15 mm range (no flange); seed 2 is among them")
 def test_three_realisations_complete():
     """Seeds 1-3 of the default spectrum (the CI-sized part of the twenty-seed check in
     ensemble_completion.py, whose committed completion.json holds all twenty): every
@@ -110,9 +105,11 @@ def test_committed_twenty_seed_completion():
     assert doc["seeds"] == list(range(1, 21)) and doc["runs"] == len(doc["results"]) == 120
     assert doc["completed"] == sum(r["status"] == "complete" for r in doc["results"])
     bad = [r for r in doc["results"] if r["status"] != "complete"]
-    # the state recorded (README.md, "Open"): 108 of 120 complete; the check fails if that
-    # changes in either direction, until the issue's criterion (all 120) is met
-    assert doc["completed"] == 108, (doc["completed"], bad)
+    # the state recorded (README.md, "Open"): 118 of 120 complete (the conicity method, which
+    # has no flange, leaves the +-15 mm range with seed 5 on both profiles); the check fails if
+    # that changes in either direction, until the issue's criterion (all 120) is met
+    assert doc["completed"] == 118, (doc["completed"], bad)
+    assert {(r["seed"], r["method"]) for r in bad} == {(5, "conicity")}, bad
 
 
 FLANGE_CASES = [("new", 0.0075), ("worn", 0.009)]
@@ -137,13 +134,30 @@ def flange_runs():
         "issue 8 not met: the worn exponential fit's contact angle at y0 = 9 mm is 0.38 rad "
         "(its flange rises later than the search's; it is held at 0.933 rad beyond 9.86 mm)")))])
 def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0):
-    """Every method runs the 30 m; LUT, expfit and the reference start in flange contact
-    (contact angle > 0.5 rad at the first sample)."""
-    for m in ("lut", "expfit", "conicity", "reference"):
+    """Every constraint method runs the 30 m; LUT and expfit start in flange contact (contact
+    angle > 0.5 rad at the first sample). The reference: test_reference_started_on_its_flange_
+    stays_in_contact."""
+    for m in ("lut", "expfit", "conicity"):
         r = flange_runs[profile, m]
         assert r.status == "complete", (m, r.message)
         if m != "conicity":
             assert r.data["delta_left_rad"][0] > 0.5, (m, r.data["delta_left_rad"][0])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 8 not met: with the constraint methods' lift-off criterion (no normal force on a "
+    "30 ms mean) the reference stops at t = 0.0925 s (new, y' = 3.72 mm) and 0.0900 s (worn, "
+    "y' = 5.35 mm): after sliding off the flange its left wheel lands on the tread and "
+    "bounces, without contact for 30 ms (elastic Hertz contact with light damping on rigid "
+    "track)"))
+@pytest.mark.parametrize("profile,y0", FLANGE_CASES)
+def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
+    """The reference runs the 30 m from its flange start in flange contact (contact angle
+    > 0.5 rad at the first sample) without a flight (its lift-off criterion, which is the
+    constraint methods': no contact on a 30 ms mean)."""
+    r = flange_runs[profile, "reference"]
+    assert r.status == "complete", r.message
+    assert r.data["delta_left_rad"][0] > 0.5, r.data["delta_left_rad"][0]
 
 
 def _flange_episode(r):
