@@ -34,7 +34,7 @@ values stay in ``z_rigid_m``, ``roll_rigid_rad``)
     z = z_rigid + dz_shared - dz_blend,   roll = roll_rigid + dphi_shared - dphi_blend
 
 at the nominal load (``nominal_wheel_load`` per wheel, vertical force ``2 W``, no roll
-moment): ``(dz, dphi)_shared`` is the rigid offset of :func:`exurail.normal_force.share_load`
+moment): ``(dz, dphi)_shared`` is the rigid offset of :func:`exurail.mechanics.normal_force.share_load`
 with every point (gaps ``g2``), and ``(dz, dphi)_blend`` the single-point elastic approach the
 rest of the (rigid) table leaves out: the offsets of the one-point-per-wheel solutions of each
 combination of a left and a right point, weighted by the points' shares of their wheel's load.
@@ -215,7 +215,7 @@ class ContactTable:
                nominal_wheel_load=NOMINAL_WHEEL_LOAD, young=2.1e11, poisson=0.3) -> dict:
         """The metadata entries the table depends on (``setup``, ``grid``, ``search``,
         ``two_point``), as :meth:`build` records them; the contact-table cache keys on them
-        (:mod:`exurail.cache`)."""
+        (:mod:`exurail.geometry.cache`)."""
         y = _grid(float(y_range[0]), float(y_range[1]), float(step_y), "y range")
         ga = _grid(float(ga_range[0]), float(ga_range[1]), float(step_ga), "ga range")
         return {
@@ -442,7 +442,7 @@ def lut_kernel(T, y0, dy, ga0, dga, ns, y, ga, out):
 @njit(cache=True)
 def _hermite(T, j, i, c, t, dy, ny):
     """Value and y'-derivative of column ``c`` in cell ``i`` of row ``j``
-    (:func:`exurail.interpolation.hermite_monotone`): continuous in value and slope, so the z/roll
+    (:func:`exurail.geometry.interpolation.hermite_monotone`): continuous in value and slope, so the z/roll
     constraint's Jacobian (dz/dy', droll/dy') does not jump at every cell boundary, as with
     linear interpolation (with multiplier normal forces the constraint's lateral force is
     dz/dy' times the carried vertical force: a slope jump of 1e-3 between cells was a 17 N jump
@@ -699,7 +699,7 @@ def lut_point_forces(v, ns, fz, mx, young, poisson, N):
     the primary points of both wheels and each wheel's second point where ``has2`` = 1, its
     gap is below :data:`SHARE_GAP_MAX` and its curvature sum is positive; the load ``fz`` [N],
     ``mx`` [N m] (what the contacts carry, eq. 9's right-hand side) is shared by
-    :func:`exurail.normal_force.share_load`.
+    :func:`exurail.mechanics.normal_force.share_load`.
 
     ``N`` (length 4) gets the forces in fixed slots: left primary, left second, right primary,
     right second (0 for an absent or unloaded point). Returns ``(status, dz, dphi)``:
