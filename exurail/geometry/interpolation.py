@@ -6,14 +6,16 @@ Used where a quantity enters a constraint whose multipliers carry the contact lo
 irregularities along x): there a slope jump at every grid point makes the constraint force jump
 (MODEL.md §12, the multiplier variant).
 
-:func:`hermite_monotone` is the same interpolant with the Fritsch-Butland node slopes (the
-harmonic mean of the two adjacent secants, zero where they differ in sign; Fritsch & Butland,
-SIAM J. Sci. Stat. Comput. 5 (1984) 300-304): C1 and free of overshoot, so monotone data give a
-monotone interpolant (Fritsch & Carlson 1980: node slopes within 3x the adjacent secants; the
-harmonic mean is within 2x). Used for the LUT's z(y') and roll(y'): at a contact jump (the
-flange root of new S1002 on 60E1, where dz/dy' rises from 0.4 to 12 within one 0.05 mm cell) the
-central-difference slope made z dip 22 um below its node values just before the jump, a
-potential well that held the wheelset at the flange root (measured, issue 8)."""
+:func:`hermite_monotone` is the same interpolant with the central-difference node slopes limited
+where they would overshoot (Hyman's filter, SIAM J. Sci. Stat. Comput. 4 (1983) 645-654): where
+the two adjacent secants have the same sign the slope is kept within 3x the smaller of them, the
+Fritsch-Carlson sufficient condition for a monotone cubic in both cells (Fritsch & Carlson,
+SIAM J. Numer. Anal. 17 (1980) 238-246); elsewhere it is the central difference. So it is C1,
+second-order accurate on smooth data (it equals :func:`hermite` wherever the limit is not
+reached) and free of overshoot in monotone data. Used for the LUT's z(y') and roll(y'): at a
+contact jump (the flange root of new S1002 on 60E1, where dz/dy' rises from 0.4 to 12 within one
+0.05 mm cell) the unlimited slope made z dip 22 um below its node values just before the jump,
+a potential well that held the wheelset at the flange root (measured, issue 8)."""
 
 from __future__ import annotations
 
@@ -33,18 +35,20 @@ def node_slope(v, i, h, n):
 
 @njit(cache=True)
 def monotone_slope(v, i, h, n):
-    """Fritsch-Butland slope [units of v per unit of x] of ``v`` at node ``i`` of ``n``: the
-    harmonic mean of the two adjacent secants where they have the same sign, 0 where they
-    differ (a local extremum of the data), one-sided at the ends."""
-    if i <= 0:
-        return (v[1] - v[0]) / h
-    if i >= n - 1:
-        return (v[n - 1] - v[n - 2]) / h
+    """Slope [units of v per unit of x] of ``v`` at node ``i`` of ``n``: the central difference
+    (one-sided at the ends), limited to 3x the smaller adjacent secant, with its sign, where the
+    two secants have the same sign (Hyman's filter)."""
+    c = node_slope(v, i, h, n)
+    if i <= 0 or i >= n - 1:
+        return c
     s0 = (v[i] - v[i - 1]) / h
     s1 = (v[i + 1] - v[i]) / h
     if s0 * s1 <= 0.0:
-        return 0.0
-    return 2.0 * s0 * s1 / (s0 + s1)
+        return c
+    lim = 3.0 * min(abs(s0), abs(s1))
+    if s0 > 0.0:
+        return min(max(c, 0.0), lim)
+    return max(min(c, 0.0), -lim)
 
 
 @njit(cache=True)

@@ -447,7 +447,7 @@ def _hermite(T, j, i, c, t, dy, ny):
     linear interpolation (with multiplier normal forces the constraint's lateral force is
     dz/dy' times the carried vertical force: a slope jump of 1e-3 between cells was a 17 N jump
     in the lateral force, on which Newton oscillated). A kink of the rigid geometry (a contact
-    jump) is rounded over about one cell, without overshoot (monotone node slopes: with
+    jump) is rounded over about one cell, without overshoot (limited node slopes: with
     central differences z dipped 22 um before the flange root of new S1002, a well that held
     the wheelset there)."""
     return hermite_monotone(T[j, :, c], i, t, dy, ny)

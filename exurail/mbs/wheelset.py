@@ -964,9 +964,12 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
                            yaw0: float = 0.0, spin_rate0: float | None = None,
                            friction: float = 0.4, young: float = 2.1e11, poisson: float = 0.3,
                            polach: dict | None = None,
-                           x0: float | None = None) -> ReferenceContact:
+                           x0: float | None = None,
+                           liftoff_window: float = 0.03) -> ReferenceContact:
     """Add a wheelset with the reference (online elastic) contact; ``z`` and roll free; ``x0``
-    as in :func:`add_wheelset`."""
+    as in :func:`add_wheelset`. ``liftoff_window`` [s]: the run stops as lift-off when a wheel
+    has had no contact for this long (:meth:`ReferenceContact._flight`; ``math.inf``: never,
+    for studies of the elastic model's own flights)."""
     from ..geometry.contact_search import contact_search
     if not (math.isfinite(speed) and speed > 0):
         raise InputError(f"speed = {speed!r} m/s must be positive")
@@ -983,7 +986,8 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
     z_static, roll0, info = _initial_state(ref, mat, irregularities, params, y0, yaw0, speed,
                                            spin0, z_ref, float(rigid["z_m"][0]), roll0, x0)
     c = ReferenceContact(method=ref, irregularities=irregularities, params=params,
-                         speed=float(speed), material=mat, z_ref=z_ref)
+                         speed=float(speed), material=mat, z_ref=z_ref,
+                         liftoff_window=float(liftoff_window))
     c.initial = info
     _add_body(mbs, c, x0, params, speed, z_ref,
               [0.0, y0, z_static - z_ref, roll0, yaw0, 0.0], spin0)
