@@ -7,8 +7,9 @@ everything the table depends on:
 * the set-up (:meth:`exurail.setup.WheelsetTrack.describe`: each profile's points and smoothing
   by their digest, radii, flange-back spacing, gauge, inclinations),
 * the grid (``y'`` and ``ga`` ranges and steps) and the search parameters,
-* the source code of the modules that compute it (profiles, set-up, contact search, tables) and
-  the package version,
+* the source code of every exurail module the table build imports, directly or through another
+  exurail module (the import graph from ``tables``, :func:`table_modules`: profiles, set-up,
+  contact search, normal force, Hertz, interpolation, ...) and the package version,
 
 so any change to one of them gives a new entry and never a stale table. An entry is trusted only
 if it loads, its metadata carries the expected key and input hash, and the digest of its arrays
@@ -43,7 +44,8 @@ from .errors import ExurailError
 ENV_VAR = "EXURAIL_CACHE_DIR"
 #: How long a process waits for another one building the same table [s].
 LOCK_TIMEOUT_S = 600.0
-_CODE_MODULES = ("profiles", "setup", "contact_search", "tables")
+#: where the import graph of the table build starts (:func:`table_modules`)
+_ROOT_MODULES = ("tables",)
 
 
 def cache_dir() -> Path | None:
@@ -58,11 +60,58 @@ def cache_dir() -> Path | None:
     return base / "exurail"
 
 
+def _module_file(package: Path, dotted: str) -> Path | None:
+    """The source file of the exurail module ``dotted`` (relative to the package, "" for the
+    package itself), or None if there is none."""
+    base = package.joinpath(*dotted.split(".")) if dotted else package
+    for f in (base.with_suffix(".py") if dotted else None, base / "__init__.py"):
+        if f is not None and f.is_file():
+            return f
+    return None
+
+
+def table_modules(roots=_ROOT_MODULES) -> list:
+    """The source files of ``roots`` and of every exurail module they import, transitively
+    (relative and absolute ``exurail`` imports, at module level or inside functions), found by
+    parsing the sources; sorted. This is what the contact-table cache key hashes."""
+    import ast
+    package = Path(__file__).resolve().parent
+    seen: dict = {}
+    todo = list(roots)
+    while todo:
+        name = todo.pop()
+        f = _module_file(package, name)
+        if f is None or f in seen:
+            continue
+        seen[f] = name
+        parent = name.rsplit(".", 1)[0] if "." in name else ""
+        if f.name == "__init__.py":
+            parent = name
+        for node in ast.walk(ast.parse(f.read_bytes(), str(f))):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = parent.split(".") if parent else []
+                    base = base[:len(base) - (node.level - 1)] if node.level > 1 else base
+                    mod = ".".join(base + ([node.module] if node.module else []))
+                elif node.module and (node.module == "exurail"
+                                      or node.module.startswith("exurail.")):
+                    mod = node.module[len("exurail."):] if "." in node.module else ""
+                else:
+                    continue
+                todo.append(mod)
+                todo += [f"{mod}.{a.name}" if mod else a.name for a in node.names]
+            elif isinstance(node, ast.Import):
+                todo += [a.name[len("exurail."):] for a in node.names
+                         if a.name.startswith("exurail.")]
+    return sorted(seen, key=str)
+
+
 def _code_digest() -> str:
     h = hashlib.sha256(__version__.encode())
-    here = Path(__file__).resolve().parent
-    for name in _CODE_MODULES:
-        h.update((here / f"{name}.py").read_bytes())
+    package = Path(__file__).resolve().parent
+    for f in table_modules():
+        h.update(str(f.relative_to(package)).encode())
+        h.update(f.read_bytes())
     return h.hexdigest()
 
 

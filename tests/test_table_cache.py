@@ -133,3 +133,34 @@ def test_two_processes_building_at_once_both_get_a_valid_table(folder, track, tm
     assert sorted(r["hit"] for r in res) == [False] + [True] * (n - 1)
     assert len(entries(folder)) == 1
     assert not [p for p in (folder / "tables").iterdir() if ".tmp" in p.name]
+
+
+def _digest_of_copy(tmp_path, name, edit=None):
+    """The table cache's code digest of a copy of the package, with ``edit`` (a module file
+    name) changed by one appended comment line."""
+    import shutil
+    from pathlib import Path
+    import exurail
+    root = tmp_path / name
+    shutil.copytree(Path(exurail.__file__).parent, root / "exurail",
+                    ignore=shutil.ignore_patterns("__pycache__", "data"))
+    if edit:
+        with open(root / "exurail" / edit, "a") as fh:
+            fh.write("\n# changed\n")
+    env = dict(os.environ, PYTHONPATH=str(root))
+    return subprocess.run([sys.executable, "-c", "from exurail.cache import _code_digest; "
+                           "print(_code_digest())"], env=env, cwd=root, capture_output=True,
+                          text=True, check=True).stdout.strip()
+
+
+@pytest.mark.parametrize("module", ["normal_force.py", "hertz.py", "interpolation.py",
+                                    "tables.py", "contact_search.py"])
+def test_a_change_to_any_module_the_table_build_imports_changes_the_key(tmp_path, module):
+    """The table build uses normal_force (share_load, contact_point_terms), hertz (through
+    normal_force) and interpolation: a change to any of them must give a new cache entry."""
+    from exurail.cache import table_modules
+    assert module in {f.name for f in table_modules()}
+    base = _digest_of_copy(tmp_path, "base")
+    assert _digest_of_copy(tmp_path, "changed", module) != base
+    # a module the table build does not import leaves the key alone
+    assert _digest_of_copy(tmp_path, "other", "runner.py") == base
