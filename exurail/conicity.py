@@ -28,7 +28,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .errors import InputError, TableRangeError
+from .errors import InputError, OscillationError, TableRangeError
 
 METHODS = ("klingel", "harmonic", "regression")
 
@@ -235,10 +235,13 @@ def klingel(y, dr, amplitude, b0r0=0.75 * 0.46, n=20000, details=False):
     * Amplitudes within a flat centre (``delta_r = 0`` over ``|y - y_m| <= c``, no restoring
       force) give 0: the wavelength grows without bound as the amplitude falls to ``c``.
     * With several stable equilibria, an amplitude between the largest oscillation inside the
-      inner well and the smallest one enclosing the next well (which no oscillation about this
-      equilibrium has) gets the separatrix limit 0, to which the conicity falls from both sides.
+      inner well and the smallest one enclosing the next well has no oscillation about this
+      equilibrium (a separatrix lies between them; the conicity falls towards 0 from both
+      sides): :class:`OscillationError`, saying so and which y ranges the oscillations on
+      either side of the gap reach.
     * An oscillation that would leave the given data raises :class:`TableRangeError` naming
-      the side, where the data end and the largest amplitude the data allow.
+      the side, where the data end, how far the oscillation would go and the largest amplitude
+      the data allow.
 
     ``details=True`` returns ``(lambda_e, info)`` with the turning points, mean and wavelength.
     """
@@ -262,14 +265,21 @@ def klingel(y, dr, amplitude, b0r0=0.75 * 0.46, n=20000, details=False):
             yl, yh = w.turning_points(e_hi - 1e-12 * span)
             within = (f"within the data the largest amplitude is {a_max * 1e3:.3f} mm "
                       f"(oscillation from y = {yl * 1e3:.3f} to {yh * 1e3:.3f} mm)")
+            mean = 0.5 * (yl + yh)
         else:
             within = "no oscillation fits within the data"
+            mean = 0.5 * sum(y_eq)
+        # how far it would go: about its amplitude from the mean of the largest oscillation
+        # the data hold (the mean of a larger one is not known without the missing data)
+        reach = mean + amplitude if side == "right" else mean - amplitude
         raise TableRangeError(
             f"amplitude {amplitude * 1e3:.3f} mm: the kinematic oscillation about the "
             f"equilibrium at y = {0.5 * sum(y_eq) * 1e3:.3f} mm goes beyond the end of the "
             f"delta_r data on the {side} (y = {end * 1e3:.3f} mm; data over "
-            f"{w.y[0] * 1e3:.3f} ... {w.y[-1] * 1e3:.3f} mm); {within}. Give delta_r over a "
-            "wider range of y")
+            f"{w.y[0] * 1e3:.3f} ... {w.y[-1] * 1e3:.3f} mm): it would reach about "
+            f"y = {reach * 1e3:.3f} mm ({abs(reach - end) * 1e3:.3f} mm beyond the data; "
+            f"mean {mean * 1e3:.3f} mm {'+' if side == 'right' else '-'} the amplitude); "
+            f"{within}. Give delta_r over a wider range of y")
     e_lo = w.e_min
     for _ in range(200):
         mid = 0.5 * (e_lo + e_hi)
@@ -281,11 +291,30 @@ def klingel(y, dr, amplitude, b0r0=0.75 * 0.46, n=20000, details=False):
             e_hi = mid
     a_hi = w.amplitude(e_hi)
     a_lo = w.amplitude(e_lo) if e_lo > w.e_min else a_flat
-    if a_hi - a_lo > 1e-9 + 1e-6 * amplitude:
-        info.update(note=f"between the oscillations of amplitude {a_lo * 1e3:.3f} and "
-                    f"{a_hi * 1e3:.3f} mm (a separatrix): conicity limit 0",
-                    wavelength_m=math.inf, y_low_m=None, y_high_m=None, mean_m=None)
+    if a_hi - a_lo > 1e-9 + 1e-6 * amplitude and e_lo <= w.e_min:
+        # at the edge of a flat centre (the smallest oscillation about it already spans it):
+        # as inside it, no restoring force over the amplitude
+        info.update(note="at the edge of the flat centre: no restoring force",
+                    wavelength_m=math.inf, y_low_m=None, y_high_m=None, mean_m=0.5 * sum(y_eq))
         return (0.0, info) if details else 0.0
+    if a_hi - a_lo > 1e-9 + 1e-6 * amplitude:
+        yl1, yh1 = w.turning_points(e_lo)
+        # the smallest oscillation above the separatrix (at its energy itself the turning
+        # points are those of the separatrix, up to rounding)
+        e_up = min(e_hi + 1e-9 * span, 0.5 * (e_hi + w.e_max))
+        yl2, yh2 = w.turning_points(e_up)
+        a_hi = 0.5 * (yh2 - yl2)
+        raise OscillationError(
+            f"amplitude {amplitude * 1e3:.3f} mm: no kinematic (Klingel) oscillation about the "
+            f"equilibrium at y = {0.5 * sum(y_eq) * 1e3:.3f} mm has this amplitude. delta_r has "
+            "several wells: the oscillations inside this one reach at most y = "
+            f"{yl1 * 1e3:.3f} ... {yh1 * 1e3:.3f} mm (amplitude {a_lo * 1e3:.3f} mm), the "
+            f"next larger ones enclose the neighbouring well(s) and reach y = {yl2 * 1e3:.3f} "
+            f"... {yh2 * 1e3:.3f} mm (amplitude {a_hi * 1e3:.3f} mm); between them lies a "
+            "separatrix (a motion that creeps towards an unstable equilibrium and does not "
+            "return), where the wavelength grows without bound and the conicity falls "
+            f"towards 0. Ask for an amplitude up to {a_lo * 1e3:.3f} mm or from "
+            f"{a_hi * 1e3:.3f} mm")
     yl, yh = w.turning_points(e_hi)
     wl = w.wavelength(e_hi, n)
     lam = float(b0r0 * (2 * math.pi / wl) ** 2)

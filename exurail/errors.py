@@ -33,6 +33,11 @@ class InadmissibleBalanceError(ExurailError):
     forces positive (at flange contact): not a wheel lifting off."""
 
 
+class OscillationError(ExurailError):
+    """No kinematic (Klingel) oscillation of the requested amplitude exists about the
+    equilibrium of a rolling-radius-difference function (an amplitude on a separatrix)."""
+
+
 class InputError(ExurailError):
     """An argument is NaN, of the wrong sign or otherwise outside its meaningful range."""
 

@@ -8,6 +8,7 @@ measures the wavelength as the mean spacing of the upward zero crossings of ``y 
 the midpoint of the motion's extremes) over three periods."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ from scipy.optimize import brentq
 
 from exurail.conicity import conicity_of_track, en15302_tolerance, equivalent_conicity, klingel
 from exurail.contact_search import contact_search
-from exurail.errors import TableRangeError
+from exurail.errors import OscillationError, TableRangeError
 from exurail.profiles import s1002_worn
 from exurail.setup import WheelsetTrack
 
@@ -141,14 +142,19 @@ def test_flat_centre_gives_zero_inside_and_rises_outside(deltas):
 
 def test_several_crossings_inner_well_separatrix_and_beyond(deltas):
     """Oscillations inside the central well up to 1.396 mm; none about the centre between that
-    and 1.929 mm (separatrices: conicity 0); beyond, oscillations across the three wells. The
+    and 1.929 mm (separatrices: an OscillationError saying so, not a silent 0); beyond, oscillations across the three wells. The
     step-by-step motion confirms the values inside the well and the fall towards 0 at both
     edges of the gap (next to a separatrix the wavelength depends logarithmically on the
     distance to it, so there the two computations are compared by the trend, not the digits)."""
     dr = deltas["several_crossings"]
     assert np.nonzero(np.diff(np.sign(dr)))[0].size == 5
-    lam, info = klingel(Y, dr, 0.0015, details=True)
-    assert lam == 0.0 and "separatrix" in info["note"]
+    with pytest.raises(OscillationError) as exc:
+        klingel(Y, dr, 0.0015)
+    msg = str(exc.value)
+    print(msg)
+    # why, and which y ranges the oscillations on either side of the gap reach
+    assert "separatrix" in msg and "amplitude 1.396 mm" in msg and "amplitude 1.929 mm" in msg
+    assert re.search(r"reach at most y = -1\.\d+ \.\.\. 1\.\d+ mm", msg), msg
     assert klingel(Y, dr, 0.0013) == pytest.approx(ode_conicity(Y, dr, 0.0013, 0.0)[0], rel=REL)
     ode = {a: ode_conicity(Y, dr, a, 0.0)[0] for a in (0.001, 0.00139, 0.00195, 0.003)}
     ours = {a: klingel(Y, dr, a) for a in ode}
@@ -156,6 +162,29 @@ def test_several_crossings_inner_well_separatrix_and_beyond(deltas):
         assert d[0.00139] < 0.35 * d[0.001] and d[0.00195] < 0.35 * d[0.003]
     print("several crossings, energy / step-by-step:",
           {a * 1e3: (round(ours[a], 4), round(ode[a], 4)) for a in ode})
+
+
+def test_the_cli_refuses_an_amplitude_on_a_separatrix(deltas, tmp_path, capsys):
+    """`exurail conicity --delta-r several_wells.csv --amplitude 0.0016`: no oscillation has that
+    amplitude; the command says so (exit 2, the reason and the y ranges), never prints 0."""
+    from exurail.cli import main
+    f = tmp_path / "several_wells.csv"
+    np.savetxt(f, np.column_stack([Y, deltas["several_crossings"]]), delimiter=",",
+               header="y_m,dr_m", comments="")
+    assert main(["conicity", "--delta-r", str(f), "--amplitude", "0.0016"]) != 0
+    cap = capsys.readouterr()
+    assert "separatrix" in cap.err and "reach at most y =" in cap.err, cap
+    assert "0.0000" not in cap.out
+    assert main(["conicity", "--delta-r", str(f), "--amplitude", "0.001", "0.003"]) == 0
+
+
+def test_the_range_error_says_how_far_the_oscillation_would_go():
+    """A cone given over |y| <= 3 mm asked for 4 mm: the oscillation (mean 0) would reach
+    y = 4 mm, 1 mm beyond the data."""
+    y = np.linspace(-0.003, 0.003, 301)
+    with pytest.raises(TableRangeError, match=r"would reach about y = 4\.000 mm \(1\.000 mm "
+                       r"beyond the data"):
+        klingel(y, 0.3 * y, 0.004)
 
 
 def test_the_cli_computes_the_unequal_radii_and_mixed_pairs(capsys):
