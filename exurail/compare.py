@@ -87,7 +87,8 @@ def plot_against_reference(reference, results, path, title):
 
 DEFAULT_SEEDS = tuple(range(1, 21))
 METHODS = SIMPLIFIED + ("reference",)
-SERIES_KEYS = ("t_s", "x_m", "y_m", "yaw_rad", "Fy_left_N", "N_left_N", "y_rel_m", "ga_m")
+SERIES_KEYS = ("t_s", "x_m", "y_m", "yaw_rad", "Fy_left_N", "N_left_N", "y_rel_m", "ga_m",
+               "N_left_max_N")
 SENSITIVITY_STEPS_S = (2.5e-4, 5e-4, 1e-3)
 SENSITIVITY_DAMPING_SPM = (0.25, 0.5, 1.0)
 #: a finding about a method is evaluated on phase-free statistics only if at least this share
@@ -145,7 +146,7 @@ def _series(data, key):
     """A run's column; ``N_left_N`` is the left wheel's normal load, all its contact points
     (the primary's plus a second point's: the LUT's two-point bands, the reference's second
     contact), so that methods and reference compare the same quantity."""
-    v = np.asarray(data[key], dtype=float)
+    v = np.asarray(data[key], dtype=float)      # N_left_max_N: N + N2 already, every step
     if key == "N_left_N" and "N2_left_N" in data:
         v = v + np.asarray(data["N2_left_N"], dtype=float)
     return v
@@ -373,8 +374,10 @@ in [{RANGE_LO}, {RANGE_HI:.2f}] and (b) its median range ratio beyond the window
 3. *Constant conicity shows very little lateral force variation* — confirmed if conicity's median \
 standard-deviation ratio of Fy_L (whole run) is below {LITTLE_STD}.
 4. *None gets the high-frequency normal-force peaks of the reference; only LUT shows some* — \
-with ρ = (max N_L − median N_L) of a method / the same of the reference (per seed, on the \
-recorded output), confirmed if (a) every method's median ρ < {PEAKS_NONE}, (b) LUT's median \
+with ρ = (max N_L − median N_L) of a method / the same of the reference (per seed; the \
+maximum over every solver step, from the runs' `N_left_max_N` column — the reference's peaks \
+last 1-1.5 ms, far shorter than the output step —, the median over the output samples), \
+confirmed if (a) every method's median ρ < {PEAKS_NONE}, (b) LUT's median \
 ρ ≥ {PEAKS_SOME} and (c) expfit's and conicity's median ρ < {PEAKS_SOME}.
 5. *All three get the overall normal-force level* is **not a finding but a consistency check**: \
 the constraint methods' normal forces come from the vertical and roll balance and the \
@@ -814,7 +817,7 @@ def report_markdown(summary: dict, model: Model) -> str:
               + "; ".join(f"{m}: mean N_L relative to the reference "
                           f"{_a(M[m]['N_left_mean_deviation'], 100, '+.3f')} %, peak-excess "
                           f"ratio ρ {_a(M[m]['N_peak_excess_ratio'])}" for m in SIMPLIFIED)
-              + f"; reference peak excess max N_L − median "
+              + f"; reference peak excess max N_L (over every solver step) − median "
                 f"{_a(M['reference']['N_peak_excess_N'], 1e-3)} kN.", "",
               f"![errors]({prof}_ensemble_errors.png)", "",
               f"![psd]({prof}_ensemble_psd.png)", "",

@@ -96,6 +96,11 @@ COLUMNS = {
                  "positive pushing the rail outward (away from the track centre, +Y)"),
     "Y_right_N": ("Y:right", "lateral force of the right wheel's contact forces on the rail, "
                   "positive pushing the rail outward (-Y)"),
+    "N_left_max_N": ("nmax:0", "largest normal load of the left wheel, N_left + N2_left, over "
+                     "every solver step since the previous output row (this row's state "
+                     "included): the peaks between output instants"),
+    "N_right_max_N": ("nmax:1", "largest normal load of the right wheel, N_right + N2_right, "
+                      "over every solver step since the previous output row"),
 }
 SUMMARY_QUANTITIES = ("y_m", "yaw_rad", "Fy_left_N", "N_left_N")
 
@@ -219,11 +224,26 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
             x0=start_position(model, irr), **kw)
     rows = []
     dt_out = model["output_step_s"]
-    state = {"next": 0.0}
+    state = {"next": 0.0, "nmax": [-np.inf, -np.inf]}
+    i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
     import exudyn as _exu
     coords, rates = _exu.OutputVariableType.Coordinates, _exu.OutputVariableType.Coordinates_t
     x_irr, al_irr, ga_irr = irr.x, irr.al, irr.ga
+
+    def load_peaks():
+        """Fold this solver step's wheel loads (N + N2 of each wheel) into the maxima of the
+        current output interval."""
+        m = state["nmax"]
+        for k, (a, b) in enumerate(i_load):
+            m[k] = max(m[k], float(c.last[a] + c.last[b]))
+        return m
+
+    def take_peaks():
+        """The current interval's maxima (this state included); starts the next interval."""
+        m = tuple(load_peaks())
+        state["nmax"] = [-np.inf, -np.inf]
+        return m
 
     def record(mbs_, t_call):
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
@@ -231,11 +251,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         t = state.get("t_state", 0.0)
         state["t_state"] = t_call
         if t + 1e-12 < state["next"]:
+            load_peaks()
             return True
         state["next"] += dt_out
         q = mbs_.GetNodeOutput(c.node, coords)
         v = mbs_.GetNodeOutput(c.node, rates)
-        rows.append((t, *q, *v, *c.last, *extra_of(c)))
+        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks()))
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             c.status = 7
             raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
@@ -274,11 +295,11 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         c.pre_step(mbs, end_time)
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c)))
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks()))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
-    arr = np.array(rows) if rows else np.zeros((0, 13 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    arr = np.array(rows) if rows else np.zeros((0, 15 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
@@ -330,6 +351,8 @@ def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0) -> dict:
             out[name] = -arr[:, 1 + n_q + 5]
         elif src.startswith("e:"):
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + _E[src[2:]]]
+        elif src.startswith("nmax:"):
+            out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + int(src[5:])]
         elif src[:2] in ("Q:", "Y:", "n:"):
             side = src[2:]
             o = lambda k: arr[:, 1 + 2 * n_q + _K[f"{k}_{side}"]]  # noqa: E731

@@ -118,7 +118,8 @@ def against_reference(ref: dict, run: dict) -> dict:
 
 def own_statistics(run: dict) -> dict:
     """Statistics of one run on its own (no phase agreement with anything): standard deviation,
-    mean, percentiles, histogram counts, peak excess of N_L over its median."""
+    mean, percentiles, histogram counts, peak excess of N_L over its median (the peak over every
+    solver step where the series has ``N_left_max_N``)."""
     out = {"std": {}, "mean": {}, "percentiles": {}, "histogram": {}}
     for k in QUANTITIES:
         v = np.asarray(run[k], dtype=float)
@@ -130,8 +131,14 @@ def own_statistics(run: dict) -> dict:
         c, _ = np.histogram(np.clip(v, bins[0], bins[-1]), bins)
         out["histogram"][k] = c.tolist()
     n = np.asarray(run["N_left_N"], dtype=float)
-    out["N_peak_N"] = float(np.max(n))
-    out["N_peak_excess_N"] = float(np.max(n) - np.median(n))
+    # the peak over every solver step where the run recorded it (``N_left_max_N``: the largest
+    # N + N2 in each output interval; the reference's peaks last 1-1.5 ms, far shorter than the
+    # 10 ms output step), else over the output samples; the level is the output's median
+    peaks = run.get("N_left_max_N")
+    peaks = n if peaks is None or np.size(peaks) != n.size else np.asarray(peaks, dtype=float)
+    out["N_peak_N"] = float(np.max(peaks))
+    out["N_peak_excess_N"] = float(np.max(peaks) - np.median(n))
+    out["N_peak_every_step"] = peaks is not n
     return out
 
 

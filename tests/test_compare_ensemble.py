@@ -219,3 +219,19 @@ def test_findings_not_evaluable_when_most_runs_stopped():
     # the stopped runs still count in the divergence distances (up to their stop)
     assert lut["divergence_m"]["y_m"]["n"] == 3 and lut["divergence_m"]["y_m"]["q3"] <= 60.0
     assert math.isfinite(lut["within"]["Fy_left_N"]["correlation"]["median"])
+
+
+def test_peaks_finding_uses_the_every_step_maxima_when_present():
+    """The reference's peaks last 1-1.5 ms: a spike between two output samples is in the run's
+    ``N_left_max_N`` column (largest N + N2 per output interval), not in ``N_left_N``; the
+    peak excess of own_statistics, and so the finding's ρ, is taken from it when present."""
+    n = 8900.0 + 50 * np.sin(2 * np.pi * X / 7.0)
+    ser = {"x_m": X, "y_m": 0 * X, "yaw_rad": 0 * X, "Fy_left_N": 0 * X, "N_left_N": n}
+    without = stats.own_statistics(ser)
+    hidden = n.copy()
+    hidden[X.size // 2] += 6500.0                 # a spike between output instants
+    with_max = stats.own_statistics(dict(ser, N_left_max_N=hidden))
+    assert without["N_peak_excess_N"] == pytest.approx(n.max() - np.median(n))
+    assert with_max["N_peak_excess_N"] == pytest.approx(hidden.max() - np.median(n))
+    assert without["N_peak_excess_N"] < 60.0 and with_max["N_peak_excess_N"] > 6400.0
+    assert with_max["N_peak_every_step"] and not without["N_peak_every_step"]

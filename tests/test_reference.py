@@ -48,3 +48,36 @@ def test_reference_fits_the_method_contract(track):
     assert set(GEOMETRY_KEYS) <= set(g)
     assert np.allclose(g["r_left_m"], gl["r_left_m"], atol=2e-5)
     assert np.allclose(g["roll_rad"], gl["roll_rad"], atol=1e-6)
+
+
+@pytest.mark.parametrize("method", ["reference", "lut"])
+def test_wheel_load_maxima_cover_every_solver_step(method):
+    """``N_left_max_N`` / ``N_right_max_N`` of a run with the 10 ms output are the largest
+    N + N2 of each wheel over the solver steps since the previous output row, as the same run
+    with output at every step shows them (the output step does not change the solution: the
+    existing columns agree too)."""
+    h = "reference_step_s" if method == "reference" else "step_s"
+    step = load_model()[h]
+    runs = {}
+    for out in (0.01, step):
+        model = load_model().set(["distance_m=2", f"step_s={load_model()['step_s']}"
+                                  if method == "lut" else f"step_s={step}",
+                                  f"output_step_s={out}"])
+        track = build_track(model, "new")
+        r = simulate(model, track, build_method(method, track, model),
+                     irregularities_for(model), "new", progress=False)
+        assert r.status == "complete", r.message
+        runs[out] = r.data
+    c, d = runs[0.01], runs[step]
+    t = d["t_s"]
+    i = np.searchsorted(t, c["t_s"] - 1e-9)
+    assert np.allclose(t[i], c["t_s"], atol=1e-9)
+    for k in ("y_m", "N_left_N", "N2_left_N", "N_right_N"):
+        np.testing.assert_allclose(c[k], d[k][i], rtol=1e-9, atol=1e-6)
+    more = 0
+    for side in ("left", "right"):
+        load = d[f"N_{side}_N"] + d[f"N2_{side}_N"]
+        want = [load[0]] + [load[a + 1:b + 1].max() for a, b in zip(i[:-1], i[1:])]
+        np.testing.assert_allclose(c[f"N_{side}_max_N"], want, rtol=1e-9, atol=1e-6)
+        more += int(np.sum(c[f"N_{side}_max_N"] > c[f"N_{side}_N"] + c[f"N2_{side}_N"] + 1e-6))
+    assert more > 0         # some interval has a larger load between its output instants
