@@ -313,6 +313,9 @@ def _aggregate_method(recs, wavelength, is_ref) -> dict:
     d["within"] = {q: {s: agg([r["vs"]["within"][q][s] for r in vs])
                        for s in ("rms_error", "normalised_rms_error", "correlation",
                                  "range_ratio")} for q in stats.QUANTITIES}
+    d["within_divergence"] = {q: {s: agg([r["vs"]["within_divergence"][q][s] for r in vs])
+                                  for s in ("rms_error", "normalised_rms_error", "correlation")}
+                              for q in stats.QUANTITIES}
     d["beyond"] = {q: {s: agg([r["vs"]["beyond"][q][s] for r in vs
                                if r["status"] == "complete"])
                        for s in ("std_ratio", "range_ratio")} for q in stats.QUANTITIES}
@@ -347,11 +350,16 @@ the method still follows the reference's trajectory. All errors (RMS, correlatio
 RMS = RMS error / reference's standard deviation in the window) are taken in this window, for \
 every quantity — within Fy_L's own divergence distance its error would be below the band by \
 construction. The {stats.WINDOW_MIN_M:g} m minimum (the irregularities' 10 m fade-in plus about \
-a kinematic wavelength) keeps the window long enough for a correlation.
+a kinematic wavelength) keeps the window long enough for a correlation. The same errors over \
+the divergence distance itself, [0, D_y] (no minimum), are reported beside them \
+(`within_divergence` in comparison.json; `within` is the window's); the criteria use the \
+window.
 * **Phase-free statistics** (no phase agreement needed): standard-deviation ratio to the \
 reference over the whole run, the 5-95 % range ratio beyond the window, percentiles, \
 histograms, and Welch PSDs of y and Fy_L over distance (segment a third of the run, at most \
-50 m, Hann, half overlap; wavelength axis). These use completed runs only.
+50 m, Hann, half overlap; wavelength axis). These use completed runs only (and, for ratios \
+to the reference, seeds whose reference run completed too): the tables give next to each \
+statistic how many runs it rests on (n).
 * **Stopped runs** are data: each stop is listed with its reason; they count in the divergence \
 distances (up to the stop) and in the window errors (on the data they have). A finding that \
 needs phase-free statistics of a method is *not evaluable* if fewer than \
@@ -735,6 +743,12 @@ def _a(d, scale=1.0, fmt=".2f"):
     return (f"{d['median'] * scale:{fmt}} [{d['q1'] * scale:{fmt}} – {d['q3'] * scale:{fmt}}]")
 
 
+def _an(d, scale=1.0, fmt=".2f", unit=""):
+    """:func:`_a` with its unit and the number of runs it rests on, 'median [q1 - q3] (n = k)'."""
+    n = d.get("n", 0) if d else 0
+    return f"{_a(d, scale, fmt)}{' ' + unit if unit and n else ''} (n = {n})"
+
+
 def _v(value) -> str:
     return "–" if value is None else f"{value:.3g}"
 
@@ -791,7 +805,8 @@ def report_markdown(summary: dict, model: Model) -> str:
         L.append("Bands (median over seeds): " + ", ".join(
             f"{q} {M['lut']['band'][q]['median'] * s:.3g} {u}"
             for q, (s, u, _l) in stats.QUANTITIES.items()) + ".")
-        L += ["", "### Errors within the window (median [quartiles])", "",
+        L += ["", "### Errors within the window [0, max(D_y, "
+              f"{stats.WINDOW_MIN_M:g} m)] (median [quartiles]; the criteria's)", "",
               "| method | quantity | RMS error | normalised RMS error | correlation | "
               "5-95 % range ratio |", "|---|---|---|---|---|---|"]
         for m in SIMPLIFIED:
@@ -800,8 +815,18 @@ def report_markdown(summary: dict, model: Model) -> str:
                 L.append(f"| {m} | {q} | {_a(w['rms_error'], s, '.3f')} {u} | "
                          f"{_a(w['normalised_rms_error'])} | {_a(w['correlation'])} | "
                          f"{_a(w['range_ratio'])} |")
-        L += ["", "### Phase-free statistics (completed runs)", "",
-              "| method | quantity | std [unit] | std ratio to reference (whole run) | "
+        if all("within_divergence" in M[m] for m in SIMPLIFIED):
+            L += ["", "### Errors within the divergence distance [0, D_y] (median [quartiles], "
+                  "n = seeds with a value: a correlation needs three samples)", "",
+                  "| method | quantity | RMS error | normalised RMS error | correlation |",
+                  "|---|---|---|---|---|"]
+            for m in SIMPLIFIED:
+                for q, (s, u, _l) in stats.QUANTITIES.items():
+                    w = M[m]["within_divergence"][q]
+                    L.append(f"| {m} | {q} | {_an(w['rms_error'], s, '.3f', u)} | "
+                             f"{_an(w['normalised_rms_error'])} | {_an(w['correlation'])} |")
+        L += ["", "### Phase-free statistics (completed runs only; n = the runs each rests on)",
+              "", "| method | quantity | std [unit] | std ratio to reference (whole run) | "
               "range ratio beyond the window | P5 / P50 / P95 (median over seeds) |",
               "|---|---|---|---|---|---|"]
         for m in METHODS:
@@ -809,16 +834,17 @@ def report_markdown(summary: dict, model: Model) -> str:
             for q, (s, u, _l) in stats.QUANTITIES.items():
                 pc = d["percentiles"][q]["median"]
                 pct = " / ".join(f"{pc[i] * s:.3g}" for i in (1, 3, 5))
-                sr = "1" if m == "reference" else _a(d["std_ratio"][q])
-                rb = "–" if m == "reference" else _a(d["beyond"][q]["range_ratio"])
-                L.append(f"| {m} | {q} | {_a(d['std'][q], s, '.3g')} {u} | {sr} | {rb} | "
-                         f"{pct} {u} |")
+                sr = "1" if m == "reference" else _an(d["std_ratio"][q])
+                rb = "–" if m == "reference" else _an(d["beyond"][q]["range_ratio"])
+                L.append(f"| {m} | {q} | {_an(d['std'][q], s, '.3g', u)} | {sr} | {rb} | "
+                         f"{pct} {u} (n = {d['completed']}) |")
         L += ["", "Normal force: "
               + "; ".join(f"{m}: mean N_L relative to the reference "
-                          f"{_a(M[m]['N_left_mean_deviation'], 100, '+.3f')} %, peak-excess "
-                          f"ratio ρ {_a(M[m]['N_peak_excess_ratio'])}" for m in SIMPLIFIED)
+                          f"{_an(M[m]['N_left_mean_deviation'], 100, '+.3f', '%')}, "
+                          f"peak-excess ratio ρ {_an(M[m]['N_peak_excess_ratio'])}"
+                          for m in SIMPLIFIED)
               + f"; reference peak excess max N_L (over every solver step) − median "
-                f"{_a(M['reference']['N_peak_excess_N'], 1e-3)} kN.", "",
+                f"{_an(M['reference']['N_peak_excess_N'], 1e-3, '.2f', 'kN')}.", "",
               f"![errors]({prof}_ensemble_errors.png)", "",
               f"![psd]({prof}_ensemble_psd.png)", "",
               f"![distributions]({prof}_ensemble_distributions.png)", "",

@@ -18,7 +18,9 @@ synthetic series. The definitions (stated in the comparison report before its nu
   within Fy_L's own divergence distance would make them smaller than the band by construction).
   ``WINDOW_MIN_M`` (20 m: the irregularities' 10 m fade-in plus about one kinematic wavelength)
   keeps a window from being too short for a correlation; a method that leaves y's band earlier
-  is judged on those 20 m, where it no longer follows.
+  is judged on those 20 m, where it no longer follows. The same errors are also taken over
+  ``[0, D_y]`` alone (``within_divergence``; no minimum, so a correlation needs at least three
+  samples there).
 * **beyond the window**: statistics that need no phase agreement: standard-deviation ratio,
   5-95 % range ratio, percentiles, histograms and Welch power spectral densities over distance.
 """
@@ -94,17 +96,20 @@ def against_reference(ref: dict, run: dict) -> dict:
     w_end = x[0] + max(out["divergence_m"]["y_m"], WINDOW_MIN_M)
     win = have & (x <= w_end + 1e-9)
     beyond = have & (x > w_end + 1e-9)
+    # the divergence distance itself, [0, D_y] (no minimum length): where y still follows
+    div = have & (x <= x[0] + out["divergence_m"]["y_m"] + 1e-9)
     out["window_m"] = float(min(w_end, x_end) - x[0])
-    out["within"], out["beyond"] = {}, {}
+    out["within"], out["beyond"], out["within_divergence"] = {}, {}, {}
     for k in QUANTITIES:
         r = np.asarray(ref[k], dtype=float)
-        a, b = v[k][win], r[win]
-        rms = float(np.sqrt(np.mean((a - b) ** 2))) if a.size else float("nan")
-        sd = float(np.std(b)) if b.size else float("nan")
-        out["within"][k] = {"rms_error": rms, "std_reference": sd,
-                            "normalised_rms_error": _ratio(rms, sd),
-                            "correlation": _corr(a, b),
-                            "range_ratio": _ratio(_range90(a), _range90(b))}
+        for key, sel in (("within", win), ("within_divergence", div)):
+            a, b = v[k][sel], r[sel]
+            rms = float(np.sqrt(np.mean((a - b) ** 2))) if a.size else float("nan")
+            sd = float(np.std(b)) if b.size else float("nan")
+            out[key][k] = {"rms_error": rms, "std_reference": sd,
+                           "normalised_rms_error": _ratio(rms, sd),
+                           "correlation": _corr(a, b),
+                           "range_ratio": _ratio(_range90(a), _range90(b))}
         a, b = v[k][beyond], r[beyond]
         enough = a.size >= 20
         out["beyond"][k] = {"std_ratio": _ratio(float(np.std(a)), float(np.std(b)))

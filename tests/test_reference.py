@@ -81,3 +81,29 @@ def test_wheel_load_maxima_cover_every_solver_step(method):
         np.testing.assert_allclose(c[f"N_{side}_max_N"], want, rtol=1e-9, atol=1e-6)
         more += int(np.sum(c[f"N_{side}_max_N"] > c[f"N_{side}_N"] + c[f"N2_{side}_N"] + 1e-6))
     assert more > 0         # some interval has a larger load between its output instants
+
+
+def test_printed_verdicts_are_the_json_verdicts(ensemble_3_seeds):
+    """`exurail compare` prints one line per finding, ``[profile] verdict (why): finding``, and a
+    completed-runs line per profile; each must say what comparison.json says (the three-seed
+    contract call of conftest.py, shared with test_compare_ensemble.py)."""
+    out, proc = ensemble_3_seeds
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads((out / "comparison.json").read_text())
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("[new] ")]
+    counts = [ln for ln in lines if ln.startswith("[new] completed runs of 3: ")]
+    assert len(counts) == 1
+    done = dict(part.rsplit(" ", 1) for part in
+                counts[0][len("[new] completed runs of 3: "):].split(", "))
+    assert {m: int(v) for m, v in done.items()} == {
+        m: d["completed"] for m, d in data["profiles"]["new"]["methods"].items()}
+    printed = [ln for ln in lines if ln not in counts]
+    findings = [f for f in data["findings"] if f["profile"] == "new"]
+    assert findings and len(printed) == len(findings)
+    for f, line in zip(findings, printed):
+        head, _, finding = line[len("[new] "):].partition(": ")
+        verdict = head.split(" (")[0]
+        assert verdict == f["verdict"], (line, f["verdict"])
+        assert finding == f["finding"], line
+        if f["not_evaluable_because"]:
+            assert f"({f['not_evaluable_because']})" in head, line
