@@ -351,7 +351,8 @@ RMS = RMS error / reference's standard deviation in the window) are taken in thi
 every quantity — within Fy_L's own divergence distance its error would be below the band by \
 construction. The {stats.WINDOW_MIN_M:g} m minimum (the irregularities' 10 m fade-in plus about \
 a kinematic wavelength) keeps the window long enough for a correlation. The same errors over \
-the divergence distance itself, [0, D_y] (no minimum), are reported beside them \
+the divergence distance itself, [0, D_y) (the samples before y first leaves its band; no \
+minimum), are reported beside them \
 (`within_divergence` in comparison.json; `within` is the window's); the criteria use the \
 window.
 * **Phase-free statistics** (no phase agreement needed): standard-deviation ratio to the \
@@ -816,8 +817,9 @@ def report_markdown(summary: dict, model: Model) -> str:
                          f"{_a(w['normalised_rms_error'])} | {_a(w['correlation'])} | "
                          f"{_a(w['range_ratio'])} |")
         if all("within_divergence" in M[m] for m in SIMPLIFIED):
-            L += ["", "### Errors within the divergence distance [0, D_y] (median [quartiles], "
-                  "n = seeds with a value: a correlation needs three samples)", "",
+            L += ["", "### Errors within the divergence distance [0, D_y) (before y first "
+                  "leaves its band; median [quartiles], n = seeds with a value: a correlation "
+                  "needs three samples)", "",
                   "| method | quantity | RMS error | normalised RMS error | correlation |",
                   "|---|---|---|---|---|"]
             for m in SIMPLIFIED:

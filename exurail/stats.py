@@ -19,8 +19,8 @@ synthetic series. The definitions (stated in the comparison report before its nu
   ``WINDOW_MIN_M`` (20 m: the irregularities' 10 m fade-in plus about one kinematic wavelength)
   keeps a window from being too short for a correlation; a method that leaves y's band earlier
   is judged on those 20 m, where it no longer follows. The same errors are also taken over
-  ``[0, D_y]`` alone (``within_divergence``; no minimum, so a correlation needs at least three
-  samples there).
+  ``[0, D_y)`` alone (``within_divergence``: the samples before y first leaves its band; no
+  minimum, so a correlation needs at least three samples there).
 * **beyond the window**: statistics that need no phase agreement: standard-deviation ratio,
   5-95 % range ratio, percentiles, histograms and Welch power spectral densities over distance.
 """
@@ -96,8 +96,10 @@ def against_reference(ref: dict, run: dict) -> dict:
     w_end = x[0] + max(out["divergence_m"]["y_m"], WINDOW_MIN_M)
     win = have & (x <= w_end + 1e-9)
     beyond = have & (x > w_end + 1e-9)
-    # the divergence distance itself, [0, D_y] (no minimum length): where y still follows
-    div = have & (x <= x[0] + out["divergence_m"]["y_m"] + 1e-9)
+    # the divergence distance itself, [0, D_y) (no minimum length): the samples before the
+    # first one outside y's band (all of them if it never leaves), where y still follows
+    d_end = x[0] + out["divergence_m"]["y_m"]
+    div = have & ((x < d_end - 1e-9) if out["left_band"]["y_m"] else (x <= d_end + 1e-9))
     out["window_m"] = float(min(w_end, x_end) - x[0])
     out["within"], out["beyond"], out["within_divergence"] = {}, {}, {}
     for k in QUANTITIES:

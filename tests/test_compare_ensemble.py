@@ -41,6 +41,24 @@ def test_contract_call_exits_0_and_writes_report_and_json(contract):
     assert proc.stderr.count("cases done") == 3
 
 
+def test_report_says_how_many_runs_each_statistic_rests_on(contract):
+    """Phase-free statistics use completed runs only: each value in the report's phase-free
+    table carries the number of runs behind it, as comparison.json counts them."""
+    out, _ = contract
+    data = json.loads((out / "comparison.json").read_text())
+    text = (out / "report.md").read_text()
+    part = text[text.index("### Phase-free statistics"):text.index("Normal force: ")]
+    for m, d in data["profiles"]["new"]["methods"].items():
+        for q in stats.QUANTITIES:
+            row = next(ln for ln in part.splitlines() if ln.startswith(f"| {m} | {q} |"))
+            cells = row.split("|")
+            assert cells[3].strip().endswith(f"(n = {d['std'][q]['n']})"), row
+            assert cells[6].strip().endswith(f"(n = {d['completed']})"), row
+            if m != "reference":
+                assert cells[4].strip().endswith(f"(n = {d['std_ratio'][q]['n']})"), row
+            assert d["std"][q]["n"] == d["completed"]
+
+
 def _no_nan(name):
     raise AssertionError(f"comparison.json is not strict JSON: {name}")
 
@@ -124,6 +142,25 @@ def test_divergence_distance_and_window():
     r = stats.against_reference(ref, short)
     assert r["divergence_m"]["y_m"] == pytest.approx(12.0)
     assert r["window_m"] == pytest.approx(12.0)
+
+
+def test_errors_within_the_divergence_distance_and_within_the_window():
+    """``within_divergence`` takes the errors over [0, D_y] only, ``within`` over the window
+    [0, max(D_y, 20 m)]: y leaves its band at 8 m, Fy_L carries an error of 100 N beyond 8 m."""
+    ref = {"x_m": X}
+    for q in stats.QUANTITIES:
+        ref[q] = np.sin(2 * np.pi * X / 12.0) * {"y_m": 3e-3, "yaw_rad": 1e-3,
+                                                 "Fy_left_N": 400.0, "N_left_N": 500.0}[q]
+    run = {k: v.copy() for k, v in ref.items()}
+    run["y_m"][X > 8.0] += 1e-3
+    run["Fy_left_N"][X > 8.0] += 100.0
+    r = stats.against_reference(ref, run)
+    assert r["divergence_m"]["y_m"] == pytest.approx(8.05, abs=0.051)
+    assert r["window_m"] == pytest.approx(20.0, abs=0.051)
+    assert r["within_divergence"]["Fy_left_N"]["rms_error"] < 1e-9
+    # the window's 20 m: 100 N over the (20 - 8) / 20 of it beyond 8 m
+    assert r["within"]["Fy_left_N"]["rms_error"] == pytest.approx(100.0 * np.sqrt(12 / 20),
+                                                                  rel=0.01)
 
 
 def test_psd_finds_the_wavelength_and_the_variance():
