@@ -107,7 +107,7 @@ def _estimates(tab, yq, gq):
             e_g = np.abs(np.diff(vals, 2)).max() if len(vals) > 2 else 0.0
             est[k][n] = (e_y + e_g) / 8
         i, _ = cell(yq[n])
-        for k in SMOOTH:                     # bilinear at the same y'
+        for k in SMOOTH:                     # at the same y' (cubic Hermite in y', linear in ga)
             f = d[k]
             e_y = max(np.abs(np.diff(f[r, max(i - 1, 0):i + 3], 2)).max() for r in (j, j + 1))
             e_g = max(np.abs(np.diff(f[rows.start:rows.stop, c], 2)).max() for c in (i, i + 1))
