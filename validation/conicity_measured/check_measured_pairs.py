@@ -166,7 +166,7 @@ def test_several_crossings_inner_well_separatrix_and_beyond(deltas):
 
 def test_the_cli_refuses_an_amplitude_on_a_separatrix(deltas, tmp_path, capsys):
     """`exurail conicity --delta-r several_wells.csv --amplitude 0.0016`: no oscillation has that
-    amplitude; the command says so (exit 2, the reason and the y ranges), never prints 0."""
+    amplitude; the command says so (an error: the reason and the y ranges), never prints 0."""
     from exurail.cli import main
     f = tmp_path / "several_wells.csv"
     np.savetxt(f, np.column_stack([Y, deltas["several_crossings"]]), delimiter=",",
