@@ -79,6 +79,11 @@ COLUMNS = {
                  "positive pushing the rail outward (away from the track centre, +Y)"),
     "Y_right_N": ("Y:right", "lateral force of the right wheel's contact forces on the rail, "
                   "positive pushing the rail outward (-Y)"),
+    "N_left_max_N": ("nmax:0", "largest normal load of the left wheel, N_left + N2_left, over "
+                     "every solver step since the previous output row (this row's state "
+                     "included): the peaks between output instants"),
+    "N_right_max_N": ("nmax:1", "largest normal load of the right wheel, N_right + N2_right, "
+                      "over every solver step since the previous output row"),
 }
 
 
@@ -137,6 +142,8 @@ def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0) -> dict:
             out[name] = -arr[:, 1 + n_q + 5]
         elif src.startswith("e:"):
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + _E[src[2:]]]
+        elif src.startswith("nmax:"):
+            out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + int(src[5:])]
         elif src[:2] in ("Q:", "Y:", "n:"):
             side = src[2:]
             o = lambda k: arr[:, 1 + 2 * n_q + _K[f"{k}_{side}"]]  # noqa: E731
