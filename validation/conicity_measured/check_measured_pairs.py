@@ -142,7 +142,8 @@ def test_flat_centre_gives_zero_inside_and_rises_outside(deltas):
 
 def test_several_crossings_inner_well_separatrix_and_beyond(deltas):
     """Oscillations inside the central well up to 1.396 mm; none about the centre between that
-    and 1.929 mm (separatrices: an OscillationError saying so, not a silent 0); beyond, oscillations across the three wells. The
+    and 1.929 mm (separatrices: an OscillationError saying so, not a silent 0); beyond,
+    oscillations across the three wells. The
     step-by-step motion confirms the values inside the well and the fall towards 0 at both
     edges of the gap (next to a separatrix the wavelength depends logarithmically on the
     distance to it, so there the two computations are compared by the trend, not the digits)."""

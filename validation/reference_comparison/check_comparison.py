@@ -183,8 +183,8 @@ def test_reference_normal_force_peaks_at_contact_jumps_beyond_the_null_rate(seed
 
 @pytest.mark.xfail(strict=True, reason="after the reference's second-contact fix (the barrier, "
                    "validation/reference_model) its left-wheel peaks are lower: the tenth-highest "
-                   "is 1.26, 1.27, 1.21 x the median on seeds 1, 2, 3, below the criterion's 1.3 (fixed "
-                   "before the fix); the criterion is kept, the finding is not confirmed now")
+                   "is 1.26, 1.27, 1.21 x the median on seeds 1, 2, 3, below the criterion's 1.3 "
+                   "(fixed before the fix); the criterion is kept, the finding is not confirmed now")
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_reference_normal_force_peaks_exceed_1_3_times_the_median(seed, track):
     """The height clause, separately: the ten highest peaks exceed 1.3 times the median."""
