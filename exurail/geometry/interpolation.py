@@ -64,7 +64,7 @@ def _cubic(f0, f1, m0, m1, t, h):
 
 @njit(cache=True)
 def hermite_monotone(v, i, t, h, n):
-    """``(value, derivative)`` of the monotone (Fritsch-Butland) cubic Hermite interpolant in
+    """``(value, derivative)`` of the overshoot-limited (Hyman) cubic Hermite interpolant in
     cell ``i`` at the fraction ``t`` in [0, 1]; ``h`` the grid step."""
     return _cubic(v[i], v[i + 1], monotone_slope(v, i, h, n) * h,
                   monotone_slope(v, i + 1, h, n) * h, t, h)

@@ -13,7 +13,9 @@ Interpolation keeps contact jumps sharp on purpose:
   two neighbouring ``ga`` rows are read at the same ``u`` (not the same ``y'``) before blending,
   which keeps a jump where it belongs instead of smearing it over a ``ga`` step.
 
-Roll and vertical position are continuous and interpolated bilinearly.
+Roll and vertical position are continuous: cubic Hermite along y' (C1, with central-difference node
+slopes limited where they would overshoot: :func:`exurail.geometry.interpolation.hermite_monotone`),
+linear between the two ga rows.
 
 **Second contact points** (two-point contact, MODEL.md section 12). Wherever the search finds a
 second local gap minimum on a wheel, the table holds that point's data in the side columns

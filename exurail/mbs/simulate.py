@@ -62,7 +62,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
             x0=start_position(model, irr), **kw)
     rows = []
     dt_out = model["output_step_s"]
-    state = {"next": 0.0, "nmax": [-np.inf, -np.inf]}
+    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "t_prev": 0.0}
+    i_qz = (_K["force_Z_left"], _K["force_Z_right"])
     i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
     import exudyn as _exu
@@ -88,13 +89,17 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # start: the state belongs to the time of the previous call (0 at the first)
         t = state.get("t_state", 0.0)
         state["t_state"] = t_call
+        # impulse of the vertical contact forces over every solver step (a step repeated with
+        # a smaller size starts from the same state and adds nothing)
+        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (t - state["t_prev"])
+        state["t_prev"] = t
         if t + 1e-12 < state["next"]:
             load_peaks()
             return True
         state["next"] += dt_out
         q = mbs_.GetNodeOutput(c.node, coords)
         v = mbs_.GetNodeOutput(c.node, rates)
-        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks()))
+        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             c.status = 7
             raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
@@ -131,13 +136,14 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if status == "complete":
         # the last state (the pre-step of the final step is not called after it)
         c.pre_step(mbs, end_time)
+        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (end_time - state["t_prev"])
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks()))
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
-    arr = np.array(rows) if rows else np.zeros((0, 15 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    arr = np.array(rows) if rows else np.zeros((0, 16 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)

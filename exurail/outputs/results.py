@@ -84,6 +84,9 @@ COLUMNS = {
                      "included): the peaks between output instants"),
     "N_right_max_N": ("nmax:1", "largest normal load of the right wheel, N_right + N2_right, "
                       "over every solver step since the previous output row"),
+    "Q_impulse_Ns": ("imp:", "time integral from the start of Q_left + Q_right (the vertical "
+                     "contact forces on both rails, positive downward) over every solver step "
+                     "[N s]: impulses between output instants included"),
 }
 
 
@@ -142,6 +145,8 @@ def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0) -> dict:
             out[name] = -arr[:, 1 + n_q + 5]
         elif src.startswith("e:"):
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + _E[src[2:]]]
+        elif src == "imp:":
+            out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + 2]
         elif src.startswith("nmax:"):
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + int(src[5:])]
         elif src[:2] in ("Q:", "Y:", "n:"):
