@@ -144,9 +144,16 @@ def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, l
     coordinate whose perturbation can cross a contact-point switch of the LUT, where the
     geometry jumps) both sides are evaluated and the smaller difference taken, so no 1/h spike
     from a switch enters the Jacobian."""
-    base = np.empty(6)
-    pert = np.empty(6)
-    pert2 = np.empty(6)
+    return _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t,
+                          load_z, load_mx, prev, geo, out, f_q, f_qt, jac, np.empty(6),
+                          np.empty(6), np.empty(6), q.copy(), q_t.copy())
+
+
+@njit(cache=True)
+def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
+                   load_mx, prev, geo, out, f_q, f_qt, jac, base, pert, pert2, qq, vv):
+    """:func:`_jacobian` with its work arrays passed in (no allocation): ``base, pert, pert2``
+    of length 6, ``qq``, ``vv`` copies of ``q``, ``q_t``."""
     st = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
                       load_mx, prev, geo, out, base)
     if _hard(st):
@@ -154,8 +161,6 @@ def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, l
     for i in range(6):
         for j in range(6):
             jac[i, j] = 0.0
-    qq = q.copy()
-    vv = q_t.copy()
     for j in range(6):
         if j != 0 and j != 2 and j != 3 and j != 5:      # forces do not depend on x, z, roll, spin
             h = 1e-7
@@ -309,7 +314,8 @@ class WheelsetContact:
         solved together for it (:func:`exurail.methods.contact_forces.contact_kernel`), so the
         mu tan(delta) instability of a lagged friction force does not arise."""
         if self.mode == MULTIPLIER:
-            return -self._lam[0], -self._lam[1]
+            # Python floats: numba's dispatch types a numpy scalar about 5 us slower
+            return -float(self._lam[0]), -float(self._lam[1])
         fz = -(self.params.mass * self.params.gravity + self.params.axle_load)
         mx = 0.0
         if self.external_force_z is not None:
@@ -546,7 +552,8 @@ def _start(irr: Irregularities, x0):
     return x0
 
 
-def _add_body(mbs, c, x0, params, speed, z_ref, initial, spin0, vz0=0.0, vroll0=0.0):
+def _add_body(mbs, c, x0, params, speed, z_ref, initial, spin0, vz0=0.0, vroll0=0.0,
+              x_constraint=True):
     """Node, rigid body, gravity and the x = V t constraint of a wheelset; returns the ground
     node (for further constraints). ``vz0``, ``vroll0``: initial vertical and roll rates (those
     of the z/roll constraint at the start, so that the initial state is consistent)."""
@@ -564,6 +571,11 @@ def _add_body(mbs, c, x0, params, speed, z_ref, initial, spin0, vz0=0.0, vroll0=
     m_ground_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_ground, coordinate=0))
     m_x = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=c.node, coordinate=0))
     v = float(speed)
+    if x_constraint == "velocity":
+        # dx/dt = V at velocity level: no Python callback (x = x0 + V t up to round-off)
+        c.x_constraint = mbs.AddObject(CoordinateConstraint(
+            markerNumbers=[m_ground_c, m_x], offset=v, velocityLevel=True))
+        return n_ground
     c.x_constraint = mbs.AddObject(CoordinateConstraint(
         markerNumbers=[m_ground_c, m_x],
         offsetUserFunction=lambda mbs_, t, i, lOffset: v * t,
@@ -594,7 +606,29 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     eq. 9, with every non-contact force on its right-hand side: gravity, axle load, and the
     callables ``external_force_z(t)`` / ``external_moment_x(t)``, which only this mode needs);
     ``liftoff_window``: see :meth:`WheelsetContact._unloading`. Call
-    :func:`install_pre_step` once with all wheelsets of ``mbs`` before solving."""
+    :func:`install_pre_step` once with all wheelsets of ``mbs`` before solving (or use
+    :func:`exurail.mbs.contact.create_wheel_rail_contact`, which owns its pre-step)."""
+    c, n_ground = _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0,
+                                   spin_rate0, friction, young, poisson, polach,
+                                   external_force_z, external_moment_x, normal_forces,
+                                   liftoff_window, x0)
+    m_all = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=c.node))
+    m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=n_ground))
+    c.zroll_constraint = mbs.AddObject(ObjectConnectorCoordinateVector(
+        markerNumbers=[m_all, m_ground], scalingMarker0=np.zeros((2, 1)),
+        constraintUserFunction=c.constraint, jacobianUserFunction=c.constraint_jacobian))
+    c.contact_object = mbs.AddObject(ObjectGenericODE2(
+        nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(), forceUserFunction=c.force,
+        jacobianUserFunction=c.jacobian))
+    return c
+
+
+def _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0, spin_rate0,
+                     friction, young, poisson, polach, external_force_z, external_moment_x,
+                     normal_forces, liftoff_window, x0, x_constraint=True):
+    """The checks, the :class:`WheelsetContact`, the node and body (with a consistent initial
+    state and the t = 0 load) of :func:`add_wheelset`, without its z/roll constraint and
+    contact element; returns ``(contact, ground node)``."""
     if normal_forces not in NORMAL_FORCE_MODES:
         raise InputError(f"normal_forces = {normal_forces!r}: expected one of "
                          f"{', '.join(NORMAL_FORCE_MODES)}")
@@ -630,7 +664,7 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     vroll0 = (-float(gi["droll_dy"]) * dal + float(gi["droll_dga"]) * dga) * speed
     n_ground = _add_body(mbs, c, x0, params, speed, z_ref,
                          [0.0, y0, float(gi["z_m"]) - z_ref, float(gi["roll_rad"]), yaw0, 0.0],
-                         spin0, vz0, vroll0)
+                         spin0, vz0, vroll0, x_constraint)
     # the load the contacts carry at t = 0 (multiplier normal forces): the frictionless rigid
     # wheelset released at rest, m y_tt (1 + z'^2) + I_x roll'^2 y_tt = -z' W (MODEL.md §12;
     # on the tread the static load W, 0). (Exudyn's initial-acceleration solve was measured to
@@ -640,15 +674,7 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     ytt = -zp * weight / (params.mass * (1.0 + zp * zp) + params.inertia_roll * rp * rp)
     c._lam[0] = -(weight + params.mass * zp * ytt)
     c._lam[1] = -(params.inertia_roll * rp * ytt)
-    m_all = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=c.node))
-    m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=n_ground))
-    c.zroll_constraint = mbs.AddObject(ObjectConnectorCoordinateVector(
-        markerNumbers=[m_all, m_ground], scalingMarker0=np.zeros((2, 1)),
-        constraintUserFunction=c.constraint, jacobianUserFunction=c.constraint_jacobian))
-    c.contact_object = mbs.AddObject(ObjectGenericODE2(
-        nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(), forceUserFunction=c.force,
-        jacobianUserFunction=c.jacobian))
-    return c
+    return c, n_ground
 
 
 def install_pre_step(mbs, contacts, extra=None):

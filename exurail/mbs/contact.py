@@ -1,0 +1,365 @@
+"""One wheel-rail contact element over N wheelsets (issue 10, deliverable 3).
+
+:func:`create_wheel_rail_contact` adds N wheelsets (nodes and rigid bodies as
+:func:`exurail.mbs.wheelset.add_wheelset`) and, for all of them together:
+
+* one ``ObjectGenericODE2`` over all wheelset nodes, with one force and one Jacobian user
+  function per evaluation; each calls one compiled kernel (:func:`_forces_all`,
+  :func:`_jacobian_all`) that loops over the wheelsets into preallocated arrays (no allocation
+  inside, no Python callable);
+* one ``ObjectConnectorCoordinateVector`` on the element's coordinates
+  (``MarkerObjectODE2Coordinates``) carrying, per wheelset, the z/roll geometry constraint
+  ``z = z(y', ga)``, ``roll = roll(y', ga)`` (2 rows per wheelset): one constraint and one
+  constraint-Jacobian call per evaluation, one compiled kernel (:func:`_constraints_all`);
+* per wheelset ``dx/dt = V`` as a velocity-level ``CoordinateConstraint`` with a constant
+  offset, no Python (``x = x0 + V t`` up to round-off);
+* one pre-step per system, owned by the adapter (:func:`pre_step_hooks`): it evaluates all
+  wheelsets at the converged state in one kernel call, then runs the per-wheelset checks of
+  :class:`~exurail.mbs.wheelset.WheelsetContact` (lift-off, flange climb); user hooks are
+  appended (``contact.hooks.append(f)``, ``f(mbs, t)``; returning False stops), never replaced.
+
+The numerics per wheelset are those of :func:`~exurail.mbs.wheelset.add_wheelset` (the same
+kernels: :func:`~exurail.mbs.wheelset._generalized`, ``_jacobian_work``, ``_constraint``); the
+per-wheelset state (multipliers, lagged friction, outputs ``last``) lives in views of one array
+per element, so :class:`~exurail.mbs.wheelset.WheelsetContact`'s checks and messages apply
+unchanged (``contact.wheelsets[k]``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+import exudyn as exu
+from exudyn.itemInterface import (MarkerNodeCoordinates, MarkerObjectODE2Coordinates,
+                                  NodePointGround, ObjectConnectorCoordinateVector,
+                                  ObjectGenericODE2)
+
+from ..errors import InputError
+from ..methods.constrained import N_GEOMETRY
+from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, MULTIPLIER, N_OUT, N_TAIL,
+                                      SOFT_STATUS)
+from ..vehicle.wheelset import WheelsetParameters
+from .wheelset import (_constraint, _create_wheelset, _generalized, _hard, _jacobian_work)
+
+
+# -------------------------------------------------------------------------------------------
+# compiled loops over wheelsets
+# -------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t, loads,
+                prev, geo, out, res, qa, status):
+    """Generalised contact forces of all wheelsets into ``res`` (6 per wheelset); ``q``, ``q_t``
+    the element's coordinates (displacements), ``x_ref`` the nodes' reference x, ``loads[k]``
+    the (z, roll) loads, ``prev[k]`` the lagged friction, ``out[k]`` the outputs; ``status[k]``
+    each wheelset's kernel status. Returns the first hard status (0: none)."""
+    first = 0
+    for k in range(x_ref.size):
+        o = 6 * k
+        for i in range(6):
+            qa[i] = q[o + i]
+        qa[0] += x_ref[k]
+        st = _generalized(mode, kind, table, params, material, ix0, idx, ial, iga, qa,
+                          q_t[o:o + 6], loads[k, 0], loads[k, 1], prev[k], geo, out[k],
+                          res[o:o + 6])
+        status[k] = st
+        if st != 0 and first == 0 and _hard(st):
+            first = st
+    return first
+
+
+@njit(cache=True)
+def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
+                  loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
+                  status):
+    """Block-diagonal Jacobian ``-(f_q dQ/dq + f_qt dQ/dq_t)`` of all wheelsets into ``jac``
+    (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in."""
+    n = x_ref.size
+    for i in range(6 * n):
+        for j in range(6 * n):
+            jac[i, j] = 0.0
+    first = 0
+    for k in range(n):
+        o = 6 * k
+        for i in range(6):
+            qa[i] = q[o + i]
+            vv[i] = q_t[o + i]
+        qa[0] += x_ref[k]
+        for i in range(6):
+            qq[i] = qa[i]
+        st = _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, qa,
+                            q_t[o:o + 6], loads[k, 0], loads[k, 1], prev[k], geo, out[k],
+                            f_q, f_qt, block, base, pert, pert2, qq, vv)
+        status[k] = st
+        if st != 0 and first == 0 and _hard(st):
+            first = st
+        for i in range(6):
+            for j in range(6):
+                jac[o + i, o + j] = block[i, j]
+    return first
+
+
+@njit(cache=True)
+def _constraints_all(kind, table, params, ix0, idx, ial, iga, q, geo, c, cj, c2, cj2):
+    """Per wheelset k, rows 2k, 2k+1: ``z - z(y', ga)``, ``roll - roll(y', ga)`` and their
+    Jacobian (2N x 6N, zero outside its 2 x 6 blocks); ``q`` reference + displacement (the
+    element's coordinates). Returns ``(status, k)`` of the first failure (0, -1: none)."""
+    n = q.size // 6
+    for i in range(2 * n):
+        for j in range(6 * n):
+            cj[i, j] = 0.0
+    for k in range(n):
+        o = 6 * k
+        st = _constraint(kind, table, params, ix0, idx, ial, iga, q[o:o + 6], geo, c2, cj2)
+        if st != 0:
+            return st, k
+        for m in range(2):
+            c[2 * k + m] = c2[m]
+            for j in range(6):
+                cj[2 * k + m, o + j] = cj2[m, j]
+    return 0, -1
+
+
+# -------------------------------------------------------------------------------------------
+class _PreStep:
+    """The one pre-step user function of a system: every contact element's pre-step, then
+    the user hooks in the order appended."""
+
+    def __init__(self):
+        self.contacts = []
+        self.hooks = []
+
+    def __call__(self, mbs, t):
+        for c in self.contacts:
+            c.pre_step(mbs, t)
+        ok = True
+        for h in self.hooks:
+            if h(mbs, t) is False:
+                ok = False
+        return ok
+
+
+_DISPATCH: dict = {}
+
+
+def pre_step_hooks(mbs) -> _PreStep:
+    """The pre-step dispatcher of ``mbs`` (created and installed on first use): append user
+    hooks to its ``hooks`` list rather than calling ``mbs.SetPreStepUserFunction``."""
+    key = id(mbs)
+    d = _DISPATCH.get(key)
+    if d is None or d.mbs_ref is not mbs:
+        d = _PreStep()
+        d.mbs_ref = mbs
+        _DISPATCH[key] = d
+        mbs.SetPreStepUserFunction(d)
+    return d
+
+
+class WheelRailContact:
+    """The contact element over N wheelsets and the items it created; ``wheelsets[k]`` is
+    wheelset k's :class:`~exurail.mbs.wheelset.WheelsetContact` (node, body, state, checks;
+    its ``last`` holds its outputs at the last converged state)."""
+
+    def __init__(self, mbs, wheelsets, grounds, speed):
+        self.wheelsets = wheelsets
+        n = len(wheelsets)
+        self.n = n
+        c0 = wheelsets[0]
+        self.mode = c0.mode
+        self.speed = float(speed)
+        self._kargs = c0._kargs
+        self._irr = c0._irr
+        self.material = c0.material
+        self.x_ref = np.array([c.x_ref for c in wheelsets])
+        # one array per element for the state that survives a step; the wheelsets' own
+        # arrays become views of it
+        self.loads = np.zeros((n, 2))
+        self.prev = np.zeros((n, 4))
+        self.out = np.zeros((n, N_OUT))
+        self.lam = np.zeros((n, 2))
+        for k, c in enumerate(wheelsets):
+            self.lam[k] = c._lam
+            c._lam = self.lam[k]
+            self.prev[k] = c.prev
+            c.prev = self.prev[k]
+            c._out = self.out[k]
+        np.negative(self.lam, out=self.loads)    # the t = 0 loads (initial-acceleration solve)
+        self.status = np.zeros(n, dtype=np.int64)
+        self._geo = np.empty(N_GEOMETRY)
+        self._res = np.zeros(6 * n)
+        self._jac = np.zeros((6 * n, 6 * n))
+        self._block = np.zeros((6, 6))
+        self._w = [np.empty(6) for _ in range(6)]
+        self._c = np.zeros(2 * n)
+        self._cj = np.zeros((2 * n, 6 * n))
+        self._c2 = np.zeros(2)
+        self._cj2 = np.zeros((2, 6))
+        self._qa = np.zeros(6)
+        self.calls = 0
+        self.jacobian_calls = 0
+        self.nodes = [c.node for c in wheelsets]
+        self.contact_object = mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=self.nodes, massMatrix=exu.MatrixContainer(),
+            forceUserFunction=self.force, jacobianUserFunction=self.jacobian))
+        m_all = mbs.AddMarker(MarkerObjectODE2Coordinates(objectNumber=self.contact_object))
+        m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=grounds))
+        self.constraint_object = mbs.AddObject(ObjectConnectorCoordinateVector(
+            markerNumbers=[m_all, m_ground], scalingMarker0=np.zeros((2 * n, 1)),
+            constraintUserFunction=self.constraint, jacobianUserFunction=self.constraint_jacobian))
+        for c in wheelsets:
+            c.contact_object = self.contact_object
+            c.zroll_constraint = self.constraint_object
+        self.hooks = pre_step_hooks(mbs).hooks
+        pre_step_hooks(mbs).contacts.append(self)
+        self._started = False
+        self._ode2 = None
+
+    # -- loads ----------------------------------------------------------------------------
+    def _update_loads(self, mbs, t):
+        if self.mode == MULTIPLIER:
+            np.negative(self.lam, out=self.loads)
+        else:
+            for k, c in enumerate(self.wheelsets):
+                self.loads[k, 0], self.loads[k, 1] = c._loads(mbs, t)
+
+    def _fail(self, t, q_disp, status_array):
+        for k, c in enumerate(self.wheelsets):
+            st = int(status_array[k])
+            if st != 0 and st not in SOFT_STATUS:
+                qa = np.array(q_disp[6 * k:6 * k + 6], dtype=float)
+                qa[0] += c.x_ref
+                c.fail(st, t, qa)
+
+    # -- Exudyn user functions ------------------------------------------------------------
+    def force(self, mbs, t, itemNumber, q, q_t):
+        self.calls += 1
+        if self.mode != MULTIPLIER:
+            self._update_loads(mbs, t)
+        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
+                         self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+                         self.status)
+        if st != 0:
+            self._fail(t, q, self.status)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        self.jacobian_calls += 1
+        if self.mode != MULTIPLIER:
+            self._update_loads(mbs, t)
+        w = self._w
+        st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
+                           q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
+                           float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
+                           w[5], self.status)
+        if st != 0:
+            self._fail(t, q, self.status)
+        return self._jac
+
+    def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        st, k = _constraints_all(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c,
+                                 self._cj, self._c2, self._cj2)
+        if st != 0:
+            self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
+        return self._c
+
+    def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        st, k = _constraints_all(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c,
+                                 self._cj, self._c2, self._cj2)
+        if st != 0:
+            self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
+        return self._cj
+
+    def coordinates(self, mbs):
+        """The element's coordinates and rates (displacements, 6 per wheelset)."""
+        q = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates)
+                            for n in self.nodes])
+        v = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t)
+                            for n in self.nodes])
+        return q, v
+
+    def pre_step(self, mbs, t):
+        """All wheelsets at the converged state of the last step (one kernel call), then the
+        per-wheelset bookkeeping and checks of :meth:`WheelsetContact.pre_step`."""
+        q, v = self.coordinates(mbs)
+        if self.mode == MULTIPLIER:
+            lam = mbs.GetObjectOutput(self.constraint_object, exu.OutputVariableType.Force)
+            lam = np.asarray(lam, dtype=float).reshape(self.n, 2)
+            # exactly zero multipliers are not a solved state (before the first solve, after a
+            # repeated step): keep the last converged ones
+            if self._started:
+                for k in range(self.n):
+                    if not (lam[k, 0] == 0.0 and lam[k, 1] == 0.0):
+                        self.lam[k] = lam[k]
+            self._started = True
+        self._update_loads(mbs, t)
+        _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                    self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+                    self.status)
+        for k, c in enumerate(self.wheelsets):
+            st = int(self.status[k])
+            o = c._out
+            c.last[:] = o
+            c._n_raw[0], c._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
+            qa = q[6 * k:6 * k + 6].copy()
+            qa[0] += c.x_ref
+            vk = v[6 * k:6 * k + 6]
+            if st != 0 and not (self.mode == MULTIPLIER and st in (3, 4)):
+                c.fail(st, t, qa)
+            if self.mode == MULTIPLIER:
+                c._unloading(t, qa, st)
+                for j, base in ((0, I_LEFT), (2, I_RIGHT)):
+                    nf = o[base]
+                    c.prev[j] = o[base + 10] / nf if nf > 0 else 0.0
+                    c.prev[j + 1] = o[base + 11] / nf if nf > 0 else 0.0
+            else:
+                c.prev[0] = o[I_LEFT + 10]
+                c.prev[1] = o[I_LEFT + 11]
+                c.prev[2] = o[I_RIGHT + 10]
+                c.prev[3] = o[I_RIGHT + 11]
+            c._check_state(t, qa, vk)
+        return True
+
+    @property
+    def status_code(self):
+        return max((c.status for c in self.wheelsets), default=0)
+
+
+def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
+                              params: WheelsetParameters = WheelsetParameters(), x0=None,
+                              y0=0.0, yaw0=0.0, spin_rate0=None, friction: float = 0.4,
+                              young: float = 2.1e11, poisson: float = 0.3,
+                              polach: dict | None = None, normal_forces: str = "multiplier",
+                              liftoff_window: float = 0.03) -> WheelRailContact:
+    """Add N wheelsets with one contact element over all of them to ``mbs``.
+
+    ``x0``: the wheelsets' start positions along the track [m] (a sequence; one wheelset per
+    entry; default: one wheelset at the first x of the irregularity data); ``y0`` [m], ``yaw0``
+    [rad], ``spin_rate0`` [rad/s]: a scalar for all or one value per wheelset; the other
+    arguments as :func:`exurail.mbs.wheelset.add_wheelset` (``external_force_z`` and
+    ``external_moment_x`` are not offered: with ``multiplier`` normal forces the constraint
+    reactions carry every force). The method must constrain z and roll (``lut``, ``expfit``,
+    ``conicity``). No pre-step needs installing: the element owns the system's
+    (:func:`pre_step_hooks`)."""
+    if method.name == "reference":
+        raise InputError("create_wheel_rail_contact: the reference method leaves z and roll "
+                         "free; use exurail.mbs.wheelset.add_reference_wheelset")
+    xs = [None] if x0 is None else [float(v) for v in np.atleast_1d(x0)]
+    n = len(xs)
+    if n == 0:
+        raise InputError("create_wheel_rail_contact: x0 is empty (one entry per wheelset)")
+
+    def per(name, v):
+        a = [v] * n if np.ndim(v) == 0 else list(v)
+        if len(a) != n:
+            raise InputError(f"create_wheel_rail_contact: {name} has {len(a)} entries, x0 {n}")
+        return a
+    ys, yaws, spins = per("y0", y0), per("yaw0", yaw0), per("spin_rate0", spin_rate0)
+    wheelsets, grounds = [], []
+    for k in range(n):
+        c, g = _create_wheelset(mbs, method, irregularities, speed, params, float(ys[k]),
+                                float(yaws[k]), spins[k], friction, young, poisson, polach,
+                                None, None, normal_forces, liftoff_window, xs[k],
+                                x_constraint="velocity")
+        wheelsets.append(c)
+        grounds.append(g)
+    return WheelRailContact(mbs, wheelsets, grounds[0], speed)
