@@ -100,11 +100,23 @@ def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
 
 
 @njit(cache=True)
-def _constraints_all(kind, table, params, ix0, idx, ial, iga, q, geo, c, cj, c2, cj2):
+def _constraints_all(kind, table, params, ix0, idx, ial, iga, q, geo, c, cj, c2, cj2, last_q):
     """Per wheelset k, rows 2k, 2k+1: ``z - z(y', ga)``, ``roll - roll(y', ga)`` and their
     Jacobian (2N x 6N, zero outside its 2 x 6 blocks); ``q`` reference + displacement (the
-    element's coordinates). Returns ``(status, k)`` of the first failure (0, -1: none)."""
+    element's coordinates). Returns ``(status, k)`` of the first failure (0, -1: none).
+    ``last_q`` (length 6N + 1; its last entry 1 where ``c, cj`` are valid for it): a call at
+    the same ``q`` as the last successful one returns at once (Exudyn asks for the constraint
+    and its Jacobian at the same state; they depend on ``q`` only)."""
     n = q.size // 6
+    if last_q[6 * n] == 1.0:
+        same = True
+        for i in range(6 * n):
+            if q[i] != last_q[i]:
+                same = False
+                break
+        if same:
+            return 0, -1
+    last_q[6 * n] = 0.0
     for i in range(2 * n):
         for j in range(6 * n):
             cj[i, j] = 0.0
@@ -117,6 +129,9 @@ def _constraints_all(kind, table, params, ix0, idx, ial, iga, q, geo, c, cj, c2,
             c[2 * k + m] = c2[m]
             for j in range(6):
                 cj[2 * k + m, o + j] = cj2[m, j]
+    for i in range(6 * n):
+        last_q[i] = q[i]
+    last_q[6 * n] = 1.0
     return 0, -1
 
 
@@ -194,6 +209,7 @@ class WheelRailContact:
         self._cj = np.zeros((2 * n, 6 * n))
         self._c2 = np.zeros(2)
         self._cj2 = np.zeros((2, 6))
+        self._last_q = np.zeros(6 * n + 1)
         self._qa = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
@@ -257,14 +273,14 @@ class WheelRailContact:
 
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         st, k = _constraints_all(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c,
-                                 self._cj, self._c2, self._cj2)
+                                 self._cj, self._c2, self._cj2, self._last_q)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
         return self._c
 
     def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         st, k = _constraints_all(*self._kargs, *self._irr, np.asarray(q), self._geo, self._c,
-                                 self._cj, self._c2, self._cj2)
+                                 self._cj, self._c2, self._cj2, self._last_q)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
         return self._cj
