@@ -251,6 +251,8 @@ class WheelRailContact:
         self.calls += 1
         if self.mode != MULTIPLIER:
             self._update_loads(mbs, t)
+        # Exudyn hands lists: one numpy conversion each (numba would reflect a list)
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
                          self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                          self.status)
@@ -263,6 +265,7 @@ class WheelRailContact:
         if self.mode != MULTIPLIER:
             self._update_loads(mbs, t)
         w = self._w
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
                            q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
                            float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
