@@ -310,6 +310,8 @@ class WheelRailContact:
                     if not (lam[k, 0] == 0.0 and lam[k, 1] == 0.0):
                         self.lam[k] = lam[k]
             self._started = True
+            for c in self.wheelsets:       # so that a wheelset's own pre_step reads them too
+                c._started = True
         self._update_loads(mbs, t)
         _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
                     self.loads, self.prev, self._geo, self.out, self._res, self._qa,

@@ -36,8 +36,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     import exudyn as exu
 
     from ..vehicle.wheelset import WheelsetParameters
-    from .wheelset import (add_reference_wheelset, add_wheelset, install_pre_step,
-                           simulation_settings)
+    from .contact import create_wheel_rail_contact, pre_step_hooks
+    from .wheelset import add_reference_wheelset, install_pre_step, simulation_settings
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -55,11 +55,17 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     is_ref = method.name == "reference"
-    kw = {} if is_ref else dict(normal_forces=model["normal_forces"])
-    add = add_reference_wheelset if is_ref else add_wheelset
-    c = add(mbs, method, irr, speed, params, y0=model["y0_m"], yaw0=model["yaw0_rad"],
-            friction=friction, young=model["young_Pa"], poisson=model["poisson"], polach=polach,
-            x0=start_position(model, irr), **kw)
+    kw = dict(y0=model["y0_m"], yaw0=model["yaw0_rad"], friction=friction,
+              young=model["young_Pa"], poisson=model["poisson"], polach=polach)
+    if is_ref:
+        c = element = add_reference_wheelset(mbs, method, irr, speed, params,
+                                             x0=start_position(model, irr), **kw)
+    else:
+        # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
+        element = create_wheel_rail_contact(mbs, method, irr, speed, params,
+                                            x0=[start_position(model, irr)],
+                                            normal_forces=model["normal_forces"], **kw)
+        c = element.wheelsets[0]
     rows = []
     dt_out = model["output_step_s"]
     state = {"next": 0.0}
@@ -89,14 +95,17 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     def extra_of(cc):
         return cc.last_extra if is_ref else _CONSTRAINT_EXTRA
 
-    install_pre_step(mbs, [c], record)
+    if is_ref:
+        install_pre_step(mbs, [c], record)
+    else:
+        pre_step_hooks(mbs).hooks.append(record)     # after the element's own pre-step
     mbs.Assemble()
     # the constraint methods integrate with spectral radius 0 (impulsive multipliers at contact
     # jumps, validation/flange_contact); the reference with elastic contacts keeps 0.8
     ss = (simulation_settings(end_time, model["reference_step_s"], spectral_radius=REFERENCE_RHO,
                                initial_accelerations=False)
           if is_ref else simulation_settings(end_time, model["step_s"]))
-    _warm_up(mbs, c, constrained=not is_ref)   # compile / load the kernels outside the timed solve
+    _warm_up(mbs, element, constrained=not is_ref)   # compile / load the kernels outside the timed solve
     setup_s = time.perf_counter() - t_setup
     status, message = "complete", ""
     t0 = time.perf_counter()
@@ -133,20 +142,33 @@ def _warm_up(mbs, c, constrained: bool) -> None:
     run's ``real_time_factor`` then measures the solver, not the compiler. The element's state
     (lagged friction, outputs, call counters) is restored afterwards, so the run is unchanged;
     a failure here is left for the solve to report in its usual way."""
-    saved = {k: np.copy(getattr(c, k)) for k in ("prev", "last", "last_extra") if hasattr(c, k)}
-    counters = (c.calls, c.jacobian_calls, c.status)
+    keys = ("prev", "last", "last_extra", "out", "loads", "lam", "_last_q")
+    parts = [c] + list(getattr(c, "wheelsets", []))
+    saved = [(p, k, np.copy(getattr(p, k))) for p in parts for k in keys if hasattr(p, k)]
+    counters = [(p, p.calls, p.jacobian_calls, getattr(p, "status", 0)) for p in parts]
     try:
         import exudyn as exu
-        q = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates))
-        v = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates_t))
-        c.force(mbs, 0.0, c.contact_object, q, v)
-        c.jacobian(mbs, 0.0, c.contact_object, q, v, 1.0, 0.0)
+        if hasattr(c, "coordinates"):               # the contact element over N wheelsets
+            q, v = c.coordinates(mbs)
+            qr = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
+                                                   exu.ConfigurationType.Reference)
+                                 for n in c.nodes]) + q
+            obj, cobj = c.contact_object, c.constraint_object
+        else:
+            q = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates))
+            v = np.asarray(mbs.GetNodeOutput(c.node, exu.OutputVariableType.Coordinates_t))
+            qr, obj, cobj = q, c.contact_object, c.zroll_constraint
+        c.force(mbs, 0.0, obj, q, v)
+        c.jacobian(mbs, 0.0, obj, q, v, 1.0, 0.0)
         if constrained:
-            c.constraint(mbs, 0.0, c.zroll_constraint, q, v, False)
-            c.constraint_jacobian(mbs, 0.0, c.zroll_constraint, q, v, False)
+            c.constraint(mbs, 0.0, cobj, qr, v, False)
+            c.constraint_jacobian(mbs, 0.0, cobj, qr, v, False)
     except ExurailError:
         pass
     finally:
-        for k, val in saved.items():
-            getattr(c, k)[...] = val
-        c.calls, c.jacobian_calls, c.status = counters
+        for p, k, val in saved:
+            getattr(p, k)[...] = val
+        for p, calls, jcalls, status in counters:
+            p.calls, p.jacobian_calls = calls, jcalls
+            if hasattr(p, "status") and not isinstance(p.status, np.ndarray):
+                p.status = status
