@@ -37,15 +37,16 @@ def test_kernels_are_compiled_before_the_timed_solve():
     starts (so ``real_time_factor`` excludes compilation)."""
     code = textwrap.dedent("""
         import exurail.mbs.simulate as S, exurail.scenarios.run as R, exurail.mbs.wheelset as W
+        import exurail.mbs.contact as C
         seen = {}
         orig = S._warm_up
         def spy(mbs, c, constrained):
             orig(mbs, c, constrained)
-            if constrained:
-                names = ("_generalized", "_jacobian", "_constraint")
+            if constrained:          # the contact element's kernels (exurail.mbs.contact)
+                mod, names = C, ("_forces_all", "_jacobian_all", "_constraints_all")
             else:
-                names = ("_ref_generalized", "_ref_jacobian")
-            seen.update({n: len(getattr(W, n).signatures) for n in names})
+                mod, names = W, ("_ref_generalized", "_ref_jacobian")
+            seen.update({n: len(getattr(mod, n).signatures) for n in names})
         S._warm_up = spy
         from exurail.modelfile import load_model
         m = load_model().set(["distance_m=0.3"])

@@ -154,18 +154,14 @@ class _PreStep:
         return ok
 
 
-_DISPATCH: dict = {}
-
-
 def pre_step_hooks(mbs) -> _PreStep:
-    """The pre-step dispatcher of ``mbs`` (created and installed on first use): append user
-    hooks to its ``hooks`` list rather than calling ``mbs.SetPreStepUserFunction``."""
-    key = id(mbs)
-    d = _DISPATCH.get(key)
-    if d is None or d.mbs_ref is not mbs:
+    """The pre-step dispatcher of ``mbs`` (created and installed on first use, kept in
+    ``mbs.variables["exurail_pre_step"]``): append user hooks to its ``hooks`` list rather than
+    calling ``mbs.SetPreStepUserFunction``, which would replace it."""
+    d = mbs.variables.get("exurail_pre_step")
+    if not isinstance(d, _PreStep):
         d = _PreStep()
-        d.mbs_ref = mbs
-        _DISPATCH[key] = d
+        mbs.variables["exurail_pre_step"] = d
         mbs.SetPreStepUserFunction(d)
     return d
 
