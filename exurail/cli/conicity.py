@@ -69,6 +69,13 @@ def cmd_conicity(args) -> int:
         track = track_from_args(args)
         lam, _ = conicity_of_track(track, amps, args.method, weighting=args.weighting)
         source = f"{track.wheel_left.name} on {track.rail_left.name}"
+        wr = track.wheel_right if track.wheel_right is not None else track.wheel_left
+        rr = track.rail_right if track.rail_right is not None else track.rail_left
+        r0r = track.r0_right if track.r0_right is not None else track.r0_left
+        if (wr.name, rr.name, r0r) != (track.wheel_left.name, track.rail_left.name,
+                                        track.r0_left):
+            source = (f"left {source}, r0 {track.r0_left * 1e3:.1f} mm; right {wr.name} on "
+                      f"{rr.name}, r0 {r0r * 1e3:.1f} mm")
     lam = np.atleast_1d(lam)
     if args.plot:
         from ..outputs.plots import plot_conicity
