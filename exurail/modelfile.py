@@ -68,6 +68,10 @@ SCHEMA = {
     "reference_damping_spm": ("contact", float, 0.5, (0.0, 10.0),
                               "Hunt-Crossley damping alpha of the reference model [s/m]"),
     "output_step_s": ("scenario", float, 0.01, (1e-4, 1.0), "output interval"),
+    "liftoff_window_s": ("scenario", float, 0.03, (1e-3, 1e9),
+                         "lift-off: a wheel's normal force not positive on a mean over this "
+                         "time stops the run (every method; a value longer than the run turns "
+                         "the stop off, for studies of the reference's own flights)"),
     "normal_forces": ("contact", str, "multiplier", None,
                       "constraint methods' normal forces: multiplier (the z/roll constraint "
                       "reactions: inertia and every force included) or balance (eq. 9)"),

@@ -56,7 +56,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     mbs = SC.AddSystem()
     is_ref = method.name == "reference"
     kw = dict(y0=model["y0_m"], yaw0=model["yaw0_rad"], friction=friction,
-              young=model["young_Pa"], poisson=model["poisson"], polach=polach)
+              young=model["young_Pa"], poisson=model["poisson"], polach=polach,
+              liftoff_window=model["liftoff_window_s"])
     if is_ref:
         c = element = add_reference_wheelset(mbs, method, irr, speed, params,
                                              x0=start_position(model, irr), **kw)

@@ -136,6 +136,11 @@ def flange_runs():
             step = "0.0005" if m == "reference" else "0.003"
             out[prof, m] = _run(prof, m, f"y0_m={y0}", "distance_m=30", f"output_step_s={step}",
                                 f"step_s={step}" if m == "reference" else "step_s=0.003")
+        # the flange episode of the reference without its lift-off stop (it bounces off the
+        # tread after leaving the flange: test_reference_started_on_its_flange_stays_in_contact)
+        out[prof, "reference_episode"] = _run(prof, "reference", f"y0_m={y0}", "distance_m=2",
+                                              "output_step_s=0.0005", "step_s=0.0005",
+                                              "liftoff_window_s=1e9")
     return out
 
 
@@ -188,7 +193,9 @@ def _flange_episode(r):
     "issue 8 not met (2026-12-16): the LUT leaves the flange at 0.060 s on both profiles, the "
     "reference at 0.0445 s (new) / 0.042 s (worn), which separates from the flange (a rigid "
     "wheelset does so too, check_release.py); impulses 136 / 91 N s (new: within 15 % of the "
-    "reference's 1953 N s gross) and -233 / 153 N s (worn: outside, 386 > 307 N s)"))
+    "reference's 1953 N s gross) and -245 / 161 N s (worn: outside, 406 > 306 N s); the "
+    "reference run without its lift-off stop (liftoff_window_s = 1e9), re-measured after the "
+    "LUT's slope limiter"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
 def test_lut_flange_episode_against_the_reference(flange_runs, profile, y0):
     """The issue's criterion: the LUT's impulse int (N_L + N2_L - N_static) dt, from the start
@@ -196,7 +203,9 @@ def test_lut_flange_episode_against_the_reference(flange_runs, profile, y0):
     15 % of the reference's int |N_L + N2_L - N_static| dt, and the time it leaves agrees within
     10 % (peaks depend on the step and the damping; impulses do not)."""
     tl, il, gl = _flange_episode(flange_runs[profile, "lut"])
-    tr, ir, gr = _flange_episode(flange_runs[profile, "reference"])
+    ref = flange_runs[profile, "reference_episode"]
+    assert ref.status == "complete", ref.message
+    tr, ir, gr = _flange_episode(ref)
     print(f"{profile}: leaves the flange at {tl:.4f} s (LUT) / {tr:.4f} s (reference); impulse "
           f"{il:.1f} / {ir:.1f} N s, reference gross {gr:.1f} N s")
     assert abs(tl - tr) <= 0.1 * tr
