@@ -123,9 +123,8 @@ class Model:
             raise ModelFileError(f"{where}: polach = '{v['polach']}': expected 1999, dry or wet")
         if v["x0_m"] != AUTO and not (-1e6 <= float(v["x0_m"]) <= 1e6):
             raise ModelFileError(f"{where}: x0_m = {v['x0_m']} is outside -1e6 ... 1e6 m")
-        for k in ("conicity", "contact_angle_rad"):
+        for k, (lo, hi) in _NUMBER_OR_AUTO_RANGES.items():
             if v[k] != AUTO:
-                lo, hi = (0.0, 1.0) if k == "conicity" else (-0.5, 1.3)
                 if not (lo < float(v[k]) <= hi):
                     raise ModelFileError(f"{where}: {k} = {v[k]} is outside {lo} ... {hi}")
         from .geometry.readers import BUILTIN
@@ -147,6 +146,12 @@ class Model:
         except Exception as exc:
             raise ModelFileError(f"{where}: inclination = '{v['inclination']}': {exc}") from None
         return self
+
+
+#: the keys whose value is a number or ``auto``, and the admissible ranges of the numbers that
+#: :meth:`Model.check` checks (x0_m has its own check)
+_NUMBER_OR_AUTO = frozenset(("conicity", "contact_angle_rad", "x0_m"))
+_NUMBER_OR_AUTO_RANGES = {"conicity": (0.0, 1.0), "contact_angle_rad": (-0.5, 1.3)}
 
 
 def _convert(key, raw, where):
@@ -179,7 +184,7 @@ def _convert(key, raw, where):
             raise ModelFileError(f"{where}: {key} = {raw!r} must be an integer in {rng[0]} ... "
                                  f"{rng[1]} ({meaning})")
         return val
-    if key in ("conicity", "contact_angle_rad", "x0_m"):
+    if key in _NUMBER_OR_AUTO:
         if isinstance(raw, bool) or not isinstance(raw, (str, int, float)):
             raise ModelFileError(f"{where}: {key} = {raw!r}: expected a number or 'auto'")
         if str(raw).strip().lower() == AUTO:

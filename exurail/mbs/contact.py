@@ -37,6 +37,7 @@ from exudyn.itemInterface import (MarkerNodeCoordinates, MarkerObjectODE2Coordin
 
 from ..errors import InputError
 from ..methods.constrained import N_GEOMETRY
+from ..methods.registry import spec_of
 from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, MULTIPLIER, N_OUT, N_TAIL,
                                       SOFT_STATUS)
 from ..vehicle.wheelset import WheelsetParameters
@@ -357,7 +358,7 @@ def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
     reactions carry every force). The method must constrain z and roll (``lut``, ``expfit``,
     ``conicity``). No pre-step needs installing: the element owns the system's
     (:func:`pre_step_hooks`)."""
-    if method.name == "reference":
+    if not spec_of(method).constrained:
         raise InputError("create_wheel_rail_contact: the reference method leaves z and roll "
                          "free; use exurail.mbs.wheelset.add_reference_wheelset")
     xs = [None] if x0 is None else [float(v) for v in np.atleast_1d(x0)]

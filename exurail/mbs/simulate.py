@@ -12,6 +12,7 @@ import numpy as np
 
 from ..methods.contact_forces import OUT_KEYS
 from ..methods.reference import EXTRA_KEYS
+from ..methods.registry import spec_of
 from ..errors import ExurailError, SimulationError
 from ..track.irregularities import Irregularities
 from ..modelfile import Model
@@ -37,7 +38,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     from ..vehicle.wheelset import WheelsetParameters
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .wheelset import add_reference_wheelset, install_pre_step, simulation_settings
+    from .wheelset import add_wheelset, install_pre_step, simulation_settings
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -54,18 +55,19 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     end_time = model["distance_m"] / speed
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    is_ref = method.name == "reference"
+    constrained = spec_of(method).constrained     # z and roll constrained, or free (elastic)
     kw = dict(y0=model["y0_m"], yaw0=model["yaw0_rad"], friction=friction,
               young=model["young_Pa"], poisson=model["poisson"], polach=polach)
-    if is_ref:
-        c = element = add_reference_wheelset(mbs, method, irr, speed, params,
-                                             x0=start_position(model, irr), **kw)
-    else:
+    if constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
                                             normal_forces=model["normal_forces"], **kw)
         c = element.wheelsets[0]
+    else:
+        # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)
+        c = element = add_wheelset(mbs, method, irr, speed, params,
+                                   x0=start_position(model, irr), **kw)
     rows = []
     dt_out = model["output_step_s"]
     state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "t_prev": 0.0}
@@ -114,19 +116,19 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         return True
 
     def extra_of(cc):
-        return cc.last_extra if is_ref else _CONSTRAINT_EXTRA
+        return _CONSTRAINT_EXTRA if constrained else cc.last_extra
 
-    if is_ref:
-        install_pre_step(mbs, [c], record)
-    else:
+    if constrained:
         pre_step_hooks(mbs).hooks.append(record)     # after the element's own pre-step
+    else:
+        install_pre_step(mbs, [c], record)
     mbs.Assemble()
     # the constraint methods integrate with spectral radius 0 (impulsive multipliers at contact
     # jumps, validation/flange_contact); the reference with elastic contacts keeps 0.8
-    ss = (simulation_settings(end_time, model["reference_step_s"], spectral_radius=REFERENCE_RHO,
-                               initial_accelerations=False)
-          if is_ref else simulation_settings(end_time, model["step_s"]))
-    _warm_up(mbs, element, constrained=not is_ref)   # compile / load the kernels outside the timed solve
+    ss = (simulation_settings(end_time, model["step_s"]) if constrained else
+          simulation_settings(end_time, model["reference_step_s"], spectral_radius=REFERENCE_RHO,
+                              initial_accelerations=False))
+    _warm_up(mbs, element, constrained=constrained)   # compile / load the kernels outside the timed solve
     setup_s = time.perf_counter() - t_setup
     status, message = "complete", ""
     t0 = time.perf_counter()

@@ -50,6 +50,7 @@ from ..errors import InputError, SimulationError
 from ..track.irregularities import Irregularities, lookup_kernel
 from ..vehicle.wheelset import WheelsetParameters
 from ..methods.constrained import N_GEOMETRY, ContactMethod, geometry_kernel
+from ..methods.registry import spec_of
 from ..methods.reference import (EXTRA_KEYS, MAX_PENETRATION, reference_forces, reference_kernel,
                                  reference_search)
 
@@ -607,7 +608,28 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     callables ``external_force_z(t)`` / ``external_moment_x(t)``, which only this mode needs);
     ``liftoff_window``: see :meth:`WheelsetContact._unloading`. Call
     :func:`install_pre_step` once with all wheelsets of ``mbs`` before solving (or use
-    :func:`exurail.mbs.contact.create_wheel_rail_contact`, which owns its pre-step)."""
+    :func:`exurail.mbs.contact.create_wheel_rail_contact`, which owns its pre-step).
+
+    A method whose z and roll are free (the registry's ``constrained`` flag,
+    :mod:`exurail.methods.registry`: the ``reference``) is handed to
+    :func:`add_reference_wheelset` with the same ``params``, ``y0``, ``yaw0``, ``spin_rate0``,
+    ``friction``, ``young``, ``poisson``, ``polach``, ``liftoff_window`` and ``x0`` and returns
+    its :class:`ReferenceContact` (no z/roll constraint: ``.zroll_constraint`` stays -1).
+    These differ: its normal forces follow from the elastic penetration, so ``normal_forces``
+    is not used (``"balance"`` is refused) and ``external_force_z`` / ``external_moment_x``
+    are refused (a suspension acts on its free z and roll through ordinary Exudyn connectors);
+    ``liftoff_window`` means no contact for that long (:meth:`ReferenceContact._flight`)."""
+    if not spec_of(method).constrained:
+        if normal_forces != "multiplier" or external_force_z is not None \
+                or external_moment_x is not None:
+            raise InputError(f"add_wheelset: the {method.name} method leaves z and roll free "
+                             "and takes its normal forces from the elastic contact: "
+                             "normal_forces, external_force_z and external_moment_x do not "
+                             "apply (connect a suspension with Exudyn connectors)")
+        return add_reference_wheelset(mbs, method, irregularities, speed, params, y0=y0,
+                                      yaw0=yaw0, spin_rate0=spin_rate0, friction=friction,
+                                      young=young, poisson=poisson, polach=polach, x0=x0,
+                                      liftoff_window=liftoff_window)
     c, n_ground = _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0,
                                    spin_rate0, friction, young, poisson, polach,
                                    external_force_z, external_moment_x, normal_forces,

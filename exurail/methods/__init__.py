@@ -3,8 +3,8 @@ constrained to the contact geometry (``lut``, ``expfit``, ``conicity``,
 :mod:`~exurail.methods.constrained`), the online elastic reference
 (:mod:`~exurail.methods.reference`), the compiled per-contact force kernels
 (:mod:`~exurail.methods.contact_forces`) and the registry (:func:`make_method`,
-:mod:`~exurail.methods.registry`)."""
+:func:`method_spec`, :func:`method_names`, :mod:`~exurail.methods.registry`)."""
 
-from .registry import make_method
+from .registry import MethodSpec, make_method, method_names, method_spec
 
-__all__ = ["make_method"]
+__all__ = ["MethodSpec", "make_method", "method_names", "method_spec"]

@@ -28,9 +28,11 @@ from ..modelfile import SCHEMA, Model, load_model
 from ..geometry.readers import atomic_write_text
 from .run import build_method, build_track, irregularities_for
 from ..mbs.simulate import simulate
+from ..methods.registry import method_names, method_spec
 from ..outputs.results import write_csv
 
-SIMPLIFIED = ("lut", "expfit", "conicity")
+#: the methods compared with the reference: those with z and roll constrained (the registry)
+SIMPLIFIED = tuple(n for n in method_names() if method_spec(n).constrained)
 QUANTITIES = {"y_m": (1e3, "mm", 1e-3), "yaw_rad": (1e3, "mrad", 1e-3),
               "Fy_left_N": (1e-3, "kN", 500.0), "N_left_N": (1e-3, "kN", 1000.0)}
 """quantity -> (display scale, display unit, band for the distance-within-band figure, SI)"""
@@ -259,7 +261,7 @@ def summarise_profile(cases: list, dx: float, distance_m: float) -> dict:
                     wl, p = stats.psd(ser["x_m"], ser[q], seg, dx)
                     wavelength[q] = wl
                     rec["psd"][q] = p
-            if m != "reference" and ref_ok and ser["x_m"].size > 1:
+            if method_spec(m).constrained and ref_ok and ser["x_m"].size > 1:
                 rec["vs"] = stats.against_reference(ref["series"], ser)
                 if "own" in rec:
                     o = rec["own"]
@@ -272,11 +274,13 @@ def summarise_profile(cases: list, dx: float, distance_m: float) -> dict:
                                                       ref_own["N_peak_excess_N"])}
             recs[m].append(rec)
     return {"seeds": [c["seed"] for c in cases],
-            "methods": {m: _aggregate_method(recs[m], wavelength, m == "reference")
+            "methods": {m: _aggregate_method(recs[m], wavelength,
+                                              method_spec(m).constrained)
                         for m in METHODS}}
 
 
-def _aggregate_method(recs, wavelength, is_ref) -> dict:
+def _aggregate_method(recs, wavelength, constrained) -> dict:
+    """The aggregates of one method; a constrained method also against the reference."""
     agg = stats.aggregate
     done = [r for r in recs if r["status"] == "complete"]
     d = {"runs": len(recs), "completed": len(done),
@@ -302,7 +306,7 @@ def _aggregate_method(recs, wavelength, is_ref) -> dict:
         curves = [r["psd"][q] for r in done]
         d["psd"][q] = {"wavelength_m": wavelength[q].tolist() if q in wavelength else [],
                        **stats.aggregate_curves(curves)}
-    if is_ref:
+    if not constrained:     # the reference itself
         return d
     vs = [r for r in recs if "vs" in r]
     ratio = [r for r in vs if "ratio" in r]
@@ -702,7 +706,7 @@ def plot_ensemble_psd(p, path, title):
             a.fill_between(wl, np.array(ps["q1"]) * sc, np.array(ps["q3"]) * sc,
                            color=COLOURS[m], alpha=0.15, lw=0)
             a.loglog(wl, np.array(ps["median"]) * sc, color=COLOURS[m],
-                     lw=1.4 if m == "reference" else 1.1,
+                     lw=1.1 if method_spec(m).constrained else 1.4,
                      label=f"{m} (median of {ps['n']} completed runs)")
         a.set_xlabel("wavelength [m]")
         a.set_ylabel(f"PSD of {label} [{unit}]")
@@ -727,7 +731,7 @@ def plot_ensemble_distributions(p, path, title):
                 continue
             e = np.array(h["edges"]) * sc
             a.stairs(np.array(h["density"]) / sc, e, color=COLOURS[m],
-                     lw=1.5 if m == "reference" else 1.1, label=f"{m} ({h['runs']} runs)")
+                     lw=1.1 if method_spec(m).constrained else 1.5, label=f"{m} ({h['runs']} runs)")
         a.set_xlabel(f"{label} [{unit}]")
         a.set_ylabel(f"probability density [1/{unit}]")
         a.grid(True, alpha=0.3)
@@ -837,8 +841,9 @@ def report_markdown(summary: dict, model: Model) -> str:
             for q, (s, u, _l) in stats.QUANTITIES.items():
                 pc = d["percentiles"][q]["median"]
                 pct = " / ".join(f"{pc[i] * s:.3g}" for i in (1, 3, 5))
-                sr = "1" if m == "reference" else _an(d["std_ratio"][q])
-                rb = "–" if m == "reference" else _an(d["beyond"][q]["range_ratio"])
+                sr = _an(d["std_ratio"][q]) if method_spec(m).constrained else "1"
+                rb = (_an(d["beyond"][q]["range_ratio"]) if method_spec(m).constrained
+                      else "–")
                 L.append(f"| {m} | {q} | {_an(d['std'][q], s, '.3g', u)} | {sr} | {rb} | "
                          f"{pct} {u} (n = {d['completed']}) |")
         L += ["", "Normal force: "

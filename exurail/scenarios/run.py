@@ -19,7 +19,7 @@ from ..geometry.placement import WheelsetTrack
 from ..geometry.readers import atomic_write_text, load_profile
 from ..mbs.simulate import simulate
 from ..methods.constrained import METHOD_NAMES
-from ..methods.registry import make_method
+from ..methods.registry import build_method_from_model
 from ..modelfile import AUTO, Model, start_position
 from ..outputs.figures import plot_comparison
 from ..outputs.results import summary_markdown, write_csv
@@ -45,14 +45,7 @@ def build_method(name: str, track: WheelsetTrack, model: Model, cache: dict | No
     key = (id(track), name)
     if cache is not None and key in cache:
         return cache[key]
-    if name == "reference":
-        m = make_method(name, track, alpha=model["reference_damping_spm"])
-    elif name == "conicity":
-        m = make_method(name, track, conicity=model.optional_float("conicity"),
-                        contact_angle=model.optional_float("contact_angle_rad"),
-                        contact_angles=model["conicity_contact_angles"])
-    else:
-        m = make_method(name, track)
+    m = build_method_from_model(name, track, model)   # the model keys of its spec
     if cache is not None:
         cache[key] = m
     return m
@@ -97,7 +90,7 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
         prof_results = []
         for name in methods:
             meth = build_method(name, track, model, cache)
-            if name == "expfit":
+            if getattr(meth, "fit", None) is not None:      # the exponential fit's report
                 fits[f"S1002 {prof}" if "s1002" in model[prof] else prof] = meth.fit
             r = simulate(model, track, meth, irr, prof, progress)
             r.files.append(write_csv(r, out))
