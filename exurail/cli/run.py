@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..errors import SimulationError
 from ..methods.constrained import METHOD_NAMES
+from ..methods.registry import method_names
 from ..modelfile import load_model
 from ..scenarios.run import PROFILES, run
 from ..outputs.results import summary_markdown
@@ -18,7 +19,7 @@ def add_command(sub):
     p = sub.add_parser("run", help="the source study's wheelset simulation (the main job)")
     p.add_argument("model", nargs="?", default=None,
                    help="model file (TOML); default: models/single_wheelset/model.toml")
-    p.add_argument("--method", choices=METHOD_NAMES + ("reference", "all"), default="all",
+    p.add_argument("--method", choices=method_names() + ("all",), default="all",
                    help="contact method; all = lut, expfit, conicity (the reference model is "
                         "run by name or by 'exurail compare')")
     p.add_argument("--profile", choices=PROFILES + ("all",), default="all")
