@@ -74,13 +74,5 @@ def hermite_monotone(v, i, t, h, n):
 def hermite(v, i, t, h, n):
     """``(value, derivative)`` of the cubic Hermite interpolant in cell ``i`` (between nodes i
     and i + 1) at the fraction ``t`` in [0, 1]; ``h`` the grid step."""
-    f0, f1 = v[i], v[i + 1]
-    m0 = node_slope(v, i, h, n) * h
-    m1 = node_slope(v, i + 1, h, n) * h
-    t2 = t * t
-    t3 = t2 * t
-    val = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * f1
-           + (t3 - t2) * m1)
-    der = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * f1
-           + (3 * t2 - 2 * t) * m1) / h
-    return val, der
+    return _cubic(v[i], v[i + 1], node_slope(v, i, h, n) * h, node_slope(v, i + 1, h, n) * h,
+                  t, h)

@@ -38,8 +38,7 @@ from exudyn.itemInterface import (MarkerNodeCoordinates, MarkerObjectODE2Coordin
 from ..errors import InputError
 from ..methods.constrained import N_GEOMETRY
 from ..methods.registry import spec_of
-from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, MULTIPLIER, N_OUT, N_TAIL,
-                                      SOFT_STATUS)
+from ..methods.contact_forces import MULTIPLIER, N_OUT, SOFT_STATUS
 from ..vehicle.wheelset import WheelsetParameters
 from .wheelset import (_constraint, _create_wheelset, _generalized, _hard, _jacobian_work)
 
@@ -314,27 +313,9 @@ class WheelRailContact:
                     self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                     self.status)
         for k, c in enumerate(self.wheelsets):
-            st = int(self.status[k])
-            o = c._out
-            c.last[:] = o
-            c._n_raw[0], c._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
             qa = q[6 * k:6 * k + 6].copy()
             qa[0] += c.x_ref
-            vk = v[6 * k:6 * k + 6]
-            if st != 0 and not (self.mode == MULTIPLIER and st in (3, 4)):
-                c.fail(st, t, qa)
-            if self.mode == MULTIPLIER:
-                c._unloading(t, qa, st)
-                for j, base in ((0, I_LEFT), (2, I_RIGHT)):
-                    nf = o[base]
-                    c.prev[j] = o[base + 10] / nf if nf > 0 else 0.0
-                    c.prev[j + 1] = o[base + 11] / nf if nf > 0 else 0.0
-            else:
-                c.prev[0] = o[I_LEFT + 10]
-                c.prev[1] = o[I_LEFT + 11]
-                c.prev[2] = o[I_RIGHT + 10]
-                c.prev[3] = o[I_RIGHT + 11]
-            c._check_state(t, qa, vk)
+            c._after_evaluation(t, qa, v[6 * k:6 * k + 6], int(self.status[k]))
         return True
 
     @property

@@ -405,6 +405,14 @@ class WheelsetContact:
                 self._lam[0], self._lam[1] = float(lam[0]), float(lam[1])
             self._started = True
         st = self._evaluate(mbs, t, q, q_t)
+        self._after_evaluation(t, q, q_t, st)
+        return True
+
+    def _after_evaluation(self, t, q, q_t, st):
+        """What the pre-step does with the contact evaluated at the converged state (in
+        ``self._out``, status ``st``; ``q`` absolute): store the outputs, judge the status,
+        lift-off (``multiplier``), the lagged friction of the next step, derailment. Shared by
+        this adapter and the element over N wheelsets (:mod:`exurail.mbs.contact`)."""
         o = self._out
         self.last[:] = o
         self._n_raw[0], self._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
@@ -422,7 +430,6 @@ class WheelsetContact:
             self.prev[2] = o[I_RIGHT + 10]
             self.prev[3] = o[I_RIGHT + 11]
         self._check_state(t, q, q_t)
-        return True
 
     def _unloading(self, t, q, st):
         """Lift-off with ``multiplier`` normal forces. Where a wheel's normal force from the
