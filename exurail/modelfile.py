@@ -45,7 +45,9 @@ SCHEMA = {
     "new": ("profiles", str, "s1002", None, "the 'new' wheel profile"),
     "worn": ("profiles", str, "s1002-worn", None, "the 'worn' wheel profile"),
     # contact
-    "friction": ("contact", float, 0.4, (0.01, 1.0), "friction coefficient (Polach mu0)"),
+    "friction": ("contact", float, 0.4, (0.0, 1.0),
+                 "friction coefficient (Polach mu0); 0: frictionless contact, the creep forces "
+                 "are skipped (no tangential forces; for energy checks)"),
     "young_Pa": ("contact", float, 2.1e11, (1e9, 1e12), "Young's modulus"),
     "poisson": ("contact", float, 0.3, (0.0, 0.5), "Poisson's ratio"),
     "polach": ("contact", str, "1999", None, "Polach model: 1999, dry or wet (2005 sets)"),

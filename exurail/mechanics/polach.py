@@ -91,7 +91,7 @@ def polach_kernel(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c1
     a, b : float
         contact semi-axes [m], ``a`` in the rolling direction
     mu0 : float
-        maximum friction coefficient [-]
+        maximum friction coefficient [-]; 0: frictionless (no creep force)
     ratio_a : float
         ``A = mu_inf / mu0`` [-]
     decay_b : float
@@ -121,7 +121,8 @@ def polach_kernel(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c1
     if abs(syc) <= abs(sy):
         syc = sy
     sc = math.sqrt(sx * sx + syc * syc)
-    if sc == 0.0:
+    if sc == 0.0 or mu0 == 0.0:
+        # no creepage, or frictionless contact (mu0 = 0: the creep forces are skipped)
         return 0.0, 0.0, mu0
     mu = mu0 * ((1.0 - ratio_a) * math.exp(-decay_b * speed * sc) + ratio_a)
     s = math.sqrt(sx * sx + sy * sy)
