@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from .errors import ModelFileError
+from .errors import ExurailError, ModelFileError
 from .geometry.placement import parse_inclination
 from .track.irregularities import VERTICAL_SOURCES, Irregularities
 
@@ -87,6 +87,20 @@ SCHEMA = {
                          "lift-off: a wheel's normal force not positive on a mean over this "
                          "time stops the run (every method; a value longer than the run turns "
                          "the stop off, for studies of the reference's own flights)"),
+    # the track layout (issue 12, exurail.track.design): tangent, transition, arc, transition
+    # back, tangent to the end; track files under models/tracks/ hold these keys
+    "curve_radius_m": ("curve", str, "inf", None,
+                       "curve radius [m], positive to the left (+Y); inf: tangent track (a "
+                       "number, kept as its text: float(model['curve_radius_m']))"),
+    "cant_m": ("curve", float, 0.0, (-0.2, 0.2),
+               "cant in the arc: height of the outer rail over the inner over 1.5 m (> 0 raises "
+               "the outer rail); rotates the track about the centre line"),
+    "tangent_m": ("curve", float, 50.0, (0.0, 1e5), "tangent before the curve"),
+    "transition_m": ("curve", float, 50.0, (0.0, 1e5),
+                     "length of each transition (entry and exit)"),
+    "arc_m": ("curve", float, 200.0, (0.0, 1e5), "length of the circular arc"),
+    "transition_shape": ("curve", str, "clothoid", None,
+                         "clothoid (linear curvature and cant) or cubic (3 xi^2 - 2 xi^3)"),
     "normal_forces": ("contact", str, "multiplier", None,
                       "constraint methods' normal forces: multiplier (the z/roll constraint "
                       "reactions: inertia and every force included) or balance (eq. 9)"),
@@ -260,6 +274,11 @@ class Model:
         if v["conicity_contact_angles"] not in ("constant", "rolled"):
             raise ModelFileError(f"{where}: conicity_contact_angles = "
                                  f"'{v['conicity_contact_angles']}': expected constant or rolled")
+        from .track.design import design_from_model
+        try:
+            design_from_model(self)
+        except ExurailError as exc:
+            raise ModelFileError(str(exc)) from None
         try:
             parse_inclination(v["inclination"])
         except Exception as exc:
@@ -338,6 +357,14 @@ def _convert(key, raw, where):
         if isinstance(raw, bool) or not math.isfinite(val):
             raise ModelFileError(f"{where}: {key} = {raw!r}: expected a finite number or 'auto'")
         return val
+    if key == "curve_radius_m":           # a number, inf allowed (tangent track)
+        try:
+            val = float(raw)
+        except (TypeError, ValueError):
+            val = math.nan
+        if isinstance(raw, bool) or math.isnan(val):
+            raise ModelFileError(f"{where}: {key} = {raw!r} is not a number ({meaning})")
+        return str(val)
     if not isinstance(raw, str):
         raise ModelFileError(f"{where}: {key} = {raw!r} must be a string in quotes ({meaning})")
     return str(raw)
