@@ -491,6 +491,7 @@ class WheelRailContact:
             for c in self.wheelsets:       # so that a wheelset's own pre_step reads them too
                 c._started = True
         self._update_loads(mbs, t)
+        q, v = self._kernel_state(q, v)
         _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
                     self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                     self.status, self._key, self._cache, False)
@@ -503,6 +504,11 @@ class WheelRailContact:
             self.prev[:, 4] = o[:, I_LEFT + 11] + o[:, I_RIGHT + 11]
             self.prev[:, 5] = o[:, I_TAIL + 5] + o[:, I_TAIL + N_TAIL + 5]
         return True
+
+    def _kernel_state(self, q, v):
+        """The coordinates and rates the kernels evaluate (here the nodes'; a curved track's
+        element, :mod:`exurail.mbs.curve`, gives those in the canted rail frames)."""
+        return q, v
 
     @property
     def status_code(self):

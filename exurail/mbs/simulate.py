@@ -80,7 +80,20 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     kw = dict(y0=model["y0_m"], yaw0=model["yaw0_rad"], friction=friction,
               young=model["young_Pa"], poisson=model["poisson"], polach=polach,
               liftoff_window=model["liftoff_window_s"])
-    if constrained:
+    design = curve_design(model, irr)
+    if design is not None:
+        # curved track: the track-following frame and the canted rail frame (issue 12)
+        from ..errors import InputError
+        from .curve import create_curved_contact
+        if not constrained:
+            raise InputError(f"the {method.name} method does not run on curved track yet "
+                             "(curve_radius_m = inf for tangent track)")
+        element = create_curved_contact(mbs, method, irr, speed, design, params,
+                                        x0=[start_position(model, irr)],
+                                        distance=model["distance_m"],
+                                        normal_forces=model["normal_forces"], **kw)
+        c = element.wheelsets[0]
+    elif constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
@@ -184,8 +197,47 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     arr = np.array(rows) if rows else np.zeros((0, 16 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref, friction=model["friction"],
                     vl_irr=irr.vl, cl_irr=irr.cl)
+    if design is not None and arr.size:
+        _curve_columns(data, arr, design, element.z_ref[0], speed, model["gravity_mps2"])
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
+
+
+def curve_design(model: Model, irr: Irregularities):
+    """The model's track layout (:func:`exurail.track.design.design_from_model`), or None for
+    tangent track (``curve_radius_m = inf``); checked against the run's start and distance.
+
+    Parameters
+    ----------
+    model : Model
+        the model (its ``[curve]`` keys, ``distance_m``)
+    irr : Irregularities
+        the run's irregularities (the start position)
+
+    Returns
+    -------
+    TrackDesign or None
+        the layout
+    """
+    import math
+    from ..track.design import design_from_model
+    if not math.isfinite(float(model["curve_radius_m"])):
+        return None
+    return design_from_model(model, distance=model["distance_m"],
+                             start=start_position(model, irr))
+
+
+def _curve_columns(data, arr, design, z_ref, speed, gravity):
+    """The curve's columns: y_rel_m in the canted track plane (relative to the local centre
+    line), the angle of attack, the uncompensated lateral acceleration, curvature and cant."""
+    x = data["x_m"]
+    phi = design.cant_angle(x)
+    y, z = arr[:, 2], z_ref + arr[:, 3]
+    data["y_rel_m"] = np.cos(phi) * y + np.sin(phi) * z - data["al_m"]
+    data["aoa_rad"] = arr[:, 5].copy()
+    data["uncompensated_acc_mps2"] = design.uncompensated_acceleration(x, speed, gravity)
+    data["curvature_1pm"] = design.curvature(x)
+    data["cant_angle_rad"] = phi
 
 
 def _warm_up(mbs, c, constrained: bool) -> None:

@@ -43,7 +43,15 @@ COLUMNS = {
                   "left wheel"),
     "Fy_right_N": ("o:friction_Y_right", "lateral friction force in the track frame, on the right "
                    "wheel"),
-    "y_rel_m": ("yrel", "lateral position relative to the track centre line, y - al"),
+    "y_rel_m": ("yrel", "lateral position relative to the track centre line, y - al (on a "
+                "curve: relative to the local centre line, in the canted track plane)"),
+    "aoa_rad": ("q:4", "angle of attack: yaw relative to the local track tangent (on a curve "
+                "the node's yaw is measured in the track-following frame)"),
+    "uncompensated_acc_mps2": ("zero", "uncompensated lateral acceleration in the track plane, "
+                               "V^2 kappa cos(phi_t) - g sin(phi_t), positive to the left (0 on "
+                               "tangent track)"),
+    "curvature_1pm": ("zero", "track curvature at x, positive to the left [1/m]"),
+    "cant_angle_rad": ("zero", "cant angle of the track at x, about +X (the track's roll)"),
     "al_m": ("irr:al", "alignment irregularity at x"),
     "ga_m": ("irr:ga", "gauge irregularity at x"),
     "z_m": ("o:z", "axle height (from the contact geometry, plus the level vl at x)"),
@@ -242,6 +250,8 @@ def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0, friction=None, vl_irr=None,
             continue
         if src == "t":
             out[name] = arr[:, 0]
+        elif src == "zero":        # filled by the run on curved track (exurail.mbs.simulate)
+            out[name] = np.zeros(arr.shape[0])
         elif src.startswith("q:"):
             out[name] = arr[:, 1 + int(src[2:])]
         elif src.startswith("v:"):

@@ -1,0 +1,539 @@
+"""Curved track in a track-following frame for the contact element (issue 12, MODEL.md §17).
+
+The wheelsets' node coordinates are measured in a **level** frame F that moves along the track
+centre line with the wheelset: its origin is on the centre line at the wheelset's station
+``s = x0 + V t`` (the node's x coordinate is the station), its X axis is the local tangent
+(heading ``theta(s)``), Z is vertical (gravity stays ``-Z``), and it turns with the yaw rate
+``Omega = V kappa(s)``, ``dOmega/dt = V^2 dkappa/ds``. So ``y`` is the lateral position of the
+wheelset centre relative to the local centre line (exact: F's Y axis is the centre line's
+normal at the wheelset, no chord approximation) and the yaw is the angle of attack against the
+local tangent. Exudyn integrates the node as if F were inertial; the fictitious loads of F are
+added in the same compiled force call as the contact forces (MODEL.md §17, with r, v_rel,
+omega_rel relative to F and ``I_g = A I A^T``):
+
+    F_fict = -m [ a_O + dOmega/dt x r + Omega x (Omega x r) + 2 Omega x v_rel ],  a_O = (0, V^2 kappa, 0)
+    tau_fict = -[ I_g dOmega/dt + w x (I_g Omega) + Omega x (I_g w) + Omega x (I_g Omega) - I_g (w x Omega) ]
+
+``tau_fict`` holds the gyroscopic roll moment ``I_spin omega Omega`` of the spinning wheelset,
+which the z/roll constraint's multipliers then carry into the normal forces.
+
+The contact is evaluated in the **canted rail frame** C at the station: C is F rolled by the cant
+angle ``phi_t(s) = asin(h / 1.5 m)`` about the centre line at rail-top level (the pivot; GENSYS
+rolls about the low rail). The wheelset's state is expressed in C (``y_c = cos phi y + sin phi z``,
+``z_c = -sin phi y + cos phi z`` with z the axle height above rail-top level, ``roll_c = roll -
+phi``; yaw and spin unchanged: the node's rotation is ``R_x(phi) A_c`` exactly) and handed to the
+tangent-track kernels unchanged, whose geometry constraint ``z_c = z(y_c')``, ``roll_c =
+roll(y_c')`` then holds in C; their forces are rotated back into F. The creepage terms (stated
+in the README):
+
+* yaw rate: the kernels see the **absolute** yaw rate ``psi_dot + Omega cos phi`` (about C's z),
+  so ``b0 (psi_dot + Omega)/V`` enters the longitudinal creepages (the classical ``b0/R`` term)
+  and ``Omega cos(delta)/V`` the spin; the component ``Omega sin phi`` of the frame's rotation
+  along C's y (the axle) is added to the spin rate;
+* forward speed: the wheelset centre moves along the track at ``V (1 - kappa y)`` (F's point at
+  lateral offset y), which the kernels use as the forward velocity and the creepages' reference
+  speed (the difference in the reference speed is of second order);
+* lateral creepage against the local rail tangent: the yaw is measured from F's X, the local
+  tangent (for a wheelset at the frame origin, ``x_i = 0``, the term ``Omega x_i`` vanishes: a
+  vehicle frame is not built here);
+* roll rate with the cant roll: the rates handed to the kernels are those relative to the
+  rotating rail frame (``d y_c/dt`` includes ``phi_dot z_c``); with the geometry's roll rate
+  this gives the contact points' absolute velocity up to ``phi_dot`` times the contact points'
+  height above the pivot (below 1 mm: < 3e-5 m/s at 0.027 rad/s).
+
+Tangent track (``kappa = phi = 0``) gives exactly the tangent-track element's evaluations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..methods.contact_forces import MULTIPLIER
+from ..track.irregularities import lookup_kernel
+from .contact import WheelRailContact, _constraints_all, _forces_all, _jacobian_all
+
+HALF_PI = 0.5 * math.pi
+
+
+@njit(cache=True)
+def _track_at(cx0, cdx, ck, cphi, s):
+    """``(kappa, phi, dkappa/ds, dphi/ds)`` at station s (clamped to the grid's ends)."""
+    n = ck.size
+    s_lo, s_hi = cx0, cx0 + cdx * (n - 1)
+    if s < s_lo:
+        s = s_lo
+    if s > s_hi:
+        s = s_hi
+    k, phi, dk, dphi, _ok = lookup_kernel(cx0, cdx, ck, cphi, s)
+    return k, phi, dk, dphi
+
+
+@njit(cache=True)
+def _to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, speed, qc, vc, rot):
+    """The element's coordinates (6 per wheelset) in each wheelset's canted rail frame.
+
+    ``absolute`` False: ``q`` displacements (the force), True: reference + displacement (the
+    constraint). ``rot[k] = (cos phi, sin phi, phi', kappa, kappa', z_c height, y_c)``."""
+    n = x_ref.size
+    for k in range(n):
+        o = 6 * k
+        s = q[o] + (0.0 if absolute else x_ref[k])
+        kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, s)
+        c, sn = math.cos(phi), math.sin(phi)
+        y = q[o + 1]
+        h = q[o + 2] + (0.0 if absolute else z_ref[k])      # axle height above rail-top level
+        yc = c * y + sn * h
+        hc = -sn * y + c * h
+        for i in range(6):
+            qc[o + i] = q[o + i]
+            vc[o + i] = q_t[o + i]
+        qc[o + 1] = yc
+        qc[o + 2] = hc - (0.0 if absolute else z_ref[k])
+        qc[o + 3] = q[o + 3] - phi
+        v = q_t[o]                                         # station rate
+        om = kap * v
+        vc[o] = v * (1.0 - kap * y)
+        vc[o + 1] = c * q_t[o + 1] + sn * q_t[o + 2] + dphi * v * hc
+        vc[o + 2] = -sn * q_t[o + 1] + c * q_t[o + 2] - dphi * v * yc
+        vc[o + 3] = q_t[o + 3] - dphi * v
+        vc[o + 4] = q_t[o + 4] + om * c
+        vc[o + 5] = q_t[o + 5] - om * sn
+        rot[k, 0], rot[k, 1], rot[k, 2] = c, sn, dphi
+        rot[k, 3], rot[k, 4], rot[k, 5], rot[k, 6] = kap, dkap, hc, yc
+
+
+@njit(cache=True)
+def _fictitious(m, ir, iy, isp, q, q_t, kap, dkap, res):
+    """Generalised fictitious loads of F on one wheelset at the frame origin (``x_rel = 0``),
+    into ``res`` (added): :func:`fictitious_loads` with the station rate ``q_t[0]`` as V (the
+    x constraint absorbs the x component)."""
+    fictitious_loads(m, ir, iy, isp, 0.0, 0.0, q_t[0], q, q_t, kap, dkap, res)
+
+
+@njit(cache=True)
+def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
+    """Generalised fictitious loads of the frame F on one rigid body, added to ``res``.
+
+    F moves along the centre line at speed ``v`` with yaw rate ``Omega = v kappa`` and
+    ``dOmega/dt = v^2 dkappa/ds`` (MODEL.md §17; compiled).
+
+    Parameters
+    ----------
+    m, ir, iy, isp : float
+        mass [kg] and the inertias about the body's local x, y (yaw) and z (axle) [kg m^2]
+    x_rel, vx_rel : float
+        the body's position and velocity along F's X relative to F's origin [m, m/s]
+    v : float
+        F's speed along the centre line [m/s]
+    q, q_t : ndarray
+        the node's coordinates (``NodeRigidBodyRxyz`` with reference rotation ``Rx(pi/2)``:
+        y, z [m], roll, yaw, spin [rad] in ``q[1:6]``) and their rates in F
+    kap, dkap : float
+        curvature [1/m] and its rate [1/m^2] at F's station
+    res : ndarray
+        the six generalised forces, added to [N, N m]
+    """
+    om = v * kap
+    dom = v * v * dkap
+    y = q[1]
+    vy = q_t[1]
+    # F = -m [a_O + dOmega x r + Omega x (Omega x r) + 2 Omega x v_rel], a_O = (0, v^2 kappa, 0)
+    fx = -m * (-dom * y - om * om * x_rel - 2.0 * om * vy)
+    fy = -m * (v * v * kap + dom * x_rel - om * om * y + 2.0 * om * vx_rel)
+    # orientation A = Rx(a) Ry(b) Rz(c), a = pi/2 + roll
+    a = HALF_PI + q[3]
+    b = q[4]
+    cc = q[5]
+    ca, sa = math.cos(a), math.sin(a)
+    cb, sb = math.cos(b), math.sin(b)
+    c3, s3 = math.cos(cc), math.sin(cc)
+    # A columns (local x, y, z in F)
+    a00 = cb * c3
+    a10 = ca * s3 + sa * sb * c3
+    a20 = sa * s3 - ca * sb * c3
+    a01 = -cb * s3
+    a11 = ca * c3 - sa * sb * s3
+    a21 = sa * c3 + ca * sb * s3
+    a02 = sb
+    a12 = -sa * cb
+    a22 = ca * cb
+    # I_g = A diag(ir, iy, isp) A^T
+    g00 = ir * a00 * a00 + iy * a01 * a01 + isp * a02 * a02
+    g01 = ir * a00 * a10 + iy * a01 * a11 + isp * a02 * a12
+    g02 = ir * a00 * a20 + iy * a01 * a21 + isp * a02 * a22
+    g11 = ir * a10 * a10 + iy * a11 * a11 + isp * a12 * a12
+    g12 = ir * a10 * a20 + iy * a11 * a21 + isp * a12 * a22
+    g22 = ir * a20 * a20 + iy * a21 * a21 + isp * a22 * a22
+    # relative angular velocity: roll_t X + yaw_t Rx(a)Y + spin_t Rx(a)Ry(b)Z
+    wx = q_t[3] + q_t[5] * sb
+    wy = q_t[4] * ca - q_t[5] * sa * cb
+    wz = q_t[4] * sa + q_t[5] * ca * cb
+    # I_g Omega, I_g dOmega, I_g w (Omega along Z)
+    io0, io1, io2 = g02 * om, g12 * om, g22 * om
+    id0, id1, id2 = g02 * dom, g12 * dom, g22 * dom
+    iw0 = g00 * wx + g01 * wy + g02 * wz
+    iw1 = g01 * wx + g11 * wy + g12 * wz
+    iw2 = g02 * wx + g12 * wy + g22 * wz
+    # w x (I_g Omega)
+    t0 = wy * io2 - wz * io1
+    t1 = wz * io0 - wx * io2
+    t2 = wx * io1 - wy * io0
+    # Omega x (I_g w) + Omega x (I_g Omega): Omega = (0, 0, om)
+    t0 += -om * iw1 - om * io1
+    t1 += om * iw0 + om * io0
+    # - I_g (w x Omega), w x Omega = (wy om, -wx om, 0)
+    u0, u1 = wy * om, -wx * om
+    t0 -= g00 * u0 + g01 * u1
+    t1 -= g01 * u0 + g11 * u1
+    t2 -= g02 * u0 + g12 * u1
+    tx = -(id0 + t0)
+    ty = -(id1 + t1)
+    tz = -(id2 + t2)
+    res[0] += fx
+    res[1] += fy
+    res[3] += tx
+    res[4] += ty * ca + tz * sa
+    res[5] += tx * sb - ty * sa * cb + tz * ca * cb
+
+
+@njit(cache=True)
+def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, z_ref, q, q_t,
+                  loads, prev, geo, out, res, qa, status, key, cache, clamp, cx0, cdx, ck, cphi,
+                  inertia, qc, vc, rot, res_c, fict):
+    """:func:`exurail.mbs.contact._forces_all` in each wheelset's canted rail frame, the forces
+    rotated back into F and F's fictitious loads added (``fict`` False: without them)."""
+    _to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+    first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
+                        loads, prev, geo, out, res_c, qa, status, key, cache, clamp)
+    for k in range(x_ref.size):
+        o = 6 * k
+        c, sn = rot[k, 0], rot[k, 1]
+        for i in range(6):
+            res[o + i] = res_c[o + i]
+        res[o + 1] = c * res_c[o + 1] - sn * res_c[o + 2]
+        res[o + 2] = sn * res_c[o + 1] + c * res_c[o + 2]
+        if fict:
+            qk = q[o:o + 6].copy()
+            _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, q_t[o:o + 6],
+                        rot[k, 3], rot[k, 4], res[o:o + 6])
+    return first
+
+
+@njit(cache=True)
+def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, z_ref, q,
+                    q_t, loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq,
+                    vv, status, geo_b, prev_w, key, cache, cx0, cdx, ck, cphi, inertia, qc, vc,
+                    rot, jac_c):
+    """:func:`exurail.mbs.contact._jacobian_all` in the rail frames, ``B J_c B^T`` (B the
+    rotation of the (y, z) pair), plus the fictitious loads' Jacobian by differences."""
+    _to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+    first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
+                          loads, prev, geo, out, f_q, f_qt, jac_c, block, base, pert, pert2, qa,
+                          qq, vv, status, geo_b, prev_w, key, cache)
+    n = x_ref.size
+    for i in range(6 * n):
+        for j in range(6 * n):
+            jac[i, j] = jac_c[i, j]
+    for k in range(n):
+        o = 6 * k
+        c, sn = rot[k, 0], rot[k, 1]
+        # rows: B J
+        for j in range(6 * n):
+            r1, r2 = jac[o + 1, j], jac[o + 2, j]
+            jac[o + 1, j] = c * r1 - sn * r2
+            jac[o + 2, j] = sn * r1 + c * r2
+        # columns: (B J) B^T
+        for i in range(6 * n):
+            c1, c2 = jac[i, o + 1], jac[i, o + 2]
+            jac[i, o + 1] = c * c1 - sn * c2
+            jac[i, o + 2] = sn * c1 + c * c2
+        # fictitious loads: -(f_q dF/dq + f_qt dF/dq_t), one-sided differences
+        qk = q[o:o + 6].copy()
+        vk = q_t[o:o + 6].copy()
+        f0 = np.zeros(6)
+        _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3], rot[k, 4],
+                    f0)
+        for j in range(6):
+            if f_q != 0.0 and j != 0:
+                h = 1e-7
+                qk[j] += h
+                f1 = np.zeros(6)
+                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3],
+                            rot[k, 4], f1)
+                qk[j] -= h
+                for i in range(6):
+                    jac[o + i, o + j] -= f_q * (f1[i] - f0[i]) / h
+            if f_qt != 0.0:
+                h = 1e-6 * max(1.0, abs(vk[j]))
+                vk[j] += h
+                f1 = np.zeros(6)
+                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3],
+                            rot[k, 4], f1)
+                vk[j] -= h
+                for i in range(6):
+                    jac[o + i, o + j] -= f_qt * (f1[i] - f0[i]) / h
+    return first
+
+
+@njit(cache=True)
+def _curve_constraints(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, c, cj, c2, cj2,
+                       last_q, key, cache, clamped, x_ref, z_ref, cx0, cdx, ck, cphi, qc, vc, rot,
+                       cj_c):
+    """:func:`exurail.mbs.contact._constraints_all` in the rail frames: the residuals of the
+    rail-frame coordinates and their Jacobian ``dc/dq_c dq_c/dq`` (the station column with the
+    cant rate's terms)."""
+    _to_rail(q, q, x_ref, z_ref, True, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+    # vc is not used (the constraint is on positions); the cache of _constraints_all compares
+    # the rail-frame coordinates, which are a function of q
+    st, kk = _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, qc, geo, c,
+                              cj_c, c2, cj2, last_q, key, cache, clamped)
+    if st != 0:
+        return st, kk
+    n = x_ref.size
+    for i in range(2 * n):
+        for j in range(6 * n):
+            cj[i, j] = cj_c[i, j]
+    for k in range(n):
+        o = 6 * k
+        cs, sn, dphi, hc, yc = rot[k, 0], rot[k, 1], rot[k, 2], rot[k, 5], rot[k, 6]
+        for m in range(2):
+            r = 2 * k + m
+            jy, jz, jr = cj_c[r, o + 1], cj_c[r, o + 2], cj_c[r, o + 3]
+            # dq_c/dq: y_c = c y + s z, z_c = -s y + c z; station: d y_c/ds = phi' z_c, ...
+            cj[r, o + 1] = jy * cs - jz * sn
+            cj[r, o + 2] = jy * sn + jz * cs
+            cj[r, o] = cj_c[r, o] + jy * dphi * hc - jz * dphi * yc - jr * dphi
+    return 0, -1
+
+
+class CurvedWheelRailContact(WheelRailContact):
+    """:class:`~exurail.mbs.contact.WheelRailContact` on a curved, canted track (module docstring).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system
+    wheelsets : list of WheelsetContact
+        the wheelsets (created by :func:`create_curved_contact`)
+    grounds : int
+        the ground node of the z/roll constraint
+    speed : float
+        forward speed V [m/s]
+    design : TrackDesign
+        the layout (:mod:`exurail.track.design`)
+    z_ref : sequence of float
+        the nodes' reference heights [m] (axle height above rail-top level)
+    s_range : tuple of float
+        the stations the run covers [m] (the kernels' grid extends beyond them)
+    fictitious : bool
+        add F's fictitious loads (False only for tests of the contact alone)
+    """
+
+    def __init__(self, mbs, wheelsets, grounds, speed, design, z_ref, s_range,
+                 fictitious=True):
+        super().__init__(mbs, wheelsets, grounds, speed)
+        self.design = design
+        self.z_ref = np.array([float(z) for z in z_ref])
+        self._track = design.arrays(float(s_range[0]) - 5.0, float(s_range[1]) + 5.0, 0.05)
+        p = wheelsets[0].params
+        self._inertia = np.array([p.mass, p.inertia_roll, p.inertia_yaw, p.inertia_spin])
+        self.fictitious = bool(fictitious)
+        n = self.n
+        self._qc = np.zeros(6 * n)
+        self._vc = np.zeros(6 * n)
+        self._rot = np.zeros((n, 7))
+        self._res_c = np.zeros(6 * n)
+        self._jac_c = np.zeros((6 * n, 6 * n))
+        self._cj_c = np.zeros((2 * n, 6 * n))
+
+    def force(self, mbs, t, itemNumber, q, q_t):
+        """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s]
+        itemNumber : int
+            the object's item number
+        q : array_like
+            the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,
+            spin [rad] in the frame F)
+        q_t : array_like
+            their rates [m/s, rad/s]
+
+        Returns
+        -------
+        ndarray
+            generalised forces [N, N m], 6 per wheelset
+        """
+        self.calls += 1
+        if self.mode != MULTIPLIER:
+            self._update_loads(mbs, t)
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        st = _curve_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
+                           self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
+                           self._res, self._qa, self.status, self._key, self._cache, True,
+                           *self._track, self._inertia, self._qc, self._vc, self._rot,
+                           self._res_c, self.fictitious)
+        self._count_clamped()
+        if st != 0:
+            self._fail(t, self._qc, self.status)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        """Exudyn Jacobian user function of :meth:`force`.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s]
+        itemNumber : int
+            the object's item number
+        q : array_like
+            the element's coordinates (displacements)
+        q_t : array_like
+            their rates
+        f_q : float
+            factor of the stiffness part [-]
+        f_qt : float
+            factor of the damping part [s]
+
+        Returns
+        -------
+        ndarray
+            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
+        """
+        self.jacobian_calls += 1
+        if self.mode != MULTIPLIER:
+            self._update_loads(mbs, t)
+        w = self._w
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        st = _curve_jacobian(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
+                             self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
+                             float(f_q), float(f_qt), self._jac, self._block, w[0], w[1], w[2],
+                             w[3], w[4], w[5], self.status, self._geo_b, self._prev_w,
+                             self._key, self._cache, *self._track, self._inertia, self._qc,
+                             self._vc, self._rot, self._jac_c)
+        self._count_clamped()
+        if st != 0:
+            self._fail(t, self._qc, self.status)
+        return self._jac
+
+    def _evaluate_constraints(self, t, q):
+        st, k = _curve_constraints(*self._kargs, *self._irr, *self._vert, np.asarray(q, dtype=float),
+                                   self._geo, self._c, self._cj, self._c2, self._cj2,
+                                   self._last_q, self._key, self._cache, self.range_clamps,
+                                   self.x_ref, self.z_ref, *self._track, self._qc, self._vc,
+                                   self._rot, self._cj_c)
+        if st != 0:
+            self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
+
+    def rail_state(self, q, v):
+        """The element's coordinates and rates in each wheelset's canted rail frame.
+
+        Parameters
+        ----------
+        q : array_like
+            per wheelset station, y, z [m], roll, yaw, spin [rad] in F (displacements)
+        v : array_like
+            their rates
+
+        Returns
+        -------
+        q_c : ndarray
+            the same in the rail frames (y, z, roll relative to the canted track)
+        v_c : ndarray
+            their rates as the kernels see them (absolute yaw rate, forward speed V (1 - kappa y))
+        """
+        qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
+        _to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref, self.z_ref,
+                 False, *self._track, 0.0, qc, vc, np.zeros((self.n, 7)))
+        return qc, vc
+
+    def _kernel_state(self, q, v):
+        return self.rail_state(q, v)
+
+
+def create_curved_contact(mbs, method, irregularities, speed, design, params, x0, distance,
+                          fictitious=True, **kw) -> CurvedWheelRailContact:
+    """Add N wheelsets on the curved track ``design`` with one contact element (module docstring).
+
+    The wheelsets start centred on the track at rest in the frame F (``y0`` relative to the
+    local centre line); the other arguments as
+    :func:`exurail.mbs.contact.create_wheel_rail_contact`.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system to add to
+    method : ContactMethod
+        a constraint-based contact method
+    irregularities : Irregularities
+        alignment and gauge over the station [m]
+    speed : float
+        forward speed V [m/s]
+    design : TrackDesign
+        the layout
+    params : WheelsetParameters
+        mass and inertias
+    x0 : sequence of float
+        the wheelsets' start stations [m] (on the tangent before the curve)
+    distance : float
+        the run's distance [m]
+    fictitious : bool
+        add the frame's fictitious loads (False: tests of the contact alone)
+    **kw
+        ``y0``, ``yaw0``, ``spin_rate0``, ``friction``, ``young``, ``poisson``, ``polach``,
+        ``normal_forces``, ``liftoff_window``, ``static_load``
+
+    Returns
+    -------
+    CurvedWheelRailContact
+        the element; ``.wheelsets[k]`` per wheelset
+    """
+    from ..errors import InputError
+    from ..methods.registry import spec_of
+    from .wheelset import _create_wheelset
+    if not spec_of(method).constrained:
+        raise InputError("create_curved_contact: the reference method is not available on "
+                         "curved track (its z and roll are free: not built for issue 12 yet)")
+    xs = [float(v) for v in np.atleast_1d(x0)]
+    n = len(xs)
+
+    def per(name, v):
+        a = [v] * n if np.ndim(v) == 0 else list(v)
+        if len(a) != n:
+            raise InputError(f"create_curved_contact: {name} has {len(a)} entries, x0 {n}")
+        return a
+    ys, yaws = per("y0", kw.pop("y0", 0.0)), per("yaw0", kw.pop("yaw0", 0.0))
+    spins = per("spin_rate0", kw.pop("spin_rate0", None))
+    loads = per("static_load", kw.pop("static_load", 0.0))
+    normal_forces = kw.pop("normal_forces", "multiplier")
+    liftoff = kw.pop("liftoff_window", 0.03)
+    friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
+    poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
+    if kw:
+        raise InputError(f"create_curved_contact: unknown argument(s) {sorted(kw)}")
+    for k, s in enumerate(xs):
+        if design.curvature([s])[0] != 0.0 or design.cant([s])[0] != 0.0:
+            raise InputError(f"create_curved_contact: wheelset {k} starts at station {s:g} m "
+                             "inside the curve; it must start on tangent track")
+    wheelsets, grounds, z_ref = [], [], []
+    g0 = method.geometry(0.0, 0.0)
+    for k in range(n):
+        c, g = _create_wheelset(mbs, method, irregularities, speed, params, float(ys[k]),
+                                float(yaws[k]), spins[k], friction, young, poisson, polach,
+                                None, None, normal_forces, liftoff, xs[k],
+                                x_constraint="velocity", static_load=float(loads[k]))
+        wheelsets.append(c)
+        grounds.append(g)
+        z_ref.append(float(g0["z_m"]))
+    return CurvedWheelRailContact(mbs, wheelsets, grounds[0], speed, design, z_ref,
+                                  (min(xs), max(xs) + float(distance)), fictitious=fictitious)

@@ -1,0 +1,89 @@
+"""Curved track (issue 12): the free wheelset on a curve, tangent track unchanged, and the moving
+frame alone (README.md beside this file: reference, source, tolerance)."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exurail.modelfile import load_model
+from exurail.track.design import TrackDesign
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from frame_alone import run_frame_alone  # noqa: E402
+
+#: the issue's contract settings of the free-wheelset case
+CURVE = ["speed_mps=3", "curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+         "transition_m=40", "arc_m=200", "distance_m=260", "irregularities=none",
+         "conicity_contact_angles=constant"]
+
+
+def _run(settings, method="conicity", profile="new"):
+    from exurail.mbs.simulate import simulate
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(settings)
+    track = build_track(m, profile)
+    meth = build_method(method, track, m)
+    r = simulate(m, track, meth, irregularities_for(m), profile, progress=False)
+    assert r.status == "complete", r.message
+    return m, meth, r
+
+
+def test_free_wheelset_settles_on_the_pure_rolling_line():
+    """In the arc the free conical wheelset's mean lateral position is y0 = -r0 b0 / (lambda R)
+    within 3 % and its mean angle of attack is 0 within 0.05 mrad."""
+    m, meth, r = _run(CURVE)
+    d = r.data
+    r0, lam, b0 = meth.track.r0_left, float(meth.params[2]), meth.track.b0
+    R = float(m["curve_radius_m"])
+    y0 = -r0 * b0 / (lam * R)
+    assert -1.66e-3 < y0 < -1.60e-3               # the issue's -1.615 mm with lambda = 0.178
+    x = d["x_m"]
+    arc = (x >= 100.0) & (x <= 260.0)             # 40 m after the arc's start (60 m)
+    y_mean = float(np.mean(d["y_rel_m"][arc]))
+    aoa_mean = float(np.mean(d["aoa_rad"][arc]))
+    print(f"y0 = {y0 * 1e3:.4f} mm, mean y_rel = {y_mean * 1e3:.4f} mm "
+          f"({(y_mean / y0 - 1) * 100:+.2f} %), mean aoa = {aoa_mean * 1e3:.4f} mrad")
+    assert y_mean == pytest.approx(y0, rel=0.03)
+    assert abs(aoa_mean) < 0.05e-3
+    # outputs on the curve: the layout and the uncompensated acceleration at the samples
+    k, phi = d["curvature_1pm"][arc], d["cant_angle_rad"][arc]
+    assert np.allclose(k, 1 / R) and np.allclose(phi, math.asin(0.00115 / 1.5))
+    assert np.allclose(d["uncompensated_acc_mps2"][arc],
+                       9.0 / R * np.cos(phi) - 9.81 * np.sin(phi), atol=1e-12)
+    # before the curve the wheelset stays centred
+    assert np.max(np.abs(d["y_rel_m"][x < 19.0])) < 1e-6
+
+
+def test_tangent_track_unchanged(monkeypatch):
+    """The curved-track element on a layout of zero curvature gives the tangent-track run (default
+    irregularities) within 1e-6 m over the first 20 m."""
+    import exurail.mbs.simulate as sim
+    base = ["speed_mps=5", "distance_m=20"]
+    _m, _meth, ref = _run(base, method="lut")
+    monkeypatch.setattr(sim, "curve_design", lambda model, irr: TrackDesign.standard(math.inf))
+    _m, _meth, cur = _run(base, method="lut")
+    assert ref.data["x_m"].size == cur.data["x_m"].size
+    dy = np.max(np.abs(ref.data["y_m"] - cur.data["y_m"]))
+    dyaw = np.max(np.abs(ref.data["yaw_rad"] - cur.data["yaw_rad"]))
+    print(f"tangent: max |dy| = {dy:.3e} m, max |dyaw| = {dyaw:.3e} rad over 20 m; "
+          f"max |y| = {np.max(np.abs(ref.data['y_m'])):.3e} m")
+    assert np.max(np.abs(ref.data["y_m"])) > 1e-4     # the irregularities move it
+    assert dy < 1e-6 and dyaw < 1e-6
+
+
+def test_moving_frame_alone():
+    """A free spinning wheelset in the moving frame with its fictitious loads follows its exact
+    inertial motion (a straight line) through a transition and an arc within 1e-5 m."""
+    design = TrackDesign.standard(300.0, 0.0, 10.0, 50.0, 100.0)
+    t, num, exact = run_frame_alone(design, speed=20.0, distance=160.0)
+    err = np.max(np.abs(num - exact), axis=0)
+    print(f"frame alone: max |dx| = {err[0]:.2e} m, |dy| = {err[1]:.2e} m, |dyaw| = "
+          f"{err[2]:.2e} rad, |dspin rate| = {err[3]:.2e} rad/s; final y = {exact[-1, 1]:.3f} m")
+    assert abs(exact[-1, 1]) > 10.0                  # the frame has turned away from the line
+    assert err[0] < 1e-5 and err[1] < 1e-5
+    assert err[2] < 1e-6 and err[3] < 1e-5
