@@ -49,8 +49,9 @@ def test_curvature_cant_ramps_and_rates():
         xi = np.array([0, 0.25, 0.5, 1, 1, 1, 0.5, 0, 0])
         b = xi if shape == "clothoid" else 3 * xi ** 2 - 2 * xi ** 3
         assert np.allclose(d.curvature(s), b / R, atol=1e-15)
-        assert np.allclose(d.cant(s), b * h, atol=1e-15)              # cant ramped with kappa
-        assert np.allclose(d.cant_angle(s), np.arcsin(b * h / 1.5), atol=1e-15)
+        # cant ramped with kappa; a left curve raises the right rail: left-over-right < 0
+        assert np.allclose(d.cant(s), -b * h, atol=1e-15)
+        assert np.allclose(d.cant_angle(s), -np.arcsin(b * h / 1.5), atol=1e-15)
         # rates against central differences inside the transition
         for si in (55.0, 70.0, 90.0, 310.0):
             e = 1e-4
@@ -68,10 +69,13 @@ def test_curvature_cant_ramps_and_rates():
 def test_signs_right_curve_and_uncompensated_acceleration():
     d = TrackDesign.standard(-1200.0, 0.15, 50.0, 50.0, 200.0)
     assert d.curvature([200.0])[0] == pytest.approx(-1 / 1200.0)
-    assert d.cant_angle([200.0])[0] == pytest.approx(-math.asin(0.1))   # the left rail up
+    assert d.cant_angle([200.0])[0] == pytest.approx(math.asin(0.1))    # the left rail up
     assert d.heading([400.0])[0] < 0 and d.position([400.0])[0][1] < 0
     a = d.uncompensated_acceleration([200.0], 48.0)[0]
     # V^2/R cos - g sin, outwards (to the right): -(1.92 cos(0.1002) - 0.981)
+    assert d.uncompensated_acceleration([200.0], 48.0)[0] == pytest.approx(
+        -TrackDesign.standard(1200.0, 0.15, 50.0, 50.0, 200.0).uncompensated_acceleration(
+            [200.0], 48.0)[0], rel=1e-12)
     assert a == pytest.approx(-(48.0 ** 2 / 1200 * math.cos(math.asin(0.1)) - 0.981), rel=1e-12)
 
 

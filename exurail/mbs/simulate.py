@@ -186,7 +186,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     wall = time.perf_counter() - t0
     if status == "complete":
         # the last state (the pre-step of the final step is not called after it)
-        c.pre_step(mbs, end_time)
+        (element if design is not None else c).pre_step(mbs, end_time)
         state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (end_time - state["t_prev"])
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)

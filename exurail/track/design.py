@@ -6,13 +6,14 @@ of ``s``:
 
 * curvature ``kappa(s)`` [1/m], positive for a curve to the **left** (exurail's +Y; GENSYS and
   ORVD count curvature positive to the right), and its rate ``dkappa/ds`` [1/m^2];
-* cant ``h(s)`` [m], the height of the outer rail over the inner one (``h > 0`` raises the outer
-  rail: for a left curve the right rail), measured over :data:`CANT_BASE_M` = 1.5 m, and the
-  cant angle ``phi_t = asin(h / 1.5)`` [rad] with its rate ``dphi_t/ds``; ``phi_t`` is counted
-  about +X like a wheelset's roll, so a left curve with positive cant has ``phi_t > 0`` (the
-  right rail up: the track rolled to the left). exurail rotates the track cross-section **about
-  the centre line** (the rail-top point midway between the rails); GENSYS rotates it about the
-  low rail;
+* cant [m], the height of the outer rail over the inner one (``cant_m > 0`` raises the outer
+  rail: for a left curve the right rail), measured over :data:`CANT_BASE_M` = 1.5 m. Inside,
+  :meth:`TrackDesign.cant` is signed like the cross level ``cl`` of the irregularities: the
+  left rail's height over the right one, so a left curve with positive cant has ``cant(s) < 0``.
+  The cant angle ``phi_t = asin(cant(s) / 1.5)`` [rad] is the track's roll about +X (a
+  wheelset's roll: positive with the left side up), and ``dphi_t/ds`` its rate. exurail rotates
+  the track cross-section **about the centre line** (the rail-top point midway between the
+  rails); GENSYS rotates it about the low rail;
 * heading ``theta(s) = integral kappa ds`` [rad] and the plan position ``(X(s), Y(s))`` [m] of the
   centre line (origin at ``s = 0``, heading 0 there).
 
@@ -212,8 +213,9 @@ class TrackDesign:
             raise InputError(f"{source}: transition_m = {transition:g} m: a curve needs "
                              "transitions of positive length (curvature and cant change only "
                              "in transitions)")
-        # cant raises the outer rail: for a left curve the track rolls to the left (+X roll)
-        k, h = 1.0 / float(radius), float(cant) * (1.0 if radius > 0 else -1.0)
+        # cant raises the outer rail: for a left curve the right rail (the left rail's height
+        # over the right one, cross-level sign, is -cant): the track rolls to the left, phi_t < 0
+        k, h = 1.0 / float(radius), -float(cant) * (1.0 if radius > 0 else -1.0)
         return cls([Segment("tangent", float(tangent)),
                     Segment("transition", float(transition), k, h),
                     Segment("arc", float(arc), k, h),
@@ -280,7 +282,7 @@ class TrackDesign:
         return np.where(inside, (k1 - self._k0[i]) * db / np.where(L > 0, L, 1.0), 0.0)
 
     def cant(self, s):
-        """Cant h(s) [m] (signed: > 0 rolls the track to the left, +X).
+        """Signed cant [m]: the left rail's height over the right one (the cross-level sign).
 
         Parameters
         ----------
@@ -297,7 +299,7 @@ class TrackDesign:
         return np.where(trans, self._h0[i] + (h1 - self._h0[i]) * b, h1)
 
     def cant_angle(self, s):
-        """Cant angle phi_t(s) = asin(h / 1.5 m) [rad], about +X (the track's roll).
+        """Cant angle phi_t(s) = asin(cant(s) / 1.5 m) [rad], the track's roll about +X.
 
         Parameters
         ----------
@@ -405,8 +407,9 @@ class TrackDesign:
     def uncompensated_acceleration(self, s, speed, gravity=9.81):
         """Uncompensated lateral acceleration in the track plane [m/s^2].
 
-        ``V^2 kappa cos phi_t - g sin phi_t`` (MODEL.md §18), positive towards the left (+Y):
-        outwards in a left curve.
+        ``V^2 kappa cos phi_t + g sin phi_t`` with the signed roll ``phi_t`` about +X, positive
+        towards the left (+Y): in a left curve (``phi_t < 0``) MODEL.md §18's
+        ``V^2 kappa cos|phi_t| - g sin|phi_t|``, outwards.
 
         Parameters
         ----------
@@ -423,7 +426,7 @@ class TrackDesign:
             acceleration [m/s^2]
         """
         phi = self.cant_angle(s)
-        return speed ** 2 * self.curvature(s) * np.cos(phi) - gravity * np.sin(phi)
+        return speed ** 2 * self.curvature(s) * np.cos(phi) + gravity * np.sin(phi)
 
     @property
     def is_tangent(self) -> bool:
