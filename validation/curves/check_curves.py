@@ -90,31 +90,36 @@ def test_moving_frame_alone():
     assert err[2] < 1e-6 and err[3] < 1e-5
 
 
-def test_wheel_forces_sum_to_the_quasi_static_loads_in_a_canted_curve():
-    """Cant excess (R 1200 m, 60 mm, 3 m/s; conicity with rolled contact angles): in the arc the wheels' forces in the canted track
-    frame sum to m (g cos|phi| + V^2 kappa sin|phi|) within 0.5 % and m (V^2 kappa cos|phi| -
-    g sin|phi|) within 3 %: the global check of the fictitious forces and the cant."""
+@pytest.mark.parametrize("radius, cant, speed", [(1200.0, 0.06, 3.0), (300.0, 0.0, 3.0)])
+def test_wheel_forces_sum_to_the_quasi_static_loads_in_a_canted_curve(radius, cant, speed):
+    """Cant excess (R 1200 m, 60 mm, 3 m/s) and no cant (R 300 m, 3 m/s: the centripetal acceleration alone), conicity
+    with rolled contact angles: in the arc the wheels' forces in the canted track frame sum to
+    m (g cos|phi| + V^2 kappa sin|phi|) and m (V^2 kappa cos|phi| - g sin|phi|) within 0.5 %: the
+    global check of the fictitious forces and the cant."""
     # the rolled contact angles (z and roll consistent with the normals, the default): with
     # constant angles the normals' lateral components +-N sin(delta0) are reported in Y but not
     # applied (z' = 0), so the reported sum differs from the applied one by (N_R - N_L) sin(delta0)
-    settings = [s for s in CURVE if not s.startswith(("cant_m", "conicity_contact"))] + \
-        ["cant_m=0.06", "conicity_contact_angles=rolled"]
+    settings = [s for s in CURVE if not s.startswith(("cant_m", "conicity_contact", "speed",
+                                                      "curve_radius"))] + \
+        [f"cant_m={cant}", "conicity_contact_angles=rolled", f"speed_mps={speed}",
+         f"curve_radius_m={radius}"]
     m, meth, r = _run(settings)
     d = r.data
     x = d["x_m"]
     arc = (x >= 100.0) & (x <= 260.0)
     mass, g, V, R = m["mass_kg"], m["gravity_mps2"], m["speed_mps"], float(m["curve_radius_m"])
-    phi = math.asin(0.06 / 1.5)
+    phi = math.asin(cant / 1.5)
     q_sum = float(np.mean(d["Q_left_N"][arc] + d["Q_right_N"][arc]))
     # the wheels' lateral forces on the wheelset (+Y): -Y_left + Y_right (Y: on the rail, outward)
     y_sum = float(np.mean(-d["Y_left_N"][arc] + d["Y_right_N"][arc]))
     q_ref = mass * (g * math.cos(phi) + V ** 2 / R * math.sin(phi))
     y_ref = mass * (V ** 2 / R * math.cos(phi) - g * math.sin(phi))
-    print(f"sum Q = {q_sum:.1f} N (hand {q_ref:.1f}, {(q_sum / q_ref - 1) * 100:+.3f} %), "
-          f"sum Y on the wheelset = {y_sum:.2f} N (hand {y_ref:.2f}, "
-          f"{(y_sum / y_ref - 1) * 100:+.2f} %), mean aoa {np.mean(d['aoa_rad'][arc]) * 1e3:.3f} "
-          "mrad")
-    assert y_ref < -600.0                                # towards the low (left) rail
+    print(f"R {R:g} m, cant {cant * 1e3:g} mm, V {V:g} m/s: sum Q = {q_sum:.1f} N (hand "
+          f"{q_ref:.1f}, {(q_sum / q_ref - 1) * 100:+.3f} %), sum Y on the wheelset = "
+          f"{y_sum:.2f} N (hand {y_ref:.2f}, {(y_sum / y_ref - 1) * 100:+.3f} %), mean y_rel "
+          f"{np.mean(d['y_rel_m'][arc]) * 1e3:.3f} mm, mean aoa "
+          f"{np.mean(d['aoa_rad'][arc]) * 1e3:.3f} mrad")
+    assert abs(y_ref) > 50.0
     assert q_sum == pytest.approx(q_ref, rel=0.005)
-    assert y_sum == pytest.approx(y_ref, rel=0.03)
+    assert y_sum == pytest.approx(y_ref, rel=0.005)
     assert np.allclose(d["uncompensated_acc_mps2"][arc], y_ref / mass, rtol=1e-9)

@@ -1,0 +1,54 @@
+"""The track-following frame's loads and the canted rail frame (issue 12, exurail.mbs.curve)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from exurail.mbs.curve import _to_rail, fictitious_loads
+
+
+def test_gyroscopic_roll_moment_and_centripetal_force():
+    """A wheelset spinning at V/r0 in a frame turning at Omega = V/R: the fictitious loads are
+    -m V^2/R laterally (at y = 0) and the roll moment I_spin (V/r0) Omega (MODEL.md §17: about
+    730 N m at 30 m/s on R 300 m), independent of the spin angle (I_roll = I_yaw)."""
+    m, ir, iy, isp, V, R, r0 = 1813.0, 1120.0, 1120.0, 112.0, 30.0, 300.0, 0.46
+    for spin_angle in (0.0, 0.7, 1234.5):
+        q = np.array([0.0, 0.0, 0.46, 0.0, 0.0, spin_angle])
+        v = np.array([V, 0.0, 0.0, 0.0, 0.0, -V / r0])   # spin coordinate decreases rolling forward
+        res = np.zeros(6)
+        fictitious_loads(m, ir, iy, isp, 0.0, 0.0, V, q, v, 1.0 / R, 0.0, res)
+        assert res[1] == pytest.approx(-m * V ** 2 / R, rel=1e-12)
+        # the spinning axle (angular momentum I_spin V/r0 along +Y) turned about +Z at Omega
+        # needs dL/dt = Omega x L = -I_spin (V/r0) Omega X: the frame's load is its opposite
+        assert res[3] == pytest.approx(isp * V / r0 * V / R, rel=1e-9)
+        assert abs(res[3]) == pytest.approx(730.4, abs=0.5)
+        assert abs(res[4]) < 1e-9 and abs(res[5]) < 1e-9
+    # Coriolis on a lateral velocity, and the centrifugal term of a lateral offset
+    res = np.zeros(6)
+    fictitious_loads(m, ir, iy, isp, 0.0, 0.0, V, np.array([0.0, 0.01, 0.46, 0, 0, 0]),
+                     np.array([V, 0.2, 0, 0, 0, 0]), 1.0 / R, 0.0, res)
+    om = V / R
+    assert res[1] == pytest.approx(-m * (V ** 2 / R - om ** 2 * 0.01), rel=1e-12)
+    assert res[0] == pytest.approx(2 * m * om * 0.2, rel=1e-12)
+
+
+def test_state_in_the_canted_rail_frame():
+    """The (y, z) pair rotated by the cant about the rail-top centre line, roll less the cant,
+    the absolute yaw rate psi_dot + Omega cos(phi), the forward speed V (1 - kappa y)."""
+    phi, kap, V = -0.08, 1 / 300.0, 16.7
+    cx0, cdx = -10.0, 0.5
+    ck = np.full(100, kap)
+    cph = np.full(100, phi)
+    y, h = 0.02, 0.46
+    q = np.array([5.0, y, h - 0.46, 0.01, 0.002, 3.0])
+    qt = np.array([V, 0.1, 0.0, 0.0, 0.003, -V / 0.46])
+    qc, vc, rot = np.zeros(6), np.zeros(6), np.zeros((1, 7))
+    _to_rail(q, qt, np.array([0.0]), np.array([0.46]), False, cx0, cdx, ck, cph, 0.0, qc, vc, rot)
+    assert qc[1] == pytest.approx(math.cos(phi) * y + math.sin(phi) * h, rel=1e-12)
+    assert qc[2] + 0.46 == pytest.approx(-math.sin(phi) * y + math.cos(phi) * h, rel=1e-12)
+    assert qc[3] == pytest.approx(0.01 - phi, rel=1e-12)
+    assert vc[0] == pytest.approx(V * (1 - kap * y), rel=1e-12)
+    assert vc[4] == pytest.approx(0.003 + V * kap * math.cos(phi), rel=1e-12)
+    assert vc[5] == pytest.approx(-V / 0.46 - V * kap * math.sin(phi), rel=1e-12)
+    assert vc[1] == pytest.approx(math.cos(phi) * 0.1, rel=1e-12)      # cant rate 0 here
