@@ -489,7 +489,7 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
         the run's distance [m]
     fictitious : bool
         add the frame's fictitious loads (False: tests of the contact alone)
-    **kw
+    **kw : dict
         ``y0``, ``yaw0``, ``spin_rate0``, ``friction``, ``young``, ``poisson``, ``polach``,
         ``normal_forces``, ``liftoff_window``, ``static_load``
 

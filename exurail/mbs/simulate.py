@@ -204,8 +204,9 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
 
 def curve_design(model: Model, irr: Irregularities):
-    """The model's track layout (:func:`exurail.track.design.design_from_model`), or None for
-    tangent track (``curve_radius_m = inf``); checked against the run's start and distance.
+    """The model's track layout, or None for tangent track (``curve_radius_m = inf``).
+
+    :func:`exurail.track.design.design_from_model`, checked against the run's start and distance.
 
     Parameters
     ----------

@@ -123,3 +123,24 @@ def test_wheel_forces_sum_to_the_quasi_static_loads_in_a_canted_curve(radius, ca
     assert q_sum == pytest.approx(q_ref, rel=0.005)
     assert y_sum == pytest.approx(y_ref, rel=0.005)
     assert np.allclose(d["uncompensated_acc_mps2"][arc], y_ref / mass, rtol=1e-9)
+
+
+def test_contract_command_single_wheelset(tmp_path):
+    """The issue's contract command for the single wheelset (one method, the new profile) writes
+    the run CSV with ``y_rel_m``, ``aoa_rad`` and the uncompensated lateral acceleration."""
+    from exurail.cli import main
+    out = tmp_path / "run"
+    args = ["run", "--method", "conicity", "--profile", "new", "--quiet"]
+    for s in ("speed_mps=3", "curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+              "transition_m=40", "arc_m=200", "distance_m=260", "irregularities=none"):
+        args += ["--set", s]
+    assert main(args + ["--out", str(out)]) == 0
+    csv = out / "new_conicity.csv"
+    head = csv.read_text().splitlines()[0].split(",")
+    for col in ("y_rel_m", "aoa_rad", "uncompensated_acc_mps2", "curvature_1pm",
+                "cant_angle_rad"):
+        assert col in head
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    assert d["x_m"][-1] == pytest.approx(260.0, abs=0.05)
+    arc = d["x_m"] >= 100.0
+    assert np.mean(d["y_rel_m"][arc]) == pytest.approx(-0.46 * 0.75 / (0.1771 * 1200), rel=0.05)
