@@ -133,3 +133,12 @@ def test_track_files_load_and_set_keys(tmp_path):
     d = design_from_model(m, distance=260.0)
     assert d.length == pytest.approx(300.0)
     assert float(load_model().set(["curve_radius_m=inf"])["curve_radius_m"]) == math.inf
+
+
+def test_vehicle_on_curved_track_refused(tmp_path):
+    """The vehicle is not built on curved track yet: refused naming the key, before any run."""
+    from exurail.scenarios.vehicle_run import run_vehicle
+    m = load_model(ROOT / "models" / "manchester_vehicle").set(["curve_radius_m=1200"])
+    with pytest.raises(InputError, match="curve_radius_m"):
+        run_vehicle(m, ["conicity"], ["new"], tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()
