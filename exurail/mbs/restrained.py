@@ -192,6 +192,7 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
 
     from ..track.irregularities import none as no_irregularities
     from .contact import create_wheel_rail_contact, pre_step_hooks
+    from .simulate import state_time
     from .wheelset import simulation_settings
     from ..mechanics.polach import POLACH_PRESETS
 
@@ -217,11 +218,11 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
                   model["cpsi_Nmsprad"])
     rows = []
     coords = exu.OutputVariableType.Coordinates
-    state = {"t": 0.0}
 
     def record(mbs_, t_call):
-        t = state["t"]                     # the state belongs to the previous call's time
-        state["t"] = t_call
+        t = state_time(mbs_)               # the state's time: the start of the coming step
+        if rows and t <= rows[-1][0]:      # a step repeated from the same state
+            return True
         q = mbs_.GetNodeOutput(c.node, coords)
         rows.append((t, q[1], q[4]))
         if progress is not None:

@@ -121,13 +121,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     def record(mbs_, t_call):
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
-        # start: the state belongs to the time of the previous call (0 at the first)
-        t = state.get("t_state", 0.0)
-        state["t_state"] = t_call
-        # impulse of the vertical contact forces over every solver step (a step repeated with
-        # a smaller size starts from the same state and adds nothing)
-        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (t - state["t_prev"])
-        state["t_prev"] = t
+        # start; the state's own time is the start of the step. (Not the previous call's time:
+        # a step the solver repeats with a smaller size calls the pre-step again from the same
+        # state with a new, earlier end time.)
+        t = state_time(mbs_)
+        # impulse of the vertical contact forces over every solver step, the step's end value
+        # times its length (generalized-alpha with spectral radius 0 evaluates the forces at the
+        # step's end); a repeated step starts from the same state and adds nothing
+        if t > state["t_prev"]:
+            state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (t - state["t_prev"])
+            state["t_prev"] = t
         if t + 1e-12 < state["next"]:
             load_peaks()
             return True
@@ -186,6 +189,14 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                     vl_irr=irr.vl, cl_irr=irr.cl)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
+
+
+def state_time(mbs) -> float:
+    """The time of the state a pre-step user function sees: the start of the coming step
+    (Exudyn passes the pre-step the step's end time, which for a step repeated with a smaller
+    size is not the time of the previous call)."""
+    import exudyn as exu
+    return float(mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep))
 
 
 def _warm_up(mbs, c, constrained: bool) -> None:

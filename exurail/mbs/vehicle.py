@@ -449,7 +449,7 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     from ..methods.contact_forces import OUT_KEYS
     from ..outputs.progress import Progress
     from ..outputs.results import RunResult
-    from .simulate import _warm_up
+    from .simulate import _warm_up, state_time
     from .wheelset import simulation_settings
 
     K = {k: i for i, k in enumerate(OUT_KEYS)}
@@ -479,7 +479,7 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     node_b = veh.car_body.node
     x_b = veh.car_body.x_m
     rows = []
-    state = {"next": 0.0, "t_state": 0.0}
+    state = {"next": 0.0}
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
 
     def row(mbs_, t):
@@ -502,8 +502,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
 
     def record(mbs_, t_call):
         # the pre-step gets the time at the end of the coming step, the state at its start
-        t = state["t_state"]
-        state["t_state"] = t_call
+        # (whose time is the step's start: a repeated step calls again with an earlier end)
+        t = state_time(mbs_)
         if t + 1e-12 < state["next"]:
             return True
         state["next"] += model["output_step_s"]

@@ -21,14 +21,7 @@ def _run(profile, method, *sets):
     return r
 
 
-@pytest.mark.parametrize("profile,y0", [("new", 0.0075), pytest.param("worn", 0.009, marks=(
-    pytest.mark.xfail(strict=True, reason=(
-        "issue 8 not met (2026-12-16, with the overshoot-limited LUT slopes): in the worn "
-        "profile's flange-to-tread landing window |impulse - m dz_t| = 353 N s against 5 % of the "
-        "window's gross impulse 232 N s; at the landing Exudyn repeats a step (two identical "
-        "output rows at 0.054/0.057 s) and m z_t jumps by 329 N s within one step while Q - W "
-        "is 7 kN: the impulse of the repeated step's multipliers is not in Q (not explained "
-        "further)"))))])
+@pytest.mark.parametrize("profile,y0", [("new", 0.0075), ("worn", 0.009)])
 def test_vertical_impulse_balance_through_flange_contact(profile, y0):
     """int (Q_L + Q_R - W) dt = m dz_t over 0.3 s windows (Q: the vertical force of all contact
     forces, normal and tangential, on the rail; integrated over every solver step, column
@@ -71,9 +64,10 @@ def test_vertical_impulse_balance_through_flange_contact(profile, y0):
           f"impact windows {err[hit]} N s of gross impulses {gross[hit]} N s")
     assert imp.size >= 3 and (~hit).sum() >= 3
     # the issue's criterion, in every window without a flange/tread impact (a contact-angle jump
-    # of more than 0.5 rad inside); measured first on all windows: new S1002 missed it in the
-    # window of the flange-to-tread landing (17.6 N s against 15.1 N s), so the impact windows
-    # are held to 5 % of their gross impulse instead (README.md)
+    # of more than 0.5 rad inside); measured first on all windows: new S1002 misses it in the
+    # window of the flange-to-tread landing (28.9 N s against 15.1 N s; worn 11.2 N s against
+    # 24.4 N s since the rows and impulses carry the state's time through repeated steps, 353 N s
+    # before), so the impact windows are held to 5 % of their gross impulse instead (README.md)
     assert np.all(err[~hit] <= 0.05 * np.max(np.abs(mom)) + 15.0)
     assert np.all(err[hit] <= 0.05 * gross[hit])
 
