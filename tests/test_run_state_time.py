@@ -38,3 +38,25 @@ def test_rows_and_impulse_follow_the_states_time_through_repeated_steps():
     assert abs(mom) > 100.0                 # the landing is inside: m dz_t about 170 N s
     print(f"impulse {imp:.1f} N s, m dz_t {mom:.1f} N s")
     assert abs(imp - mom) < 0.05 * abs(mom) + 15.0, (imp, mom)
+
+
+def test_wheel_load_impulse_columns_integrate_every_solver_step():
+    """N_left_impulse_Ns / N_right_impulse_Ns: with the output at every step (3 ms) and no
+    repeated step (new S1002 on its tread, y0 = 3 mm), the columns are the step-end sums of the
+    rows' N + N2 (the rule of Q_impulse_Ns) to 1e-6 of their value; and the two wheels' loads
+    carry the weight over the run."""
+    model = load_model().set(["irregularities=none", "y0_m=0.003", "distance_m=2",
+                              "output_step_s=0.003"])
+    track = build_track(model, "new")
+    r = simulate(model, track, build_method("lut", track, model), irregularities_for(model),
+                 "new", progress=False)
+    assert r.status == "complete", r.message
+    d = r.data
+    t = d["t_s"]
+    for side in ("left", "right"):
+        n = d[f"N_{side}_N"] + d[f"N2_{side}_N"]
+        cum = np.concatenate([[0.0], np.cumsum(n[1:] * np.diff(t))])
+        assert np.allclose(d[f"N_{side}_impulse_Ns"], cum, rtol=1e-6, atol=1e-6), side
+    both = d["N_left_impulse_Ns"][-1] + d["N_right_impulse_Ns"][-1]
+    # N cos(delta) and the creep forces' vertical parts carry W (measured 0.9988)
+    assert 0.98 < both / (MASS * G * t[-1]) < 1.02

@@ -97,7 +97,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                       model["cpsi_Nmsprad"])
     rows = []
     dt_out = model["output_step_s"]
-    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "t_prev": 0.0}
+    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "nimp": [0.0, 0.0],
+             "t_prev": 0.0}
     i_qz = (_K["force_Z_left"], _K["force_Z_right"])
     i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
@@ -112,6 +113,13 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         for k, (a, b) in enumerate(i_load):
             m[k] = max(m[k], float(c.last[a] + c.last[b]))
         return m
+
+    def add_impulses(dt):
+        """Add this step's impulses (the state's forces times the step): the vertical contact
+        forces on both rails, and each wheel's load N + N2."""
+        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * dt
+        for k, (a, b) in enumerate(i_load):
+            state["nimp"][k] += float(c.last[a] + c.last[b]) * dt
 
     def take_peaks():
         """The current interval's maxima (this state included); starts the next interval."""
@@ -129,7 +137,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # times its length (generalized-alpha with spectral radius 0 evaluates the forces at the
         # step's end); a repeated step starts from the same state and adds nothing
         if t > state["t_prev"]:
-            state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (t - state["t_prev"])
+            add_impulses(t - state["t_prev"])
             state["t_prev"] = t
         if t + 1e-12 < state["next"]:
             load_peaks()
@@ -137,7 +145,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         state["next"] += dt_out
         q = mbs_.GetNodeOutput(c.node, coords)
         v = mbs_.GetNodeOutput(c.node, rates)
-        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
+        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
+                     *state["nimp"]))
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             c.status = 7
             raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
@@ -177,14 +186,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if status == "complete":
         # the last state (the pre-step of the final step is not called after it)
         c.pre_step(mbs, end_time)
-        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (end_time - state["t_prev"])
+        if end_time > state["t_prev"]:
+            add_impulses(end_time - state["t_prev"])
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
+                     *state["nimp"]))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
-    arr = np.array(rows) if rows else np.zeros((0, 16 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    arr = np.array(rows) if rows else np.zeros((0, 18 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref, friction=model["friction"],
                     vl_irr=irr.vl, cl_irr=irr.cl)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0

@@ -28,7 +28,8 @@ _E = {k: i for i, k in enumerate(EXTRA_KEYS)}
 #: Output columns: name -> (source, meaning). Source "q:i" is node coordinate i, "v:i" its rate,
 #: "o:key" a contact output, "irr:al|ga|vl|cl" the irregularity at x, "e:key" an extra output of
 #: the reference method, "Q:side" / "Y:side" the forces on the rail, "n:side" the number of
-#: loaded contact points, "nmax:i" / "imp:" the peaks and the impulse over the solver steps,
+#: loaded contact points, "nmax:i" / "imp:" / "nimp:i" the peaks and the impulses over the
+#: solver steps,
 #: "as:name" an assessment column (:data:`ASSESSMENT_COLUMNS`); "t", "yrel", "spin" special.
 COLUMNS = {
     "t_s": ("t", "time"),
@@ -95,6 +96,10 @@ COLUMNS = {
     "Q_impulse_Ns": ("imp:", "time integral from the start of Q_left + Q_right (the vertical "
                      "contact forces on both rails, positive downward) over every solver step "
                      "[N s]: impulses between output instants included"),
+    "N_left_impulse_Ns": ("nimp:0", "time integral from the start of the left wheel's normal "
+                          "load N_left + N2_left over every solver step [N s]"),
+    "N_right_impulse_Ns": ("nimp:1", "time integral from the start of the right wheel's normal "
+                           "load N_right + N2_right over every solver step [N s]"),
     # assessment quantities (MODEL.md §18, exurail.outputs.assessment)
     "YQ_left": ("as:YQ_left", "instantaneous Y_left / Q_left; 'nan' where Q_left <= 0 (the wheel "
                 "is unloaded and Y/Q is not defined; summary.json counts those samples)"),
@@ -254,6 +259,8 @@ def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0, friction=None, vl_irr=None,
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + _E[src[2:]]]
         elif src == "imp:":
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + 2]
+        elif src.startswith("nimp:"):
+            out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + 3 + int(src[5:])]
         elif src.startswith("nmax:"):
             out[name] = arr[:, 1 + 2 * n_q + len(OUT_KEYS) + len(EXTRA_KEYS) + int(src[5:])]
         elif src[:2] in ("Q:", "Y:", "n:"):

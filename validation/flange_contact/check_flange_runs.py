@@ -141,8 +141,14 @@ def flange_runs():
 @pytest.mark.parametrize("profile,y0", [
     FLANGE_CASES[0],
     pytest.param(*FLANGE_CASES[1], marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 8 not met: the worn exponential fit's contact angle at y0 = 9 mm is 0.38 rad "
-        "(its flange rises later than the search's; it is held at 0.933 rad beyond 9.86 mm)")))])
+        "issue 8 not met, a property of the fit, not a defect: the worn exponential fit's "
+        "contact angle at y0 = 9 mm is 0.384 rad (the search: 1.021 rad). The search's flange "
+        "contact jumps from 0.17 to 1.23 rad at y' = 7.9 mm; the sum of two exponentials, "
+        "pinned to the search at the end of its domain (9.86 mm, 0.933 rad), weight 1 on the "
+        "tread up to 7.4 mm and 0.05 beyond, reaches 0.5 rad only at 9.3 mm. That is the "
+        "global minimum of its cost (a grid over f, d2, d4 finds none lower: 1.118 vs 1.113), "
+        "so the source study's function family cannot rise within the 0.5 mm between the "
+        "tread region and the flange while meeting the flank 2 mm further on")))])
 def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0):
     """Every constraint method runs the 30 m; LUT and expfit start in flange contact (contact
     angle > 0.5 rad at the first sample). The reference: test_reference_started_on_its_flange_
@@ -155,11 +161,17 @@ def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 8 not met: with the constraint methods' lift-off criterion (no normal force on a "
-    "30 ms mean) the reference stops at t = 0.0925 s (new, y' = 3.72 mm) and 0.0900 s (worn, "
-    "y' = 5.35 mm): after sliding off the flange its left wheel lands on the tread and "
-    "bounces, without contact for 30 ms (elastic Hertz contact with light damping on rigid "
-    "track)"))
+    "issue 8 not met; physical for the reference's model (bare rigid wheelset, rigid track, "
+    "Hertz contact with Hunt-Crossley damping), not an artefact of its step or damping "
+    "(validation/reference_model/README.md, 'Flights at the flange start'): on the flange its "
+    "left wheel loses contact at 44.5 ms new / 42 ms worn for 4.5 / 7.5 ms (the 75 Hz roll "
+    "mode on the Hertz springs, damping ratio about 0.2 %, rings by +-2 kN after the release, "
+    "where the creep forces build up within 5 ms; the rigid LUT's N_L is 2.9 kN there); it "
+    "lands on the tread at 60 / 57.5 ms with 0.16 m/s and rebounds with 0.135 m/s "
+    "(restitution 0.87; Hunt-Crossley 1 - 2/3 alpha v = 0.95), a left-wheel flight of 52 / 57 ms "
+    "against the 30 ms criterion; steps 0.25 / 0.5 / 1 ms: 52 / 52 / 56 ms; damping 0.25 ... "
+    "5 s/m: 56 ... 24.5 ms (below 30 ms only at 5 s/m, ten times the default, a restitution "
+    "of 0.55 that steel does not have). The run stops at 0.0925 s / 0.09 s"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
 def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
     """The reference runs the 30 m from its flange start in flange contact (contact angle
@@ -173,23 +185,29 @@ def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, 
 def _flange_episode(r):
     """(t_leave, impulse, gross): the time the left wheel first leaves the flange (contact
     angle below 0.5 rad), and int (N_L + N2_L - N_static) dt and int |...| dt from the start to
-    0.1 s after it."""
+    0.1 s after it. The impulse over every solver step (N_left_impulse_Ns: a row at the end of
+    a step the solver split at the landing carries the multiplier of a 0.19 ms sub-step, which
+    the trapezoid over 3 ms rows would weight 16 times); the gross from the rows."""
     d = r.data
     t, n = d["t_s"], d["N_left_N"] + d["N2_left_N"]
     off = np.nonzero(d["delta_left_rad"] < 0.5)[0]
     t_leave = t[off[0]] if off.size else np.nan
     n_static = MASS * G / (2 * np.cos(d["delta_left_rad"][-1]))
     sel = t <= t_leave + 0.1
-    return t_leave, np.trapezoid(n[sel] - n_static, t[sel]), np.trapezoid(np.abs(n[sel] - n_static), t[sel])
+    t_end = t[sel][-1]
+    impulse = np.interp(t_end, t, d["N_left_impulse_Ns"]) - n_static * (t_end - t[0])
+    return t_leave, impulse, np.trapezoid(np.abs(n[sel] - n_static), t[sel])
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 8 not met (2026-12-16): the LUT leaves the flange at 0.060 s on both profiles, the "
-    "reference at 0.0445 s (new) / 0.042 s (worn), which separates from the flange (a rigid "
-    "wheelset does so too, check_release.py); impulses 136 / 91 N s (new: within 15 % of the "
-    "reference's 1953 N s gross) and -245 / 161 N s (worn: outside, 406 > 306 N s); the "
-    "reference run without its lift-off stop (liftoff_window_s = 1e9), re-measured after the "
-    "LUT's slope limiter"))
+    "issue 8 not met (2026-12-16): the reference's contact angle first falls below 0.5 rad at "
+    "0.0445 s (new) / 0.042 s (worn), when its left wheel loses contact on the flange (the "
+    "samples without contact report 0; the flight of test_reference_started_on_its_flange_"
+    "stays_in_contact), the LUT's at 0.0600 / 0.0570 s; where the contact moves to the tread "
+    "the two agree (test_contact_moves_from_flange_to_tread_with_the_reference). The impulses "
+    "meet the criterion: LUT / reference new 143 / 90 N s, worn 89 / 160 N s (allowed 293 / "
+    "306 N s; worn was -245 N s before the rows took the state's time and the impulse every "
+    "solver step, N_left_impulse_Ns)"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
 def test_lut_flange_episode_against_the_reference(flange_runs, profile, y0):
     """The issue's criterion: the LUT's impulse int (N_L + N2_L - N_static) dt, from the start
@@ -204,3 +222,25 @@ def test_lut_flange_episode_against_the_reference(flange_runs, profile, y0):
           f"{il:.1f} / {ir:.1f} N s, reference gross {gr:.1f} N s")
     assert abs(tl - tr) <= 0.1 * tr
     assert abs(il - ir) <= 0.15 * gr
+
+
+def _flange_to_tread(r):
+    """The first sample at which the left wheel is in contact with a contact angle below
+    0.5 rad: its contact has moved from the flange to the tread (samples without contact, which
+    report a contact angle of 0, do not count)."""
+    d = r.data
+    on = np.nonzero((d["delta_left_rad"] < 0.5) & (d["n_contacts_left"] >= 1))[0]
+    return d["t_s"][on[0]] if on.size else np.nan
+
+
+@pytest.mark.parametrize("profile,y0", FLANGE_CASES)
+def test_contact_moves_from_flange_to_tread_with_the_reference(flange_runs, profile, y0):
+    """Written after test_lut_flange_episode_against_the_reference failed on the reference's
+    flight on its flange (README.md): the two slide down the flange alike, and the LUT's
+    contact moves to the tread within the issue's 10 % of the time the reference's does
+    (measured: new 0.0600 / 0.0600 s, worn 0.0570 / 0.0575 s)."""
+    tl = _flange_to_tread(flange_runs[profile, "lut"])
+    tr = _flange_to_tread(flange_runs[profile, "reference_episode"])
+    print(f"{profile}: contact on the tread from {tl:.4f} s (LUT) / {tr:.4f} s (reference)")
+    assert flange_runs[profile, "lut"].data["delta_left_rad"][0] > 0.5
+    assert abs(tl - tr) <= 0.1 * tr

@@ -156,8 +156,12 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
 
     def record(mbs_, t, state_time=None):
         # Exudyn calls the pre-step with the time the step goes to; the state (and the
-        # contact outputs c.pre_step just computed from it) is that of the step's start
-        ts = t - step if state_time is None else state_time
+        # contact outputs c.pre_step just computed from it) is that of the step's start (a step
+        # repeated with a smaller size calls again from the same state: recorded once)
+        ts = (float(mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep))
+              if state_time is None else state_time)
+        if rows and ts <= rows[-1][0]:
+            return True
         rows.append(np.concatenate([[ts], mbs_.GetNodeOutput(c.node, coords),
                                     mbs_.GetNodeOutput(c.node, rates), c.last, c.last_extra]))
         return True
