@@ -165,13 +165,13 @@ def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0)
     "Hertz contact with Hunt-Crossley damping), not an artefact of its step or damping "
     "(validation/reference_model/README.md, 'Flights at the flange start'): on the flange its "
     "left wheel loses contact at 44.5 ms new / 42 ms worn for 4.5 / 7.5 ms (the 75 Hz roll "
-    "mode on the Hertz springs, damping ratio about 0.2 %, rings by +-2 kN after the release, "
+    "mode on the Hertz springs, damping ratio about 0.3 %, rings by +-2 kN after the release, "
     "where the creep forces build up within 5 ms; the rigid LUT's N_L is 2.9 kN there); it "
     "lands on the tread at 60 / 57.5 ms with 0.16 m/s and rebounds with 0.135 m/s "
     "(restitution 0.87; Hunt-Crossley 1 - 2/3 alpha v = 0.95), a left-wheel flight of 52 / 57 ms "
     "against the 30 ms criterion; steps 0.25 / 0.5 / 1 ms: 52 / 52 / 56 ms; damping 0.25 ... "
     "5 s/m: 56 ... 24.5 ms (below 30 ms only at 5 s/m, ten times the default, a restitution "
-    "of 0.55 that steel does not have). The run stops at 0.0925 s / 0.09 s"))
+    "of 0.47 that steel does not have). The run stops at 0.0925 s / 0.09 s"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
 def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
     """The reference runs the 30 m from its flange start in flange contact (contact angle
