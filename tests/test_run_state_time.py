@@ -20,7 +20,8 @@ def test_rows_and_impulse_follow_the_states_time_through_repeated_steps():
     """x = x0 + V t is prescribed: every row's x_m equals V t_s (x0 = 0) to 1e-9 m, also at
     the landing where steps are repeated; the vertical impulse balance from 0.03 s (on the
     flange) to 0.15 s (on the tread, clear of the landing's ringing) closes within 5 % of
-    m dz_t + 15 N s (the issue's criterion; measured 11 N s, before this fix 82 N s)."""
+    m dz_t + 15 N s (the issue's criterion; measured 0.9 N s, 82 N s with the rows timed by the
+    previous call, 11 N s with the rows right but a pulled wheel's creep ratio kept)."""
     model = load_model().set(["irregularities=none", "y0_m=0.009", "distance_m=0.75",
                               "output_step_s=0.003"])
     track = build_track(model, "worn")
@@ -60,3 +61,47 @@ def test_wheel_load_impulse_columns_integrate_every_solver_step():
     both = d["N_left_impulse_Ns"][-1] + d["N_right_impulse_Ns"][-1]
     # N cos(delta) and the creep forces' vertical parts carry W (measured 0.9988)
     assert 0.98 < both / (MASS * G * t[-1]) < 1.02
+
+
+def test_reported_vertical_forces_are_the_constraints_through_a_flange_landing(monkeypatch):
+    """Multiplier normal forces: at every solver step the vertical forces the run reports
+    (Q_left + Q_right, the contacts' normal and creep forces) equal the z-constraint's
+    multiplier, which is what acts on the wheelset, also at the steps after the flange-to-tread
+    landing where the constraint pulls a wheel onto its rail (status 3 / 4: a negative normal
+    force, no creep force). Before, the 2x2 of such a step kept the pulled wheel's creep force
+    per unit normal force of its last loaded step: new S1002 from 7.5 mm, at 0.066 s, Q -29.1 kN
+    against the constraint's -35.2 kN (18 N s of the landing window's impulse balance)."""
+    import exudyn as exu
+    import exurail.mbs.contact as contact
+    from exurail.outputs.results import _K
+
+    seen = []
+    orig = contact.pre_step_hooks
+
+    def hooks(mbs):
+        d = orig(mbs)
+        if not getattr(d, "_test_hook", False):
+            d._test_hook = True
+
+            def hook(mbs_, t):
+                e = d.contacts[0]
+                c = e.wheelsets[0]
+                seen.append((mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep),
+                             -float(e.lam[0, 0]),
+                             float(c.last[_K["force_Z_left"]] + c.last[_K["force_Z_right"]]),
+                             int(e.status[0])))
+                return True
+            d.hooks.append(hook)
+        return d
+    monkeypatch.setattr(contact, "pre_step_hooks", hooks)
+    model = load_model().set(["irregularities=none", "y0_m=0.0075", "distance_m=0.5",
+                              "output_step_s=0.003"])
+    track = build_track(model, "new")
+    r = simulate(model, track, build_method("lut", track, model), irregularities_for(model),
+                 "new", progress=False)
+    assert r.status == "complete", r.message
+    s = np.array(seen)
+    pulled = s[:, 3] >= 3
+    assert pulled.sum() >= 1                     # the landing has a step with a pulled wheel
+    assert np.all(np.abs(s[:, 2] - s[:, 1]) <= 1e-6 * np.abs(s[:, 1]) + 1e-3), \
+        s[np.abs(s[:, 2] - s[:, 1]) > 1e-6 * np.abs(s[:, 1]) + 1e-3]

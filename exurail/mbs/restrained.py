@@ -192,8 +192,7 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
 
     from ..track.irregularities import none as no_irregularities
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .simulate import state_time
-    from .wheelset import simulation_settings
+    from .wheelset import simulation_settings, state_time
     from ..mechanics.polach import POLACH_PRESETS
 
     for name, v in (("speed", speed), ("duration", duration), ("step", step)):

@@ -59,7 +59,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     from ..vehicle.wheelset import WheelsetParameters
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .wheelset import add_wheelset, install_pre_step, simulation_settings
+    from .wheelset import add_wheelset, install_pre_step, simulation_settings, state_time
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -200,14 +200,6 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                     vl_irr=irr.vl, cl_irr=irr.cl)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
-
-
-def state_time(mbs) -> float:
-    """The time of the state a pre-step user function sees: the start of the coming step
-    (Exudyn passes the pre-step the step's end time, which for a step repeated with a smaller
-    size is not the time of the previous call)."""
-    import exudyn as exu
-    return float(mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep))
 
 
 def _warm_up(mbs, c, constrained: bool) -> None:

@@ -449,8 +449,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     from ..methods.contact_forces import OUT_KEYS
     from ..outputs.progress import Progress
     from ..outputs.results import RunResult
-    from .simulate import _warm_up, state_time
-    from .wheelset import simulation_settings
+    from .simulate import _warm_up
+    from .wheelset import simulation_settings, state_time
 
     K = {k: i for i, k in enumerate(OUT_KEYS)}
     t_setup = time.perf_counter()

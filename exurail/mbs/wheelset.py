@@ -1178,6 +1178,26 @@ def install_pre_step(mbs, contacts, extra=None):
     return pre_step
 
 
+def state_time(mbs) -> float:
+    """The time of the state a pre-step user function sees: the start of the coming step.
+
+    Exudyn passes the pre-step the step's end time; a step it repeats with a smaller size calls
+    the pre-step again from the same state with an earlier end time, so the previous call's
+    time is not the state's time.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system
+
+    Returns
+    -------
+    float
+        time of the current state [s]
+    """
+    return float(mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep))
+
+
 def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float = 1e-6,
                         initial_accelerations: bool = True,
                         spectral_radius: float = 0.0, verbose: int = 0):

@@ -766,10 +766,17 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
                 break
             if it == 29 and abs(n_l - f_l) + abs(n_r - f_r) > 1e-6 * (abs(load_z) + 1.0):
                 return 14
+            # a wheel the constraint pulls onto its rail (n <= 0) has no creep force
+            # (side_force): its normal force alone carries its share, so that the forces
+            # reported (Q, N) add up to what the constraint applied
             if f_l > 0.0:
                 ply, plz = res_l[10] / f_l, res_l[11] / f_l
+            else:
+                ply, plz = 0.0, 0.0
             if f_r > 0.0:
                 pry, prz = res_r[10] / f_r, res_r[11] / f_r
+            else:
+                pry, prz = 0.0, 0.0
         if f_l <= 0.0:
             status = 3
         elif f_r <= 0.0:

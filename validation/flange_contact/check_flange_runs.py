@@ -63,13 +63,14 @@ def test_vertical_impulse_balance_through_flange_contact(profile, y0):
           f"{np.max(np.abs(mom)):.1f} N s, max |impulse - m dz_t| {np.max(err):.2f} N s; in the "
           f"impact windows {err[hit]} N s of gross impulses {gross[hit]} N s")
     assert imp.size >= 3 and (~hit).sum() >= 3
-    # the criterion, in every window without a flange/tread impact (a contact-angle jump
-    # of more than 0.5 rad inside); measured first on all windows: new S1002 misses it in the
-    # window of the flange-to-tread landing (28.9 N s against 15.1 N s; worn 11.2 N s against
-    # 24.4 N s since the rows and impulses carry the state's time through repeated steps, 353 N s
-    # before), so the impact windows are held to 5 % of their gross impulse instead (README.md)
-    assert np.all(err[~hit] <= 0.05 * np.max(np.abs(mom)) + 15.0)
-    assert np.all(err[hit] <= 0.05 * gross[hit])
+    # the criterion in every window, the flange/tread impact's (a contact-angle jump of
+    # more than 0.5 rad inside) included. History: new S1002 missed it in the impact window
+    # (28.9 N s against 15.1 N s: 18 N s from a step where the constraint pulled a wheel onto
+    # its rail and the reported forces kept that wheel's creep force per unit normal force, the
+    # rest the integrator's start term 0.5 h m z_tt(0)) and worn (353 N s: rows stamped a step
+    # early at repeated steps), and the impact windows were held to 5 % of their gross impulse
+    # instead; both causes are fixed (tests/test_run_state_time.py), measured 10.7 / 11.2 N s
+    assert np.all(err <= 0.05 * np.max(np.abs(mom)) + 15.0), err
 
 
 def test_multiplier_against_balance_on_the_tread():
