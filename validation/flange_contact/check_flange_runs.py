@@ -206,7 +206,7 @@ def _flange_episode(r):
     "samples without contact report 0; the flight of test_reference_started_on_its_flange_"
     "stays_in_contact), the LUT's at 0.0600 / 0.0570 s; where the contact moves to the tread "
     "the two agree (test_contact_moves_from_flange_to_tread_with_the_reference). The impulses "
-    "meet the criterion: LUT / reference new 143 / 90 N s, worn 89 / 160 N s (allowed 293 / "
+    "meet the criterion: LUT / reference new 102 / 90 N s, worn 60 / 160 N s (measured after the pulled-wheel fix; allowed 293 / "
     "306 N s; worn was -245 N s before the rows took the state's time and the impulse every "
     "solver step, N_left_impulse_Ns)"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
