@@ -59,7 +59,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     from ..vehicle.wheelset import WheelsetParameters
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .wheelset import add_wheelset, install_pre_step, simulation_settings
+    from .wheelset import add_wheelset, install_pre_step, simulation_settings, state_time
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -110,7 +110,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                       model["cpsi_Nmsprad"])
     rows = []
     dt_out = model["output_step_s"]
-    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "t_prev": 0.0}
+    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "nimp": [0.0, 0.0],
+             "t_prev": 0.0}
     i_qz = (_K["force_Z_left"], _K["force_Z_right"])
     i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
@@ -126,6 +127,13 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
             m[k] = max(m[k], float(c.last[a] + c.last[b]))
         return m
 
+    def add_impulses(dt):
+        """Add this step's impulses (the state's forces times the step): the vertical contact
+        forces on both rails, and each wheel's load N + N2."""
+        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * dt
+        for k, (a, b) in enumerate(i_load):
+            state["nimp"][k] += float(c.last[a] + c.last[b]) * dt
+
     def take_peaks():
         """The current interval's maxima (this state included); starts the next interval."""
         m = tuple(load_peaks())
@@ -134,20 +142,24 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     def record(mbs_, t_call):
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
-        # start: the state belongs to the time of the previous call (0 at the first)
-        t = state.get("t_state", 0.0)
-        state["t_state"] = t_call
-        # impulse of the vertical contact forces over every solver step (a step repeated with
-        # a smaller size starts from the same state and adds nothing)
-        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (t - state["t_prev"])
-        state["t_prev"] = t
+        # start; the state's own time is the start of the step. (Not the previous call's time:
+        # a step the solver repeats with a smaller size calls the pre-step again from the same
+        # state with a new, earlier end time.)
+        t = state_time(mbs_)
+        # impulse of the vertical contact forces over every solver step, the step's end value
+        # times its length (generalized-alpha with spectral radius 0 evaluates the forces at the
+        # step's end); a repeated step starts from the same state and adds nothing
+        if t > state["t_prev"]:
+            add_impulses(t - state["t_prev"])
+            state["t_prev"] = t
         if t + 1e-12 < state["next"]:
             load_peaks()
             return True
         state["next"] += dt_out
         q = mbs_.GetNodeOutput(c.node, coords)
         v = mbs_.GetNodeOutput(c.node, rates)
-        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
+        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
+                     *state["nimp"]))
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             c.status = 7
             raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
@@ -187,14 +199,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if status == "complete":
         # the last state (the pre-step of the final step is not called after it)
         (element if design is not None else c).pre_step(mbs, end_time)
-        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * (end_time - state["t_prev"])
+        if end_time > state["t_prev"]:
+            add_impulses(end_time - state["t_prev"])
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"]))
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
+                     *state["nimp"]))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
-    arr = np.array(rows) if rows else np.zeros((0, 16 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    arr = np.array(rows) if rows else np.zeros((0, 18 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref, friction=model["friction"],
                     vl_irr=irr.vl, cl_irr=irr.cl)
     if design is not None and arr.size:
