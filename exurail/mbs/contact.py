@@ -152,6 +152,11 @@ def _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, 
     return 0, -1
 
 
+#: ``balance``: passes of the t = 0 fixed point of eq. 9's lagged friction, and its tolerance [N]
+START_PASSES = 50
+START_TOL_N = 1e-6
+
+
 # -------------------------------------------------------------------------------------------
 class _PreStep:
     """The one pre-step user function of a system: every contact element's pre-step, then
@@ -242,6 +247,16 @@ class WheelRailContact:
             c.prev = self.prev[k, :4]
             c._out = self.out[k]
         np.negative(self.lam, out=self.loads)    # the t = 0 loads (initial-acceleration solve)
+        # balance (eq. 9): per wheelset the non-contact forces the element knows without
+        # Exudyn (gravity and axle load: fz, 0) and the connectors on the wheelset whose forces
+        # enter eq. 9 (add_connector_load: (object, marker, sign) each), read from Exudyn's
+        # outputs into ``loads`` in the pre-step, never in the force evaluation
+        self.base_loads = np.array([[-(c.params.mass * c.params.gravity + c.params.axle_load),
+                                     0.0] for c in wheelsets])
+        self.connector_loads = [[] for _ in wheelsets]
+        self._loads_read = False
+        if self.mode != MULTIPLIER:
+            self.loads[:] = self.base_loads
         self.status = np.zeros(n, dtype=np.int64)
         self._geo = np.empty(N_GEOMETRY)
         self._geo_b = np.empty(N_GEOMETRY)
@@ -283,12 +298,108 @@ class WheelRailContact:
         self._ode2 = None
 
     # -- loads ----------------------------------------------------------------------------
+    def add_connector_load(self, mbs, k, connector, marker):
+        """Let a connector's force on wheelset ``k`` enter its eq. 9 (``balance`` normal forces).
+
+        In the pre-step of every step (and before the first, for the initial-acceleration solve)
+        the connector's own output, ``GetObjectOutput(connector, Force)``, at the converged state
+        of the last step is applied at its marker's position (``GetMarkerOutput(marker,
+        Position)``): its vertical component and its roll moment about the wheelset's centre of
+        mass (track frame X) are added to the wheelset's gravity in the element's load array,
+        which the compiled kernel reads. The suspension law is Exudyn's alone; the lag is one
+        step. With ``multiplier`` normal forces nothing is needed (the constraint reactions
+        carry every force) and the call is refused.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        k : int
+            the wheelset's index in :attr:`wheelsets`
+        connector : int
+            an ``ObjectConnectorCartesianSpringDamper`` (Exudyn applies ``+f`` at marker 0 and
+            ``-f`` at marker 1, with ``f`` its ``Force`` output, global frame)
+        marker : int
+            the connector's marker on the wheelset's body
+
+        Raises
+        ------
+        InputError
+            with ``multiplier`` normal forces, for another connector type, or a marker that is
+            not the connector's or not on the wheelset's body
+        """
+        if self.mode == MULTIPLIER:
+            raise InputError("add_connector_load: with normal_forces = 'multiplier' the z/roll "
+                             "constraint reactions already carry every force on the wheelset")
+        if not 0 <= int(k) < self.n:
+            raise InputError(f"add_connector_load: wheelset {k!r}: expected 0 ... {self.n - 1}")
+        obj = mbs.GetObject(int(connector))
+        if obj.get("objectType") != "ConnectorCartesianSpringDamper":
+            raise InputError(f"add_connector_load: object {connector} is a "
+                             f"{obj.get('objectType')!r}: only ConnectorCartesianSpringDamper "
+                             "(its Force output is the force on its markers) is read")
+        markers = [int(m) for m in obj["markerNumbers"]]
+        if int(marker) not in markers:
+            raise InputError(f"add_connector_load: marker {marker} is not one of connector "
+                             f"{connector}'s markers {markers}")
+        body = mbs.GetMarker(int(marker)).get("bodyNumber", -1)
+        if int(body) != int(self.wheelsets[k].body):
+            raise InputError(f"add_connector_load: marker {marker} is on body {body}, not on "
+                             f"wheelset {k}'s body {self.wheelsets[k].body}")
+        sign = 1.0 if markers.index(int(marker)) == 0 else -1.0
+        self.connector_loads[int(k)].append((int(connector), int(marker), sign))
+
+    def _read_connector_loads(self, mbs):
+        """``loads[k]`` = gravity and axle load + the registered connectors' vertical force and
+        roll moment about the centre of mass, from Exudyn's outputs at the current state."""
+        force = exu.OutputVariableType.Force
+        pos = exu.OutputVariableType.Position
+        loads = self.loads
+        loads[:] = self.base_loads
+        for k, conns in enumerate(self.connector_loads):
+            if not conns:
+                continue
+            c = mbs.GetNodeOutput(self.nodes[k], pos)
+            fz, mx = 0.0, 0.0
+            for obj, marker, sign in conns:
+                f = mbs.GetObjectOutput(obj, force)
+                p = mbs.GetMarkerOutput(marker, pos)
+                fz += sign * f[2]
+                mx += sign * ((p[1] - c[1]) * f[2] - (p[2] - c[2]) * f[1])
+            loads[k, 0] += fz
+            loads[k, 1] += mx
+
+    def _start_balance(self, mbs, q, v):
+        """Before the first step (``balance``): the loads from the connectors at the initial
+        state, and eq. 9's lagged friction made consistent with the friction it gives there.
+
+        There is no previous step at t = 0; a zero lagged friction would give the first
+        evaluation (the initial-acceleration solve and the first sample) a vertical contact
+        force off by the friction's vertical share (1.3 % of the wheel load, worn profile,
+        conicity method, measured). The friction of the initial state is iterated to its fixed
+        point instead (a few passes on the tread; at most :data:`START_PASSES`, and not past a
+        status other than 0, which the pre-step judges)."""
+        self._read_connector_loads(mbs)
+        o, prev = self.out, self.prev
+        for _ in range(START_PASSES):
+            _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                        self.loads, prev, self._geo, o, self._res, self._qa, self.status,
+                        self._key, self._cache, False)
+            if np.any(self.status != 0):
+                return
+            change = 0.0
+            for k in range(self.n):
+                for j, i in enumerate((I_LEFT + 10, I_LEFT + 11, I_RIGHT + 10, I_RIGHT + 11)):
+                    change = max(change, abs(o[k, i] - prev[k, j]))
+                    prev[k, j] = o[k, i]
+            if change <= START_TOL_N:
+                return
+
     def _update_loads(self, mbs, t):
         if self.mode == MULTIPLIER:
             np.negative(self.lam, out=self.loads)
         else:
-            for k, c in enumerate(self.wheelsets):
-                self.loads[k, 0], self.loads[k, 1] = c._loads(mbs, t)
+            self._read_connector_loads(mbs)
 
     def _count_clamped(self):
         for k in range(self.n):
@@ -326,10 +437,10 @@ class WheelRailContact:
             generalised forces [N, N m], 6 per wheelset
         """
         self.calls += 1
-        if self.mode != MULTIPLIER:
-            self._update_loads(mbs, t)
         # Exudyn hands lists: one numpy conversion each (numba would reflect a list)
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        if self.mode != MULTIPLIER and not self._loads_read:
+            self._start_balance(mbs, q, q_t)   # before the first pre-step (t = 0); then lagged
         st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
                          self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                          self.status, self._key, self._cache, True)
@@ -364,10 +475,10 @@ class WheelRailContact:
             ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
         """
         self.jacobian_calls += 1
-        if self.mode != MULTIPLIER:
-            self._update_loads(mbs, t)
         w = self._w
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        if self.mode != MULTIPLIER and not self._loads_read:
+            self._start_balance(mbs, q, q_t)
         st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
                            q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
                            float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
@@ -490,7 +601,10 @@ class WheelRailContact:
             self._started = True
             for c in self.wheelsets:       # so that a wheelset's own pre_step reads them too
                 c._started = True
+        if self.mode != MULTIPLIER and not self._loads_read:
+            self._start_balance(mbs, q, v)
         self._update_loads(mbs, t)
+        self._loads_read = True
         _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
                     self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                     self.status, self._key, self._cache, False)

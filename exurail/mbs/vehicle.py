@@ -8,7 +8,10 @@ in Exudyn's style: ``create_*(mbs, description, ...)`` adds items and returns th
 * the wheelsets and their contact: :func:`exurail.mbs.contact.create_wheel_rail_contact` (one
   element over all wheelsets; z and roll constrained to the contact geometry, normal forces
   from the constraint multipliers, which carry every force on the wheelset, the primary
-  suspension's included) or, for a method with z and roll free (the reference),
+  suspension's included; or with ``normal_forces="balance"`` from eq. 9, whose right-hand side
+  gets the axlebox connectors' own force outputs of the previous step,
+  :meth:`~exurail.mbs.contact.WheelRailContact.add_connector_load`) or, for a method with z and
+  roll free (the reference),
   :func:`exurail.mbs.wheelset.add_reference_wheelset` per wheelset;
 * the suspension: :mod:`exurail.mbs.suspension` (Exudyn's own connectors);
 * :func:`create_vehicle`: all of it for a car body on two two-axle bogies.
@@ -243,7 +246,11 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
     polach : dict or None
         optional Polach (2005) parameters (:func:`exurail.mbs.contact.create_wheel_rail_contact`)
     normal_forces : str
-        must be ``"multiplier"`` (the constraint reactions carry the suspension's forces)
+        ``"multiplier"`` (the z/roll constraint reactions carry every force, the suspension's
+        included) or ``"balance"`` (eq. 9 with gravity and the primary connectors' forces and
+        roll moments on each wheelset, Exudyn's outputs at the last converged step, written in
+        the pre-step; no inertia of the z/roll motion); the reference's normal forces are
+        elastic: it takes ``"multiplier"`` only
     liftoff_window : float
         averaging window of the lift-off judgement [s]
     bump_stops : bool
@@ -257,13 +264,14 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
     Raises
     ------
     InputError
-        if ``normal_forces`` is not ``"multiplier"`` or ``speed_mps`` is not positive
+        if ``normal_forces`` is not ``"multiplier"`` or ``"balance"`` (``"balance"`` with the
+        reference) or ``speed_mps`` is not positive
     """
-    if normal_forces != "multiplier":
-        raise InputError(f"create_vehicle: normal_forces = {normal_forces!r}: a vehicle takes "
-                         "its wheels' normal forces from the z/roll constraint reactions "
-                         "('multiplier'), which carry the suspension's forces; eq. 9 "
-                         "('balance') would need them as callables and is not offered")
+    if normal_forces not in ("multiplier", "balance") or (
+            normal_forces == "balance" and not spec_of(method).constrained):
+        raise InputError(f"create_vehicle: normal_forces = {normal_forces!r}: expected "
+                         "'multiplier' or 'balance' ('balance', eq. 9, for the constraint "
+                         "methods only: the reference's normal forces are elastic)")
     v = vehicle
     ws = v.wheelset
     g = ws.gravity
@@ -301,6 +309,12 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
               for xb in v.bogie_x_m]
     primary = [create_primary_suspension(mbs, frames[k // 2], wheelsets[k], v.primary,
                                          v.primary_static_force_N()) for k in range(4)]
+    if contact is not None and normal_forces == "balance":
+        # eq. 9's right-hand side: the axlebox connectors' own force outputs (their marker 0 is
+        # on the wheelset), read in the pre-step; no second implementation of the suspension
+        for k, p in enumerate(primary):
+            for side in (p.left, p.right):
+                contact.add_connector_load(mbs, k, side.object, side.markers[0])
     secondary = [create_secondary_suspension(mbs, f, body, v.secondary,
                                              v.secondary_static_force_N(), bump_stop=bump_stops)
                  for f in frames]
@@ -353,7 +367,7 @@ def vehicle_columns(n_wheelsets: int = 4) -> list:
 
 #: per wheel quantities recorded by :func:`simulate_vehicle` beyond the CSV's kinematics and
 #: forces (inputs of the assessment columns): contact output key and recorded name suffix
-RAW_SIDE = (("fx", "fx_{w}_N"), ("fy", "fy_{w}_N"), ("creep_x", "creep_x_{w}"),
+RAW_SIDE = (("N", "N_{w}_N"), ("fx", "fx_{w}_N"), ("fy", "fy_{w}_N"), ("creep_x", "creep_x_{w}"),
             ("creep_y", "creep_y_{w}"), ("delta", "delta_{w}_rad"), ("N2", "N2_{w}_N"),
             ("delta2", "delta2_{w}_rad"))
 
@@ -362,8 +376,9 @@ def recorded_columns(n_wheelsets: int = 4) -> list:
     """What :func:`simulate_vehicle` records per output row.
 
     ``t_s, x_m``, per wheelset
-    ``y_i_m, aoa_i_rad, Q_iL_N, Q_iR_N, Y_iL_N, Y_iR_N`` and per wheel w (``1L`` ...) the creep
-    forces [N], creepages [-], contact angles [rad] and second-point normal force [N] of
+    ``y_i_m, aoa_i_rad, Q_iL_N, Q_iR_N, Y_iL_N, Y_iR_N`` and per wheel w (``1L`` ...) the main
+    point's normal force, the creep forces [N], creepages [-], contact angles [rad] and
+    second-point normal force [N] of
     :data:`RAW_SIDE`, then ``acc_y_cb_mps2, acc_z_cb_mps2`` (the car body's acceleration at
     its centre of mass [m/s^2]) and ``y_cb_m, z_cb_m`` (its displacement [m]).
 
@@ -469,7 +484,7 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     veh = create_vehicle(mbs, model.vehicle, method, irr, speed, x0, y0_m=model["y0_m"],
                          yaw0_rad=model["yaw0_rad"], friction=friction,
                          young=model["young_Pa"], poisson=model["poisson"], polach=polach,
-                         normal_forces=model["normal_forces"],
+                         normal_forces=model["normal_forces"] if constrained else "multiplier",
                          liftoff_window=model["liftoff_window_s"])
     ws = veh.wheelsets
     i_q = (K["force_Z_left"], K["force_Z_right"])
