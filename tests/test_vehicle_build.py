@@ -138,13 +138,72 @@ def test_create_vehicle_items(setup):
             assert -f[2] == pytest.approx(32000 * 9.81 / 4, rel=1e-12)
 
 
-def test_balance_normal_forces_are_refused_for_a_vehicle(setup):
-    """eq. 9 would need the suspension's forces as callables; the vehicle takes its normal
-    forces from the constraint multipliers only."""
+def test_balance_normal_forces_are_refused_for_the_reference_and_checked(setup):
+    """eq. 9 is for the constraint methods (the reference's normal forces are elastic); the
+    connectors eq. 9 reads are checked when they are registered."""
     from exurail.errors import InputError
-    m, _t, meth = setup
+    m, track, meth = setup
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    with pytest.raises(InputError, match="multiplier"):
+    with pytest.raises(InputError, match="reference's normal forces are elastic"):
+        create_vehicle(mbs, m.vehicle, build_method("reference", track, m),
+                       from_spec("none", 40.0), 30.0, x0_m=15.0, normal_forces="balance")
+    with pytest.raises(InputError, match="expected 'multiplier' or 'balance'"):
         create_vehicle(mbs, m.vehicle, meth, from_spec("none", 40.0), 30.0, x0_m=15.0,
-                       normal_forces="balance")
+                       normal_forces="quasi-static")
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    veh = create_vehicle(mbs, m.vehicle, meth, from_spec("none", 40.0), 30.0, x0_m=15.0,
+                         normal_forces="balance")
+    c, p = veh.contact, veh.primary[0]
+    assert [len(x) for x in c.connector_loads] == [2, 2, 2, 2]
+    with pytest.raises(InputError, match="not on wheelset 1's body"):
+        c.add_connector_load(mbs, 1, p.left.object, p.left.markers[0])
+    with pytest.raises(InputError, match="not one of connector"):
+        c.add_connector_load(mbs, 0, p.left.object, p.right.markers[0])
+    with pytest.raises(InputError, match="only ConnectorCartesianSpringDamper"):
+        c.add_connector_load(mbs, 0, veh.secondary[0].rotational.object, p.left.markers[0])
+    with pytest.raises(InputError, match="wheelset 7"):
+        c.add_connector_load(mbs, 7, p.left.object, p.left.markers[0])
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    veh = create_vehicle(mbs, m.vehicle, meth, from_spec("none", 40.0), 30.0, x0_m=15.0)
+    p = veh.primary[0]
+    with pytest.raises(InputError, match="multiplier"):
+        veh.contact.add_connector_load(mbs, 0, p.left.object, p.left.markers[0])
+
+
+def test_balance_follows_the_connectors_not_a_law_of_its_own(setup):
+    """eq. 9 reads Exudyn's connector outputs: the front wheelset's left axlebox stiffness
+    doubled in Exudyn after the vehicle is built (its offset kept, so its force doubles to
+    -2 P) changes that wheelset's eq. 9 loads to -(m g + 3 P) and the roll moment -d P, and its
+    wheels' vertical forces follow (left more loaded) from the first sample; the other
+    wheelsets are unchanged."""
+    m, _t, meth = setup
+    v = m.vehicle
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    veh = create_vehicle(mbs, v, meth, from_spec("none", 40.0), 30.0, x0_m=15.0,
+                         normal_forces="balance")
+    left = veh.primary[0].left.object
+    k = np.array(mbs.GetObjectParameter(left, "stiffness"), dtype=float)
+    mbs.SetObjectParameter(left, "stiffness", (k * [1.0, 1.0, 2.0]).tolist())
+    rows = []
+    pre_step_hooks(mbs).hooks.append(lambda mbs_, t: rows.append(
+        (veh.contact.loads.copy(), [w.last[K[f"force_Z_{s}"]] for w in veh.wheelsets
+                                    for s in ("left", "right")])))
+    mbs.Assemble()
+    exu.config.printToConsole = False
+    try:
+        mbs.SolveDynamic(simulation_settings(3e-3, 3e-3))
+    finally:
+        exu.config.printToConsole = True
+    loads, q = rows[0]
+    P, d = v.primary_static_force_N(), v.primary.lateral_semi_spacing_m
+    w = v.wheelset.mass * v.wheelset.gravity
+    assert loads[0] == pytest.approx([-(w + 3 * P), -d * P], rel=1e-9)
+    for j in (1, 2, 3):
+        assert loads[j] == pytest.approx([-(w + 2 * P), 0.0], rel=1e-9, abs=1e-6)
+    assert q[0] + q[1] == pytest.approx(w + 3 * P, rel=1e-6)
+    assert q[0] - q[1] > 0.5 * P          # the doubled left axlebox loads the left wheel
+    assert q[2:] == pytest.approx(np.full(6, w / 2 + P), rel=1e-6)
