@@ -13,7 +13,10 @@
   constraint-Jacobian call per evaluation, one compiled kernel (:func:`_constraints_all`);
 * per wheelset ``dx/dt = V`` as a velocity-level ``CoordinateConstraint`` with a constant
   offset, no Python (``x = x0 + V t`` up to round-off);
-* one pre-step per system, owned by the adapter (:func:`pre_step_hooks`): it evaluates all
+* one pre-step per system, owned by the adapter (:func:`pre_step_hooks`): with ``balance``
+  normal forces it first writes each wheelset's eq. 9 loads (gravity plus the connectors
+  registered by :meth:`WheelRailContact.add_connector_load`, from their own Exudyn outputs)
+  into the load array the kernels read; it evaluates all
   wheelsets at the converged state in one kernel call, then runs the per-wheelset checks of
   :class:`~exurail.mbs.wheelset.WheelsetContact` (lift-off, flange climb); user hooks are
   appended (``contact.hooks.append(f)``, ``f(mbs, t)``; returning False stops), never replaced.
