@@ -67,8 +67,9 @@ def test_balance_against_multiplier_mean_wheel_loads_on_irregular_track(profile)
         s = {nf: np.array([np.std(of(r.data, w)) for w in WHEELS]) for nf, r in runs.items()}
         diff = m["balance"] - m["multiplier"]
         lines.append(f"{profile} {name}: mean balance - multiplier per wheel [N] "
-                     f"{np.round(diff, 1).tolist()}; std multiplier {np.round(s['multiplier']).tolist()}"
-                     f" balance {np.round(s['balance']).tolist()}")
+                     f"{np.round(diff, 1).tolist()}; std multiplier "
+                     f"{np.round(s['multiplier']).tolist()} balance "
+                     f"{np.round(s['balance']).tolist()}")
         assert np.abs(diff).max() <= MEAN_TOL_N, lines[-1]
         # the run is irregular: the wheel loads vary by far more than the band
         assert s["balance"].min() > 4 * MEAN_TOL_N, lines[-1]
