@@ -155,6 +155,19 @@ def _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, 
     return 0, -1
 
 
+@njit(cache=True)
+def _connector_loads(base, ws, sign, f, p, c, loads):
+    """``loads[k]`` = ``base[k]`` + the vertical force and roll moment about ``c[k]`` (track X)
+    of the connector forces ``sign[j] f[j]`` acting at ``p[j]`` on wheelset ``ws[j]``."""
+    for k in range(loads.shape[0]):
+        loads[k, 0] = base[k, 0]
+        loads[k, 1] = base[k, 1]
+    for j in range(ws.size):
+        k = ws[j]
+        loads[k, 0] += sign[j] * f[j, 2]
+        loads[k, 1] += sign[j] * ((p[j, 1] - c[k, 1]) * f[j, 2] - (p[j, 2] - c[k, 2]) * f[j, 1])
+
+
 #: ``balance``: passes of the t = 0 fixed point of eq. 9's lagged friction, and its tolerance [N]
 START_PASSES = 50
 START_TOL_N = 1e-6
@@ -257,6 +270,8 @@ class WheelRailContact:
         self.base_loads = np.array([[-(c.params.mass * c.params.gravity + c.params.axle_load),
                                      0.0] for c in wheelsets])
         self.connector_loads = [[] for _ in wheelsets]
+        self._conn_items = []
+        self._conn_c = np.zeros((n, 3))
         self._loads_read = False
         if self.mode != MULTIPLIER:
             self.loads[:] = self.base_loads
@@ -351,26 +366,31 @@ class WheelRailContact:
                              f"wheelset {k}'s body {self.wheelsets[k].body}")
         sign = 1.0 if markers.index(int(marker)) == 0 else -1.0
         self.connector_loads[int(k)].append((int(connector), int(marker), sign))
+        # flat arrays for the compiled sum (the outputs are copied into them in the pre-step)
+        items = [(kk, o, m, sg) for kk, conns in enumerate(self.connector_loads)
+                 for o, m, sg in conns]
+        self._conn_items = [(o, m) for _kk, o, m, _sg in items]
+        self._conn_ws = np.array([kk for kk, _o, _m, _sg in items], dtype=np.int64)
+        self._conn_sign = np.array([sg for _kk, _o, _m, sg in items])
+        self._conn_f = np.zeros((len(items), 3))
+        self._conn_p = np.zeros((len(items), 3))
+        self._conn_nodes = sorted({kk for kk, _o, _m, _sg in items})
 
     def _read_connector_loads(self, mbs):
         """``loads[k]`` = gravity and axle load + the registered connectors' vertical force and
         roll moment about the centre of mass, from Exudyn's outputs at the current state."""
+        if not self._conn_items:
+            self.loads[:] = self.base_loads
+            return
         force = exu.OutputVariableType.Force
         pos = exu.OutputVariableType.Position
-        loads = self.loads
-        loads[:] = self.base_loads
-        for k, conns in enumerate(self.connector_loads):
-            if not conns:
-                continue
-            c = mbs.GetNodeOutput(self.nodes[k], pos)
-            fz, mx = 0.0, 0.0
-            for obj, marker, sign in conns:
-                f = mbs.GetObjectOutput(obj, force)
-                p = mbs.GetMarkerOutput(marker, pos)
-                fz += sign * f[2]
-                mx += sign * ((p[1] - c[1]) * f[2] - (p[2] - c[2]) * f[1])
-            loads[k, 0] += fz
-            loads[k, 1] += mx
+        f, p, c = self._conn_f, self._conn_p, self._conn_c
+        for j, (obj, marker) in enumerate(self._conn_items):
+            f[j] = mbs.GetObjectOutput(obj, force)
+            p[j] = mbs.GetMarkerOutput(marker, pos)
+        for k in self._conn_nodes:
+            c[k] = mbs.GetNodeOutput(self.nodes[k], pos)
+        _connector_loads(self.base_loads, self._conn_ws, self._conn_sign, f, p, c, self.loads)
 
     def _start_balance(self, mbs, q, v):
         """Before the first step (``balance``): the loads from the connectors at the initial
