@@ -1,0 +1,247 @@
+"""Benchmark: the vehicle's speed (issue 11's Performance section), all figures from ONE run.
+
+The Manchester vehicle (car body, two bogie frames, four wheelsets; ``models/manchester_vehicle``)
+on tangent track with its default irregularities at 30 m/s, S1002 new, as ``exurail run
+models/manchester_vehicle --set speed_mps=30`` builds it (:func:`exurail.mbs.vehicle.simulate_vehicle`).
+Printed, best of ``--repeats`` (the rounds alternate the cases, so a machine loaded by other jobs
+slows all of them alike and the ratios hold):
+
+* ``vehicle_lut_rtf``: the run's solver real-time factor (``RunResult.rtf``, the summary.json
+  ``real_time_factor``: simulated time over the wall time of ``SolveDynamic``; compilation and
+  output excluded), LUT, the model's ``step_s`` (3 ms) unless ``--step`` is given;
+* ``vehicle_reference_rtf``: the same for the reference model (z and roll free, four wheelset
+  elements, the model's ``reference_step_s``, 0.5 ms), over ``--reference-distance``;
+* ``engine_floor_rtf``: the same 7-body model with zero contact forces (the contact element's
+  force and Jacobian user functions return preallocated zeros, no pre-step; the z/roll and x
+  constraints and the suspension unchanged), same step and Newton settings;
+* ``single_wheelset_lut_rtf``: the source study's single wheelset (``models/single_wheelset``),
+  LUT, over ``--wheelset-distance``;
+* ``contact_us_per_wheelset_evaluation``: the compiled contact kernel of the vehicle element
+  (:func:`exurail.mbs.contact._forces_all`) timed at Newton iterates recorded from the run,
+  per wheelset [us]; ``two_point_fraction``: the share of those evaluations with a second
+  contact point (load sharing);
+* from a separate, counted run (user functions wrapped, so not timed above): per step the
+  force and Jacobian calls of the contact element, constraint calls, Newton iterations and
+  system Jacobians, and the time inside each user function [us per step].
+
+    python benchmarks/bench_vehicle.py [--json] [--repeats 3] [--distance 30] [--step S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+import exudyn as exu
+
+import exurail.mbs.contact as C
+from exurail.mbs import vehicle as V
+from exurail.mbs.simulate import simulate
+from exurail.mbs.wheelset import simulation_settings
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from exurail.scenarios.vehicle_run import vehicle_irregularities
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEED = 30.0
+
+
+def vehicle_model(distance, step=None):
+    sets = [f"speed_mps={SPEED!r}", f"distance_m={distance!r}"]
+    if step is not None:
+        sets.append(f"step_s={step!r}")
+    return load_model(ROOT / "models" / "manchester_vehicle").set(sets)
+
+
+def floor_run(model, track, method, irr):
+    """The engine floor: the vehicle with zero contact forces; returns the solver RTF."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    veh = V.create_vehicle(mbs, model.vehicle, method, irr, model["speed_mps"],
+                           V.vehicle_start(model, irr))
+    c = veh.contact
+    n = 6 * c.n
+    zf, zj = np.zeros(n), np.zeros((n, n))
+    mbs.SetObjectParameter(c.contact_object, "forceUserFunction",
+                           lambda mbs_, t, i, q, q_t: zf)
+    mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction",
+                           lambda mbs_, t, i, q, q_t, fq, fqt: zj)
+    mbs.SetPreStepUserFunction(0)
+    mbs.Assemble()
+    end = model["distance_m"] / model["speed_mps"]
+    ss = simulation_settings(end, model["step_s"])
+    exu.config.printToConsole = False
+    try:
+        t0 = time.perf_counter()
+        mbs.SolveDynamic(ss)
+        wall = time.perf_counter() - t0
+    finally:
+        exu.config.printToConsole = True
+    return end / wall
+
+
+def counted_run(model, track, method, irr):
+    """A run with the contact element's user functions wrapped: calls and time per step, the
+    Newton statistics, and the iterates the kernel is timed at."""
+    cls = C.WheelRailContact
+    names = ("force", "jacobian", "constraint", "constraint_jacobian", "pre_step")
+    saved = {k: getattr(cls, k) for k in names}
+    stats = {k: [0, 0.0] for k in names}
+    snaps, holder = [], []
+
+    def wrap(name):
+        f = saved[name]
+
+        def g(self, *a):
+            if name == "pre_step" and not holder:
+                holder.append(a[0])
+            if name == "force" and len(snaps) < 2000 and stats["force"][0] % 5 == 0:
+                snaps.append((self, np.array(a[3], dtype=float), np.array(a[4], dtype=float),
+                              self.loads.copy(), self.prev.copy()))
+            t0 = time.perf_counter()
+            r = f(self, *a)
+            s = stats[name]
+            s[0] += 1
+            s[1] += time.perf_counter() - t0
+            return r
+        return g
+    for k in names:
+        setattr(cls, k, wrap(k))
+    try:
+        r = V.simulate_vehicle(model, track, method, irr, "new", progress=False)
+    finally:
+        for k, f in saved.items():
+            setattr(cls, k, f)
+    steps = max(1, int(round(model["distance_m"] / model["speed_mps"] / model["step_s"])))
+    out = {"status": r.status}
+    for k, (n, t) in stats.items():
+        out[f"{k}_calls_per_step"] = n / steps
+        out[f"{k}_us_per_step"] = t / steps * 1e6
+    if holder:
+        it = holder[0].sys["dynamicSolver"].it
+        out["newton_iterations_per_step"] = it.newtonStepsCount / steps
+        out["system_jacobians_per_step"] = it.newtonJacobiCount / steps
+    return out, snaps
+
+
+def kernel_cost(snaps, repeats=3):
+    """Best-of time of the element's compiled force kernel per wheelset evaluation [us] at the
+    recorded iterates (geometry looked up each time, as for a new iterate), and the share of
+    evaluations with a second contact point."""
+    from exurail.geometry.tables import SHARE_GAP_MAX
+    from exurail.methods.constrained import geometry_kernel
+    from exurail.methods.contact_forces import I_SECOND
+    from exurail.track.irregularities import lookup_kernel
+    c = snaps[0][0]
+
+    def call(s):
+        _c, q, qt, loads, prev = s
+        c._key[:] = 0.0
+        return C._forces_all(c.mode, *c._kargs, c.material, *c._irr, c.x_ref, q, qt, loads,
+                             prev.copy(), c._geo, c.out, c._res, c._qa, c.status, c._key,
+                             c._cache, True)
+    for s in snaps[:3]:
+        call(s)
+    best = 1e9
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for s in snaps:
+            call(s)
+        best = min(best, (time.perf_counter() - t0) / len(snaps) / c.n)
+    kind, table, params = c._kargs
+    geo = np.empty_like(c._geo)
+    two = tot = 0
+    for s in snaps:
+        for k in range(c.n):
+            x = s[1][6 * k] + c.x_ref[k]
+            al, ga, *_ = lookup_kernel(*c._irr, x)
+            geometry_kernel(kind, table, params, s[1][6 * k + 1] - al, ga, geo)
+            tot += 1
+            if (geo[I_SECOND + 6] > 0.5 and geo[I_SECOND + 5] < SHARE_GAP_MAX) or \
+                    (geo[I_SECOND + 13] > 0.5 and geo[I_SECOND + 12] < SHARE_GAP_MAX):
+                two += 1
+    return best * 1e6, two / max(tot, 1)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--distance", type=float, default=30.0,
+                    help="vehicle LUT and floor runs [m] (at 30 m/s)")
+    ap.add_argument("--reference-distance", type=float, default=6.0, help="reference run [m]")
+    ap.add_argument("--wheelset-distance", type=float, default=30.0,
+                    help="single wheelset run [m] (at its 5 m/s)")
+    ap.add_argument("--step", type=float, default=None, help="vehicle LUT step [s]")
+    args = ap.parse_args(argv)
+    model = vehicle_model(args.distance, args.step)
+    track = build_track(model, "new")
+    irr = vehicle_irregularities(model)
+    lut = build_method("lut", track, model, {})
+    ref_model = vehicle_model(args.reference_distance)
+    ref = build_method("reference", track, ref_model, {})
+    ref_irr = vehicle_irregularities(ref_model)
+    wmodel = load_model(ROOT / "models" / "single_wheelset").set(
+        [f"distance_m={args.wheelset_distance!r}"])
+    wtrack = build_track(wmodel, "new")
+    wirr = irregularities_for(wmodel)
+    wlut = build_method("lut", wtrack, wmodel, {})
+    # compile / load every kernel once
+    short = vehicle_model(0.6, args.step)
+    V.simulate_vehicle(short, track, lut, vehicle_irregularities(short), "new", progress=False)
+    V.simulate_vehicle(vehicle_model(0.3), track, ref, vehicle_irregularities(vehicle_model(0.3)),
+                       "new", progress=False)
+    simulate(wmodel.set(["distance_m=2"]), wtrack, wlut, wirr, "new", progress=False)
+    res = {k: [] for k in ("lut", "reference", "floor", "wheelset")}
+    status = {}
+    for _ in range(args.repeats):
+        r = V.simulate_vehicle(model, track, lut, irr, "new", progress=False)
+        res["lut"].append(r.rtf)
+        status["lut"] = r.status
+        res["floor"].append(floor_run(model, track, lut, irr))
+        r = simulate(wmodel, wtrack, wlut, wirr, "new", progress=False)
+        res["wheelset"].append(r.rtf)
+        status["wheelset"] = r.status
+        r = V.simulate_vehicle(ref_model, track, ref, ref_irr, "new", progress=False)
+        res["reference"].append(r.rtf)
+        status["reference"] = r.status
+    counts, snaps = counted_run(model, track, lut, irr)
+    us_eval, two = kernel_cost(snaps)
+    h = model["step_s"]
+    out = {"vehicle_lut_rtf": max(res["lut"]),
+           "vehicle_reference_rtf": max(res["reference"]),
+           "engine_floor_rtf": max(res["floor"]),
+           "single_wheelset_lut_rtf": max(res["wheelset"]),
+           "contact_us_per_wheelset_evaluation": us_eval,
+           "two_point_fraction": two,
+           "vehicle_lut_us_per_step": h / max(res["lut"]) * 1e6,
+           "engine_floor_us_per_step": h / max(res["floor"]) * 1e6,
+           "step_s": h, "reference_step_s": ref_model["reference_step_s"],
+           "status": status, "counted_run": counts,
+           "spread": {k: [min(v), max(v)] for k, v in res.items()}}
+    if args.json:
+        print(json.dumps(out))
+        return
+    print(f"Manchester vehicle, tangent track with irregularities, {SPEED:g} m/s, S1002 new; "
+          f"best of {args.repeats}; LUT h = {h} s over {args.distance:g} m, reference h = "
+          f"{ref_model['reference_step_s']} s over {args.reference_distance:g} m")
+    print(f"  vehicle LUT        real-time factor {out['vehicle_lut_rtf']:7.2f}  "
+          f"({out['vehicle_lut_us_per_step']:.0f} us/step)  [goal >= 25]")
+    print(f"  engine floor       real-time factor {out['engine_floor_rtf']:7.2f}  "
+          f"({out['engine_floor_us_per_step']:.0f} us/step; zero contact forces)")
+    print(f"  vehicle reference  real-time factor {out['vehicle_reference_rtf']:7.2f}  "
+          "[goal >= 3]")
+    print(f"  single wheelset LUT real-time factor {out['single_wheelset_lut_rtf']:6.2f}  "
+          "[goal >= 150]")
+    print(f"  contact kernel {us_eval:.1f} us per wheelset evaluation "
+          f"({two * 100:.0f} % with a second contact point)")
+    print("  counted run (per step): " + ", ".join(
+        f"{k} {v:.2f}" for k, v in counts.items() if k != "status"))
+
+
+if __name__ == "__main__":
+    main()
