@@ -172,3 +172,31 @@ def test_wrapper_checks_its_input():
         shared_normal_forces(-1.0, 0.0, k, nz, m, g)
     with pytest.raises(LiftOffError, match="roll moment cannot be carried"):
         shared_normal_forces(W, 3.0 * W, k, nz, m, g)
+
+
+def test_started_from_an_offset_it_finds_share_loads_solution():
+    """share_load_from (the warm start of the two-point creep iteration) gives share_load's
+    forces and offset from starts near the solution, far from it, with no point in contact
+    (its cold start then) and non-finite; and its failures as share_load's."""
+    from exurail.mechanics.normal_force import share_load_from
+    rng = np.random.default_rng(11)
+    for g2 in (0.0, 2e-6, 8e-6):
+        k, nz, m, g = three_points(g2)
+        for _ in range(200):
+            fz = W * rng.uniform(0.5, 3.0)
+            mx = W * rng.uniform(-0.05, 0.05)
+            cold = np.zeros(3)
+            st, dz, dphi = share_load(fz, mx, k, nz, m, g, 3, cold)
+            assert st == SHARE_OK
+            for dz0, dp0 in ((dz * 1.01, dphi * 0.99 + 1e-7), (dz * 3.0, -dphi), (1e-3, 0.0),
+                             (dz * 0.2, 5e-3), (math.nan, 0.0)):
+                warm = np.full(3, np.nan)
+                st2, dz2, dp2 = share_load_from(fz, mx, k, nz, m, g, 3, warm, dz0, dp0)
+                assert st2 == SHARE_OK
+                assert warm == pytest.approx(cold, rel=1e-9, abs=1e-9 * fz)
+                assert dz2 == pytest.approx(dz, rel=1e-9)
+    k, nz, m, g = three_points(0.0)
+    out = np.zeros(3)
+    assert share_load_from(-W, 0.0, k, nz, m, g, 3, out, -1e-4, 0.0)[0] == SHARE_NO_LOAD
+    assert share_load_from(W, 2.0 * W, k, nz, m, g, 3, out, -1e-4, 0.0)[0] == SHARE_MOMENT
+    assert np.all(out == 0.0)

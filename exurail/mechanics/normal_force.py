@@ -235,33 +235,10 @@ def share_load(fz, mx, K, nz, m, g, n_points, out_N):
     models for vehicle system dynamics including multi-point contact", Vehicle System Dynamics 43
     (2005) 455-483; the potential form is this project's (MODEL.md of exurail).
     """
-    for i in range(out_N.size):
-        out_N[i] = 0.0
     n = n_points
-    if n < 1 or n > K.size or n > nz.size or n > m.size or n > g.size or n > out_N.size:
-        return SHARE_BAD_INPUT, 0.0, 0.0
-    if not (math.isfinite(fz) and math.isfinite(mx)):
-        return SHARE_BAD_INPUT, 0.0, 0.0
-    lev = 0.0
-    for i in range(n):
-        if not (math.isfinite(K[i]) and math.isfinite(nz[i]) and math.isfinite(m[i])
-                and math.isfinite(g[i])):
-            return SHARE_BAD_INPUT, 0.0, 0.0
-        if K[i] <= 0.0 or nz[i] <= 0.0 or g[i] < 0.0:
-            return SHARE_BAD_INPUT, 0.0, 0.0
-        lev = max(lev, abs(m[i]))
-    if fz <= 0.0:
-        return SHARE_NO_LOAD, 0.0, 0.0
-    # admissibility: (fz, mx) strictly inside the cone of the (n_iz, m_i)
-    ang = math.atan2(mx, fz)
-    amin = 10.0
-    amax = -10.0
-    for i in range(n):
-        a = math.atan2(m[i], nz[i])
-        amin = min(amin, a)
-        amax = max(amax, a)
-    if not (amin < ang < amax):
-        return SHARE_MOMENT, 0.0, 0.0
+    st, lev = _share_check(fz, mx, K, nz, m, g, n, out_N)
+    if st != SHARE_OK:
+        return st, 0.0, 0.0
     # start: vertical offset carrying fz with dphi = 0 (h(t) increasing in t = -dz)
     t_lo = 1e30
     t_hi = 1e30
@@ -283,71 +260,7 @@ def share_load(fz, mx, K, nz, m, g, n_points, out_N):
             break
     x0 = -0.5 * (t_lo + t_hi)
     x1 = 0.0
-    s1 = fz                       # residual scales
-    s2 = fz * max(lev, 1e-3)
-    phi, r0, r1, h00, h01, h11 = _share_eval(x0, x1, fz, mx, K, nz, m, g, n)
-    p_ref = t_hi                  # length scale for the step cap
-    converged = False
-    for _ in range(100):
-        res = max(abs(r0) / s1, abs(r1) / s2)
-        if res <= SHARE_TOL:
-            converged = True
-            break
-        tr = h00 + h11
-        if tr <= 0.0:
-            # no point in contact: move down along the applied load
-            d0 = -fz / (fz + abs(mx) / max(lev, 1e-3)) * p_ref
-            d1 = 0.0
-        else:
-            a00 = h00
-            a11 = h11
-            det = a00 * a11 - h01 * h01
-            if det <= 1e-12 * tr * tr:
-                a00 += 1e-6 * tr
-                a11 += 1e-6 * tr
-                det = a00 * a11 - h01 * h01
-            # Newton: H d = R (the gradient of the potential is -R)
-            d0 = (a11 * r0 - h01 * r1) / det
-            d1 = (a00 * r1 - h01 * r0) / det
-        # cap the change of any point's approach
-        dmax = 0.0
-        for i in range(n):
-            dmax = max(dmax, abs(nz[i] * d0 + m[i] * d1))
-        cap = 4.0 * p_ref
-        if dmax > cap:
-            d0 *= cap / dmax
-            d1 *= cap / dmax
-        slope = -(r0 * d0 + r1 * d1)      # directional derivative of the potential (< 0)
-        step = 1.0
-        accepted = False
-        for _ls in range(60):
-            y0 = x0 + step * d0
-            y1 = x1 + step * d1
-            phin, q0, q1, g00, g01, g11 = _share_eval(y0, y1, fz, mx, K, nz, m, g, n)
-            resn = max(abs(q0) / s1, abs(q1) / s2)
-            if phin <= phi + 1e-4 * step * slope or resn < (1.0 - 1e-4 * step) * res:
-                accepted = True
-                break
-            step *= 0.5
-        if not accepted:
-            break
-        x0, x1 = y0, y1
-        phi, r0, r1, h00, h01, h11 = phin, q0, q1, g00, g01, g11
-        pm = 0.0
-        for i in range(n):
-            pm = max(pm, -(nz[i] * x0 + m[i] * x1) - g[i])
-        p_ref = max(pm, 1e-9)
-    if not converged:
-        return SHARE_NO_CONVERGENCE, 0.0, 0.0
-    worst = 0.0
-    for i in range(n):
-        worst = max(worst, abs(nz[i] * x0 + m[i] * x1))
-    if worst > MAX_SHARE_OFFSET:
-        return SHARE_TIPPING, x0, x1
-    for i in range(n):
-        p = -(nz[i] * x0 + m[i] * x1) - g[i]
-        out_N[i] = K[i] * p ** 1.5 if p > 0.0 else 0.0
-    return SHARE_OK, x0, x1
+    return _share_newton(fz, mx, K, nz, m, g, n, out_N, x0, x1, t_hi, lev)
 
 
 @njit(cache=True)
@@ -474,3 +387,164 @@ def shared_normal_forces(vertical_force, roll_moment, stiffness, normal_z, lever
     if st != SHARE_OK:
         raise InputError(f"load sharing: {SHARE_STATUS[st]}")
     return out, dz, dphi
+
+
+@njit(cache=True)
+def _share_newton(fz, mx, K, nz, m, g, n, out_N, x0, x1, p_ref, lev):
+    """:func:`share_load`'s damped Newton iteration from the offset ``(x0, x1)``; ``p_ref`` the
+    length scale of its step cap [m], ``lev`` the largest roll lever [m] (inputs checked by the
+    caller). Returns ``(status, dz, dphi)`` as :func:`share_load`."""
+    s1 = fz                       # residual scales
+    s2 = fz * max(lev, 1e-3)
+    phi, r0, r1, h00, h01, h11 = _share_eval(x0, x1, fz, mx, K, nz, m, g, n)
+    converged = False
+    for _ in range(100):
+        res = max(abs(r0) / s1, abs(r1) / s2)
+        if res <= SHARE_TOL:
+            converged = True
+            break
+        tr = h00 + h11
+        if tr <= 0.0:
+            # no point in contact: move down along the applied load
+            d0 = -fz / (fz + abs(mx) / max(lev, 1e-3)) * p_ref
+            d1 = 0.0
+        else:
+            a00 = h00
+            a11 = h11
+            det = a00 * a11 - h01 * h01
+            if det <= 1e-12 * tr * tr:
+                a00 += 1e-6 * tr
+                a11 += 1e-6 * tr
+                det = a00 * a11 - h01 * h01
+            # Newton: H d = R (the gradient of the potential is -R)
+            d0 = (a11 * r0 - h01 * r1) / det
+            d1 = (a00 * r1 - h01 * r0) / det
+        # cap the change of any point's approach
+        dmax = 0.0
+        for i in range(n):
+            dmax = max(dmax, abs(nz[i] * d0 + m[i] * d1))
+        cap = 4.0 * p_ref
+        if dmax > cap:
+            d0 *= cap / dmax
+            d1 *= cap / dmax
+        slope = -(r0 * d0 + r1 * d1)      # directional derivative of the potential (< 0)
+        step = 1.0
+        accepted = False
+        for _ls in range(60):
+            y0 = x0 + step * d0
+            y1 = x1 + step * d1
+            phin, q0, q1, g00, g01, g11 = _share_eval(y0, y1, fz, mx, K, nz, m, g, n)
+            resn = max(abs(q0) / s1, abs(q1) / s2)
+            if phin <= phi + 1e-4 * step * slope or resn < (1.0 - 1e-4 * step) * res:
+                accepted = True
+                break
+            step *= 0.5
+        if not accepted:
+            break
+        x0, x1 = y0, y1
+        phi, r0, r1, h00, h01, h11 = phin, q0, q1, g00, g01, g11
+        pm = 0.0
+        for i in range(n):
+            pm = max(pm, -(nz[i] * x0 + m[i] * x1) - g[i])
+        p_ref = max(pm, 1e-9)
+    if not converged:
+        return SHARE_NO_CONVERGENCE, 0.0, 0.0
+    worst = 0.0
+    for i in range(n):
+        worst = max(worst, abs(nz[i] * x0 + m[i] * x1))
+    if worst > MAX_SHARE_OFFSET:
+        return SHARE_TIPPING, x0, x1
+    for i in range(n):
+        p = -(nz[i] * x0 + m[i] * x1) - g[i]
+        out_N[i] = K[i] * p ** 1.5 if p > 0.0 else 0.0
+    return SHARE_OK, x0, x1
+
+
+@njit(cache=True)
+def _share_check(fz, mx, K, nz, m, g, n, out_N):
+    """:func:`share_load`'s input checks (``out_N`` zeroed): ``(status, largest roll lever)``."""
+    for i in range(out_N.size):
+        out_N[i] = 0.0
+    if n < 1 or n > K.size or n > nz.size or n > m.size or n > g.size or n > out_N.size:
+        return SHARE_BAD_INPUT, 0.0
+    if not (math.isfinite(fz) and math.isfinite(mx)):
+        return SHARE_BAD_INPUT, 0.0
+    lev = 0.0
+    for i in range(n):
+        if not (math.isfinite(K[i]) and math.isfinite(nz[i]) and math.isfinite(m[i])
+                and math.isfinite(g[i])):
+            return SHARE_BAD_INPUT, 0.0
+        if K[i] <= 0.0 or nz[i] <= 0.0 or g[i] < 0.0:
+            return SHARE_BAD_INPUT, 0.0
+        lev = max(lev, abs(m[i]))
+    if fz <= 0.0:
+        return SHARE_NO_LOAD, 0.0
+    # admissibility: (fz, mx) strictly inside the cone of the (n_iz, m_i)
+    ang = math.atan2(mx, fz)
+    amin = 10.0
+    amax = -10.0
+    for i in range(n):
+        a = math.atan2(m[i], nz[i])
+        amin = min(amin, a)
+        amax = max(amax, a)
+    if not (amin < ang < amax):
+        return SHARE_MOMENT, 0.0
+    return SHARE_OK, lev
+
+
+@njit(cache=True)
+def share_load_from(fz, mx, K, nz, m, g, n_points, out_N, dz0, dphi0):
+    """:func:`share_load` started from a given offset (compiled kernel): the same solution.
+
+    For a sequence of nearby problems (the creep iteration of a two-point contact, which
+    shares a slowly changing load): the damped Newton iteration starts at ``(dz0, dphi0)``
+    (the last solution) instead of the bisection for the purely vertical offset; where that
+    start has no point in contact or the iteration does not converge, :func:`share_load` from
+    its own start. Inputs, outputs and status as :func:`share_load`; the balance is met to the
+    same tolerance :data:`SHARE_TOL`.
+
+    Parameters
+    ----------
+    fz : float
+        vertical force the contacts must carry [N]
+    mx : float
+        roll moment about the centre of mass the contacts must carry [N m]
+    K : ndarray
+        Hertz constants of the points [N/m^1.5]
+    nz : ndarray
+        vertical components of the unit normals [-], > 0
+    m : ndarray
+        roll levers ``(u_i x n_i)_x`` [m]
+    g : ndarray
+        tabulated normal gaps [m], >= 0
+    n_points : int
+        number of points used (1 ... len(K))
+    out_N : ndarray
+        output: the points' normal forces [N] (as :func:`share_load`)
+    dz0 : float
+        vertical offset to start from [m], up positive
+    dphi0 : float
+        roll offset to start from [rad]
+
+    Returns
+    -------
+    status : int
+        a code of :data:`SHARE_STATUS` (0: ok)
+    dz : float
+        vertical rigid offset [m], up positive
+    dphi : float
+        roll offset about X [rad]
+    """
+    n = n_points
+    st, lev = _share_check(fz, mx, K, nz, m, g, n, out_N)
+    if st != SHARE_OK:
+        return st, 0.0, 0.0
+    pm = 0.0
+    for i in range(n):
+        pm = max(pm, -(nz[i] * dz0 + m[i] * dphi0) - g[i])
+    if not (pm > 0.0 and math.isfinite(dz0) and math.isfinite(dphi0)):
+        return share_load(fz, mx, K, nz, m, g, n_points, out_N)
+    st, x0, x1 = _share_newton(fz, mx, K, nz, m, g, n, out_N, dz0, dphi0, pm, lev)
+    if st == SHARE_NO_CONVERGENCE:
+        return share_load(fz, mx, K, nz, m, g, n_points, out_N)
+    return st, x0, x1

@@ -28,7 +28,7 @@ from ..mechanics.creepage import contact_frame, creepage_kernel
 from ..mechanics.hertz import semi_axes
 from ..mechanics.kalker import creep_coefficients
 from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_curvature
-from ..mechanics.normal_force import contact_point_terms, share_load
+from ..mechanics.normal_force import contact_point_terms, share_load, share_load_from
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
 # point would let the wheelset tip onto it)
 from ..geometry.tables import SHARE_GAP_MAX
@@ -389,8 +389,15 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
         fz_s, mx_s = load_z, load_mx
     res = np.zeros((4, 12))
     tol = 1e-9 * (abs(load_z) + abs(load_mx) + 1.0)
+    dz = 0.0
+    dp = 0.0
     for it in range(60):
-        st, _dz, _dp = share_load(fz_s - fzf, mx_s - mxf, K, nzs, lev, gap, npt, nf)
+        # the load changes little between iterations: the sharing starts from the last offset
+        if it == 0:
+            st, dz, dp = share_load(fz_s - fzf, mx_s - mxf, K, nzs, lev, gap, npt, nf)
+        else:
+            st, dz, dp = share_load_from(fz_s - fzf, mx_s - mxf, K, nzs, lev, gap, npt, nf,
+                                         dz, dp)
         if st != 0:
             return -1
         nfz = 0.0
