@@ -391,6 +391,7 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
     tol = 1e-9 * (abs(load_z) + abs(load_mx) + 1.0)
     dz = 0.0
     dp = 0.0
+    ra0 = ra1 = ga0 = ga1 = rb0 = rb1 = gb0 = gb1 = 0.0
     for it in range(60):
         # the load changes little between iterations: the sharing starts from the last offset
         if it == 0:
@@ -411,11 +412,48 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
             nmx += py[i] * rs[11] - pz[i] * rs[10]
         if mode == BALANCE:
             break
-        if abs(nfz - fzf) + abs(nmx - mxf) < tol:
+        r0 = nfz - fzf
+        r1 = nmx - mxf
+        if abs(r0) + abs(r1) < tol:
             break
-        a = 1.0 if it < 2 else 0.5
-        fzf += a * (nfz - fzf)
-        mxf += a * (nmx - mxf)
+        # Anderson acceleration of the fixed point (fzf, mxf) = G(fzf, mxf) (depth 2: in two
+        # unknowns the secant method, 3-5 iterations instead of 10); after 20 iterations the
+        # plain relaxed iteration (the fallback that always contracted)
+        if it == 0 or it >= 20:
+            a = 1.0 if it < 2 else 0.5
+            fzf_n = fzf + a * r0
+            mxf_n = mxf + a * r1
+        else:
+            # columns: differences of the residuals (dr) and of G (dg) of the last iterations
+            e00 = r0 - ra0
+            e10 = r1 - ra1
+            g00 = nfz - ga0
+            g10 = nmx - ga1
+            gam0 = 0.0
+            gam1 = 0.0
+            ok = False
+            if it >= 2:
+                e01 = ra0 - rb0
+                e11 = ra1 - rb1
+                g01 = ga0 - gb0
+                g11 = ga1 - gb1
+                det = e00 * e11 - e01 * e10
+                if abs(det) > 1e-10 * (e00 * e00 + e10 * e10 + e01 * e01 + e11 * e11):
+                    gam0 = (r0 * e11 - e01 * r1) / det
+                    gam1 = (e00 * r1 - r0 * e10) / det
+                    fzf_n = nfz - gam0 * g00 - gam1 * g01
+                    mxf_n = nmx - gam0 * g10 - gam1 * g11
+                    ok = True
+            if not ok:
+                dd = e00 * e00 + e10 * e10
+                if dd > 0.0:
+                    gam0 = (r0 * e00 + r1 * e10) / dd
+                fzf_n = nfz - gam0 * g00
+                mxf_n = nmx - gam0 * g10
+        rb0, rb1, gb0, gb1 = ra0, ra1, ga0, ga1
+        ra0, ra1, ga0, ga1 = r0, r1, nfz, nmx
+        fzf = fzf_n
+        mxf = mxf_n
     fx_t = 0.0
     fy_t = 0.0
     fz_t = 0.0
