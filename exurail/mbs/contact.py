@@ -262,6 +262,7 @@ class WheelRailContact:
         self._c2 = np.zeros(2)
         self._cj2 = np.zeros((2, 6))
         self._last_q = np.zeros(6 * n + 1)
+        self._q_list = None             # the q (a list) that _c, _cj belong to, else None
         self._qa = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
@@ -380,11 +381,19 @@ class WheelRailContact:
     def _evaluate_constraints(self, t, q):
         """Fill the residuals ``_c`` and their Jacobian ``_cj`` at ``q`` (one compiled call for
         both user functions; the geometry is shared through the element's cache)."""
+        # Exudyn asks for the residuals and their Jacobian (the reaction forces of every
+        # residual evaluation) at the same q: the same list returns at once, without the
+        # kernel's dispatch (they depend on q only)
+        if type(q) is list and q == self._q_list:
+            return
+        self._q_list = None
         st, k = _constraints_all(*self._kargs, *self._irr, *self._vert, np.asarray(q), self._geo,
                                  self._c, self._cj, self._c2, self._cj2, self._last_q,
                                  self._key, self._cache, self.range_clamps)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
+        if type(q) is list:
+            self._q_list = list(q)
 
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn constraint user function: per wheelset ``z - z(y', ga)`` and ``roll - roll(y', ga)``.
