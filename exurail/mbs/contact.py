@@ -75,9 +75,11 @@ def _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, 
 @njit(cache=True)
 def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
                   loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
-                  status, geo_b, prev_w, key, cache):
+                  status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status):
     """Block-diagonal Jacobian ``-(f_q dQ/dq + f_qt dQ/dq_t)`` of all wheelsets into ``jac``
-    (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in."""
+    (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in. With ``given`` the force
+    kernel's results at this very state (``base_res``, ``base_out``, ``base_status``) are the
+    base point (:func:`~exurail.mbs.wheelset._jacobian_work`)."""
     n = x_ref.size
     for i in range(6 * n):
         for j in range(6 * n):
@@ -91,10 +93,17 @@ def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
         qa[0] += x_ref[k]
         for i in range(6):
             qq[i] = qa[i]
+        g = -1
+        if given:
+            g = base_status[k]
+            for i in range(6):
+                base[i] = base_res[o + i]
+            for i in range(out.shape[1]):
+                out[k, i] = base_out[k, i]
         st = _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, qa,
                             q_t[o:o + 6], loads[k, 0], loads[k, 1], prev[k], geo, out[k],
                             f_q, f_qt, block, base, pert, pert2, qq, vv, geo_b, prev_w,
-                            key[k], cache[k], True)
+                            key[k], cache[k], True, g)
         status[k] = st
         if st != 0 and first == 0 and _hard(st):
             first = st
@@ -263,6 +272,12 @@ class WheelRailContact:
         self._cj2 = np.zeros((2, 6))
         self._last_q = np.zeros(6 * n + 1)
         self._q_list = None             # the q (a list) that _c, _cj belong to, else None
+        # the last force evaluation (q, q_t lists; None: invalid) and its results, the base
+        # point of a Jacobian at the same state
+        self._base_q = None
+        self._base_res = np.zeros(6 * n)
+        self._base_out = np.zeros((n, N_OUT))
+        self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
@@ -330,13 +345,20 @@ class WheelRailContact:
         if self.mode != MULTIPLIER:
             self._update_loads(mbs, t)
         # Exudyn hands lists: one numpy conversion each (numba would reflect a list)
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
-                         self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+        qn, qn_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._base_q = None
+        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, qn,
+                         qn_t, self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                          self.status, self._key, self._cache, True)
         self._count_clamped()
         if st != 0:
-            self._fail(t, q, self.status)
+            self._fail(t, qn, self.status)
+        # the base point of a Jacobian at the same state (Exudyn asks for one right after)
+        if type(q) is list and type(q_t) is list:
+            np.copyto(self._base_res, self._res)
+            np.copyto(self._base_out, self.out)
+            np.copyto(self._base_status, self.status)
+            self._base_q = (list(q), list(q_t))
         return self._res
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
@@ -368,11 +390,14 @@ class WheelRailContact:
         if self.mode != MULTIPLIER:
             self._update_loads(mbs, t)
         w = self._w
+        b = self._base_q
+        given = b is not None and q == b[0] and q_t == b[1]
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
                            q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
                            float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
-                           w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache)
+                           w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache,
+                           given, self._base_res, self._base_out, self._base_status)
         self._count_clamped()
         if st != 0:
             self._fail(t, q, self.status)
@@ -382,8 +407,8 @@ class WheelRailContact:
         """Fill the residuals ``_c`` and their Jacobian ``_cj`` at ``q`` (one compiled call for
         both user functions; the geometry is shared through the element's cache)."""
         # Exudyn asks for the residuals and their Jacobian (the reaction forces of every
-        # residual evaluation) at the same q: the same list returns at once, without the
-        # kernel's dispatch (they depend on q only)
+        # residual evaluation) at the same q several times per iteration: the same list
+        # returns at once, without the kernel's dispatch (they depend on q only)
         if type(q) is list and q == self._q_list:
             return
         self._q_list = None
@@ -486,6 +511,7 @@ class WheelRailContact:
         bool
             True to go on
         """
+        self._base_q = None             # the loads change: no force evaluation is a base point
         q, v = self.coordinates(mbs)
         if self.mode == MULTIPLIER:
             lam = mbs.GetObjectOutput(self.constraint_object, exu.OutputVariableType.Force)

@@ -273,21 +273,31 @@ def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, l
 @njit(cache=True)
 def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
                    load_mx, prev, geo, out, f_q, f_qt, jac, base, pert, pert2, qq, vv, geo_b,
-                   prev_w, key, cache, clamp):
+                   prev_w, key, cache, clamp, given=-1):
     """:func:`_jacobian` with its work arrays passed in (no allocation): ``base, pert, pert2``
     of length 6, ``qq``, ``vv`` copies of ``q``, ``q_t``, ``geo_b`` of ``geo``'s length,
     ``prev_w`` of length 6, ``key`` (3) and ``cache`` (``geo``'s length) the geometry cache of
     :func:`_generalized_cached` (``key[0] = 0``: empty); ``clamp`` True: a Newton iterate
     outside the method's range is evaluated at the range's edge (:func:`_geometry_clamped`,
-    status :data:`CLAMPED`), in the base point and the y' columns.
+    status :data:`CLAMPED`), in the base point and the y' columns. ``given >= 0``: the caller
+    has evaluated the base point at this very state (its forces in ``base``, its outputs in
+    ``out``, ``given`` its status: the force user function's call just before), so it is not
+    evaluated again; only its geometry is taken (from the cache).
 
     The geometry depends on y' and ga only: the yaw and rate columns reuse the base point's
     (``geo_b``, no look-up). With multiplier normal forces the perturbed evaluations start
     the joint normal/creep iteration from the base point's converged forces per unit normal
     force, or of the two-point sharing from its friction forces' vertical force and roll moment
     (``prev_w``): the same fixed point, reached in fewer iterations."""
-    st = _generalized_cached(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t,
-                             load_z, load_mx, prev, geo, out, base, key, cache, clamp)
+    if given >= 0:
+        st = given
+        _s, al, ga, _dal, _dga, _v = _track_state(ix0, idx, ial, iga, q, q_t)
+        sg = _geometry_cached(kind, table, params, q[1] - al, ga, key, cache, geo, clamp)
+        if _s != 0 or sg > 0:
+            return _s if _s != 0 else sg
+    else:
+        st = _generalized_cached(mode, kind, table, params, material, ix0, idx, ial, iga, q,
+                                 q_t, load_z, load_mx, prev, geo, out, base, key, cache, clamp)
     if _hard(st):
         return st
     for i in range(geo.size):
@@ -348,7 +358,7 @@ def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q
                     jac[i, j] -= f_q * (pert[i] - base[i]) / h
                 else:
                     jac[i, j] -= f_q * (base[i] - pert2[i]) / h
-        if j != 2 and j != 3:                              # z_t, roll_t follow the geometry
+        if j != 0 and j != 2 and j != 3:                   # z_t, roll_t follow the geometry
             h = 1e-6 * max(1.0, abs(q_t[j]))
             vv[j] = q_t[j] + h
             s1 = _generalized_at(False, mode, kind, table, params, material, ix0, idx, ial, iga,
