@@ -487,11 +487,13 @@ class WheelRailContact:
         v : ndarray
             their rates [m/s, rad/s]
         """
-        q = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates)
-                            for n in self.nodes])
-        v = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t)
-                            for n in self.nodes])
-        return q, v
+        # the nodes' entries of the system's coordinate vectors (two calls instead of 2 N
+        # node outputs and their concatenation; the indices exist once the system is assembled)
+        if self._ode2 is None:
+            self._ode2 = np.concatenate([np.arange(6) + mbs.GetNodeODE2Index(n)
+                                         for n in self.nodes])
+        sd = mbs.systemData
+        return sd.GetODE2Coordinates()[self._ode2], sd.GetODE2Coordinates_t()[self._ode2]
 
     def pre_step(self, mbs, t):
         """All wheelsets at the converged state of the last step (one kernel call), then their checks.
