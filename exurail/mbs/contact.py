@@ -78,9 +78,11 @@ def _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, 
 @njit(cache=True)
 def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
                   loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
-                  status, geo_b, prev_w, key, cache):
+                  status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status):
     """Block-diagonal Jacobian ``-(f_q dQ/dq + f_qt dQ/dq_t)`` of all wheelsets into ``jac``
-    (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in."""
+    (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in. With ``given`` the force
+    kernel's results at this very state (``base_res``, ``base_out``, ``base_status``) are the
+    base point (:func:`~exurail.mbs.wheelset._jacobian_work`)."""
     n = x_ref.size
     for i in range(6 * n):
         for j in range(6 * n):
@@ -94,10 +96,17 @@ def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
         qa[0] += x_ref[k]
         for i in range(6):
             qq[i] = qa[i]
+        g = -1
+        if given:
+            g = base_status[k]
+            for i in range(6):
+                base[i] = base_res[o + i]
+            for i in range(out.shape[1]):
+                out[k, i] = base_out[k, i]
         st = _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, qa,
                             q_t[o:o + 6], loads[k, 0], loads[k, 1], prev[k], geo, out[k],
                             f_q, f_qt, block, base, pert, pert2, qq, vv, geo_b, prev_w,
-                            key[k], cache[k], True)
+                            key[k], cache[k], True, g)
         status[k] = st
         if st != 0 and first == 0 and _hard(st):
             first = st
@@ -295,6 +304,13 @@ class WheelRailContact:
         self._c2 = np.zeros(2)
         self._cj2 = np.zeros((2, 6))
         self._last_q = np.zeros(6 * n + 1)
+        self._q_list = None             # the q (a list) that _c, _cj belong to, else None
+        # the last force evaluation (q, q_t lists; None: invalid) and its results, the base
+        # point of a Jacobian at the same state
+        self._base_q = None
+        self._base_res = np.zeros(6 * n)
+        self._base_out = np.zeros((n, N_OUT))
+        self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
@@ -461,15 +477,22 @@ class WheelRailContact:
         """
         self.calls += 1
         # Exudyn hands lists: one numpy conversion each (numba would reflect a list)
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        qn, qn_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._base_q = None
         if self.mode != MULTIPLIER and not self._loads_read:
-            self._start_balance(mbs, q, q_t)   # before the first pre-step (t = 0); then lagged
-        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
-                         self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+            self._start_balance(mbs, qn, qn_t)   # before the first pre-step (t = 0); then lagged
+        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, qn,
+                         qn_t, self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                          self.status, self._key, self._cache, True)
         self._count_clamped()
         if st != 0:
-            self._fail(t, q, self.status)
+            self._fail(t, qn, self.status)
+        # the base point of a Jacobian at the same state (Exudyn asks for one right after)
+        if type(q) is list and type(q_t) is list:
+            np.copyto(self._base_res, self._res)
+            np.copyto(self._base_out, self.out)
+            np.copyto(self._base_status, self.status)
+            self._base_q = (list(q), list(q_t))
         return self._res
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
@@ -499,13 +522,16 @@ class WheelRailContact:
         """
         self.jacobian_calls += 1
         w = self._w
+        b = self._base_q
+        given = b is not None and q == b[0] and q_t == b[1]
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         if self.mode != MULTIPLIER and not self._loads_read:
             self._start_balance(mbs, q, q_t)
         st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
                            q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
                            float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
-                           w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache)
+                           w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache,
+                           given, self._base_res, self._base_out, self._base_status)
         self._count_clamped()
         if st != 0:
             self._fail(t, q, self.status)
@@ -514,11 +540,19 @@ class WheelRailContact:
     def _evaluate_constraints(self, t, q):
         """Fill the residuals ``_c`` and their Jacobian ``_cj`` at ``q`` (one compiled call for
         both user functions; the geometry is shared through the element's cache)."""
+        # Exudyn asks for the residuals and their Jacobian (the reaction forces of every
+        # residual evaluation) at the same q several times per iteration: the same list
+        # returns at once, without the kernel's dispatch (they depend on q only)
+        if type(q) is list and q == self._q_list:
+            return
+        self._q_list = None
         st, k = _constraints_all(*self._kargs, *self._irr, *self._vert, np.asarray(q), self._geo,
                                  self._c, self._cj, self._c2, self._cj2, self._last_q,
                                  self._key, self._cache, self.range_clamps)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
+        if type(q) is list:
+            self._q_list = list(q)
 
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn constraint user function: per wheelset ``z - z(y', ga)`` and ``roll - roll(y', ga)``.
@@ -587,11 +621,13 @@ class WheelRailContact:
         v : ndarray
             their rates [m/s, rad/s]
         """
-        q = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates)
-                            for n in self.nodes])
-        v = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t)
-                            for n in self.nodes])
-        return q, v
+        # the nodes' entries of the system's coordinate vectors (two calls instead of 2 N
+        # node outputs and their concatenation; the indices exist once the system is assembled)
+        if self._ode2 is None:
+            self._ode2 = np.concatenate([np.arange(6) + mbs.GetNodeODE2Index(n)
+                                         for n in self.nodes])
+        sd = mbs.systemData
+        return sd.GetODE2Coordinates()[self._ode2], sd.GetODE2Coordinates_t()[self._ode2]
 
     def pre_step(self, mbs, t):
         """All wheelsets at the converged state of the last step (one kernel call), then their checks.
@@ -611,6 +647,7 @@ class WheelRailContact:
         bool
             True to go on
         """
+        self._base_q = None             # the loads change: no force evaluation is a base point
         q, v = self.coordinates(mbs)
         if self.mode == MULTIPLIER:
             lam = mbs.GetObjectOutput(self.constraint_object, exu.OutputVariableType.Force)
