@@ -21,6 +21,10 @@ def _default_model() -> Path:
                     "model.toml"))
 
 
+def _or(value, default):
+    return default if value is None else value
+
+
 def add_command(sub):
     """Add the ``critical-speed`` sub-parser (linear and non-linear critical speed) to ``sub``.
 
@@ -43,15 +47,17 @@ def add_command(sub):
                    help="amplitude of the quasi-linearisation [m] (0.003)")
     p.add_argument("--linear-only", action="store_true",
                    help="skip the non-linear search (no Exudyn runs)")
-    p.add_argument("--disturbance", type=positive_float, default=DISTURBANCE_M,
-                   help="non-linear search: initial lateral offset [m] (0.005)")
-    p.add_argument("--duration", type=positive_float, default=DURATION_S,
-                   help="non-linear search: seconds per constant-speed run (4)")
-    p.add_argument("--tolerance", type=positive_float, default=TOLERANCE_MPS,
-                   help="non-linear search: bisection width [m/s] (0.1)")
+    p.add_argument("--disturbance", type=positive_float, default=None,
+                   help="non-linear search: initial lateral offset [m] (0.005; a vehicle: of "
+                        "every wheelset, 0.005)")
+    p.add_argument("--duration", type=positive_float, default=None,
+                   help="non-linear search: seconds per constant-speed run (4; a vehicle: 3)")
+    p.add_argument("--tolerance", type=positive_float, default=None,
+                   help="non-linear search: bisection width [m/s] (0.1; a vehicle: 0.5)")
     p.add_argument("--speed-range", nargs=2, type=positive_float, default=None,
                    metavar=("LOW", "HIGH"),
-                   help="non-linear search bracket [m/s] (default 0.5 ... 1.5 x linear)")
+                   help="non-linear search bracket [m/s] (default 0.5 ... 1.5 x linear; a "
+                        "vehicle: 0.5 ... 1.1 x linear)")
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
@@ -88,15 +94,25 @@ def cmd_critical_speed(args) -> int:
     model = load_model(args.model if args.model is not None else _default_model()).set(args.set)
     track = build_track(model, args.profile)
     method = build_method(args.method, track, model)
-    if model.vehicle is not None:                 # a vehicle: the linear vehicle's modes
-        from ..scenarios.modes import vehicle_critical_speed_document
-        doc = vehicle_critical_speed_document(model, method, args.amplitude)
+    v_range = tuple(args.speed_range) if args.speed_range else None
+    if model.vehicle is not None:         # a vehicle: linear vehicle modes, vehicle runs
+        from ..scenarios.vehicle_stability import (VEHICLE_DISTURBANCE_M, VEHICLE_DURATION_S,
+                                                   VEHICLE_TOLERANCE_MPS, vehicle_critical_speed)
+        lin_method = method
+        if args.method == "reference":    # the linear part needs a constrained method's tables
+            lin_method = build_method("lut", track, model)
+        doc = vehicle_critical_speed(
+            model, track, method, args.amplitude, linear_method=lin_method,
+            linear_only=args.linear_only, progress=not args.quiet, out_dir=args.out,
+            y_d=_or(args.disturbance, VEHICLE_DISTURBANCE_M),
+            duration=_or(args.duration, VEHICLE_DURATION_S),
+            tolerance=_or(args.tolerance, VEHICLE_TOLERANCE_MPS), v_range=v_range)
     else:
         doc = critical_speed_of_model(
             model, method, linear_only=args.linear_only, amplitude=args.amplitude,
-            progress=not args.quiet, out_dir=args.out, y_d=args.disturbance,
-            duration=args.duration, tolerance=args.tolerance,
-            v_range=tuple(args.speed_range) if args.speed_range else None)
+            progress=not args.quiet, out_dir=args.out, y_d=_or(args.disturbance, DISTURBANCE_M),
+            duration=_or(args.duration, DURATION_S), tolerance=_or(args.tolerance, TOLERANCE_MPS),
+            v_range=v_range)
     doc["profile"] = args.profile
     if args.out is not None:
         from ..geometry.readers import atomic_write_text
@@ -115,6 +131,10 @@ def cmd_critical_speed(args) -> int:
     nl = doc["nonlinear_mps"]
     print("  non-linear critical speed: " + (f"{nl:.3f} m/s" if nl is not None else "null"))
     print(f"    {doc['nonlinear_note']}")
+    if model.vehicle is not None and doc.get("nonlinear_runs"):
+        from ..scenarios.vehicle_stability import print_runs
+        print(f"    criterion: {doc['nonlinear_criterion']}")
+        print_runs(doc)
     for fig in doc.get("figures", []):
         print(f"  wrote {fig}")
     return 0

@@ -127,3 +127,66 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     return save(fig, path)
+
+
+def plot_vehicle_root_locus(vehicle_model, path, linear_mps=None, conicities=LOCUS_CONICITIES,
+                            v_max=None, n_speeds=150):
+    """Root-locus figure of a linear vehicle: damping ratio of its hunting candidate over speed.
+
+    The least damped of the wheelset-kinematic, bogie-yaw and bogie-lateral modes
+    (:meth:`exurail.vehicle.modes.LinearVehicle.kinematic_eigenvalue`) for the model's own
+    lambda_e (bold black) and each of ``conicities`` (every wheelset's contact with that
+    conicity, :func:`exurail.methods.stability.with_conicity`), over ``n_speeds`` speeds from
+    1 m/s to ``v_max``; a curve's critical speed is marked and given in the legend.
+
+    Parameters
+    ----------
+    vehicle_model : LinearVehicle
+        the linear vehicle (its ``contact`` a LinearWheelset)
+    path : str or path-like
+        the PNG file to write
+    linear_mps : float or None
+        the model's linear critical speed [m/s]; only sets the default ``v_max``
+    conicities : sequence of float
+        the conicities drawn besides the model's own [-]
+    v_max : float or None
+        highest speed [m/s]; None: ``min(150, 1.6 linear_mps)``, or 150 without it
+    n_speeds : int
+        speeds per curve
+
+    Returns
+    -------
+    pathlib.Path
+        the file written
+    """
+    from dataclasses import replace
+
+    from .plots import plt, save
+    lam0 = vehicle_model.contact.conicity
+    lams = sorted({round(float(x), 4) for x in conicities} | {round(lam0, 4)})
+    if v_max is None:
+        v_max = min(150.0, 1.6 * linear_mps) if linear_mps else 150.0
+    v = np.linspace(1.0, v_max, n_speeds)
+    fig, ax = plt.subplots(1, 1, figsize=(8, 5))
+    for i, lam in enumerate(lams):
+        own = abs(lam - lam0) <= 1e-4
+        m = vehicle_model if own else replace(
+            vehicle_model, contact=with_conicity(vehicle_model.contact, lam))
+        rl = root_locus(m, v)
+        cs = critical_speed(m, v_max=150.0)
+        lab = rf"$\lambda_e$ = {lam:.3f}" + (" (model)" if own else "")
+        if cs.speed:
+            lab += f": $V_c$ = {cs.speed:.1f} m/s, {cs.frequency:.2f} Hz"
+        line, = ax.plot(rl["speed_mps"], rl["damping_ratio"], lw=2.4 if own else 1.2,
+                        color="k" if own else f"C{i}", label=lab)
+        if cs.speed and cs.speed <= v_max:
+            ax.plot([cs.speed], [0.0], "o", color=line.get_color(), ms=5)
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel("speed V [m/s]")
+    ax.set_ylabel("damping ratio $-\\mathrm{Re}\\,s/|s|$ of the least damped\n"
+                  "wheelset-kinematic / bogie-yaw / bogie-lateral mode [-]")
+    ax.set_title("Root locus of the linear vehicle (every wheelset at the same $\\lambda_e$)",
+                 fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    return save(fig, path)

@@ -1,0 +1,519 @@
+"""Non-linear critical speed of a vehicle model (issue 13, vehicle part), by bisection over
+constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simulate_vehicle`).
+
+**The procedure** (stated before any number was looked at):
+
+* disturbance: every wheelset starts ``y_d`` to the left (model key ``y0_m``; default 5 mm;
+  yaw 0; the car body and the bogie frames centred, so the primary lateral springs are
+  stretched), then ideal tangent track (``irregularities = none``), constant speed, ``duration``
+  seconds per run (default 3 s);
+* amplitude ``A(w)``: the largest over the four wheelsets of half the peak-to-peak lateral
+  displacement ``(max y_i - min y_i) / 2`` over a window ``w``; windows of ``window`` seconds
+  (default 1 s, about 6 periods of the 5-6 Hz hunting): ``A_last`` the last, ``A_prev`` the one
+  before;
+* criterion: the oscillation **persists** at a speed if ``A_last >= PERSIST_FRACTION * y_d``
+  (10 %: 0.5 mm for 5 mm) and ``A_last >= DECAY_RATIO * A_prev`` (90 %: not decaying); a run
+  that stopped early (a wheelset beyond the method's lateral range, a solver failure) counts
+  as **left range**, not decaying; otherwise it **decays**;
+* bisection between a decaying and a persisting speed (default bracket ``0.5 ... 1.1`` times
+  the linear critical speed) down to ``tolerance`` (default 0.5 m/s);
+* a **limit cycle** exists at the upper end ``V_hi`` of the final bracket if its run persisted
+  bounded, ``|A_last - A_prev| <= BOUNDED * A_prev`` (10 %), inside the valid range; a
+  persisting run that still grows is repeated twice as long and judged again. Then
+  ``nonlinear_mps = V_hi`` (the lowest speed found at which the limit cycle persists, within
+  the tolerance); otherwise None and the note says why.
+
+**EN 14363 instability criterion** on every run
+(:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
+band-passed ``f0 ± 2 Hz`` (f0: the peak of the leading wheelset's lateral-displacement spectrum
+over the evaluated part, 2.5 ... 20 Hz), sliding r.m.s. over 100 m (a shorter evaluated part:
+one r.m.s. over all of it) against half Prud'homme's limit for the static axle load (23.2 kN
+for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
+(the start is the disturbance's transient). Each run reports the largest r.m.s. over the
+wheelsets and ``unstable`` (larger than the limit).
+
+The friction and the Polach law are the model's (``friction``; ``polach`` = 1999, dry or wet:
+the 2005 sets replace the friction by their mu0, :mod:`exurail.mechanics.polach`).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+from ..errors import ExurailError, InputError
+from ..mechanics.polach import POLACH_PRESETS
+from ..modelfile import Model
+from ..outputs.assessment import en14363_instability, prudhomme_limit_N, sum_y
+from ..outputs.progress import Progress
+
+#: defaults of the vehicle's non-linear search (module docstring)
+VEHICLE_DISTURBANCE_M = 0.005
+VEHICLE_DURATION_S = 3.0
+VEHICLE_WINDOW_S = 1.0
+VEHICLE_TOLERANCE_MPS = 0.5
+#: the bracket as factors of the linear critical speed
+BRACKET = (0.5, 1.1)
+#: persists: A_last >= PERSIST_FRACTION * y_d and A_last >= DECAY_RATIO * A_prev
+PERSIST_FRACTION = 0.1
+DECAY_RATIO = 0.9
+#: bounded (a settled limit cycle): |A_last - A_prev| <= BOUNDED * A_prev
+BOUNDED = 0.1
+#: the spectral band in which the hunting frequency f0 is looked for [Hz]
+F0_BAND_HZ = (2.5, 20.0)
+
+
+def window_amplitudes(t, ys, window: float):
+    """``(A_last, A_prev)``: the largest half peak-to-peak lateral amplitude of the wheelsets.
+
+    Parameters
+    ----------
+    t : array
+        sample times [s]
+    ys : sequence of array
+        lateral displacement of each wheelset [m] at ``t``
+    window : float
+        window length [s]
+
+    Returns
+    -------
+    tuple of float
+        the amplitude [m] over the last ``window`` seconds and over the window before it
+    """
+    t = np.asarray(t, dtype=float)
+    last = t >= t[-1] - window
+    prev = (t >= t[-1] - 2 * window) & ~last
+
+    def amp(sel):
+        if not np.any(sel):
+            return float("nan")
+        return max(0.5 * float(np.max(y[sel]) - np.min(y[sel])) for y in ys)
+    return amp(last), amp(prev)
+
+
+def classify(t, ys, complete: bool, window: float, y_d: float):
+    """The outcome of one run: ``(outcome, A_last, A_prev, bounded)`` (module docstring).
+
+    Parameters
+    ----------
+    t : array
+        sample times [s]
+    ys : sequence of array
+        lateral displacement of each wheelset [m]
+    complete : bool
+        whether the run reached its end
+    window : float
+        window length [s]
+    y_d : float
+        the disturbance [m]
+
+    Returns
+    -------
+    tuple
+        ``outcome`` (``"persists"``, ``"decays"`` or ``"left range"``), ``A_last``, ``A_prev``
+        [m] and ``bounded``
+    """
+    if not complete or len(t) < 2 or t[-1] < 2 * window:
+        a = max(float(np.max(np.abs(y))) for y in ys) if len(t) else float("nan")
+        return "left range", a, float("nan"), False
+    a_last, a_prev = window_amplitudes(t, ys, window)
+    persists = a_last >= PERSIST_FRACTION * y_d and a_last >= DECAY_RATIO * a_prev
+    bounded = abs(a_last - a_prev) <= BOUNDED * max(a_prev, 1e-12)
+    return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded)
+
+
+def hunting_frequency(t, y, band=F0_BAND_HZ):
+    """The peak of the amplitude spectrum of ``y`` (mean removed, Hann window) inside ``band``.
+
+    Parameters
+    ----------
+    t : array
+        uniform sample times [s]
+    y : array
+        the signal
+    band : tuple of float
+        the frequency band searched [Hz]
+
+    Returns
+    -------
+    float or None
+        the frequency [Hz]; None when the band holds no spectral line
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if y.size < 8:
+        return None
+    dt = float(np.mean(np.diff(t)))
+    n = 8 * y.size                                     # zero-padded: finer frequency lines
+    spec = np.abs(np.fft.rfft((y - y.mean()) * np.hanning(y.size), n))
+    f = np.fft.rfftfreq(n, dt)
+    sel = (f >= band[0]) & (f <= band[1])
+    if not np.any(sel):
+        return None
+    return float(f[sel][np.argmax(spec[sel])])
+
+
+def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None) -> dict:
+    """The EN 14363 instability criterion of one vehicle run (module docstring).
+
+    Parameters
+    ----------
+    data : dict
+        the recorded columns (:func:`exurail.mbs.vehicle.recorded_columns`)
+    vehicle : Vehicle
+        the vehicle (wheelset stations, static wheel load)
+    window : float
+        the evaluation starts at the end of the first window [s]
+    f0_fallback : float or None
+        f0 [Hz] when the spectrum gives none (the linear model's frequency)
+
+    Returns
+    -------
+    dict
+        ``f0_Hz``, ``sumY_rms_max_N`` (the largest sliding r.m.s. over the wheelsets),
+        ``sumY_rms_max_wheelset``, ``limit_N`` (half Prud'homme), ``unstable``, ``note``; or
+        ``not_evaluated`` with the reason
+    """
+    t = data["t_s"]
+    sel = t >= window
+    if np.count_nonzero(sel) < 16:
+        return {"not_evaluated": f"fewer than 16 samples after t = {window:g} s"}
+    f0 = hunting_frequency(t[sel], data["y_1_m"][sel]) or f0_fallback
+    if f0 is None:
+        return {"not_evaluated": "no hunting frequency"}
+    p0 = 2.0 * vehicle.static_wheel_load_N()
+    best, note = None, ""
+    for i, xw in enumerate(vehicle.wheelset_x_m, start=1):
+        sy = sum_y(data[f"Y_{i}L_N"][sel], data[f"Y_{i}R_N"][sel])
+        try:
+            r = en14363_instability(data["x_m"][sel] + xw, sy, f0, None, p0, t_s=t[sel])
+        except InputError as exc:
+            return {"not_evaluated": str(exc), "f0_Hz": f0}
+        if best is None or r.max_rms_N > best[1].max_rms_N:
+            best = (i, r)
+        note = r.note
+    i, r = best
+    return {"f0_Hz": float(f0), "sumY_rms_max_N": float(r.max_rms_N),
+            "sumY_rms_max_wheelset": i, "limit_N": float(r.limit_N),
+            "unstable": bool(not r.passed),
+            "note": f"from t = {window:g} s to the end; {note}"}
+
+
+def polach_creep_slope(model: Model) -> float:
+    """The small-creepage slope of the model's Polach law relative to Kalker's linear one.
+
+    Polach (2005) at small ``ε``: ``F -> (2 Q mu / pi) (k_A + k_S) ε``, the 1999 law (``k_A =
+    k_S = 1``) gives Kalker's ``G a b C ξ``: the ratio is ``(k_A + k_S) / 2`` (dry 0.7, wet 0.2).
+
+    Parameters
+    ----------
+    model : Model
+        the model (its ``polach`` key)
+
+    Returns
+    -------
+    float
+        the factor on the creep coefficients f11, f22, f23 [-] (1 for ``polach = 1999``)
+    """
+    if model["polach"] == "1999":
+        return 1.0
+    p = POLACH_PRESETS[model["polach"]]
+    return 0.5 * (p.ka + p.ks)
+
+
+def run_vehicle_constant_speed(model: Model, track, method, speed: float, duration: float,
+                               y_d: float):
+    """One constant-speed run of the vehicle from the disturbance on ideal track.
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry (the method is built on it)
+    method : ContactMethod
+        the contact method
+    speed : float
+        the speed [m/s]
+    duration : float
+        simulated time [s]
+    y_d : float
+        initial lateral offset of every wheelset [m]
+
+    Returns
+    -------
+    RunResult
+        :func:`exurail.mbs.vehicle.simulate_vehicle`'s result
+    """
+    from ..mbs.vehicle import simulate_vehicle
+    from .vehicle_run import vehicle_irregularities
+    m = model.set([f"speed_mps={speed!r}", f"distance_m={speed * duration!r}",
+                   "irregularities=none", "vertical_irregularities=none", f"y0_m={y_d!r}"])
+    irr = vehicle_irregularities(m)
+    return simulate_vehicle(m, track, method, irr, progress=False)
+
+
+def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
+                                     linear_frequency=None, y_d: float = VEHICLE_DISTURBANCE_M,
+                                     duration: float = VEHICLE_DURATION_S,
+                                     window: float = VEHICLE_WINDOW_S,
+                                     tolerance: float = VEHICLE_TOLERANCE_MPS, v_range=None,
+                                     progress: bool = True, max_runs: int = 30) -> dict:
+    """The vehicle's non-linear critical speed (module docstring) and every run's values.
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method
+    linear_mps : float or None
+        the linear critical speed [m/s] (sets the bracket when ``v_range`` is None)
+    linear_frequency : float or None
+        the linear hunting frequency [Hz] (the EN 14363 f0 when a run's spectrum has none)
+    y_d : float
+        the disturbance, 0 < y_d <= 10 mm [m]
+    duration : float
+        simulated time per run, at least two windows [s]
+    window : float
+        amplitude window [s]
+    tolerance : float
+        width of the final bracket [m/s], > 0
+    v_range : tuple of float or None
+        the bracket (low, high) [m/s], 0 < low < high <= 150
+    progress : bool
+        print a line per run on stderr
+    max_runs : int
+        most runs of the bisection (the bracket included)
+
+    Returns
+    -------
+    dict
+        ``nonlinear_mps`` (or None), ``nonlinear_note``, ``nonlinear_boundary_mps`` (the
+        lowest speed found not decaying), ``nonlinear_runs`` (per run ``speed_mps``,
+        ``amplitude_m`` (A_last), ``amplitude_prev_m``, ``outcome``, ``bounded``,
+        ``duration_s``, ``message``, ``wall_s``, ``en14363``), ``nonlinear_criterion``,
+        ``en14363_unstable_from_mps`` (the lowest run speed judged unstable by EN 14363, or
+        None) and ``nonlinear_wall_s``
+
+    Raises
+    ------
+    InputError
+        for ``y_d``, ``duration``, ``tolerance`` or ``v_range`` out of range
+    """
+    if not (0.0 < y_d <= 0.01):
+        raise InputError(f"disturbance y_d = {y_d!r} m: expected 0 < y_d <= 10 mm")
+    if not (duration >= 2 * window > 0):
+        raise InputError(f"duration = {duration!r} s must be at least two windows ({window} s)")
+    if not (tolerance > 0):
+        raise InputError(f"tolerance = {tolerance!r} m/s: expected > 0")
+    criterion = (f"disturbance: every wheelset {y_d * 1e3:g} mm to the left at t = 0, ideal "
+                 f"tangent track, {duration:g} s per constant-speed run; amplitude: the largest "
+                 f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
+                 f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and >= "
+                 f"{DECAY_RATIO:.0%} of the window before; limit cycle if bounded (the two "
+                 f"within {BOUNDED:.0%})")
+    doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
+           "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None}
+    if v_range is None:
+        if not linear_mps:
+            doc["nonlinear_note"] = ("no bracket: no linear critical speed and no speed range "
+                                     "given (--speed-range)")
+            return doc
+        v_range = (BRACKET[0] * linear_mps, BRACKET[1] * linear_mps)
+    lo, hi = float(v_range[0]), float(v_range[1])
+    if not (0 < lo < hi <= 150.0):
+        raise InputError(f"speed range {v_range!r}: expected 0 < low < high <= 150 m/s")
+    runs = doc["nonlinear_runs"]
+    n_est = 2 + int(math.ceil(math.log2(max((hi - lo) / tolerance, 1.0))))
+    prog = Progress(f"critical speed (non-linear, vehicle, {method.name})", enabled=progress)
+    t_all = time.perf_counter()
+
+    def run(v, dur=duration):
+        t0 = time.perf_counter()
+        try:
+            r = run_vehicle_constant_speed(model, track, method, v, dur, y_d)
+        except ExurailError as exc:                 # set-up failure: outside the valid range
+            rec = {"speed_mps": v, "amplitude_m": float("nan"), "amplitude_prev_m": float("nan"),
+                   "outcome": "left range", "bounded": False, "duration_s": dur,
+                   "message": f"set-up failed: {exc}", "wall_s": time.perf_counter() - t0,
+                   "en14363": {"not_evaluated": "no run"}}
+            runs.append(rec)
+            return rec
+        d = r.data
+        ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
+        kind, a_last, a_prev, bounded = classify(d["t_s"], ys, r.status == "complete", window,
+                                                 y_d)
+        rec = {"speed_mps": float(v), "amplitude_m": a_last, "amplitude_prev_m": a_prev,
+               "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
+               "wall_s": time.perf_counter() - t0,
+               "en14363": instability_of_run(d, model.vehicle, window, linear_frequency)}
+        runs.append(rec)
+        if progress:
+            e = rec["en14363"]
+            en = (f"EN 14363 ΣY rms max {e['sumY_rms_max_N'] / 1e3:.2f} kN "
+                  f"({'unstable' if e['unstable'] else 'stable'})" if "unstable" in e else
+                  "EN 14363 not evaluated")
+            prog(len(runs) / max(n_est, len(runs)),
+                 f"run {len(runs)}: {v:.3f} m/s {kind}, A = {a_last * 1e3:.3f} mm, {en}, "
+                 f"{rec['wall_s']:.1f} s")
+        return rec
+
+    def finish(note):
+        doc["nonlinear_note"] = note
+        uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
+        doc["en14363_unstable_from_mps"] = min(uns) if uns else None
+        doc["nonlinear_wall_s"] = time.perf_counter() - t_all
+        if progress:
+            prog(1.0, "done")
+        return doc
+
+    top = run(hi)
+    if top["outcome"] == "decays":
+        return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
+                      "searched range: no limit cycle found up to there")
+    if run(lo)["outcome"] != "decays":
+        return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
+                      "bottom of the searched range: the boundary lies lower (--speed-range)")
+    hi_run = top
+    while hi - lo > tolerance and len(runs) < max_runs:
+        mid = 0.5 * (lo + hi)
+        r = run(mid)
+        if r["outcome"] == "decays":
+            lo = mid
+        else:
+            hi, hi_run = mid, r
+    doc["nonlinear_boundary_mps"] = hi
+    if hi_run["outcome"] == "persists" and not hi_run["bounded"]:
+        hi_run = run(hi, 2.0 * duration)             # still growing: look longer
+    rng = getattr(method, "range_text", None)
+    rng = f" ({rng()})" if callable(rng) else ""
+    if hi_run["outcome"] == "persists" and hi_run["bounded"]:
+        doc["nonlinear_mps"] = hi
+        return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
+                      f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
+                      f"after {hi_run['duration_s']:g} s); decays at {lo:.3f} m/s")
+    if hi_run["outcome"] == "persists":
+        why = (f"still not bounded after {hi_run['duration_s']:g} s (amplitude "
+               f"{hi_run['amplitude_prev_m'] * 1e3:.2f} -> {hi_run['amplitude_m'] * 1e3:.2f} mm)")
+    elif hi_run["outcome"] == "left range":
+        why = f"grows until the run stops ({hi_run['message']})"
+    else:
+        why = "decays in the longer run"
+    doc["nonlinear_mps"] = None
+    doc["nonlinear_boundary_mps"] = hi
+    return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s the "
+                  f"disturbance no longer decays (bisection to {tolerance:g} m/s) but the "
+                  f"oscillation {why}")
+
+
+def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
+                           linear_method=None, linear_only: bool = False, progress: bool = True, out_dir=None,
+                           **nonlinear) -> dict:
+    """The ``exurail critical-speed`` document of a vehicle model, linear and non-linear.
+
+    The linear part is :func:`exurail.scenarios.modes.vehicle_critical_speed_document` (Kalker's
+    linear creep coefficients); for ``polach = dry | wet`` ``linear_polach2005_mps`` and
+    ``linear_polach2005_frequency_Hz`` add the linear critical speed with the creep
+    coefficients scaled by the 2005 law's small-creepage slope (:func:`polach_creep_slope`).
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method of the non-linear runs (and of the linear part, unless
+        ``linear_method`` is given)
+    amplitude : float
+        amplitude of the quasi-linearisation [m]
+    linear_method : ContactMethod or None
+        a constrained method for the linear part when ``method`` is not one (the reference:
+        the LUT on the same profiles, stated in ``linear_note``)
+    linear_only : bool
+        skip the non-linear search
+    progress : bool
+        progress lines on stderr
+    out_dir : str or path-like or None
+        folder for ``root_locus.png`` and ``bifurcation.png``
+    **nonlinear : dict
+        keyword arguments of :func:`vehicle_nonlinear_critical_speed`
+
+    Returns
+    -------
+    dict
+        ``linear_mps``, ``frequency_Hz``, ``nonlinear_mps``, ``nonlinear_note`` and the details
+    """
+    from dataclasses import replace
+
+    from ..methods.stability import critical_speed
+    from ..vehicle.modes import linear_vehicle
+    from .modes import vehicle_contact_model, vehicle_critical_speed_document
+
+    lin = method if linear_method is None else linear_method
+    doc = vehicle_critical_speed_document(model, lin, amplitude)
+    if lin is not method:
+        doc["linear_note"] += (f" (the linear part from the '{lin.name}' method's geometry on the "
+                               f"same profiles; the non-linear runs use '{method.name}')")
+        doc["linear_method"] = lin.name
+    doc["method"] = method.name
+    doc["friction"] = float(model["friction"])
+    doc["polach"] = model["polach"]
+    lm = vehicle_contact_model(model, lin, amplitude)
+    k = polach_creep_slope(model)
+    if k != 1.0:
+        lm2 = replace(lm, f11=lm.f11 * k, f22=lm.f22 * k, f23=lm.f23 * k)
+        cs = critical_speed(linear_vehicle(model.vehicle, lm2))
+        doc["linear_polach2005_mps"] = cs.speed
+        doc["linear_polach2005_frequency_Hz"] = cs.frequency
+        doc["linear_note"] += (f"; with Polach 2005 '{model['polach']}' the small-creepage "
+                               f"slope is (k_A + k_S)/2 = {k:g} of Kalker's: linear V_c "
+                               f"{cs.speed if cs.speed is None else round(cs.speed, 3)} m/s "
+                               "(linear_polach2005_mps)")
+    if linear_only:
+        doc["nonlinear_note"] = "not searched (--linear-only)"
+    else:
+        doc.update(vehicle_nonlinear_critical_speed(
+            model, track, method, doc["linear_mps"], linear_frequency=doc["frequency_Hz"],
+            progress=progress, **nonlinear))
+    if out_dir is not None:
+        from pathlib import Path
+
+        from ..outputs.stability_plots import plot_bifurcation, plot_vehicle_root_locus
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        lv = linear_vehicle(model.vehicle, lm)
+        doc["figures"] = [str(plot_vehicle_root_locus(lv, out / "root_locus.png",
+                                                      doc["linear_mps"]))]
+        if doc.get("nonlinear_runs"):
+            doc["figures"].append(str(plot_bifurcation(
+                doc["nonlinear_runs"], out / "bifurcation.png", doc["linear_mps"],
+                doc["nonlinear_mps"], doc.get("nonlinear_boundary_mps"),
+                nonlinear.get("y_d", VEHICLE_DISTURBANCE_M))))
+    return doc
+
+
+def print_runs(doc: dict, stream=None) -> None:
+    """Print the table of the non-linear runs (speed, outcome, amplitude, EN 14363).
+
+    Parameters
+    ----------
+    doc : dict
+        the document of :func:`vehicle_critical_speed`
+    stream : file-like or None
+        where (default stdout)
+    """
+    s = stream or sys.stdout
+    for r in sorted(doc.get("nonlinear_runs", []), key=lambda r: r["speed_mps"]):
+        e = r["en14363"]
+        en = (f"ΣY rms max {e['sumY_rms_max_N'] / 1e3:6.2f} kN / {e['limit_N'] / 1e3:.1f} kN "
+              f"{'UNSTABLE' if e['unstable'] else 'stable'} (f0 {e['f0_Hz']:.2f} Hz)"
+              if "unstable" in e else "EN 14363 not evaluated")
+        s.write(f"    {r['speed_mps']:8.3f} m/s  {r['outcome']:10s}  A = "
+                f"{r['amplitude_m'] * 1e3:6.3f} mm  {en}\n")

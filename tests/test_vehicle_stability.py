@@ -1,0 +1,111 @@
+"""The vehicle's non-linear critical-speed search (exurail.scenarios.vehicle_stability) on
+synthetic runs: the amplitude criterion, the bisection, the limit-cycle test, the null answers,
+the hunting frequency and the EN 14363 evaluation of a run; the Polach 2005 creep slope."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+import exurail.scenarios.vehicle_stability as vs
+from exurail.errors import ExurailError
+from exurail.modelfile import load_model
+from pathlib import Path
+
+VEHICLE = Path(__file__).resolve().parents[1] / "models" / "manchester_vehicle"
+
+
+def _fake(v_boundary, settle=0.006, grow_forever=False, leave=False):
+    """Runs of a synthetic vehicle: below v_boundary the 5 mm disturbance decays at 1 1/s;
+    above it the amplitude settles at ``settle`` (or keeps growing, or leaves the range)."""
+    def run(model, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        if speed < v_boundary:
+            a = y_d * np.exp(-1.0 * t)
+        elif grow_forever:
+            a = y_d * np.exp(0.3 * t)
+        else:
+            a = settle - (settle - y_d) * np.exp(-3.0 * t)
+        y = a * np.sin(2 * math.pi * 5.5 * t)
+        status, msg = "complete", ""
+        if leave and speed >= v_boundary:
+            status, msg = "incomplete", "lateral position outside the table"
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = y
+            d[f"Y_{i}L_N"] = 4e6 * y
+            d[f"Y_{i}R_N"] = -4e6 * y
+        return SimpleNamespace(data=d, status=status, message=msg)
+    return run
+
+
+@pytest.fixture
+def model():
+    return load_model(VEHICLE)
+
+
+def test_bisection_finds_the_limit_cycle(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5)
+    assert doc["nonlinear_mps"] >= 71.3
+    assert "limit cycle persists" in doc["nonlinear_note"]
+    assert len(doc["nonlinear_runs"]) <= 2 + math.ceil(math.log2(48.0 / 0.5))
+    # ΣY = 8e6 y: r.m.s. of a 6 mm sine 8e6 * 0.006 / sqrt 2 = 33.9 kN > 23.2 kN: unstable
+    top = max(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
+    e = top["en14363"]
+    assert e["limit_N"] == pytest.approx(0.5 * (10e3 + 2 * model.vehicle.static_wheel_load_N()
+                                                / 3), rel=1e-9)
+    assert e["f0_Hz"] == pytest.approx(5.5, abs=0.1)
+    assert e["unstable"] and e["sumY_rms_max_N"] == pytest.approx(8e6 * 0.006 / math.sqrt(2),
+                                                                  rel=0.05)
+    low = min(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
+    assert low["outcome"] == "decays" and not low["en14363"]["unstable"]
+    assert doc["en14363_unstable_from_mps"] == pytest.approx(doc["nonlinear_mps"])
+
+
+def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, grow_forever=True))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "not bounded" in doc["nonlinear_note"]
+    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 * vs.VEHICLE_DURATION_S
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
+    assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
+
+
+def test_no_bracket(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(500.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "decays at 88.000 m/s" in doc["nonlinear_note"]
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(1.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "does not decay" in doc["nonlinear_note"]
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, None, None, progress=False)
+    assert "no bracket" in doc["nonlinear_note"]
+    with pytest.raises(ExurailError):
+        vs.vehicle_nonlinear_critical_speed(model, None, None, 80.0, y_d=0.02)
+    with pytest.raises(ExurailError):
+        vs.vehicle_nonlinear_critical_speed(model, None, None, 80.0, v_range=(50, 40))
+
+
+def test_classify_small_and_decaying_amplitudes():
+    t = np.arange(0, 3.0, 0.01)
+    y = 0.004 * np.sin(2 * math.pi * 5 * t)
+    assert vs.classify(t, [y], True, 1.0, 0.005)[0] == "persists"
+    assert vs.classify(t, [0.1 * y], True, 1.0, 0.005)[0] == "decays"      # 0.4 mm < 0.5 mm
+    assert vs.classify(t, [y * np.exp(-0.2 * t)], True, 1.0, 0.005)[0] == "decays"
+    assert vs.classify(t, [y], False, 1.0, 0.005)[0] == "left range"
+
+
+def test_polach_creep_slope(model):
+    assert vs.polach_creep_slope(model) == 1.0
+    assert vs.polach_creep_slope(model.set(["polach=dry"])) == pytest.approx(0.7)
+    assert vs.polach_creep_slope(model.set(["polach=wet"])) == pytest.approx(0.2)
