@@ -70,7 +70,7 @@ def plot_root_locus(model, path, linear_mps=None, conicities=LOCUS_CONICITIES, v
 
 
 def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_mps=None,
-                     disturbance_m=None):
+                     disturbance_m=None, amplitude_label=None, title=None):
     """Bifurcation figure: the last-window amplitude of every constant-speed run over its speed.
 
     Each run is marked by its outcome (decays / persists / left the valid range, the last with
@@ -94,6 +94,14 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
         the boundary speed of the bisection [m/s], drawn only without ``nonlinear_mps``
     disturbance_m : float or None
         the initial lateral offset of the runs [m]; None: no line
+    amplitude_label : str or None
+        the amplitude axis label (default: the wheelset's ``max |y|`` over the last window)
+    title : str or None
+        the title (default: the wheelset's)
+
+    Where the runs carry an EN 14363 evaluation (``en14363`` with ``sumY_rms_max_N`` and
+    ``limit_N``, the vehicle's runs), a lower panel shows the largest sliding r.m.s. of the
+    band-passed ΣY over speed against the limit.
 
     Returns
     -------
@@ -101,7 +109,12 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
         the file written
     """
     from .plots import MM, plt, save
-    fig, ax = plt.subplots(1, 1, figsize=(8, 5))
+    en = [r for r in runs if "sumY_rms_max_N" in r.get("en14363", {})]
+    if en:
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 7.5), sharex=True,
+                                      gridspec_kw={"height_ratios": [3, 2]})
+    else:
+        fig, ax = plt.subplots(1, 1, figsize=(8, 5))
     styles = {"decays": ("v", "C0", "decays"), "persists": ("o", "C3", "persists"),
               "left range": ("^", "C1", "grew: the run stopped (range left, lift-off; max |y| before the stop)")}
     for kind, (mk, col, lab) in styles.items():
@@ -121,11 +134,22 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
         ax.axhline(disturbance_m * MM, color="0.5", ls=":", lw=1,
                    label=f"disturbance {disturbance_m * MM:g} mm")
     ax.set_xlabel("speed V [m/s]")
-    ax.set_ylabel("lateral amplitude max |y| over the last window [mm]")
-    ax.set_title("Bifurcation diagram: constant-speed runs from the stated disturbance",
+    ax.set_ylabel(amplitude_label or "lateral amplitude max |y| over the last window [mm]")
+    ax.set_title(title or "Bifurcation diagram: constant-speed runs from the stated disturbance",
                  fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
+    if en:
+        en = sorted(en, key=lambda r: r["speed_mps"])
+        ax2.plot([r["speed_mps"] for r in en], [r["en14363"]["sumY_rms_max_N"] * 1e-3
+                                                 for r in en], "s", color="C2",
+                 label=r"largest sliding r.m.s. (100 m) of $\Sigma Y$ band-passed $f_0 \pm$ 2 Hz")
+        ax2.axhline(en[0]["en14363"]["limit_N"] * 1e-3, color="C3", ls="--", lw=1,
+                    label=f"EN 14363 limit (half Prud'homme) {en[0]['en14363']['limit_N'] * 1e-3:.1f} kN")
+        ax2.set_xlabel("speed V [m/s]")
+        ax2.set_ylabel(r"$\Sigma Y$ r.m.s. [kN]")
+        ax2.grid(True, alpha=0.3)
+        ax2.legend(fontsize=8, loc="upper left")
     return save(fig, path)
 
 
@@ -188,5 +212,50 @@ def plot_vehicle_root_locus(vehicle_model, path, linear_mps=None, conicities=LOC
     ax.set_title("Root locus of the linear vehicle (every wheelset at the same $\\lambda_e$)",
                  fontsize=9)
     ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    return save(fig, path)
+
+
+def plot_critical_speed_map(doc, path):
+    """Critical-speed map figure: damping ratio of the kinematic mode over parameter x speed.
+
+    A colour map of the damping ratio (red: negative, unstable), its zero contour, and each
+    value's linear critical speed as a point; the model's own value as a dashed line.
+
+    Parameters
+    ----------
+    doc : dict
+        the map (:func:`exurail.scenarios.stability_map.critical_speed_map`)
+    path : str or path-like
+        the PNG file to write
+
+    Returns
+    -------
+    pathlib.Path
+        the file written
+    """
+    from .plots import plt, save
+    x = np.asarray(doc["values"], dtype=float)
+    v = np.asarray(doc["speeds_mps"], dtype=float)
+    z = np.asarray(doc["damping_ratio"], dtype=float).T          # speeds x values
+    fig, ax = plt.subplots(1, 1, figsize=(8, 5))
+    lim = max(float(np.nanmax(np.abs(z))), 1e-6)
+    if x.size > 1 and v.size > 1:
+        pc = ax.pcolormesh(x, v, z, cmap="RdBu", vmin=-lim, vmax=lim, shading="nearest")
+        fig.colorbar(pc, ax=ax, label="damping ratio of the kinematic mode [-]")
+        ax.contour(x, v, z, levels=[0.0], colors="k", linewidths=1.0)
+    vc = [(a, b) for a, b in zip(x, doc["linear_mps"]) if b]
+    if vc:
+        ax.plot([a for a, _ in vc], [b for _, b in vc], "ko-", ms=4,
+                label="linear critical speed $V_c$")
+    ax.axvline(doc["model_value"], color="0.3", ls="--", lw=1,
+               label=f"the model's value {doc['model_value']:.4g}")
+    ax.set_xlabel(doc["parameter_label"])
+    if doc["parameter"] != "conicity" and x.size > 1 and x.min() > 0:
+        ax.set_xscale("log")
+    ax.set_ylabel("speed V [m/s]")
+    ax.set_ylim(v.min(), v.max())
+    ax.set_title(f"Critical-speed map ({doc['model_kind']} model, {doc['method']}; "
+                 f"lambda_e at {doc['conicity_amplitude_m'] * 1e3:g} mm)", fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
     return save(fig, path)

@@ -495,7 +495,12 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
             doc["figures"].append(str(plot_bifurcation(
                 doc["nonlinear_runs"], out / "bifurcation.png", doc["linear_mps"],
                 doc["nonlinear_mps"], doc.get("nonlinear_boundary_mps"),
-                nonlinear.get("y_d", VEHICLE_DISTURBANCE_M))))
+                nonlinear.get("y_d", VEHICLE_DISTURBANCE_M),
+                amplitude_label="largest wheelset half peak-to-peak lateral displacement over "
+                                "the last window [mm]",
+                title=f"Bifurcation diagram of the vehicle ({method.name}): constant-speed runs "
+                      f"from the {nonlinear.get('y_d', VEHICLE_DISTURBANCE_M) * 1e3:g} mm "
+                      "offset of every wheelset, ideal track")))
     return doc
 
 
