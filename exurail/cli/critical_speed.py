@@ -61,6 +61,21 @@ def add_command(sub):
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
+    p.add_argument("--map", default=None, metavar="PARAMETER",
+                   help="instead: a critical-speed map (linear) over conicity (wheelset or "
+                        "vehicle) or primary_yaw_stiffness_Nmprad (vehicle), written to --out as "
+                        "critical_speed_map.json and .png")
+    p.add_argument("--map-values", nargs="+", type=float, default=None, metavar="VALUE",
+                   help="the map's parameter values (default: 0.05 ... 0.5 for conicity; 0.25 "
+                        "... 4 x the model's for a stiffness)")
+    p.add_argument("--map-speeds", nargs=3, type=positive_float, default=(1.0, 150.0, 150),
+                   metavar=("LOW", "HIGH", "N"), help="the map's speeds [m/s] (1 150 150)")
+    from ..scenarios.executors import EXECUTORS
+    p.add_argument("--executor", choices=EXECUTORS, default="process",
+                   help="where the map's cases run: local processes or Dask (exurail[distributed])")
+    p.add_argument("--workers", type=int, default=None, help="the map's worker processes (2)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a running Dask scheduler (with --executor dask)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     add_json_option(p, "linear_mps, frequency_Hz, nonlinear_mps, nonlinear_note and details")
     p.set_defaults(func=cmd_critical_speed)
@@ -94,6 +109,8 @@ def cmd_critical_speed(args) -> int:
     model = load_model(args.model if args.model is not None else _default_model()).set(args.set)
     track = build_track(model, args.profile)
     method = build_method(args.method, track, model)
+    if args.map is not None:
+        return _cmd_map(args, model, method)
     v_range = tuple(args.speed_range) if args.speed_range else None
     if model.vehicle is not None:         # a vehicle: linear vehicle modes, vehicle runs
         from ..scenarios.vehicle_stability import (VEHICLE_DISTURBANCE_M, VEHICLE_DURATION_S,
@@ -135,6 +152,50 @@ def cmd_critical_speed(args) -> int:
         from ..scenarios.vehicle_stability import print_runs
         print(f"    criterion: {doc['nonlinear_criterion']}")
         print_runs(doc)
+    for fig in doc.get("figures", []):
+        print(f"  wrote {fig}")
+    return 0
+
+
+def _cmd_map(args, model, method) -> int:
+    """``exurail critical-speed --map PARAMETER``: the map through the chosen executor."""
+    import json
+
+    import numpy as np
+
+    from ..scenarios.executors import make_executor
+    from ..scenarios.stability_map import critical_speed_map
+    lo, hi, n = args.map_speeds
+    speeds = np.linspace(lo, hi, max(int(n), 2))
+    values = args.map_values
+    if values is None:
+        if args.map == "conicity":
+            values = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]
+        elif model.vehicle is not None:
+            k = model.vehicle.primary.yaw_stiffness_Nmprad()
+            values = list(k * np.geomspace(0.25, 4.0, 9))
+        else:
+            values = []
+    with make_executor(args.executor, args.workers, args.scheduler) as ex:
+        doc = critical_speed_map(model, method, args.map, values, speeds, executor=ex,
+                                 amplitude=args.amplitude, progress=not args.quiet)
+    doc["profile"] = args.profile
+    doc["executor"] = args.executor
+    if args.out is not None:
+        from ..geometry.readers import atomic_write_text
+        from ..outputs.stability_plots import plot_critical_speed_map
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(out / "critical_speed_map.json", json.dumps(doc, indent=1, default=float))
+        doc["figures"] = [str(plot_critical_speed_map(doc, out / "critical_speed_map.png"))]
+    if getattr(args, "json", False):
+        from .options import emit_json
+        emit_json(args, doc)
+    print(f"{doc['model']} ({args.method}, {args.profile}): critical-speed map over "
+          f"{doc['parameter']} ({args.executor})")
+    for v, c, f in zip(doc["values"], doc["linear_mps"], doc["frequency_Hz"]):
+        print(f"  {doc['parameter']} = {v:10.4g}: linear critical speed "
+              + (f"{c:8.3f} m/s at {f:.3f} Hz" if c else "none in the scan"))
     for fig in doc.get("figures", []):
         print(f"  wrote {fig}")
     return 0

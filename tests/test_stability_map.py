@@ -1,0 +1,65 @@
+"""Critical-speed maps (exurail.scenarios.stability_map): the same numbers serially and in the
+process executor (the Dask executor is tested with the sweep, tests/test_sweep_dask.py); the restrained
+wheelset's map over conicity crosses its own critical speed at the model's conicity; a vehicle's
+map over the primary yaw stiffness at the model's value gives the vehicle's linear V_c; bad
+parameters are refused."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exurail.errors import ExurailError
+from exurail.methods.stability import critical_speed
+from exurail.modelfile import load_model
+from exurail.scenarios.executors import make_executor
+from exurail.scenarios.run import build_method, build_track
+from exurail.scenarios.stability_map import critical_speed_map
+
+ROOT = Path(__file__).resolve().parents[1]
+SETS = ["conicity=0.15", "contact_angle_rad=0", "ky_Npm=5e5", "kpsi_Nmprad=2e6",
+        "axle_load_N=92000"]
+
+
+@pytest.fixture(scope="module")
+def restrained():
+    m = load_model(ROOT / "models" / "restrained_wheelset").set(SETS)
+    return m, build_method("conicity", build_track(m, "new"), m)
+
+
+def _same(a, b):
+    assert a["values"] == b["values"] and a["speeds_mps"] == b["speeds_mps"]
+    assert a["linear_mps"] == b["linear_mps"] and a["frequency_Hz"] == b["frequency_Hz"]
+    assert np.array_equal(np.array(a["damping_ratio"]), np.array(b["damping_ratio"]))
+
+
+def test_process_and_serial_maps_agree(restrained):
+    m, meth = restrained
+    vals, speeds = [0.05, 0.15, 0.3], np.linspace(5, 100, 12)
+    serial = critical_speed_map(m, meth, "conicity", vals, speeds, progress=False)
+    with make_executor("process", 2) as ex:
+        proc = critical_speed_map(m, meth, "conicity", vals, speeds, executor=ex,
+                                  progress=False)
+    _same(serial, proc)
+    from exurail.scenarios.stability import linear_of_model
+    own = critical_speed(linear_of_model(m, meth))
+    assert serial["linear_mps"][1] == pytest.approx(own.speed, rel=1e-9)
+    # higher conicity, lower critical speed (V_c ~ lambda^-1/2 in the large-creep limit)
+    assert serial["linear_mps"][0] > serial["linear_mps"][1] > serial["linear_mps"][2]
+
+
+def test_vehicle_map_over_primary_yaw_stiffness():
+    from exurail.scenarios.modes import vehicle_linear_critical_speed
+    m = load_model(ROOT / "models" / "manchester_vehicle")
+    meth = build_method("lut", build_track(m, "new"), m)
+    k = m.vehicle.primary.yaw_stiffness_Nmprad()
+    doc = critical_speed_map(m, meth, "primary_yaw_stiffness_Nmprad", [0.25 * k, k],
+                             [40.0, 80.0], progress=False)
+    cs, _ = vehicle_linear_critical_speed(m, meth)
+    assert doc["linear_mps"][1] == pytest.approx(cs.speed, rel=1e-6)
+    assert doc["linear_mps"][0] < doc["linear_mps"][1]      # a softer primary yaw: lower V_c
+    with pytest.raises(ExurailError, match="not a parameter of a wheelset"):
+        lm = load_model(ROOT / "models" / "restrained_wheelset").set(SETS)
+        critical_speed_map(lm, None, "primary_yaw_stiffness_Nmprad", [1e6], [10.0])
+    with pytest.raises(ExurailError, match="unknown"):
+        critical_speed_map(m, meth, "kx", [1e6], [10.0])
