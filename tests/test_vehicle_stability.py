@@ -26,7 +26,8 @@ def _fake(v_boundary, settle=0.006, grow_forever=False, leave=False):
         elif grow_forever:
             a = y_d * np.exp(0.3 * t)
         else:
-            a = settle - (settle - y_d) * np.exp(-3.0 * t)
+            s = settle(speed) if callable(settle) else settle
+            a = s - (s - y_d) * np.exp(-6.0 * t)
         y = a * np.sin(2 * math.pi * 5.5 * t)
         status, msg = "complete", ""
         if leave and speed >= v_boundary:
@@ -48,7 +49,7 @@ def model():
 def test_bisection_finds_the_limit_cycle(monkeypatch, model):
     monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3))
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
-                                              progress=False)
+                                              progress=False, linear_frequency=5.5)
     assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5)
     assert doc["nonlinear_mps"] >= 71.3
     assert "limit cycle persists" in doc["nonlinear_note"]
@@ -63,6 +64,7 @@ def test_bisection_finds_the_limit_cycle(monkeypatch, model):
                                                                   rel=0.05)
     low = min(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
     assert low["outcome"] == "decays" and not low["en14363"]["unstable"]
+    assert low["en14363"]["f0_Hz"] == 5.5          # a decayed run: the linear frequency
     assert doc["en14363_unstable_from_mps"] == pytest.approx(doc["nonlinear_mps"])
 
 
@@ -109,3 +111,23 @@ def test_polach_creep_slope(model):
     assert vs.polach_creep_slope(model) == 1.0
     assert vs.polach_creep_slope(model.set(["polach=dry"])) == pytest.approx(0.7)
     assert vs.polach_creep_slope(model.set(["polach=wet"])) == pytest.approx(0.2)
+
+
+def test_en14363_bisection(monkeypatch, model):
+    """The limit cycle grows with speed, 1 mm at the boundary + 0.2 mm per m/s; ΣY = 8e6 y has
+    an r.m.s. 8e6 A / sqrt 2 above the 23.2 kN limit from A = 4.10 mm, 15.5 m/s above it."""
+    lim = 0.5 * (10e3 + 2 * model.vehicle.static_wheel_load_N() / 3)
+    a_crit = lim * math.sqrt(2) / 8e6
+    v_en = 50.0 + (a_crit - 0.001) / 0.0002
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed",
+                        _fake(50.0, settle=lambda v: 0.001 + 0.0002 * (v - 50.0)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              progress=False, en14363_tolerance=0.5,
+                                              v_range=(40.0, 80.0))
+    assert doc["nonlinear_mps"] == pytest.approx(50.0, abs=0.5)
+    lo, hi = doc["en14363_bracket_mps"]
+    assert hi - lo <= 0.5 and lo <= v_en + 0.2 and hi >= v_en - 0.2
+    assert doc["en14363_unstable_from_mps"] == hi
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              progress=False, v_range=(40.0, 80.0))
+    assert "upper bound" in doc["en14363_note"] and doc["en14363_unstable_from_mps"] == 80.0

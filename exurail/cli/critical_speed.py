@@ -58,6 +58,9 @@ def add_command(sub):
                    metavar=("LOW", "HIGH"),
                    help="non-linear search bracket [m/s] (default 0.5 ... 1.5 x linear; a "
                         "vehicle: 0.5 ... 1.1 x linear)")
+    p.add_argument("--en14363-tolerance", type=positive_float, default=None,
+                   help="a vehicle: also bisect the EN 14363 instability criterion to this width "
+                        "[m/s] (default: no; the slowest run judged unstable is reported)")
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
@@ -123,7 +126,8 @@ def cmd_critical_speed(args) -> int:
             linear_only=args.linear_only, progress=not args.quiet, out_dir=args.out,
             y_d=_or(args.disturbance, VEHICLE_DISTURBANCE_M),
             duration=_or(args.duration, VEHICLE_DURATION_S),
-            tolerance=_or(args.tolerance, VEHICLE_TOLERANCE_MPS), v_range=v_range)
+            tolerance=_or(args.tolerance, VEHICLE_TOLERANCE_MPS), v_range=v_range,
+            en14363_tolerance=args.en14363_tolerance)
     else:
         doc = critical_speed_of_model(
             model, method, linear_only=args.linear_only, amplitude=args.amplitude,

@@ -26,11 +26,16 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
 **EN 14363 instability criterion** on every run
 (:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
 band-passed ``f0 ± 2 Hz`` (f0: the peak of the leading wheelset's lateral-displacement spectrum
-over the evaluated part, 2.5 ... 20 Hz), sliding r.m.s. over 100 m (a shorter evaluated part:
+over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay; the linear critical
+frequency for one that did), sliding r.m.s. over 100 m (a shorter evaluated part:
 one r.m.s. over all of it) against half Prud'homme's limit for the static axle load (23.2 kN
 for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
 (the start is the disturbance's transient). Each run reports the largest r.m.s. over the
-wheelsets and ``unstable`` (larger than the limit).
+wheelsets and ``unstable`` (larger than the limit). With ``en14363_tolerance``, a second
+bisection over the same kind of runs, between the fastest run judged stable below the slowest
+one judged unstable, gives the speed from which EN 14363 calls the vehicle unstable
+(``en14363_unstable_from_mps``; without it, that is the slowest run judged unstable, an upper
+bound).
 
 The friction and the Polach law are the model's (``friction``; ``polach`` = 1999, dry or wet:
 the 2005 sets replace the friction by their mu0, :mod:`exurail.mechanics.polach`).
@@ -156,7 +161,8 @@ def hunting_frequency(t, y, band=F0_BAND_HZ):
     return float(f[sel][np.argmax(spec[sel])])
 
 
-def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None) -> dict:
+def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
+                       spectral: bool = True) -> dict:
     """The EN 14363 instability criterion of one vehicle run (module docstring).
 
     Parameters
@@ -168,7 +174,10 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None) -> 
     window : float
         the evaluation starts at the end of the first window [s]
     f0_fallback : float or None
-        f0 [Hz] when the spectrum gives none (the linear model's frequency)
+        f0 [Hz] when the spectrum gives none or is not asked for (the linear model's frequency)
+    spectral : bool
+        take f0 from the spectrum (a run that did not decay); False: ``f0_fallback`` (a decayed
+        run has no hunting line, only noise)
 
     Returns
     -------
@@ -181,7 +190,7 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None) -> 
     sel = t >= window
     if np.count_nonzero(sel) < 16:
         return {"not_evaluated": f"fewer than 16 samples after t = {window:g} s"}
-    f0 = hunting_frequency(t[sel], data["y_1_m"][sel]) or f0_fallback
+    f0 = (hunting_frequency(t[sel], data["y_1_m"][sel]) if spectral else None) or f0_fallback
     if f0 is None:
         return {"not_evaluated": "no hunting frequency"}
     p0 = 2.0 * vehicle.static_wheel_load_N()
@@ -261,7 +270,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                                      duration: float = VEHICLE_DURATION_S,
                                      window: float = VEHICLE_WINDOW_S,
                                      tolerance: float = VEHICLE_TOLERANCE_MPS, v_range=None,
-                                     progress: bool = True, max_runs: int = 30) -> dict:
+                                     progress: bool = True, max_runs: int = 30,
+                                     en14363_tolerance=None) -> dict:
     """The vehicle's non-linear critical speed (module docstring) and every run's values.
 
     Parameters
@@ -290,6 +300,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         print a line per run on stderr
     max_runs : int
         most runs of the bisection (the bracket included)
+    en14363_tolerance : float or None
+        width of the EN 14363 bisection's final bracket [m/s]; None: no such bisection
 
     Returns
     -------
@@ -299,7 +311,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         ``amplitude_m`` (A_last), ``amplitude_prev_m``, ``outcome``, ``bounded``,
         ``duration_s``, ``message``, ``wall_s``, ``en14363``), ``nonlinear_criterion``,
         ``en14363_unstable_from_mps`` (the lowest run speed judged unstable by EN 14363, or
-        None) and ``nonlinear_wall_s``
+        None), ``en14363_note``, with ``en14363_tolerance`` ``en14363_bracket_mps``, and
+        ``nonlinear_wall_s``
 
     Raises
     ------
@@ -352,7 +365,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         rec = {"speed_mps": float(v), "amplitude_m": a_last, "amplitude_prev_m": a_prev,
                "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
                "wall_s": time.perf_counter() - t0,
-               "en14363": instability_of_run(d, model.vehicle, window, linear_frequency)}
+               "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
+                                             spectral=kind != "decays")}
         runs.append(rec)
         if progress:
             e = rec["en14363"]
@@ -364,10 +378,33 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"{rec['wall_s']:.1f} s")
         return rec
 
+    def en_bisection():
+        def judged(flag):
+            return [r["speed_mps"] for r in runs if r["en14363"].get("unstable") is flag]
+        n = 0
+        while True:
+            uns = judged(True)
+            if not uns:
+                return
+            u = min(uns)
+            st = [v for v in judged(False) if v < u]
+            if not st or u - max(st) <= en14363_tolerance or n >= max_runs:
+                doc["en14363_bracket_mps"] = [max(st) if st else None, u]
+                return
+            run(0.5 * (max(st) + u))
+            n += 1
+
     def finish(note):
         doc["nonlinear_note"] = note
+        if en14363_tolerance:
+            en_bisection()
         uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
         doc["en14363_unstable_from_mps"] = min(uns) if uns else None
+        doc["en14363_note"] = (
+            "no run judged unstable by EN 14363" if not uns else
+            f"the slowest run judged unstable by EN 14363 (ΣY r.m.s. > half Prud'homme)"
+            + (f", bisection to {en14363_tolerance:g} m/s" if en14363_tolerance else
+               " (an upper bound: no EN 14363 bisection)"))
         doc["nonlinear_wall_s"] = time.perf_counter() - t_all
         if progress:
             prog(1.0, "done")

@@ -20,20 +20,21 @@ HERE = Path(__file__).resolve().parent
 MODEL = HERE.parents[1] / "models" / "manchester_vehicle"
 
 #: case -> (method, profile, --set overrides, keyword arguments of the search)
+EN = {"en14363_tolerance": 1.0}
 CASES = {
-    "new_lut": ("lut", "new", [], {}),
-    "worn_lut": ("lut", "worn", [], {}),
-    "new_reference": ("reference", "new", [], {}),
-    "worn_reference": ("reference", "worn", [], {}),
-    "new_lut_mu0.2": ("lut", "new", ["friction=0.2"], {}),
-    "new_lut_mu0.3": ("lut", "new", ["friction=0.3"], {}),
-    "new_lut_mu0.5": ("lut", "new", ["friction=0.5"], {}),
-    "new_lut_dry": ("lut", "new", ["polach=dry"], {}),
-    "new_lut_wet": ("lut", "new", ["polach=wet"], {}),
-    "worn_lut_dry": ("lut", "worn", ["polach=dry"], {}),
-    "worn_lut_wet": ("lut", "worn", ["polach=wet"], {}),
+    "new_lut": ("lut", "new", [], EN),
+    "worn_lut": ("lut", "worn", [], EN),
+    "new_lut_mu0.2": ("lut", "new", ["friction=0.2"], EN),
+    "new_lut_mu0.3": ("lut", "new", ["friction=0.3"], EN),
+    "new_lut_dry": ("lut", "new", ["polach=dry"], EN),
+    "new_lut_wet": ("lut", "new", ["polach=wet"], EN),
     "new_lut_6s": ("lut", "new", [], {"duration": 6.0}),
     "new_lut_8mm": ("lut", "new", [], {"y_d": 0.008}),
+    "new_reference": ("reference", "new", [], {"tolerance": 1.0, "v_range": (56.0, 88.0)}),
+    "worn_reference": ("reference", "worn", [], {"tolerance": 1.0, "v_range": (58.0, 92.0)}),
+    "worn_lut_dry": ("lut", "worn", ["polach=dry"], EN),
+    "worn_lut_wet": ("lut", "worn", ["polach=wet"], EN),
+    "new_lut_mu0.5": ("lut", "new", ["friction=0.5"], EN),
 }
 
 
