@@ -533,12 +533,33 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
                 doc["nonlinear_runs"], out / "bifurcation.png", doc["linear_mps"],
                 doc["nonlinear_mps"], doc.get("nonlinear_boundary_mps"),
                 nonlinear.get("y_d", VEHICLE_DISTURBANCE_M),
-                amplitude_label="largest wheelset half peak-to-peak lateral displacement over "
-                                "the last window [mm]",
-                title=f"Bifurcation diagram of the vehicle ({method.name}): constant-speed runs "
-                      f"from the {nonlinear.get('y_d', VEHICLE_DISTURBANCE_M) * 1e3:g} mm "
-                      "offset of every wheelset, ideal track")))
+                amplitude_label=BIFURCATION_LABEL,
+                title=bifurcation_title(method.name,
+                                        nonlinear.get("y_d", VEHICLE_DISTURBANCE_M)))))
     return doc
+
+
+#: the amplitude axis of the vehicle's bifurcation figure
+BIFURCATION_LABEL = "largest wheelset half peak-to-peak\nlateral displacement, last window [mm]"
+
+
+def bifurcation_title(method_name: str, y_d: float) -> str:
+    """The title of the vehicle's bifurcation figure.
+
+    Parameters
+    ----------
+    method_name : str
+        the contact method
+    y_d : float
+        the disturbance [m]
+
+    Returns
+    -------
+    str
+        two lines
+    """
+    return (f"Bifurcation diagram of the vehicle ({method_name}): constant-speed runs\nfrom the "
+            f"{y_d * 1e3:g} mm offset of every wheelset, then ideal tangent track")
 
 
 def print_runs(doc: dict, stream=None) -> None:

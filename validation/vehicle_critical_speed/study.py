@@ -53,7 +53,58 @@ def run_case(name, out):
     return doc
 
 
+def combined_bifurcation(res, path):
+    """One bifurcation figure of the four main cases (new / worn x LUT / reference)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 1, figsize=(8.5, 5.5))
+    marks = {"decays": "v", "persists": "o", "left range": "^"}
+    for k, name in enumerate(("new_lut", "new_reference", "worn_lut", "worn_reference")):
+        if name not in res:
+            continue
+        doc = res[name]
+        col = f"C{k}"
+        for kind, mk in marks.items():
+            rr = sorted((r for r in doc["nonlinear_runs"] if r["outcome"] == kind),
+                        key=lambda r: r["speed_mps"])
+            if rr:
+                ax.plot([r["speed_mps"] for r in rr], [r["amplitude_m"] * 1e3 for r in rr], mk,
+                        color=col, mfc="none" if kind == "decays" else col, ms=6)
+        nl = doc["nonlinear_mps"]
+        ax.axvline(doc["linear_mps"], color=col, ls="--", lw=0.8)
+        ax.plot([], [], "o", color=col, label=f"{name.replace('_', ' / ')}: non-linear "
+                + (f"{nl:.2f}" if nl else "null") + f" m/s, linear {doc['linear_mps']:.2f} m/s "
+                "(dashed)")
+    ax.plot([], [], "kv", mfc="none", label="decays")
+    ax.plot([], [], "ko", label="persists (limit cycle where bounded)")
+    ax.set_xlabel("speed V [m/s]")
+    ax.set_ylabel("largest wheelset half peak-to-peak lateral displacement\n"
+                  "over the last 1 s window [mm]")
+    ax.set_title("Manchester vehicle, constant-speed runs from a 5 mm offset of every wheelset "
+                 "(ideal track)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7.5, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv):
+    if argv and argv[0] == "--figures":
+        out = Path(argv[1]) if len(argv) > 1 else HERE / "figures"
+        res = json.loads((out / "study.json").read_text())
+        combined_bifurcation(res, out / "bifurcation_all.png")
+        from exurail.outputs.stability_plots import plot_bifurcation
+        from exurail.scenarios.vehicle_stability import BIFURCATION_LABEL, bifurcation_title
+        for name, doc in res.items():
+            y_d = CASES[name][3].get("y_d", 0.005)
+            plot_bifurcation(doc["nonlinear_runs"], out / name / "bifurcation.png",
+                             doc["linear_mps"], doc["nonlinear_mps"],
+                             doc.get("nonlinear_boundary_mps"), y_d,
+                             amplitude_label=BIFURCATION_LABEL,
+                             title=bifurcation_title(doc["method"], y_d))
+        return
     out = Path(argv[0]) if argv else HERE / "figures"
     names = argv[1:] or list(CASES)
     path = out / "study.json"
