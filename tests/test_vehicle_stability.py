@@ -131,3 +131,17 @@ def test_en14363_bisection(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
                                               progress=False, v_range=(40.0, 80.0))
     assert "upper bound" in doc["en14363_note"] and doc["en14363_unstable_from_mps"] == 80.0
+
+
+def test_en14363_with_a_repeated_last_time(model):
+    """A run's last row may repeat the time of the one before: still evaluated."""
+    t = np.arange(0.0, 3.0 + 1e-9, 0.01)
+    t = np.append(t, t[-1])
+    y = 0.006 * np.sin(2 * math.pi * 5.5 * t)
+    d = {"t_s": t, "x_m": 80.0 * t}
+    for i in range(1, 5):
+        d[f"y_{i}_m"] = y
+        d[f"Y_{i}L_N"] = 4e6 * y
+        d[f"Y_{i}R_N"] = -4e6 * y
+    e = vs.instability_of_run(d, model.vehicle, 1.0, 5.5)
+    assert "not_evaluated" not in e and e["unstable"]

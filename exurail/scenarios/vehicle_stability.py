@@ -187,7 +187,12 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
         ``not_evaluated`` with the reason
     """
     t = data["t_s"]
-    sel = t >= window
+    # a row may repeat the time of the one before (the last state's row at the end time):
+    # keep the first of each time
+    _u, first = np.unique(t, return_index=True)
+    sel = np.zeros(t.size, dtype=bool)
+    sel[first] = True
+    sel &= t >= window
     if np.count_nonzero(sel) < 16:
         return {"not_evaluated": f"fewer than 16 samples after t = {window:g} s"}
     f0 = (hunting_frequency(t[sel], data["y_1_m"][sel]) if spectral else None) or f0_fallback

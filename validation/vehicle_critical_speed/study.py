@@ -30,7 +30,7 @@ CASES = {
     "new_lut_wet": ("lut", "new", ["polach=wet"], EN),
     "new_lut_6s": ("lut", "new", [], {"duration": 6.0}),
     "new_lut_8mm": ("lut", "new", [], {"y_d": 0.008}),
-    "new_reference": ("reference", "new", [], {"tolerance": 1.0, "v_range": (56.0, 88.0)}),
+    "new_reference": ("reference", "new", [], {"tolerance": 1.0, "v_range": (40.0, 60.0)}),
     "worn_reference": ("reference", "worn", [], {"tolerance": 1.0, "v_range": (58.0, 92.0)}),
     "worn_lut_dry": ("lut", "worn", ["polach=dry"], EN),
     "worn_lut_wet": ("lut", "worn", ["polach=wet"], EN),
