@@ -76,7 +76,9 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
     Each run is marked by its outcome (decays / persists / left the valid range, the last with
     ``max |y|`` before the stop), in mm; the linear critical speed, the non-linear one (or, without
     it, the boundary speed at which the disturbance no longer decays) as vertical lines and the
-    disturbance as a horizontal one.
+    disturbance as a horizontal one. Where the runs carry an EN 14363 evaluation (``en14363``
+    with ``sumY_rms_max_N`` and ``limit_N``, the vehicle's runs), a lower panel shows the largest
+    sliding r.m.s. of the band-passed ΣY over speed against the limit.
 
     Parameters
     ----------
@@ -98,10 +100,6 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
         the amplitude axis label (default: the wheelset's ``max |y|`` over the last window)
     title : str or None
         the title (default: the wheelset's)
-
-    Where the runs carry an EN 14363 evaluation (``en14363`` with ``sumY_rms_max_N`` and
-    ``limit_N``, the vehicle's runs), a lower panel shows the largest sliding r.m.s. of the
-    band-passed ΣY over speed against the limit.
 
     Returns
     -------
