@@ -78,6 +78,8 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
+    import json
+    json.dumps(doc, allow_nan=False)            # no NaN in the --json document
     assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
 
 

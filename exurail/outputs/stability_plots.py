@@ -116,7 +116,7 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
     styles = {"decays": ("v", "C0", "decays"), "persists": ("o", "C3", "persists"),
               "left range": ("^", "C1", "grew: the run stopped (range left, lift-off; max |y| before the stop)")}
     for kind, (mk, col, lab) in styles.items():
-        sel = [r for r in runs if r["outcome"] == kind]
+        sel = [r for r in runs if r["outcome"] == kind and r["amplitude_m"] is not None]
         if sel:
             ax.plot([r["speed_mps"] for r in sel], [r["amplitude_m"] * MM for r in sel], mk,
                     color=col, label=lab, ms=7)

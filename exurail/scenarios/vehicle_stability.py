@@ -71,6 +71,11 @@ BOUNDED = 0.1
 F0_BAND_HZ = (2.5, 20.0)
 
 
+def _finite(x):
+    """``x`` as a float, or None where it is not finite (JSON has no NaN)."""
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
 def window_amplitudes(t, ys, window: float):
     """``(A_last, A_prev)``: the largest half peak-to-peak lateral amplitude of the wheelsets.
 
@@ -357,7 +362,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         try:
             r = run_vehicle_constant_speed(model, track, method, v, dur, y_d)
         except ExurailError as exc:                 # set-up failure: outside the valid range
-            rec = {"speed_mps": v, "amplitude_m": float("nan"), "amplitude_prev_m": float("nan"),
+            rec = {"speed_mps": v, "amplitude_m": None, "amplitude_prev_m": None,
                    "outcome": "left range", "bounded": False, "duration_s": dur,
                    "message": f"set-up failed: {exc}", "wall_s": time.perf_counter() - t0,
                    "en14363": {"not_evaluated": "no run"}}
@@ -367,7 +372,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
         kind, a_last, a_prev, bounded = classify(d["t_s"], ys, r.status == "complete", window,
                                                  y_d)
-        rec = {"speed_mps": float(v), "amplitude_m": a_last, "amplitude_prev_m": a_prev,
+        rec = {"speed_mps": float(v), "amplitude_m": _finite(a_last),
+               "amplitude_prev_m": _finite(a_prev),
                "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
                "wall_s": time.perf_counter() - t0,
                "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
@@ -442,7 +448,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                       f"after {hi_run['duration_s']:g} s); decays at {lo:.3f} m/s")
     if hi_run["outcome"] == "persists":
         why = (f"still not bounded after {hi_run['duration_s']:g} s (amplitude "
-               f"{hi_run['amplitude_prev_m'] * 1e3:.2f} -> {hi_run['amplitude_m'] * 1e3:.2f} mm)")
+               f"{(hi_run['amplitude_prev_m'] or 0) * 1e3:.2f} -> "
+               f"{(hi_run['amplitude_m'] or 0) * 1e3:.2f} mm)")
     elif hi_run["outcome"] == "left range":
         why = f"grows until the run stops ({hi_run['message']})"
     else:
@@ -583,5 +590,5 @@ def print_runs(doc: dict, stream=None) -> None:
         en = (f"ΣY rms max {e['sumY_rms_max_N'] / 1e3:6.2f} kN / {e['limit_N'] / 1e3:.1f} kN "
               f"{'UNSTABLE' if e['unstable'] else 'stable'} (f0 {e['f0_Hz']:.2f} Hz)"
               if "unstable" in e else "EN 14363 not evaluated")
-        s.write(f"    {r['speed_mps']:8.3f} m/s  {r['outcome']:10s}  A = "
-                f"{r['amplitude_m'] * 1e3:6.3f} mm  {en}\n")
+        a = "   n/a" if r["amplitude_m"] is None else f"{r['amplitude_m'] * 1e3:6.3f}"
+        s.write(f"    {r['speed_mps']:8.3f} m/s  {r['outcome']:10s}  A = {a} mm  {en}\n")

@@ -78,6 +78,8 @@ def combined_bifurcation(res, path):
                 "(dashed)")
     ax.plot([], [], "kv", mfc="none", label="decays")
     ax.plot([], [], "ko", label="persists (limit cycle where bounded)")
+    ax.plot([], [], "k^", label="the run stopped early (max |y| before the stop; the reference "
+                                "at 46.25 m/s: a solver failure)")
     ax.set_xlabel("speed V [m/s]")
     ax.set_ylabel("largest wheelset half peak-to-peak lateral displacement\n"
                   "over the last 1 s window [mm]")
