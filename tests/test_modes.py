@@ -220,13 +220,15 @@ def _run_json(argv):
 
 
 def test_critical_speed_command_on_the_vehicle_gives_its_linear_critical_speed(vehicle_lut):
-    rc, out = _run_json(["critical-speed", str(VEHICLE), "--method", "lut", "--json"])
+    rc, out = _run_json(["critical-speed", str(VEHICLE), "--method", "lut", "--linear-only",
+                         "--json"])
     assert rc == 0
     doc = json.loads(out)
     cs, _lv = vehicle_linear_critical_speed(*vehicle_lut)
     assert doc["linear_mps"] == pytest.approx(cs.speed, rel=1e-9)
     assert doc["frequency_Hz"] == pytest.approx(cs.frequency, rel=1e-9)
-    assert doc["nonlinear_mps"] is None and "vehicle" in doc["nonlinear_note"]
+    # the non-linear search (tests/test_vehicle_stability.py, validation/vehicle_critical_speed)
+    assert doc["nonlinear_mps"] is None and "linear-only" in doc["nonlinear_note"]
 
 
 def test_bad_amplitude_is_refused_by_name(capsys):

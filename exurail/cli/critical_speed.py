@@ -119,7 +119,8 @@ def cmd_critical_speed(args) -> int:
         from ..scenarios.vehicle_stability import (VEHICLE_DISTURBANCE_M, VEHICLE_DURATION_S,
                                                    VEHICLE_TOLERANCE_MPS, vehicle_critical_speed)
         lin_method = method
-        if args.method == "reference":    # the linear part needs a constrained method's tables
+        from ..methods.registry import spec_of
+        if not spec_of(method).constrained:   # the linear part needs a constrained method's tables
             lin_method = build_method("lut", track, model)
         doc = vehicle_critical_speed(
             model, track, method, args.amplitude, linear_method=lin_method,
@@ -168,12 +169,12 @@ def _cmd_map(args, model, method) -> int:
     import numpy as np
 
     from ..scenarios.executors import make_executor
-    from ..scenarios.stability_map import critical_speed_map
+    from ..scenarios.stability_map import MAP_CONICITY, critical_speed_map
     lo, hi, n = args.map_speeds
     speeds = np.linspace(lo, hi, max(int(n), 2))
     values = args.map_values
     if values is None:
-        if args.map == "conicity":
+        if args.map == MAP_CONICITY:
             values = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]
         elif model.vehicle is not None:
             k = model.vehicle.primary.yaw_stiffness_Nmprad()

@@ -249,7 +249,7 @@ def plot_critical_speed_map(doc, path):
     ax.axvline(doc["model_value"], color="0.3", ls="--", lw=1,
                label=f"the model's value {doc['model_value']:.4g}")
     ax.set_xlabel(doc["parameter_label"])
-    if doc["parameter"] != "conicity" and x.size > 1 and x.min() > 0:
+    if doc["parameter"].endswith("_Nmprad") and x.size > 1 and x.min() > 0:   # a stiffness
         ax.set_xscale("log")
     ax.set_ylabel("speed V [m/s]")
     ax.set_ylim(v.min(), v.max())

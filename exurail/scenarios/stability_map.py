@@ -29,9 +29,11 @@ from ..methods.stability import DEFAULT_AMPLITUDE, critical_speed, root_locus, w
 from ..modelfile import Model
 from ..outputs.progress import Progress
 
+#: the map parameter of the equivalent conicity (not a contact method's name)
+MAP_CONICITY = "conicity"
 #: parameter -> (label with unit, which models)
 MAP_PARAMETERS = {
-    "conicity": ("equivalent conicity lambda_e [-]", ("wheelset", "vehicle")),
+    MAP_CONICITY: ("equivalent conicity lambda_e [-]", ("wheelset", "vehicle")),
     "primary_yaw_stiffness_Nmprad": ("primary yaw stiffness per wheelset k_psi [N m/rad]",
                                      ("vehicle",)),
 }
@@ -54,7 +56,7 @@ def map_case(params: dict) -> dict:
     """
     from ..vehicle.modes import linear_vehicle
     contact, value, vehicle = params["contact"], float(params["value"]), params.get("vehicle")
-    if params["parameter"] == "conicity":
+    if params["parameter"] == MAP_CONICITY:
         contact = with_conicity(contact, value)
     elif params["parameter"] == "primary_yaw_stiffness_Nmprad":
         p = vehicle.primary
@@ -117,14 +119,14 @@ def critical_speed_map(model: Model, method, parameter: str, values, speeds, exe
     speeds = [float(v) for v in speeds]
     if not values or not all(np.isfinite(v) and v >= 0 for v in values):
         raise InputError(f"--map-values {values!r}: expected one or more numbers >= 0")
-    if parameter != "conicity" and not all(v > 0 for v in values):
+    if parameter != MAP_CONICITY and not all(v > 0 for v in values):
         raise InputError(f"--map-values {values!r}: a stiffness must be positive")
     if not speeds or not all(np.isfinite(v) and v > 0 for v in speeds):
         raise InputError(f"map speeds {speeds!r}: expected one or more positive speeds [m/s]")
     if kind == "vehicle":
         from .modes import vehicle_contact_model
         contact = vehicle_contact_model(model, method, amplitude)
-        own = (contact.conicity if parameter == "conicity"
+        own = (contact.conicity if parameter == MAP_CONICITY
                else model.vehicle.primary.yaw_stiffness_Nmprad())
         base = {"vehicle": model.vehicle}
     else:
