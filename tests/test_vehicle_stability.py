@@ -1,0 +1,149 @@
+"""The vehicle's non-linear critical-speed search (exurail.scenarios.vehicle_stability) on
+synthetic runs: the amplitude criterion, the bisection, the limit-cycle test, the null answers,
+the hunting frequency and the EN 14363 evaluation of a run; the Polach 2005 creep slope."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+import exurail.scenarios.vehicle_stability as vs
+from exurail.errors import ExurailError
+from exurail.modelfile import load_model
+from pathlib import Path
+
+VEHICLE = Path(__file__).resolve().parents[1] / "models" / "manchester_vehicle"
+
+
+def _fake(v_boundary, settle=0.006, grow_forever=False, leave=False):
+    """Runs of a synthetic vehicle: below v_boundary the 5 mm disturbance decays at 1 1/s;
+    above it the amplitude settles at ``settle`` (or keeps growing, or leaves the range)."""
+    def run(model, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        if speed < v_boundary:
+            a = y_d * np.exp(-1.0 * t)
+        elif grow_forever:
+            a = y_d * np.exp(0.3 * t)
+        else:
+            s = settle(speed) if callable(settle) else settle
+            a = s - (s - y_d) * np.exp(-6.0 * t)
+        y = a * np.sin(2 * math.pi * 5.5 * t)
+        status, msg = "complete", ""
+        if leave and speed >= v_boundary:
+            status, msg = "incomplete", "lateral position outside the table"
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = y
+            d[f"Y_{i}L_N"] = 4e6 * y
+            d[f"Y_{i}R_N"] = -4e6 * y
+        return SimpleNamespace(data=d, status=status, message=msg)
+    return run
+
+
+@pytest.fixture
+def model():
+    return load_model(VEHICLE)
+
+
+def test_bisection_finds_the_limit_cycle(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5)
+    assert doc["nonlinear_mps"] >= 71.3
+    assert "limit cycle persists" in doc["nonlinear_note"]
+    assert len(doc["nonlinear_runs"]) <= 2 + math.ceil(math.log2(48.0 / 0.5))
+    # ΣY = 8e6 y: r.m.s. of a 6 mm sine 8e6 * 0.006 / sqrt 2 = 33.9 kN > 23.2 kN: unstable
+    top = max(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
+    e = top["en14363"]
+    assert e["limit_N"] == pytest.approx(0.5 * (10e3 + 2 * model.vehicle.static_wheel_load_N()
+                                                / 3), rel=1e-9)
+    assert e["f0_Hz"] == pytest.approx(5.5, abs=0.1)
+    assert e["unstable"] and e["sumY_rms_max_N"] == pytest.approx(8e6 * 0.006 / math.sqrt(2),
+                                                                  rel=0.05)
+    low = min(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
+    assert low["outcome"] == "decays" and not low["en14363"]["unstable"]
+    assert low["en14363"]["f0_Hz"] == 5.5          # a decayed run: the linear frequency
+    assert doc["en14363_unstable_from_mps"] == pytest.approx(doc["nonlinear_mps"])
+
+
+def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, grow_forever=True))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "not bounded" in doc["nonlinear_note"]
+    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 * vs.VEHICLE_DURATION_S
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
+    import json
+    json.dumps(doc, allow_nan=False)            # no NaN in the --json document
+    assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
+
+
+def test_no_bracket(monkeypatch, model):
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(500.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "decays at 88.000 m/s" in doc["nonlinear_note"]
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(1.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and "does not decay" in doc["nonlinear_note"]
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, None, None, progress=False)
+    assert "no bracket" in doc["nonlinear_note"]
+    with pytest.raises(ExurailError):
+        vs.vehicle_nonlinear_critical_speed(model, None, None, 80.0, y_d=0.02)
+    with pytest.raises(ExurailError):
+        vs.vehicle_nonlinear_critical_speed(model, None, None, 80.0, v_range=(50, 40))
+
+
+def test_classify_small_and_decaying_amplitudes():
+    t = np.arange(0, 3.0, 0.01)
+    y = 0.004 * np.sin(2 * math.pi * 5 * t)
+    assert vs.classify(t, [y], True, 1.0, 0.005)[0] == "persists"
+    assert vs.classify(t, [0.1 * y], True, 1.0, 0.005)[0] == "decays"      # 0.4 mm < 0.5 mm
+    assert vs.classify(t, [y * np.exp(-0.2 * t)], True, 1.0, 0.005)[0] == "decays"
+    assert vs.classify(t, [y], False, 1.0, 0.005)[0] == "left range"
+
+
+def test_polach_creep_slope(model):
+    assert vs.polach_creep_slope(model) == 1.0
+    assert vs.polach_creep_slope(model.set(["polach=dry"])) == pytest.approx(0.7)
+    assert vs.polach_creep_slope(model.set(["polach=wet"])) == pytest.approx(0.2)
+
+
+def test_en14363_bisection(monkeypatch, model):
+    """The limit cycle grows with speed, 1 mm at the boundary + 0.2 mm per m/s; ΣY = 8e6 y has
+    an r.m.s. 8e6 A / sqrt 2 above the 23.2 kN limit from A = 4.10 mm, 15.5 m/s above it."""
+    lim = 0.5 * (10e3 + 2 * model.vehicle.static_wheel_load_N() / 3)
+    a_crit = lim * math.sqrt(2) / 8e6
+    v_en = 50.0 + (a_crit - 0.001) / 0.0002
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed",
+                        _fake(50.0, settle=lambda v: 0.001 + 0.0002 * (v - 50.0)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              progress=False, en14363_tolerance=0.5,
+                                              v_range=(40.0, 80.0))
+    assert doc["nonlinear_mps"] == pytest.approx(50.0, abs=0.5)
+    lo, hi = doc["en14363_bracket_mps"]
+    assert hi - lo <= 0.5 and lo <= v_en + 0.2 and hi >= v_en - 0.2
+    assert doc["en14363_unstable_from_mps"] == hi
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              progress=False, v_range=(40.0, 80.0))
+    assert "upper bound" in doc["en14363_note"] and doc["en14363_unstable_from_mps"] == 80.0
+
+
+def test_en14363_with_a_repeated_last_time(model):
+    """A run's last row may repeat the time of the one before: still evaluated."""
+    t = np.arange(0.0, 3.0 + 1e-9, 0.01)
+    t = np.append(t, t[-1])
+    y = 0.006 * np.sin(2 * math.pi * 5.5 * t)
+    d = {"t_s": t, "x_m": 80.0 * t}
+    for i in range(1, 5):
+        d[f"y_{i}_m"] = y
+        d[f"Y_{i}L_N"] = 4e6 * y
+        d[f"Y_{i}R_N"] = -4e6 * y
+    e = vs.instability_of_run(d, model.vehicle, 1.0, 5.5)
+    assert "not_evaluated" not in e and e["unstable"]

@@ -1,0 +1,126 @@
+"""The expensive study of validation/vehicle_critical_speed (not run in CI): the Manchester
+vehicle's linear and non-linear critical speed for new and worn S1002, LUT and reference, the
+sensitivity to the friction coefficient and to the Polach 2005 dry / wet sets, a run length
+check (runs twice as long) and a disturbance check (8 mm). Writes ``study.json`` and one folder
+of figures per case into ``figures/`` (or the folder given).
+
+    .venv/bin/python validation/vehicle_critical_speed/study.py [OUT] [CASE ...]
+"""
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track
+from exurail.scenarios.vehicle_stability import vehicle_critical_speed
+
+HERE = Path(__file__).resolve().parent
+MODEL = HERE.parents[1] / "models" / "manchester_vehicle"
+
+#: case -> (method, profile, --set overrides, keyword arguments of the search)
+EN = {"en14363_tolerance": 1.0}
+CASES = {
+    "new_lut": ("lut", "new", [], EN),
+    "worn_lut": ("lut", "worn", [], EN),
+    "new_lut_mu0.2": ("lut", "new", ["friction=0.2"], EN),
+    "new_lut_mu0.3": ("lut", "new", ["friction=0.3"], EN),
+    "new_lut_dry": ("lut", "new", ["polach=dry"], EN),
+    "new_lut_wet": ("lut", "new", ["polach=wet"], EN),
+    "new_lut_6s": ("lut", "new", [], {"duration": 6.0}),
+    "new_lut_8mm": ("lut", "new", [], {"y_d": 0.008}),
+    "new_reference": ("reference", "new", [], {"tolerance": 1.0, "v_range": (40.0, 60.0)}),
+    "worn_reference": ("reference", "worn", [], {"tolerance": 1.0, "v_range": (58.0, 92.0)}),
+    "worn_lut_dry": ("lut", "worn", ["polach=dry"], EN),
+    "worn_lut_wet": ("lut", "worn", ["polach=wet"], EN),
+    "new_lut_mu0.5": ("lut", "new", ["friction=0.5"], EN),
+}
+
+
+def run_case(name, out):
+    meth, prof, sets, kw = CASES[name]
+    model = load_model(MODEL).set(sets)
+    track = build_track(model, prof)
+    method = build_method(meth, track, model)
+    lin = build_method("lut", track, model) if meth == "reference" else None
+    t0 = time.perf_counter()
+    doc = vehicle_critical_speed(model, track, method, 0.003, linear_method=lin,
+                                 out_dir=out / name, **kw)
+    doc["case_wall_s"] = time.perf_counter() - t0
+    doc["profile"], doc["sets"] = prof, sets
+    doc.pop("modes_over_speed", None)
+    return doc
+
+
+def combined_bifurcation(res, path):
+    """One bifurcation figure of the four main cases (new / worn x LUT / reference)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 1, figsize=(8.5, 5.5))
+    marks = {"decays": "v", "persists": "o", "left range": "^"}
+    for k, name in enumerate(("new_lut", "new_reference", "worn_lut", "worn_reference")):
+        if name not in res:
+            continue
+        doc = res[name]
+        col = f"C{k}"
+        for kind, mk in marks.items():
+            rr = sorted((r for r in doc["nonlinear_runs"] if r["outcome"] == kind),
+                        key=lambda r: r["speed_mps"])
+            if rr:
+                ax.plot([r["speed_mps"] for r in rr], [r["amplitude_m"] * 1e3 for r in rr], mk,
+                        color=col, mfc="none" if kind == "decays" else col, ms=6)
+        nl = doc["nonlinear_mps"]
+        ax.axvline(doc["linear_mps"], color=col, ls="--", lw=0.8)
+        ax.plot([], [], "o", color=col, label=f"{name.replace('_', ' / ')}: non-linear "
+                + (f"{nl:.2f}" if nl else "null") + f" m/s, linear {doc['linear_mps']:.2f} m/s "
+                "(dashed)")
+    ax.plot([], [], "kv", mfc="none", label="decays")
+    ax.plot([], [], "ko", label="persists (limit cycle where bounded)")
+    ax.plot([], [], "k^", label="the run stopped early (max |y| before the stop; the reference "
+                                "at 46.25 m/s: a solver failure)")
+    ax.set_xlabel("speed V [m/s]")
+    ax.set_ylabel("largest wheelset half peak-to-peak lateral displacement\n"
+                  "over the last 1 s window [mm]")
+    ax.set_title("Manchester vehicle, constant-speed runs from a 5 mm offset of every wheelset "
+                 "(ideal track)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7.5, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    if argv and argv[0] == "--figures":
+        out = Path(argv[1]) if len(argv) > 1 else HERE / "figures"
+        res = json.loads((out / "study.json").read_text())
+        combined_bifurcation(res, out / "bifurcation_all.png")
+        from exurail.outputs.stability_plots import plot_bifurcation
+        from exurail.scenarios.vehicle_stability import BIFURCATION_LABEL, bifurcation_title
+        for name, doc in res.items():
+            y_d = CASES[name][3].get("y_d", 0.005)
+            plot_bifurcation(doc["nonlinear_runs"], out / name / "bifurcation.png",
+                             doc["linear_mps"], doc["nonlinear_mps"],
+                             doc.get("nonlinear_boundary_mps"), y_d,
+                             amplitude_label=BIFURCATION_LABEL,
+                             title=bifurcation_title(doc["method"], y_d))
+        return
+    out = Path(argv[0]) if argv else HERE / "figures"
+    names = argv[1:] or list(CASES)
+    path = out / "study.json"
+    res = json.loads(path.read_text()) if path.exists() else {}
+    for k, name in enumerate(names, 1):
+        sys.stderr.write(f"=== [{k}/{len(names)}] case {name}\n")
+        doc = run_case(name, out)
+        res[name] = doc
+        sys.stderr.write(f"=== {name}: linear {doc['linear_mps']:.3f} m/s, non-linear "
+                         f"{doc['nonlinear_mps']}, {len(doc.get('nonlinear_runs', []))} runs, "
+                         f"{doc['case_wall_s']:.0f} s\n")
+        out.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(res, indent=1, default=float))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
