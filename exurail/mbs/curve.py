@@ -232,7 +232,10 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
     _to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
     first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                           loads, prev, geo, out, f_q, f_qt, jac_c, block, base, pert, pert2, qa,
-                          qq, vv, status, geo_b, prev_w, key, cache)
+                          qq, vv, status, geo_b, prev_w, key, cache,
+                          # never a reused base point: the curved element's residual is in the
+                          # moving frame with the fictitious loads (the arrays are not read)
+                          False, q, out, status)
     n = x_ref.size
     for i in range(6 * n):
         for j in range(6 * n):
