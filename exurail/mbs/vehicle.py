@@ -234,9 +234,19 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
     x0_m : float
         start station of the car body's centre, absolute x [m]
     y0_m : float
-        initial lateral position of every wheelset [m], absolute, positive to the left
+        initial lateral position of every wheelset [m], absolute, positive to the left. Only
+        the wheelsets are displaced: the car body and the frames stay centred, and the
+        suspension connectors are built relaxed at this initial configuration (the primary
+        springs' offsets are the initial relative positions plus the static preload,
+        :func:`exurail.mbs.suspension.create_spring_damper`), so the primary springs are
+        unstretched at t = 0 and their neutral position is the displaced one. ``y0_m`` is a
+        displacement of the wheelsets against the track, not against the frames; the frames
+        and the car body settle offset by ``y0_m`` relative to the wheelsets. On tangent track
+        this is dynamically equivalent to a wheelset disturbance with the primary springs
+        relaxed (it is not a stretched suspension)
     yaw0_rad : float
-        initial yaw angle of every wheelset [rad]
+        initial yaw angle of every wheelset [rad]; as ``y0_m``, against the track with the
+        primary springs built relaxed at it (no primary yaw moment at t = 0)
     friction : float
         friction coefficient mu0 [-]
     young : float
