@@ -69,7 +69,8 @@ def test_vertical_impulse_balance_through_flange_contact(profile, y0):
     # its rail and the reported forces kept that wheel's creep force per unit normal force, the
     # rest the integrator's start term 0.5 h m z_tt(0)) and worn (353 N s: rows stamped a step
     # early at repeated steps), and the impact windows were held to 5 % of their gross impulse
-    # instead; both causes are fixed (tests/test_run_state_time.py), measured 10.7 / 11.2 N s
+    # instead; both causes are fixed (tests/test_run_state_time.py), measured (2026-12-16) at
+    # most 10.7 N s new (against 15.1) / 0.85 N s worn (against 24.4)
     assert np.all(err <= 0.05 * np.max(np.abs(mom)) + 15.0), err
 
 
