@@ -201,29 +201,45 @@ def _flange_episode(r):
     return t_leave, impulse, np.trapezoid(np.abs(n[sel] - n_static), t[sel])
 
 
+def _episodes(flange_runs, profile):
+    """The LUT's and the reference's flange episodes (:func:`_flange_episode`)."""
+    ref = flange_runs[profile, "reference_episode"]
+    assert ref.status == "complete", ref.message
+    lut, rep = _flange_episode(flange_runs[profile, "lut"]), _flange_episode(ref)
+    print(f"{profile}: leaves the flange at {lut[0]:.4f} s (LUT) / {rep[0]:.4f} s (reference); "
+          f"impulse {lut[1]:.1f} / {rep[1]:.1f} N s, |difference| {abs(lut[1] - rep[1]):.1f} N s, "
+          f"allowed {0.15 * rep[2]:.1f} N s (15 % of the reference's gross {rep[2]:.1f} N s)")
+    return lut, rep
+
+
+@pytest.mark.parametrize("profile,y0", FLANGE_CASES)
+def test_lut_flange_impulse_against_the_reference(flange_runs, profile, y0):
+    """The issue's impulse criterion: the LUT's impulse int (N_L + N2_L - N_static) dt, from the
+    start to 0.1 s after the wheelset first leaves the flange (each run's own leaving time,
+    :func:`_flange_episode`), differs from the reference's by at most 15 % of the reference's
+    int |N_L + N2_L - N_static| dt (peaks depend on the step and the damping; impulses do not).
+    Measured (2026-12-16): LUT / reference new 101.7 / 90.1 N s, worn 59.6 / 159.5 N s; allowed
+    292.9 / 305.7 N s. Seen red once: the LUT's wheel-load impulse scaled by 1.25 (a temporary
+    edit of exurail/mbs/simulate.py) gives new 480.6 N s, a difference of 390.5 N s (worn
+    423.2 N s, 263.8 N s: still within its 305.7 N s)."""
+    (_tl, il, _gl), (_tr, ir, gr) = _episodes(flange_runs, profile)
+    assert abs(il - ir) <= 0.15 * gr, (il, ir, 0.15 * gr)
+
+
 @pytest.mark.xfail(strict=True, reason=(
     "issue 8 not met (2026-12-16): the reference's contact angle first falls below 0.5 rad at "
     "0.0445 s (new) / 0.042 s (worn), when its left wheel loses contact on the flange (the "
     "samples without contact report 0; the flight of test_reference_started_on_its_flange_"
-    "stays_in_contact), the LUT's at 0.0600 / 0.0570 s; where the contact moves to the tread "
-    "the two agree (test_contact_moves_from_flange_to_tread_with_the_reference). The impulses "
-    "meet the criterion: LUT / reference new 102 / 90 N s, worn 60 / 160 N s (measured after the pulled-wheel fix; allowed 293 / "
-    "306 N s; worn was -245 N s before the rows took the state's time and the impulse every "
-    "solver step, N_left_impulse_Ns)"))
+    "stays_in_contact), the LUT's at 0.0600 / 0.0570 s (allowed: 10 %, 4.5 / 4.2 ms; missed by "
+    "15.5 / 15 ms); where the contact moves to the tread the two agree "
+    "(test_contact_moves_from_flange_to_tread_with_the_reference). The impulse criterion is "
+    "test_lut_flange_impulse_against_the_reference (live)"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
 def test_lut_flange_episode_against_the_reference(flange_runs, profile, y0):
-    """The issue's criterion: the LUT's impulse int (N_L + N2_L - N_static) dt, from the start
-    to 0.1 s after the wheelset first leaves the flange, differs from the reference's by at most
-    15 % of the reference's int |N_L + N2_L - N_static| dt, and the time it leaves agrees within
-    10 % (peaks depend on the step and the damping; impulses do not)."""
-    tl, il, gl = _flange_episode(flange_runs[profile, "lut"])
-    ref = flange_runs[profile, "reference_episode"]
-    assert ref.status == "complete", ref.message
-    tr, ir, gr = _flange_episode(ref)
-    print(f"{profile}: leaves the flange at {tl:.4f} s (LUT) / {tr:.4f} s (reference); impulse "
-          f"{il:.1f} / {ir:.1f} N s, reference gross {gr:.1f} N s")
-    assert abs(tl - tr) <= 0.1 * tr
-    assert abs(il - ir) <= 0.15 * gr
+    """The issue's time criterion: the time the LUT's wheelset first leaves the flange (contact
+    angle below 0.5 rad) agrees within 10 % with the reference's."""
+    (tl, _il, _gl), (tr, _ir, _gr) = _episodes(flange_runs, profile)
+    assert abs(tl - tr) <= 0.1 * tr, (tl, tr)
 
 
 def _flange_to_tread(r):
