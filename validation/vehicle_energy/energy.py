@@ -15,8 +15,14 @@ Energy of the state (every term from the system's own items, none from the conta
   normal approach ``d``, from the same online search and Hertz constant as the contact kernel.
 
 The constraint methods' contact stores no energy: it is rigid (z and roll on the contact
-geometry) and, frictionless, applies no force of its own (README: why the constraints are
-workless here).
+geometry), and frictionless its constraint reactions do no work (README: why the constraints
+are workless here). It is not force-free: every contact element (the constraint methods' and
+the reference's) applies yaw and spin moments of its normal forces about the wheelset's axes
+(a yawed wheelset's contact points move along x while the normals stay in the track's y-z
+plane). They have no potential and are not in the energy above; ``energy_run`` integrates
+their work (``W_moments``, at most 0.015-0.34 J over 10 s, up to half of the 1 % budget of
+0.65 J: README, "Spin") and :func:`corrected` is the balance with it. The check holds
+``E(t) - E(0)`` alone, that work left out of the balance.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ import exudyn as exu
 from exurail.mbs.contact import pre_step_hooks
 from exurail.mbs.simulate import _warm_up
 from exurail.mbs.vehicle import create_vehicle, vehicle_start
-from exurail.mbs.wheelset import simulation_settings
+from exurail.mbs.wheelset import simulation_settings, state_time
 from exurail.mechanics.hertz import stiffness_kernel
 from exurail.methods.reference import reference_search
 from exurail.methods.registry import spec_of
@@ -263,7 +269,7 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
 
     def moment_power():
         """Power of the contact element's yaw and spin moments [W] (the forces that have no
-        potential: README)."""
+        potential: README, "Spin"), from the element's last evaluated forces."""
         p = 0.0
         for c in contacts:
             res = np.asarray(c._res).reshape(-1, 6)
@@ -273,9 +279,12 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
                 p += float(res[k, 4] * v[4] + res[k, 5] * v[5])
         return p
 
-    def record(mbs_, t_call):
-        t = state["t"]                 # the pre-step sees the state at the start of the step
-        state["t"] = t_call
+    def record(mbs_, t_call, t=None):
+        # the pre-step sees the state at the start of the coming step (t_call is the step's
+        # end; a repeated step calls again from the same state with an earlier end time)
+        if t is None:
+            t = state_time(mbs_)
+        state["t"] = t
         pw = moment_power()
         if "p" in state:
             state["w"] += 0.5 * (pw + state["p"]) * (t - state["tp"])
@@ -312,7 +321,7 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
     if status == "complete":
         for c in contacts:
             c.pre_step(mbs, duration)
-        record(mbs, duration)
+        record(mbs, duration, t=duration)
         t_end = state["t"]
         if t_end + 1e-12 < state["next"]:
             rows.append((t_end, en.terms()))
@@ -351,5 +360,6 @@ if __name__ == "__main__":           # measured values for README.md
         print(f"{prof}/{name}: {r['status']}, wall {r['wall_s']:.1f} s, E_move {em:.2f} J, "
               f"max |y_ws| {r['y_max_m'] * 1e3:.2f} mm, "
               f"max |E - E0| {dE:.4f} J = {100 * dE / em:.3f} % ; with the moments' work "
-              f"{corrected(r):.4f} J; end changes "
+              f"{corrected(r):.4f} J (max |W_moments| {np.max(np.abs(r['W_moments'])):.4f} J); "
+              "end changes "
               + ", ".join(f"{k} {v:+.2f}" for k, v in terms.items()), flush=True)
