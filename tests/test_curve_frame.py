@@ -52,3 +52,19 @@ def test_state_in_the_canted_rail_frame():
     assert vc[4] == pytest.approx(0.003 + V * kap * math.cos(phi), rel=1e-12)
     assert vc[5] == pytest.approx(-V / 0.46 - V * kap * math.sin(phi), rel=1e-12)
     assert vc[1] == pytest.approx(math.cos(phi) * 0.1, rel=1e-12)      # cant rate 0 here
+
+
+def test_balance_normal_forces_refused_on_a_curve():
+    """``normal_forces = balance`` on a curve would give wrong loads (eq. 9's right-hand side
+    is -m g in the canted frame): refused with an InputError naming the key."""
+    from exurail.errors import InputError
+    from exurail.mbs.simulate import simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(["curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+                          "transition_m=40", "arc_m=200", "distance_m=260",
+                          "irregularities=none", "normal_forces=balance"])
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m)
+    with pytest.raises(InputError, match="normal_forces = 'balance'"):
+        simulate(m, track, meth, irregularities_for(m), "new", progress=False)

@@ -51,7 +51,6 @@ import math
 import numpy as np
 from numba import njit
 
-from ..methods.contact_forces import MULTIPLIER
 from ..track.irregularities import lookup_kernel
 from .contact import WheelRailContact, _constraints_all, _forces_all, _jacobian_all
 
@@ -375,8 +374,6 @@ class CurvedWheelRailContact(WheelRailContact):
             generalised forces [N, N m], 6 per wheelset
         """
         self.calls += 1
-        if self.mode != MULTIPLIER:
-            self._update_loads(mbs, t)
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         st = _curve_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
                            self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
@@ -414,8 +411,6 @@ class CurvedWheelRailContact(WheelRailContact):
             ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
         """
         self.jacobian_calls += 1
-        if self.mode != MULTIPLIER:
-            self._update_loads(mbs, t)
         w = self._w
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         st = _curve_jacobian(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
@@ -519,6 +514,13 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
     spins = per("spin_rate0", kw.pop("spin_rate0", None))
     loads = per("static_load", kw.pop("static_load", 0.0))
     normal_forces = kw.pop("normal_forces", "multiplier")
+    if normal_forces != "multiplier":
+        # eq. 9's right-hand side would be -m g in the canted frame: gravity not rolled by the
+        # cant, no centrifugal component, no gyroscopic moment (MODEL.md §17): wrong loads
+        raise InputError(f"create_curved_contact: normal_forces = {normal_forces!r} on curved "
+                         "track: expected 'multiplier' (the quasi-static 'balance' of eq. 9 "
+                         "is not built for curves: it leaves out the cant's rotation of "
+                         "gravity, the centrifugal force and the gyroscopic moment)")
     liftoff = kw.pop("liftoff_window", 0.03)
     friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
     poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
