@@ -18,7 +18,7 @@ def run_frame_alone(design, speed=20.0, distance=160.0, step=1e-3, radius=0.46,
     from exudyn.itemInterface import NodeRigidBodyRxyz, ObjectGenericODE2, ObjectRigidBody
 
     from exurail.mbs.curve import _track_at, fictitious_loads
-    from exurail.mbs.wheelset import simulation_settings
+    from exurail.mbs.wheelset import simulation_settings, state_time
 
     V, w0 = float(speed), float(speed) / radius
     s0, ds, kap, phi = design.arrays(-10.0, distance + 10.0, 0.05)
@@ -40,15 +40,16 @@ def run_frame_alone(design, speed=20.0, distance=160.0, step=1e-3, radius=0.46,
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=exu.MatrixContainer(),
                                     forceUserFunction=force))
     rows = []
-    clock = [0.0]
 
-    def pre(mbs_, t):
-        # Exudyn hands the pre-step the time at the end of the coming step and the state at its
-        # start: the state belongs to the time of the previous call (0 at the first)
-        t_state, clock[0] = clock[0], t
+    def record(mbs_, t_state):
         rows.append((t_state,
                      *mbs_.GetNodeOutput(node, exu.OutputVariableType.Coordinates),
                      *mbs_.GetNodeOutput(node, exu.OutputVariableType.Coordinates_t)))
+
+    def pre(mbs_, t):
+        # Exudyn hands the pre-step the end time of the coming step and the state at its start;
+        # a repeated step calls it again with an earlier end time: the state's own time
+        record(mbs_, state_time(mbs_))
         return True
     mbs.SetPreStepUserFunction(pre)
     mbs.Assemble()
@@ -58,7 +59,7 @@ def run_frame_alone(design, speed=20.0, distance=160.0, step=1e-3, radius=0.46,
         mbs.SolveDynamic(ss)
     finally:
         exu.config.printToConsole = True
-    pre(mbs, distance / V)
+    record(mbs, mbs.systemData.GetTime(exu.ConfigurationType.Current))   # the final state
     a = np.array(rows)
     t = a[:, 0]
     num = np.column_stack([a[:, 1], a[:, 2], a[:, 5], -a[:, 12]])
