@@ -49,8 +49,10 @@ COLUMNS = {
     "aoa_rad": ("q:4", "angle of attack: yaw relative to the local track tangent (on a curve "
                 "the node's yaw is measured in the track-following frame)"),
     "uncompensated_acc_mps2": ("zero", "uncompensated lateral acceleration in the track plane, "
-                               "V^2 kappa cos(phi_t) - g sin(phi_t), positive to the left (0 on "
-                               "tangent track)"),
+                               "V^2 kappa cos(phi_t) + g sin(phi_t) with the signed kappa "
+                               "(positive to the left) and phi_t (roll about +X, negative in a "
+                               "left curve with cant), positive to the left (0 on tangent "
+                               "track)"),
     "curvature_1pm": ("zero", "track curvature at x, positive to the left [1/m]"),
     "cant_angle_rad": ("zero", "cant angle of the track at x, about +X (the track's roll)"),
     "al_m": ("irr:al", "alignment irregularity at x"),

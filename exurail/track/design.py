@@ -407,9 +407,12 @@ class TrackDesign:
     def uncompensated_acceleration(self, s, speed, gravity=9.81):
         """Uncompensated lateral acceleration in the track plane [m/s^2].
 
-        ``V^2 kappa cos phi_t + g sin phi_t`` with the signed roll ``phi_t`` about +X, positive
-        towards the left (+Y): in a left curve (``phi_t < 0``) MODEL.md §18's
-        ``V^2 kappa cos|phi_t| - g sin|phi_t|``, outwards.
+        ``V^2 kappa cos phi_t + g sin phi_t`` with the signed curvature ``kappa`` (positive to
+        the left) and the signed cant angle ``phi_t`` (the track's roll about +X, negative in a
+        left curve with cant); the result is positive towards +Y (the left), which in a left
+        curve is towards the curve's centre: there it is MODEL.md §18's
+        ``V^2 kappa cos|phi_t| - g sin|phi_t|`` (the lateral force the track must apply per unit
+        mass; a passenger feels it outwards).
 
         Parameters
         ----------
