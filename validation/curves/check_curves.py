@@ -131,8 +131,9 @@ def test_contract_command_single_wheelset(tmp_path):
     from exurail.cli import main
     out = tmp_path / "run"
     args = ["run", "--method", "conicity", "--profile", "new", "--quiet"]
-    for s in ("speed_mps=3", "curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
-              "transition_m=40", "arc_m=200", "distance_m=260", "irregularities=none"):
+    sets = ["speed_mps=3", "curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+            "transition_m=40", "arc_m=200", "distance_m=260", "irregularities=none"]
+    for s in sets:
         args += ["--set", s]
     assert main(args + ["--out", str(out)]) == 0
     csv = out / "new_conicity.csv"
@@ -143,4 +144,10 @@ def test_contract_command_single_wheelset(tmp_path):
     d = np.genfromtxt(csv, delimiter=",", names=True)
     assert d["x_m"][-1] == pytest.approx(260.0, abs=0.05)
     arc = d["x_m"] >= 100.0
-    assert np.mean(d["y_rel_m"][arc]) == pytest.approx(-0.46 * 0.75 / (0.1771 * 1200), rel=0.05)
+    # the pure-rolling line from the method the command ran (its conicity, r0, b0) and the radius
+    from exurail.scenarios.run import build_method, build_track
+    m = load_model().set(sets)
+    meth = build_method("conicity", build_track(m, "new"), m)
+    r0, lam, b0 = meth.track.r0_left, float(meth.params[2]), meth.track.b0
+    y0 = -r0 * b0 / (lam * float(m["curve_radius_m"]))
+    assert np.mean(d["y_rel_m"][arc]) == pytest.approx(y0, rel=0.05)
