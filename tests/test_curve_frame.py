@@ -68,3 +68,29 @@ def test_balance_normal_forces_refused_on_a_curve():
     meth = build_method("conicity", track, m)
     with pytest.raises(InputError, match="normal_forces = 'balance'"):
         simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+
+
+def test_curved_run_smoke():
+    """About 1 s of a curved run (R 300 m, 60 mm cant, 10 m/s, conicity with rolled contact
+    angles) completes with finite outputs over tangent, transition and arc: tests/ alone
+    catches a broken curved run (a kernel signature changed under the curved element)."""
+    from exurail.mbs.simulate import simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(["speed_mps=10", "curve_radius_m=300", "cant_m=0.06", "tangent_m=2",
+                          "transition_m=4", "arc_m=20", "distance_m=10", "irregularities=none",
+                          "conicity_contact_angles=rolled"])
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m)
+    r = simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+    assert r.status == "complete", r.message
+    d = r.data
+    assert d["x_m"][-1] == pytest.approx(10.0, abs=0.05)
+    for col in ("y_rel_m", "aoa_rad", "Q_left_N", "Q_right_N", "Y_left_N", "Y_right_N",
+                "uncompensated_acc_mps2"):
+        assert np.all(np.isfinite(d[col])), col
+    arc = d["x_m"] >= 6.5
+    assert np.allclose(d["curvature_1pm"][arc], 1 / 300.0)
+    # the wheels carry the wheelset's weight (within the transient's 10 %)
+    q = d["Q_left_N"][arc] + d["Q_right_N"][arc]
+    assert np.mean(q) == pytest.approx(m["mass_kg"] * m["gravity_mps2"], rel=0.1)
