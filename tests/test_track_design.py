@@ -142,3 +142,25 @@ def test_vehicle_on_curved_track_refused(tmp_path):
     with pytest.raises(InputError, match="curve_radius_m"):
         run_vehicle(m, ["conicity"], ["new"], tmp_path / "out", progress=False)
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "models" / "tracks").glob("*.toml")),
+                         ids=lambda p: p.name)
+def test_every_track_file_loads(path, tmp_path):
+    """Every layout under models/tracks/ loads, alone and through a model's include, into the
+    model's keys as written and a layout whose arc has the file's radius and cant."""
+    import os
+    import tomllib
+    keys = tomllib.loads(path.read_text())["curve"]
+    (tmp_path / "model.toml").write_text(
+        f'[model]\ninclude = ["{os.path.relpath(path, tmp_path)}"]\n')
+    for m in (load_model(path), load_model(tmp_path)):
+        for k, v in keys.items():
+            # curve_radius_m is kept as written (it may be "inf")
+            assert (float(m[k]) if isinstance(v, float) else m[k]) == v, k
+        total = m["tangent_m"] + 2 * m["transition_m"] + m["arc_m"] + 10.0
+        d = design_from_model(m, distance=total)
+        mid = m["tangent_m"] + m["transition_m"] + 0.5 * m["arc_m"]
+        assert d.curvature([mid])[0] == pytest.approx(1.0 / float(m["curve_radius_m"]), rel=1e-12)
+        assert d.cant_angle([mid])[0] == pytest.approx(-math.asin(m["cant_m"] / 1.5), rel=1e-12)
+    assert len(list((ROOT / "models" / "tracks").glob("*.toml"))) >= 4
