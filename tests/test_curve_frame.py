@@ -94,3 +94,38 @@ def test_curved_run_smoke():
     # the wheels carry the wheelset's weight (within the transient's 10 %)
     q = d["Q_left_N"][arc] + d["Q_right_N"][arc]
     assert np.mean(q) == pytest.approx(m["mass_kg"] * m["gravity_mps2"], rel=0.1)
+
+
+def test_station_beyond_the_layout_grid_is_an_error():
+    """The layout is tabulated over the run's stations +-5 m; a station beyond it stops with a
+    SimulationError naming the station and the grid (no silent clamping), and the compiled
+    lookup refuses it too."""
+    import exudyn as exu
+
+    from exurail.errors import SimulationError
+    from exurail.mbs.curve import _track_at, create_curved_contact
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.track.design import TrackDesign
+    from exurail.vehicle.wheelset import WheelsetParameters
+    m = load_model().set(["irregularities=none", "distance_m=50"])
+    meth = build_method("conicity", build_track(m, "new"), m)
+    params = WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
+                                inertia_yaw=m["inertia_yaw_kgm2"],
+                                inertia_spin=m["inertia_spin_kgm2"],
+                                gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])
+    mbs = exu.SystemContainer().AddSystem()
+    design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
+    el = create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design, params, x0=[0.0],
+                               distance=50.0)
+    q, v = np.zeros(6), np.array([10.0, 0, 0, 0, 0, -10.0 / 0.46])
+    el.force(mbs, 0.0, 0, q, v)                                   # inside: fine
+    q[0] = 60.0                                                   # station 60 m > 50 + 5 m
+    with pytest.raises(SimulationError, match=r"station 60\.000 m .* outside the layout's grid"):
+        el.force(mbs, 6.0, 0, q, v)
+    with pytest.raises(SimulationError, match="outside the layout's grid"):
+        el.jacobian(mbs, 6.0, 0, q, v, 1.0, 0.0)
+    s0, ds, ck, cph = design.arrays(-5.0, 55.0, 0.05)
+    assert _track_at(s0, ds, ck, cph, 54.9)[0] == pytest.approx(1 / 300.0)    # in the arc
+    with pytest.raises(ValueError, match="outside the layout's grid"):
+        _track_at(s0, ds, ck, cph, 55.5)

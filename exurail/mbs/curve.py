@@ -59,14 +59,13 @@ HALF_PI = 0.5 * math.pi
 
 @njit(cache=True)
 def _track_at(cx0, cdx, ck, cphi, s):
-    """``(kappa, phi, dkappa/ds, dphi/ds)`` at station s (clamped to the grid's ends)."""
-    n = ck.size
-    s_lo, s_hi = cx0, cx0 + cdx * (n - 1)
-    if s < s_lo:
-        s = s_lo
-    if s > s_hi:
-        s = s_hi
-    k, phi, dk, dphi, _ok = lookup_kernel(cx0, cdx, ck, cphi, s)
+    """``(kappa, phi, dkappa/ds, dphi/ds)`` at station s; a station outside the grid raises
+    ValueError (no extrapolation: the element checks its stations before, with a
+    SimulationError naming them, :meth:`CurvedWheelRailContact._check_stations`)."""
+    k, phi, dk, dphi, ok = lookup_kernel(cx0, cdx, ck, cphi, s)
+    if not ok:
+        raise ValueError("exurail.mbs.curve._track_at: station outside the layout's grid "
+                         "(no extrapolation)")
     return k, phi, dk, dphi
 
 
@@ -350,6 +349,21 @@ class CurvedWheelRailContact(WheelRailContact):
         self._res_c = np.zeros(6 * n)
         self._jac_c = np.zeros((6 * n, 6 * n))
         self._cj_c = np.zeros((2 * n, 6 * n))
+        s0, ds, ck = self._track[0], self._track[1], self._track[2]
+        self._s_grid = (float(s0), float(s0 + ds * (ck.size - 1)))
+
+    def _check_stations(self, t, q, absolute=False):
+        """Stop with a SimulationError when a wheelset's station lies outside the layout's grid
+        (the run's stations +-5 m): the layout is never extrapolated."""
+        s = np.asarray(q, dtype=float)[0::6] + (0.0 if absolute else self.x_ref)
+        lo, hi = self._s_grid
+        bad = np.nonzero((s < lo) | (s > hi))[0]
+        if bad.size:
+            from ..errors import SimulationError
+            k = int(bad[0])
+            raise SimulationError(f"curved track: wheelset {k} at station {s[k]:.3f} m at t = "
+                                  f"{t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}] m "
+                                  "(the run's stations +-5 m); the layout is not extrapolated")
 
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
@@ -375,6 +389,7 @@ class CurvedWheelRailContact(WheelRailContact):
         """
         self.calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._check_stations(t, q)
         st = _curve_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
                            self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
                            self._res, self._qa, self.status, self._key, self._cache, True,
@@ -413,6 +428,7 @@ class CurvedWheelRailContact(WheelRailContact):
         self.jacobian_calls += 1
         w = self._w
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._check_stations(t, q)
         st = _curve_jacobian(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
                              self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
                              float(f_q), float(f_qt), self._jac, self._block, w[0], w[1], w[2],
@@ -425,6 +441,7 @@ class CurvedWheelRailContact(WheelRailContact):
         return self._jac
 
     def _evaluate_constraints(self, t, q):
+        self._check_stations(t, q, absolute=True)
         st, k = _curve_constraints(*self._kargs, *self._irr, *self._vert, np.asarray(q, dtype=float),
                                    self._geo, self._c, self._cj, self._c2, self._cj2,
                                    self._last_q, self._key, self._cache, self.range_clamps,
@@ -451,6 +468,7 @@ class CurvedWheelRailContact(WheelRailContact):
             their rates as the kernels see them (absolute yaw rate, forward speed V (1 - kappa y))
         """
         qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
+        self._check_stations(math.nan, q)
         _to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref, self.z_ref,
                  False, *self._track, 0.0, qc, vc, np.zeros((self.n, 7)))
         return qc, vc
