@@ -151,3 +151,44 @@ def test_contract_command_single_wheelset(tmp_path):
     r0, lam, b0 = meth.track.r0_left, float(meth.params[2]), meth.track.b0
     y0 = -r0 * b0 / (lam * float(m["curve_radius_m"]))
     assert np.mean(d["y_rel_m"][arc]) == pytest.approx(y0, rel=0.05)
+
+
+def test_gyroscopic_roll_moment_in_the_wheel_loads():
+    """16 m/s in the arc of R 1200 m with balanced cant (1.5 V^2/(g R) = 32.6 mm: the lateral
+    forces sum to about 0), multiplier normal forces, conicity with rolled contact angles, a yaw
+    stiffness of 2 MN m/rad to F (the free wheelset hunts at this speed; at the pure-rolling line
+    the angle of attack is 0 and the spring carries nothing): the roll-moment balance about the
+    wheelset's centre, with the rail contact points at +-b0 from the centre line and the
+    wheelset at y0 = -r0 b0 / (lambda R),
+
+        b0 (Q_R - Q_L) = I_spin (V / r0) Omega - y0 (Q_L + Q_R) + r0 Sum Fy,
+
+    so Q_R - Q_L = I_spin (V/r0) Omega / b0 + r0 Sum Q / (lambda R) (+ r0 Sum Fy / b0, ~0 here),
+    i.e. I_spin (V/r0) Omega / (2 b0) per wheel from the gyroscopic moment. The gyroscopic term
+    is 64 % of the value; tolerance 5 % (5 N: the moment of the 17.8 kN load over a 0.2 mm
+    shift of the contact points from +-b0 and y0, which the cone formula leaves out)."""
+    V, R, g = 16.0, 1200.0, 9.81
+    h = 1.5 * V ** 2 / (g * R)
+    m, meth, r = _run([f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h:.6f}",
+                       "tangent_m=20", "transition_m=40", "arc_m=200", "distance_m=260",
+                       "irregularities=none", "conicity_contact_angles=rolled",
+                       "kpsi_Nmprad=2e6", "normal_forces=multiplier"])
+    d = r.data
+    x = d["x_m"]
+    arc = (x >= 100.0) & (x <= 260.0)
+    r0, lam, b0 = meth.track.r0_left, float(meth.params[2]), meth.track.b0
+    omega = V / R
+    gyro = m["inertia_spin_kgm2"] * (V / r0) * omega / b0
+    q_sum = float(np.mean(d["Q_left_N"][arc] + d["Q_right_N"][arc]))
+    y_sum = float(np.mean(-d["Y_left_N"][arc] + d["Y_right_N"][arc]))
+    hand = gyro + r0 * q_sum / (lam * R) + r0 * y_sum / b0
+    dq = float(np.mean(d["Q_right_N"][arc] - d["Q_left_N"][arc]))
+    print(f"V {V:g} m/s, R {R:g} m, cant {h * 1e3:.1f} mm: Q_R - Q_L = {dq:.2f} N (hand "
+          f"{hand:.2f} N: gyroscopic {gyro:.2f}, offset {r0 * q_sum / (lam * R):.2f}, lateral "
+          f"{r0 * y_sum / b0:.2f}; {(dq / hand - 1) * 100:+.2f} %); std "
+          f"{np.std(d['Q_right_N'][arc] - d['Q_left_N'][arc]):.1f} N, "
+          f"mean y_rel {np.mean(d['y_rel_m'][arc]) * 1e3:.4f} mm, mean aoa "
+          f"{np.mean(d['aoa_rad'][arc]) * 1e3:.5f} mrad")
+    assert np.mean(d["y_rel_m"][arc]) == pytest.approx(-r0 * b0 / (lam * R), rel=0.03)
+    assert abs(np.mean(d["aoa_rad"][arc])) < 0.01e-3
+    assert dq == pytest.approx(hand, rel=0.05)
