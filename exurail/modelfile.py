@@ -151,6 +151,8 @@ class Model:
     notes: list = field(default_factory=list)
     #: the vehicle (:class:`exurail.vehicle.description.Vehicle`) of a vehicle model, else None
     vehicle: object = None
+    #: the keys given with ``--set`` (:meth:`set`), so that a refusal can name that origin
+    set_keys: frozenset = frozenset()
 
     def __getitem__(self, key):
         return self.values[key]
@@ -210,6 +212,7 @@ class Model:
                 and str(vals["irregularities"]) != "default"):
             vals["vertical_irregularities"] = "none"
         m = Model(vals, self.source, self.name, list(self.notes))
+        m.set_keys = frozenset(self.set_keys | given)
         if self.vehicle is not None:
             import dataclasses
             m.vehicle = dataclasses.replace(self.vehicle, wheelset=_wheelset_of(vals))

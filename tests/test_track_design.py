@@ -164,3 +164,16 @@ def test_every_track_file_loads(path, tmp_path):
         assert d.curvature([mid])[0] == pytest.approx(1.0 / float(m["curve_radius_m"]), rel=1e-12)
         assert d.cant_angle([mid])[0] == pytest.approx(-math.asin(m["cant_m"] / 1.5), rel=1e-12)
     assert len(list((ROOT / "models" / "tracks").glob("*.toml"))) >= 4
+
+
+def test_layout_refusal_names_the_set_origin():
+    """A layout key given with --set is named as such in the refusal (not only model.toml)."""
+    with pytest.raises(ModelFileError, match=r"^--set curve_radius_m \(model .*model\.toml\): "
+                                             r"curve_radius_m = 0"):
+        load_model().set(["curve_radius_m=0"])
+    with pytest.raises(ModelFileError, match=r"^--set cant_m \(model .*\): cant_m = 0\.05 m on "
+                                             r"tangent track"):
+        load_model().set(["cant_m=0.05"])
+    # an earlier --set is remembered by a later one
+    with pytest.raises(ModelFileError, match=r"^--set cant_m, curve_radius_m "):
+        load_model().set(["curve_radius_m=300"]).set(["cant_m=0.05", "curve_radius_m=inf"])

@@ -506,6 +506,11 @@ def design_from_model(model, distance: float | None = None, start: float = 0.0) 
         after the tangent, ``x0_m`` inside the curve)
     """
     src = getattr(model, "source", "") or "model"
+    given = sorted(set(getattr(model, "set_keys", ())) & {
+        "curve_radius_m", "cant_m", "tangent_m", "transition_m", "arc_m", "transition_shape"})
+    if given:
+        # a layout key from the command line: name that origin, not only the model file
+        src = f"--set {', '.join(given)} (model {src})"
     r = float(model["curve_radius_m"])
     d = TrackDesign.standard(r, float(model["cant_m"]), float(model["tangent_m"]),
                              float(model["transition_m"]), float(model["arc_m"]),
