@@ -143,6 +143,9 @@ class Model:
         The vehicle (:class:`exurail.vehicle.description.Vehicle`) of a vehicle model, read from
         the model's vehicle sections by :func:`load_model`; None for a wheelset model.
         :meth:`set` gives the copy the same vehicle with the wheelset of the new values.
+    set_keys : frozenset of str
+        The keys given with ``--set`` (:meth:`set`, accumulated over copies), so that a refusal
+        can name that origin rather than the model file.
     """
 
     values: dict
@@ -151,7 +154,6 @@ class Model:
     notes: list = field(default_factory=list)
     #: the vehicle (:class:`exurail.vehicle.description.Vehicle`) of a vehicle model, else None
     vehicle: object = None
-    #: the keys given with ``--set`` (:meth:`set`), so that a refusal can name that origin
     set_keys: frozenset = frozenset()
 
     def __getitem__(self, key):
