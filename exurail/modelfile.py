@@ -143,6 +143,9 @@ class Model:
         The vehicle (:class:`exurail.vehicle.description.Vehicle`) of a vehicle model, read from
         the model's vehicle sections by :func:`load_model`; None for a wheelset model.
         :meth:`set` gives the copy the same vehicle with the wheelset of the new values.
+    set_keys : frozenset of str
+        The keys given with ``--set`` (:meth:`set`, accumulated over copies), so that a refusal
+        can name that origin rather than the model file.
     """
 
     values: dict
@@ -151,6 +154,7 @@ class Model:
     notes: list = field(default_factory=list)
     #: the vehicle (:class:`exurail.vehicle.description.Vehicle`) of a vehicle model, else None
     vehicle: object = None
+    set_keys: frozenset = frozenset()
 
     def __getitem__(self, key):
         return self.values[key]
@@ -210,6 +214,7 @@ class Model:
                 and str(vals["irregularities"]) != "default"):
             vals["vertical_irregularities"] = "none"
         m = Model(vals, self.source, self.name, list(self.notes))
+        m.set_keys = frozenset(self.set_keys | given)
         if self.vehicle is not None:
             import dataclasses
             m.vehicle = dataclasses.replace(self.vehicle, wheelset=_wheelset_of(vals))

@@ -52,3 +52,80 @@ def test_state_in_the_canted_rail_frame():
     assert vc[4] == pytest.approx(0.003 + V * kap * math.cos(phi), rel=1e-12)
     assert vc[5] == pytest.approx(-V / 0.46 - V * kap * math.sin(phi), rel=1e-12)
     assert vc[1] == pytest.approx(math.cos(phi) * 0.1, rel=1e-12)      # cant rate 0 here
+
+
+def test_balance_normal_forces_refused_on_a_curve():
+    """``normal_forces = balance`` on a curve would give wrong loads (eq. 9's right-hand side
+    is -m g in the canted frame): refused with an InputError naming the key."""
+    from exurail.errors import InputError
+    from exurail.mbs.simulate import simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(["curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+                          "transition_m=40", "arc_m=200", "distance_m=260",
+                          "irregularities=none", "normal_forces=balance"])
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m)
+    with pytest.raises(InputError, match="normal_forces = 'balance'"):
+        simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+
+
+def test_curved_run_smoke():
+    """About 1 s of a curved run (R 300 m, 60 mm cant, 10 m/s, conicity with rolled contact
+    angles) completes with finite outputs over tangent, transition and arc: tests/ alone
+    catches a broken curved run (a kernel signature changed under the curved element)."""
+    from exurail.mbs.simulate import simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(["speed_mps=10", "curve_radius_m=300", "cant_m=0.06", "tangent_m=2",
+                          "transition_m=4", "arc_m=20", "distance_m=10", "irregularities=none",
+                          "conicity_contact_angles=rolled"])
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m)
+    r = simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+    assert r.status == "complete", r.message
+    d = r.data
+    assert d["x_m"][-1] == pytest.approx(10.0, abs=0.05)
+    for col in ("y_rel_m", "aoa_rad", "Q_left_N", "Q_right_N", "Y_left_N", "Y_right_N",
+                "uncompensated_acc_mps2"):
+        assert np.all(np.isfinite(d[col])), col
+    arc = d["x_m"] >= 6.5
+    assert np.allclose(d["curvature_1pm"][arc], 1 / 300.0)
+    # the wheels carry the wheelset's weight (within the transient's 10 %)
+    q = d["Q_left_N"][arc] + d["Q_right_N"][arc]
+    assert np.mean(q) == pytest.approx(m["mass_kg"] * m["gravity_mps2"], rel=0.1)
+
+
+def test_station_beyond_the_layout_grid_is_an_error():
+    """The layout is tabulated over the run's stations +-5 m; a station beyond it stops with a
+    SimulationError naming the station and the grid (no silent clamping), and the compiled
+    lookup refuses it too."""
+    import exudyn as exu
+
+    from exurail.errors import SimulationError
+    from exurail.mbs.curve import _track_at, create_curved_contact
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.track.design import TrackDesign
+    from exurail.vehicle.wheelset import WheelsetParameters
+    m = load_model().set(["irregularities=none", "distance_m=50"])
+    meth = build_method("conicity", build_track(m, "new"), m)
+    params = WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
+                                inertia_yaw=m["inertia_yaw_kgm2"],
+                                inertia_spin=m["inertia_spin_kgm2"],
+                                gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])
+    mbs = exu.SystemContainer().AddSystem()
+    design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
+    el = create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design, params, x0=[0.0],
+                               distance=50.0)
+    q, v = np.zeros(6), np.array([10.0, 0, 0, 0, 0, -10.0 / 0.46])
+    el.force(mbs, 0.0, 0, q, v)                                   # inside: fine
+    q[0] = 60.0                                                   # station 60 m > 50 + 5 m
+    with pytest.raises(SimulationError, match=r"station 60\.000 m .* outside the layout's grid"):
+        el.force(mbs, 6.0, 0, q, v)
+    with pytest.raises(SimulationError, match="outside the layout's grid"):
+        el.jacobian(mbs, 6.0, 0, q, v, 1.0, 0.0)
+    s0, ds, ck, cph = design.arrays(-5.0, 55.0, 0.05)
+    assert _track_at(s0, ds, ck, cph, 54.9)[0] == pytest.approx(1 / 300.0)    # in the arc
+    with pytest.raises(ValueError, match="outside the layout's grid"):
+        _track_at(s0, ds, ck, cph, 55.5)

@@ -407,9 +407,12 @@ class TrackDesign:
     def uncompensated_acceleration(self, s, speed, gravity=9.81):
         """Uncompensated lateral acceleration in the track plane [m/s^2].
 
-        ``V^2 kappa cos phi_t + g sin phi_t`` with the signed roll ``phi_t`` about +X, positive
-        towards the left (+Y): in a left curve (``phi_t < 0``) MODEL.md §18's
-        ``V^2 kappa cos|phi_t| - g sin|phi_t|``, outwards.
+        ``V^2 kappa cos phi_t + g sin phi_t`` with the signed curvature ``kappa`` (positive to
+        the left) and the signed cant angle ``phi_t`` (the track's roll about +X, negative in a
+        left curve with cant); the result is positive towards +Y (the left), which in a left
+        curve is towards the curve's centre: there it is MODEL.md §18's
+        ``V^2 kappa cos|phi_t| - g sin|phi_t|`` (the lateral force the track must apply per unit
+        mass; a passenger feels it outwards).
 
         Parameters
         ----------
@@ -503,6 +506,11 @@ def design_from_model(model, distance: float | None = None, start: float = 0.0) 
         after the tangent, ``x0_m`` inside the curve)
     """
     src = getattr(model, "source", "") or "model"
+    given = sorted(set(getattr(model, "set_keys", ())) & {
+        "curve_radius_m", "cant_m", "tangent_m", "transition_m", "arc_m", "transition_shape"})
+    if given:
+        # a layout key from the command line: name that origin, not only the model file
+        src = f"--set {', '.join(given)} (model {src})"
     r = float(model["curve_radius_m"])
     d = TrackDesign.standard(r, float(model["cant_m"]), float(model["tangent_m"]),
                              float(model["transition_m"]), float(model["arc_m"]),
