@@ -73,7 +73,7 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "not bounded" in doc["nonlinear_note"]
-    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 * vs.VEHICLE_DURATION_S
+    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 ** vs.CONFIRM_REPEATS * vs.VEHICLE_DURATION_S
     monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
@@ -147,3 +147,44 @@ def test_en14363_with_a_repeated_last_time(model):
         d[f"Y_{i}R_N"] = -4e6 * y
     e = vs.instability_of_run(d, model.vehicle, 1.0, 5.5)
     assert "not_evaluated" not in e and e["unstable"]
+
+
+def test_a_slowly_decaying_run_is_no_limit_cycle():
+    """The 2026-12-16 review: a run losing 3.5 % a second (the first criterion's new_lut
+    'limit cycle', last / previous window 0.965) decays; one losing 1 % a second persists
+    (inside ln 0.98 per second), a settled one is bounded, a growing one is not."""
+    t = np.arange(0, 3.0 + 1e-9, 0.005)
+    y = 0.002 * np.sin(2 * math.pi * 6.8 * t)
+    kind, a_last, a_prev, _b, rate = vs.classify(t, [y * np.exp(math.log(0.965) * t)], True,
+                                                 1.0, 0.005)
+    assert kind == "decays" and rate == pytest.approx(math.log(0.965), abs=0.01)
+    kind, *_r, bounded, rate = vs.classify(t, [y * np.exp(math.log(0.99) * t)], True, 1.0, 0.005)
+    assert kind == "persists" and bounded
+    kind, *_r, bounded, rate = vs.classify(t, [y * np.exp(0.3 * t)], True, 1.0, 0.005)
+    assert kind == "persists" and not bounded
+    # six seconds: the rate fitted over five windows
+    t6 = np.arange(0, 6.0 + 1e-9, 0.005)
+    tc, amps = vs.envelope(t6, [0.002 * np.exp(-0.05 * t6) * np.sin(2 * math.pi * 6.8 * t6)], 1.0)
+    assert len(amps) == 5 and vs.growth_rate(tc, amps) == pytest.approx(-0.05, abs=0.005)
+
+
+def test_a_boundary_run_that_decays_when_longer_moves_the_boundary(monkeypatch, model):
+    """Between 71.3 and 74 m/s the synthetic vehicle decays at 1 % a second for 3 s and then
+    at 0.5 1/s: the 3 s runs persist, their 6 s repeat decays, the boundary moves above."""
+    base = _fake(74.0)
+
+    def run(model_, track, method, speed, duration, y_d):
+        if not (71.3 <= speed < 74.0):
+            return base(model_, track, method, speed, duration, y_d)
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        a = y_d * np.where(t <= 3.0, np.exp(-0.01 * t), math.exp(-0.03) * np.exp(-0.5 * (t - 3)))
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = a * np.sin(2 * math.pi * 5.5 * t)
+            d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+            d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+        return SimpleNamespace(data=d, status="complete", message="")
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] is not None and 74.0 <= doc["nonlinear_mps"] <= 74.6

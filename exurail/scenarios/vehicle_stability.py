@@ -11,15 +11,23 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   displacement ``(max y_i - min y_i) / 2`` over a window ``w``; windows of ``window`` seconds
   (default 1 s, about 6 periods of the 5-6 Hz hunting): ``A_last`` the last, ``A_prev`` the one
   before;
-* criterion: the oscillation **persists** at a speed if ``A_last >= PERSIST_FRACTION * y_d``
-  (10 %: 0.5 mm for 5 mm) and ``A_last >= DECAY_RATIO * A_prev`` (90 %: not decaying); a run
-  that stopped early (a wheelset beyond the method's lateral range, a solver failure) counts
-  as **left range**, not decaying; otherwise it **decays**;
+* criterion (corrected after the 2026-12-16 review, which found that the first criterion,
+  ``A_last >= 0.9 A_prev``, called runs decaying by up to 10 % per second limit cycles): the
+  envelope's exponential growth rate ``r`` [1/s] is the least-squares slope of ``ln A`` over
+  every whole window after the first (the first is the disturbance's transient; 3 s runs: two
+  windows, 6 s runs: five); the oscillation **persists** at a speed if ``A_last >=
+  PERSIST_FRACTION * y_d`` (10 %: 0.5 mm for 5 mm) and ``r >= DECAY_RATE`` (``ln 0.98`` per
+  second: it loses less than 2 % a second); a run that stopped early (a wheelset beyond the
+  method's lateral range, a solver failure) counts as **left range**, not decaying; otherwise
+  it **decays**;
 * bisection between a decaying and a persisting speed (default bracket ``0.5 ... 1.1`` times
   the linear critical speed) down to ``tolerance`` (default 0.5 m/s);
 * a **limit cycle** exists at the upper end ``V_hi`` of the final bracket if its run persisted
-  bounded, ``|A_last - A_prev| <= BOUNDED * A_prev`` (10 %), inside the valid range; a
-  persisting run that still grows is repeated twice as long and judged again. Then
+  and settled: ``r * window <= ln(1 + BOUNDED)`` (it grows by at most 10 % a window) and
+  ``A_last >= A_prev`` is not required, but a persisting run that still grows, or whose last
+  window is smaller than the one before, is repeated twice as long (up to
+  ``CONFIRM_REPEATS`` times, doubling) and judged again on its fitted rate; where the longer
+  run decays, that speed is a decaying one and the bisection goes on above it. Then
   ``nonlinear_mps = V_hi`` (the lowest speed found at which the limit cycle persists, within
   the tolerance); otherwise None and the note says why.
 
@@ -62,11 +70,15 @@ VEHICLE_WINDOW_S = 1.0
 VEHICLE_TOLERANCE_MPS = 0.5
 #: the bracket as factors of the linear critical speed
 BRACKET = (0.5, 1.1)
-#: persists: A_last >= PERSIST_FRACTION * y_d and A_last >= DECAY_RATIO * A_prev
+#: persists: A_last >= PERSIST_FRACTION * y_d and the envelope's growth rate >= DECAY_RATE
 PERSIST_FRACTION = 0.1
-DECAY_RATIO = 0.9
-#: bounded (a settled limit cycle): |A_last - A_prev| <= BOUNDED * A_prev
+#: [1/s]: losing 2 % a second or more is decaying (corrected after the 2026-12-16 review; the
+#: first criterion, A_last >= 0.9 A_prev, let runs decaying by up to 10 % a second persist)
+DECAY_RATE = math.log(0.98)
+#: settled (a limit cycle): growth by at most BOUNDED per window
 BOUNDED = 0.1
+#: how many times an unsettled or shrinking persisting run at the boundary is repeated, doubling
+CONFIRM_REPEATS = 2
 #: the spectral band in which the hunting frequency f0 is looked for [Hz]
 F0_BAND_HZ = (2.5, 20.0)
 
@@ -93,19 +105,64 @@ def window_amplitudes(t, ys, window: float):
     tuple of float
         the amplitude [m] over the last ``window`` seconds and over the window before it
     """
-    t = np.asarray(t, dtype=float)
-    last = t >= t[-1] - window
-    prev = (t >= t[-1] - 2 * window) & ~last
+    a = envelope(t, ys, window)[1]
+    return (a[-1] if a.size else float("nan")), (a[-2] if a.size > 1 else float("nan"))
 
-    def amp(sel):
+
+def envelope(t, ys, window: float):
+    """The window amplitudes of every whole window after the first, counted back from the end.
+
+    Parameters
+    ----------
+    t : array
+        sample times [s]
+    ys : sequence of array
+        lateral displacement of each wheelset [m] at ``t``
+    window : float
+        window length [s]
+
+    Returns
+    -------
+    tuple of array
+        the windows' centre times [s] and amplitudes [m] (largest half peak-to-peak over the
+        wheelsets), oldest first
+    """
+    t = np.asarray(t, dtype=float)
+    n = max(int(math.floor(t[-1] / window + 0.01)) - 1, 0) if t.size else 0
+    tc, amps = [], []
+    for k in range(n, 0, -1):
+        hi = t[-1] - (k - 1) * window
+        sel = (t >= hi - window) & (t <= hi) if k == 1 else (t >= hi - window) & (t < hi)
         if not np.any(sel):
-            return float("nan")
-        return max(0.5 * float(np.max(y[sel]) - np.min(y[sel])) for y in ys)
-    return amp(last), amp(prev)
+            continue
+        tc.append(hi - 0.5 * window)
+        amps.append(max(0.5 * float(np.max(y[sel]) - np.min(y[sel])) for y in ys))
+    return np.array(tc), np.array(amps)
+
+
+def growth_rate(tc, amps) -> float:
+    """The envelope's exponential growth rate: the least-squares slope of ``ln A`` [1/s].
+
+    Parameters
+    ----------
+    tc : array
+        window centre times [s]
+    amps : array
+        window amplitudes [m]
+
+    Returns
+    -------
+    float
+        the rate [1/s]; NaN with fewer than two windows
+    """
+    if len(amps) < 2:
+        return float("nan")
+    la = np.log(np.maximum(np.asarray(amps, dtype=float), 1e-15))
+    return float(np.polyfit(np.asarray(tc, dtype=float), la, 1)[0])
 
 
 def classify(t, ys, complete: bool, window: float, y_d: float):
-    """The outcome of one run: ``(outcome, A_last, A_prev, bounded)`` (module docstring).
+    """The outcome of one run: ``(outcome, A_last, A_prev, bounded, rate)`` (module docstring).
 
     Parameters
     ----------
@@ -124,15 +181,18 @@ def classify(t, ys, complete: bool, window: float, y_d: float):
     -------
     tuple
         ``outcome`` (``"persists"``, ``"decays"`` or ``"left range"``), ``A_last``, ``A_prev``
-        [m] and ``bounded``
+        [m], ``bounded`` (settled: grows by at most ``BOUNDED`` a window) and the envelope's
+        growth rate [1/s]
     """
-    if not complete or len(t) < 2 or t[-1] < 2 * window:
+    if not complete or len(t) < 2 or t[-1] < 2.99 * window:
         a = max(float(np.max(np.abs(y))) for y in ys) if len(t) else float("nan")
-        return "left range", a, float("nan"), False
-    a_last, a_prev = window_amplitudes(t, ys, window)
-    persists = a_last >= PERSIST_FRACTION * y_d and a_last >= DECAY_RATIO * a_prev
-    bounded = abs(a_last - a_prev) <= BOUNDED * max(a_prev, 1e-12)
-    return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded)
+        return "left range", a, float("nan"), False, float("nan")
+    tc, amps = envelope(t, ys, window)
+    a_last, a_prev = float(amps[-1]), float(amps[-2])
+    rate = growth_rate(tc, amps)
+    persists = a_last >= PERSIST_FRACTION * y_d and rate >= DECAY_RATE
+    bounded = rate * window <= math.log(1.0 + BOUNDED)
+    return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded), rate
 
 
 def hunting_frequency(t, y, band=F0_BAND_HZ):
@@ -299,7 +359,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     y_d : float
         the disturbance, 0 < y_d <= 10 mm [m]
     duration : float
-        simulated time per run, at least two windows [s]
+        simulated time per run, at least three windows [s]
     window : float
         amplitude window [s]
     tolerance : float
@@ -331,16 +391,20 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     """
     if not (0.0 < y_d <= 0.01):
         raise InputError(f"disturbance y_d = {y_d!r} m: expected 0 < y_d <= 10 mm")
-    if not (duration >= 2 * window > 0):
-        raise InputError(f"duration = {duration!r} s must be at least two windows ({window} s)")
+    if not (duration >= 3 * window > 0):
+        raise InputError(f"duration = {duration!r} s must be at least three windows ({window} s:"
+                         " the first is the transient, the growth rate needs two more)")
     if not (tolerance > 0):
         raise InputError(f"tolerance = {tolerance!r} m/s: expected > 0")
     criterion = (f"disturbance: every wheelset {y_d * 1e3:g} mm to the left at t = 0, ideal "
                  f"tangent track, {duration:g} s per constant-speed run; amplitude: the largest "
                  f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
-                 f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and >= "
-                 f"{DECAY_RATIO:.0%} of the window before; limit cycle if bounded (the two "
-                 f"within {BOUNDED:.0%})")
+                 f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and the "
+                 f"envelope's growth rate (least-squares slope of ln A over the windows after the "
+                 f"first) >= ln 0.98 per second (criterion corrected after the 2026-12-16 "
+                 f"review); limit cycle if it also grows by at most {BOUNDED:.0%} a window, a "
+                 f"still growing or shrinking boundary run repeated up to {CONFIRM_REPEATS} "
+                 f"times twice as long")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
            "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None}
     if v_range is None:
@@ -370,10 +434,10 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             return rec
         d = r.data
         ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
-        kind, a_last, a_prev, bounded = classify(d["t_s"], ys, r.status == "complete", window,
-                                                 y_d)
+        kind, a_last, a_prev, bounded, rate = classify(d["t_s"], ys, r.status == "complete",
+                                                       window, y_d)
         rec = {"speed_mps": float(v), "amplitude_m": _finite(a_last),
-               "amplitude_prev_m": _finite(a_prev),
+               "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
                "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
                "wall_s": time.perf_counter() - t0,
                "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
@@ -429,16 +493,33 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
                       "bottom of the searched range: the boundary lies lower (--speed-range)")
     hi_run = top
-    while hi - lo > tolerance and len(runs) < max_runs:
-        mid = 0.5 * (lo + hi)
-        r = run(mid)
-        if r["outcome"] == "decays":
-            lo = mid
-        else:
-            hi, hi_run = mid, r
-    doc["nonlinear_boundary_mps"] = hi
-    if hi_run["outcome"] == "persists" and not hi_run["bounded"]:
-        hi_run = run(hi, 2.0 * duration)             # still growing: look longer
+    while True:
+        while hi - lo > tolerance and len(runs) < max_runs:
+            mid = 0.5 * (lo + hi)
+            r = run(mid)
+            if r["outcome"] == "decays":
+                lo = mid
+            else:
+                hi, hi_run = mid, r
+        # confirm the boundary run: still growing, or its last window smaller than the one
+        # before: look longer (doubling), until it settles or decays
+        k = 0
+        while (hi_run["outcome"] == "persists" and k < CONFIRM_REPEATS
+               and (not hi_run["bounded"]
+                    or (hi_run["amplitude_m"] or 0) < (hi_run["amplitude_prev_m"] or 0))):
+            k += 1
+            hi_run = run(hi, hi_run["duration_s"] * 2.0)
+        if hi_run["outcome"] != "decays" or len(runs) >= max_runs:
+            break
+        # the longer run decays: hi is a decaying speed; go on above it
+        lo = hi
+        above = [r for r in runs if r["speed_mps"] > lo and r["outcome"] != "decays"
+                 and not any(q["speed_mps"] == r["speed_mps"] and q["outcome"] == "decays"
+                             for q in runs)]
+        if not above:
+            break
+        hi_run = min(above, key=lambda r: r["speed_mps"])
+        hi = hi_run["speed_mps"]
     rng = getattr(method, "range_text", None)
     rng = f" ({rng()})" if callable(rng) else ""
     if hi_run["outcome"] == "persists" and hi_run["bounded"]:
@@ -451,7 +532,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                f"{(hi_run['amplitude_prev_m'] or 0) * 1e3:.2f} -> "
                f"{(hi_run['amplitude_m'] or 0) * 1e3:.2f} mm)")
     elif hi_run["outcome"] == "left range":
-        why = f"grows until the run stops ({hi_run['message']})"
+        why = f"stops early ({hi_run['message']})"
     else:
         why = "decays in the longer run"
     doc["nonlinear_mps"] = None
