@@ -188,3 +188,26 @@ def test_a_boundary_run_that_decays_when_longer_moves_the_boundary(monkeypatch, 
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False, linear_frequency=5.5)
     assert doc["nonlinear_mps"] is not None and 74.0 <= doc["nonlinear_mps"] <= 74.6
+
+
+@pytest.mark.parametrize("cond", ["dry", "wet"])
+def test_polach_2005_linear_coefficients_match_the_kernel(model, cond):
+    """The linear vehicle's Polach 2005 coefficients (k f11, k f22, f23) against a finite
+    difference of exurail.mechanics.polach's law at small creepage, spin included (the review
+    of 2026-12-16: f23 was scaled by (k_A + k_S)/2 too; red with that)."""
+    from exurail.mechanics.kalker import creep_coefficients
+    from exurail.mechanics.polach import polach_2005
+    sc = vs.polach_creep_scales(model.set([f"polach={cond}"]))
+    q, a, b, nu, g = 55e3, 6.5e-3, 4.5e-3, 0.3, 8.077e10
+    c11, c22, c23 = creep_coefficients(a, b, nu)
+    h = 1e-7
+
+    def force(sx, sy, phi):
+        fx, fy = polach_2005(sx, sy, phi, q, a, b, 0.0, condition=cond, shear_modulus=g,
+                             poisson=nu)
+        return float(np.asarray(fx).ravel()[0]), float(np.asarray(fy).ravel()[0])
+    assert -force(h, 0.0, 0.0)[0] / h == pytest.approx(sc["f11"] * g * a * b * c11, rel=1e-3)
+    assert -force(0.0, h, 0.0)[1] / h == pytest.approx(sc["f22"] * g * a * b * c22, rel=1e-3)
+    phi = h / a
+    assert -force(0.0, 0.0, phi)[1] / phi == pytest.approx(sc["f23"] * g * (a * b) ** 1.5 * c23,
+                                                           rel=1e-3)

@@ -21,8 +21,9 @@ direction), ``b``, shear modulus ``G`` and Kalker's ``c11, c22, c23``:
 and the force **on the wheel** is ``fx = -F s_x / s_C``, ``fy = -(F s_y / s_C + F_yS)``: it
 opposes the creepage (creepage = wheel velocity relative to the rail over V; spin = the wheel's
 angular velocity about the contact normal, pointing from rail into wheel, over V). Small
-creepage gives Kalker's linear forces ``-G a b c11 s_x`` and ``-G a b c22 s_y - G (a b)^1.5
-c23 phi`` (times ``(kA + kS)/2``); large creepage saturates at ``mu Q``.
+creepage gives Kalker's linear forces ``-G a b c11 s_x (kA + kS)/2`` and ``-G a b c22 s_y
+(kA + kS)/2 - G (a b)^1.5 c23 phi`` (the spin term has no kA / kS factor); large creepage
+saturates at ``mu Q``.
 """
 
 from __future__ import annotations

@@ -295,12 +295,32 @@ def polach_creep_slope(model: Model) -> float:
     Returns
     -------
     float
-        the factor on the creep coefficients f11, f22, f23 [-] (1 for ``polach = 1999``)
+        the factor on the creep coefficients f11, f22 [-] (1 for ``polach = 1999``); not on
+        the spin coefficient f23: the kernel's small-spin force ``G (ab)^1.5 c23 phi`` has no
+        k_A / k_S factor (corrected after the 2026-12-16 review, which found f23 scaled too)
     """
     if model["polach"] == "1999":
         return 1.0
     p = POLACH_PRESETS[model["polach"]]
     return 0.5 * (p.ka + p.ks)
+
+
+def polach_creep_scales(model: Model) -> dict:
+    """The factors of the linear creep coefficients for the model's Polach law.
+
+    Parameters
+    ----------
+    model : Model
+        the model (its ``polach`` key)
+
+    Returns
+    -------
+    dict
+        ``{"f11": k, "f22": k, "f23": 1.0}`` with ``k`` = :func:`polach_creep_slope` (the spin
+        coefficient unscaled: the kernel's small-spin force has no k_A / k_S factor)
+    """
+    k = polach_creep_slope(model)
+    return {"f11": k, "f22": k, "f23": 1.0}
 
 
 def run_vehicle_constant_speed(model: Model, track, method, speed: float, duration: float,
@@ -598,12 +618,14 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     lm = vehicle_contact_model(model, lin, amplitude)
     k = polach_creep_slope(model)
     if k != 1.0:
-        lm2 = replace(lm, f11=lm.f11 * k, f22=lm.f22 * k, f23=lm.f23 * k)
+        sc = polach_creep_scales(model)
+        lm2 = replace(lm, **{c: getattr(lm, c) * f for c, f in sc.items()})
         cs = critical_speed(linear_vehicle(model.vehicle, lm2))
         doc["linear_polach2005_mps"] = cs.speed
         doc["linear_polach2005_frequency_Hz"] = cs.frequency
         doc["linear_note"] += (f"; with Polach 2005 '{model['polach']}' the small-creepage "
-                               f"slope is (k_A + k_S)/2 = {k:g} of Kalker's: linear V_c "
+                               f"slope is (k_A + k_S)/2 = {k:g} of Kalker's "
+                               f"(f11, f22; the spin's f23 unscaled): linear V_c "
                                f"{cs.speed if cs.speed is None else round(cs.speed, 3)} m/s "
                                "(linear_polach2005_mps)")
     if linear_only:
