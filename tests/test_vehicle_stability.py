@@ -211,3 +211,19 @@ def test_polach_2005_linear_coefficients_match_the_kernel(model, cond):
     phi = h / a
     assert -force(0.0, 0.0, phi)[1] / phi == pytest.approx(sc["f23"] * g * (a * b) ** 1.5 * c23,
                                                            rel=1e-3)
+
+
+def test_a_spectral_peak_at_the_band_floor_is_not_evaluated(model):
+    """A 1.8 Hz oscillation (below the 2.5 Hz floor of the f0 search): the search would
+    return its floor; the run's EN 14363 is not evaluated, with the reason (review 2026-12-16)."""
+    t = np.arange(0.0, 3.0 + 1e-9, 0.005)
+    f, at_floor = vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 1.8 * t))
+    assert at_floor and f == pytest.approx(vs.F0_BAND_HZ[0], abs=0.1)
+    assert vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 5.5 * t)) == (pytest.approx(5.5, abs=0.1), False)
+    d = {"t_s": t, "x_m": 60.0 * t}
+    for i in range(1, 5):
+        d[f"y_{i}_m"] = 0.004 * np.sin(2 * math.pi * 1.8 * t)
+        d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+        d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+    e = vs.instability_of_run(d, model.vehicle, 1.0, 5.0)
+    assert "unstable" not in e and "floor" in e["not_evaluated"] and "f0 > 2 Hz" in e["not_evaluated"]

@@ -212,18 +212,46 @@ def hunting_frequency(t, y, band=F0_BAND_HZ):
     float or None
         the frequency [Hz]; None when the band holds no spectral line
     """
+    return spectral_peak(t, y, band)[0]
+
+
+def spectral_peak(t, y, band=F0_BAND_HZ):
+    """:func:`hunting_frequency` and whether the peak lies at the band's floor.
+
+    A peak within one (zero-padded) frequency line of ``band[0]``, or a strongest line (from
+    1 / duration up) below ``band[0]``, is clipped by the search: the hunting line may lie
+    below the band (review of 2026-12-16).
+
+    Parameters
+    ----------
+    t : array
+        uniform sample times [s]
+    y : array
+        the signal
+    band : tuple of float
+        the frequency band searched [Hz]
+
+    Returns
+    -------
+    tuple
+        the frequency [Hz] or None, and ``at_floor`` (bool)
+    """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if y.size < 8:
-        return None
+        return None, False
     dt = float(np.mean(np.diff(t)))
     n = 8 * y.size                                     # zero-padded: finer frequency lines
     spec = np.abs(np.fft.rfft((y - y.mean()) * np.hanning(y.size), n))
     f = np.fft.rfftfreq(n, dt)
     sel = (f >= band[0]) & (f <= band[1])
     if not np.any(sel):
-        return None
-    return float(f[sel][np.argmax(spec[sel])])
+        return None, False
+    fp = float(f[sel][np.argmax(spec[sel])])
+    # the strongest line from the first resolved frequency (1 / duration) up to the band's top
+    wide = (f >= 1.0 / (y.size * dt)) & (f <= band[1])
+    f_wide = float(f[wide][np.argmax(spec[wide])]) if np.any(wide) else fp
+    return fp, bool(fp - band[0] <= 1.0 / (n * dt) + 1e-12 or f_wide < band[0])
 
 
 def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
@@ -260,7 +288,14 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
     sel &= t >= window
     if np.count_nonzero(sel) < 16:
         return {"not_evaluated": f"fewer than 16 samples after t = {window:g} s"}
-    f0 = (hunting_frequency(t[sel], data["y_1_m"][sel]) if spectral else None) or f0_fallback
+    f0, at_floor = spectral_peak(t[sel], data["y_1_m"][sel]) if spectral else (None, False)
+    if at_floor:
+        return {"not_evaluated": (f"the spectral peak of y_1 lies at the search band's floor "
+                                  f"({f0:.2f} Hz, band {F0_BAND_HZ[0]:g}-{F0_BAND_HZ[1]:g} Hz): "
+                                  "the hunting frequency may lie lower (the strongest line lies "
+                                  "at or below the floor), and the f0 ± 2 Hz band needs f0 > 2 "
+                                  "Hz"), "f0_Hz": f0}
+    f0 = f0 or f0_fallback
     if f0 is None:
         return {"not_evaluated": "no hunting frequency"}
     p0 = 2.0 * vehicle.static_wheel_load_N()
