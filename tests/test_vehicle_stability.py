@@ -78,6 +78,10 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
+    # the runs that stopped early are named as not evaluated by EN 14363 (review 2026-12-16)
+    assert doc["en14363_not_evaluated"] and "not evaluated at" in doc["en14363_note"]
+    assert {r["speed_mps"] for r in doc["en14363_not_evaluated"]} == {
+        r["speed_mps"] for r in doc["nonlinear_runs"] if "unstable" not in r["en14363"]}
     import json
     json.dumps(doc, allow_nan=False)            # no NaN in the --json document
     assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)

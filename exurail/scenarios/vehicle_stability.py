@@ -535,6 +535,14 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             f"the slowest run judged unstable by EN 14363 (ΣY r.m.s. > half Prud'homme)"
             + (f", bisection to {en14363_tolerance:g} m/s" if en14363_tolerance else
                " (an upper bound: no EN 14363 bisection)"))
+        # runs EN 14363 could not judge (stopped early, f0 at the search's floor): named, so
+        # that "none" is never read as "stable" (review 2026-12-16)
+        ne = sorted({(r["speed_mps"], r["en14363"]["not_evaluated"]) for r in runs
+                     if "not_evaluated" in r["en14363"]})
+        doc["en14363_not_evaluated"] = [{"speed_mps": v, "reason": why} for v, why in ne]
+        if ne:
+            doc["en14363_note"] += ("; not evaluated at " + ", ".join(
+                f"{v:.3f} m/s ({why})" for v, why in ne))
         doc["nonlinear_wall_s"] = time.perf_counter() - t_all
         if progress:
             prog(1.0, "done")
@@ -727,6 +735,6 @@ def print_runs(doc: dict, stream=None) -> None:
         e = r["en14363"]
         en = (f"ΣY rms max {e['sumY_rms_max_N'] / 1e3:6.2f} kN / {e['limit_N'] / 1e3:.1f} kN "
               f"{'UNSTABLE' if e['unstable'] else 'stable'} (f0 {e['f0_Hz']:.2f} Hz)"
-              if "unstable" in e else "EN 14363 not evaluated")
+              if "unstable" in e else f"EN 14363 not evaluated ({e.get('not_evaluated')})")
         a = "   n/a" if r["amplitude_m"] is None else f"{r['amplitude_m'] * 1e3:6.3f}"
         s.write(f"    {r['speed_mps']:8.3f} m/s  {r['outcome']:10s}  A = {a} mm  {en}\n")
