@@ -63,3 +63,27 @@ def test_vehicle_map_over_primary_yaw_stiffness():
         critical_speed_map(lm, None, "primary_yaw_stiffness_Nmprad", [1e6], [10.0])
     with pytest.raises(ExurailError, match="unknown"):
         critical_speed_map(m, meth, "kx", [1e6], [10.0])
+
+
+def test_map_options_refused_before_the_executor_starts(capsys, monkeypatch):
+    """--map-speeds with N < 2, N not whole or LOW > HIGH, and an unknown --map key, are refused
+    with a clear message; options the map ignores are named (review 2026-12-16)."""
+    import exurail.cli.critical_speed as cs
+    from exurail.cli.parser import main
+
+    def no_executor(*a, **k):
+        raise AssertionError("the executor must not start")
+    monkeypatch.setattr("exurail.scenarios.executors.make_executor", no_executor)
+    base = ["critical-speed", "--method", "conicity", "--map", "conicity"]
+    for bad, word in ((["5", "120", "1"], "N = 1"), (["5", "120", "2.5"], "N = 2.5"),
+                      (["120", "5", "10"], "LOW = 120")):
+        with pytest.raises(ExurailError, match=word):
+            cs._check_map_speeds(tuple(float(v) for v in bad))
+        rc = main(base + ["--map-speeds", *bad])
+        assert rc != 0 and word in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["critical-speed", "--method", "conicity", "--map", "conicty"])
+    assert "invalid choice" in capsys.readouterr().err
+    monkeypatch.undo()
+    main(base + ["--map-speeds", "5", "120", "3", "--tolerance", "1", "--linear-only", "--quiet"])
+    assert "ignored (the map is linear): --linear-only, --tolerance" in capsys.readouterr().err

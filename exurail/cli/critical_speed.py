@@ -64,7 +64,8 @@ def add_command(sub):
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
-    p.add_argument("--map", default=None, metavar="PARAMETER",
+    from ..scenarios.stability_map import MAP_PARAMETERS
+    p.add_argument("--map", default=None, choices=list(MAP_PARAMETERS),
                    help="instead: a critical-speed map (linear) over conicity (wheelset or "
                         "vehicle) or primary_yaw_stiffness_Nmprad (vehicle), written to --out as "
                         "critical_speed_map.json and .png")
@@ -113,6 +114,7 @@ def cmd_critical_speed(args) -> int:
     track = build_track(model, args.profile)
     method = build_method(args.method, track, model)
     if args.map is not None:
+        _check_map_speeds(args.map_speeds)
         return _cmd_map(args, model, method)
     v_range = tuple(args.speed_range) if args.speed_range else None
     if model.vehicle is not None:         # a vehicle: linear vehicle modes, vehicle runs
@@ -162,6 +164,21 @@ def cmd_critical_speed(args) -> int:
     return 0
 
 
+#: options of the critical-speed search that a --map run does not use
+MAP_IGNORED = ("linear_only", "disturbance", "duration", "tolerance", "speed_range",
+               "en14363_tolerance")
+
+
+def _check_map_speeds(map_speeds) -> None:
+    """Refuse ``--map-speeds LOW HIGH N`` with N not an integer >= 2 or LOW > HIGH."""
+    from ..errors import InputError
+    lo, hi, n = map_speeds
+    if n != int(n) or n < 2:
+        raise InputError(f"--map-speeds: N = {n:g}: expected a whole number of speeds >= 2")
+    if lo > hi:
+        raise InputError(f"--map-speeds: LOW = {lo:g} > HIGH = {hi:g} m/s: expected LOW <= HIGH")
+
+
 def _cmd_map(args, model, method) -> int:
     """``exurail critical-speed --map PARAMETER``: the map through the chosen executor."""
     import json
@@ -171,7 +188,12 @@ def _cmd_map(args, model, method) -> int:
     from ..scenarios.executors import make_executor
     from ..scenarios.stability_map import MAP_CONICITY, critical_speed_map
     lo, hi, n = args.map_speeds
-    speeds = np.linspace(lo, hi, max(int(n), 2))
+    speeds = np.linspace(lo, hi, int(n))
+    ignored = [o for o in MAP_IGNORED if getattr(args, o, None) not in (None, False)]
+    if ignored:
+        import sys
+        sys.stderr.write("critical-speed --map: ignored (the map is linear): " + ", ".join(
+            "--" + o.replace("_", "-") for o in ignored) + "\n")
     values = args.map_values
     if values is None:
         if args.map == MAP_CONICITY:
