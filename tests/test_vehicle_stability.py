@@ -231,3 +231,22 @@ def test_a_spectral_peak_at_the_band_floor_is_not_evaluated(model):
         d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
     e = vs.instability_of_run(d, model.vehicle, 1.0, 5.0)
     assert "unstable" not in e and "floor" in e["not_evaluated"] and "f0 > 2 Hz" in e["not_evaluated"]
+
+
+def test_a_run_converging_onto_a_limit_cycle_from_above_persists(monkeypatch, model):
+    """Above 71.3 m/s the 5 mm disturbance shrinks slowly onto a 1.2 mm limit cycle (the CI
+    case at 63 m/s: -2.3 % a second over 3 s): repeated longer, it persists (not 'decays')."""
+    def run(model_, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        a = (1.2e-3 + (y_d - 1.2e-3) * np.exp(-0.8 * t) if speed >= 71.3
+             else y_d * np.exp(-1.0 * t))
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = a * np.sin(2 * math.pi * 5.5 * t)
+            d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+            d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+        return SimpleNamespace(data=d, status="complete", message="")
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5) and doc["nonlinear_mps"] >= 71.3

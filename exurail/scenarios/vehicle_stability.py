@@ -14,12 +14,15 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
 * criterion (corrected after the 2026-12-16 review, which found that the first criterion,
   ``A_last >= 0.9 A_prev``, called runs decaying by up to 10 % per second limit cycles): the
   envelope's exponential growth rate ``r`` [1/s] is the least-squares slope of ``ln A`` over
-  every whole window after the first (the first is the disturbance's transient; 3 s runs: two
-  windows, 6 s runs: five); the oscillation **persists** at a speed if ``A_last >=
+  the last ``RATE_WINDOWS`` (3) whole windows after the first (the first is the disturbance's
+  transient; 3 s runs: two windows); the oscillation **persists** at a speed if ``A_last >=
   PERSIST_FRACTION * y_d`` (10 %: 0.5 mm for 5 mm) and ``r >= DECAY_RATE`` (``ln 0.98`` per
   second: it loses less than 2 % a second); a run that stopped early (a wheelset beyond the
   method's lateral range, a solver failure) counts as **left range**, not decaying; otherwise
-  it **decays**;
+  it **decays**; a decaying run that still has at least that amplitude and loses less than half
+  of it a second (``SLOW_DECAY_RATE``) is repeated twice as long (up to ``CONFIRM_REPEATS``
+  times, doubling) before it counts: it may be converging onto a limit cycle from the larger
+  disturbance;
 * bisection between a decaying and a persisting speed (default bracket ``0.5 ... 1.1`` times
   the linear critical speed) down to ``tolerance`` (default 0.5 m/s);
 * a **limit cycle** exists at the upper end ``V_hi`` of the final bracket if its run persisted
@@ -79,6 +82,13 @@ DECAY_RATE = math.log(0.98)
 BOUNDED = 0.1
 #: how many times an unsettled or shrinking persisting run at the boundary is repeated, doubling
 CONFIRM_REPEATS = 2
+#: the growth rate is fitted over the last RATE_WINDOWS windows (a run converging from the
+#: disturbance onto a limit cycle is judged on its end, not its transient)
+RATE_WINDOWS = 3
+#: [1/s]: a decaying run that still has the amplitude of a persisting one and loses less than
+#: half its amplitude a second is ambiguous (decaying to zero, or onto a limit cycle from the
+#: larger disturbance): repeated twice as long (up to CONFIRM_REPEATS times) before it counts
+SLOW_DECAY_RATE = math.log(0.5)
 #: the spectral band in which the hunting frequency f0 is looked for [Hz]
 F0_BAND_HZ = (2.5, 20.0)
 
@@ -189,7 +199,7 @@ def classify(t, ys, complete: bool, window: float, y_d: float):
         return "left range", a, float("nan"), False, float("nan")
     tc, amps = envelope(t, ys, window)
     a_last, a_prev = float(amps[-1]), float(amps[-2])
-    rate = growth_rate(tc, amps)
+    rate = growth_rate(tc[-RATE_WINDOWS:], amps[-RATE_WINDOWS:])
     persists = a_last >= PERSIST_FRACTION * y_d and rate >= DECAY_RATE
     bounded = rate * window <= math.log(1.0 + BOUNDED)
     return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded), rate
@@ -456,10 +466,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
                  f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and the "
                  f"envelope's growth rate (least-squares slope of ln A over the windows after the "
-                 f"first) >= ln 0.98 per second (criterion corrected after the 2026-12-16 "
+                 f"first, the last 3) >= ln 0.98 per second (criterion corrected after the 2026-12-16 "
                  f"review); limit cycle if it also grows by at most {BOUNDED:.0%} a window, a "
                  f"still growing or shrinking boundary run repeated up to {CONFIRM_REPEATS} "
-                 f"times twice as long")
+                 f"times twice as long, and so a run decaying slower than by half a second at "
+                 f"a persisting amplitude")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
            "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None}
     if v_range is None:
@@ -548,18 +559,28 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             prog(1.0, "done")
         return doc
 
-    top = run(hi)
+    def judged(v):
+        """run(v), repeated twice as long while it decays slowly at a persisting amplitude"""
+        r, k = run(v), 0
+        while (r["outcome"] == "decays" and k < CONFIRM_REPEATS
+               and (r["amplitude_m"] or 0) >= PERSIST_FRACTION * y_d
+               and (r.get("growth_rate_per_s") or -math.inf) >= SLOW_DECAY_RATE):
+            k += 1
+            r = run(v, r["duration_s"] * 2.0)
+        return r
+
+    top = judged(hi)
     if top["outcome"] == "decays":
         return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
                       "searched range: no limit cycle found up to there")
-    if run(lo)["outcome"] != "decays":
+    if judged(lo)["outcome"] != "decays":
         return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
                       "bottom of the searched range: the boundary lies lower (--speed-range)")
     hi_run = top
     while True:
         while hi - lo > tolerance and len(runs) < max_runs:
             mid = 0.5 * (lo + hi)
-            r = run(mid)
+            r = judged(mid)
             if r["outcome"] == "decays":
                 lo = mid
             else:
@@ -576,9 +597,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             break
         # the longer run decays: hi is a decaying speed; go on above it
         lo = hi
-        above = [r for r in runs if r["speed_mps"] > lo and r["outcome"] != "decays"
-                 and not any(q["speed_mps"] == r["speed_mps"] and q["outcome"] == "decays"
-                             for q in runs)]
+        # the speeds above whose last (longest) run did not decay
+        last = {}
+        for q in runs:
+            last[q["speed_mps"]] = q
+        above = [q for v, q in last.items() if v > lo and q["outcome"] != "decays"]
         if not above:
             break
         hi_run = min(above, key=lambda r: r["speed_mps"])
