@@ -3,14 +3,20 @@ the LUT, by a short bisection (56 ... 70 m/s to 2 m/s, the procedure of
 exurail.scenarios.vehicle_stability run through ``exurail critical-speed --json``), checked
 against
 
-* the linear critical speed: the non-linear one lies at or below it;
+* (that the non-linear one lies at or below the linear critical speed is guaranteed here by the
+  bracket, 56-70 m/s below 80.17 m/s, so it is not checked here: the study's runs show it);
 * the quasi-linear (describing-function) model at the limit cycle's own amplitude A: the linear
   vehicle with lambda_e(A) has its critical speed within 10 % of the speed of the run and its
   frequency within 10 % of the run's spectral peak (the limit cycle sits where the quasi-linear
   damping crosses zero at its amplitude);
 * the full study's measurement (README, 2026-12-16): the CI bracket overlaps the study's final
-  bracket [61.50, 61.88] m/s;
-* EN 14363: every run carries the criterion against half Prud'homme, 23.2 kN.
+  bracket [61.88, 62.26] m/s (corrected criterion, regenerated 2026-12-16);
+* EN 14363: every run carries the criterion against half Prud'homme, 23.2 kN, and the code's
+  ΣY r.m.s. of one recorded run agrees with an independent band-pass (FFT, f0 ± 2 Hz brick
+  wall) of the same recorded Y_L - Y_R.
+
+STUDY_BRACKET, the 10 % describing-function tolerance and the 0.5-3 mm band were written with
+the study's numbers known; their rationale is physical (README).
 
 The full study (LUT and reference, new and worn, mu, Polach 2005 dry / wet) is study.py; its
 numbers are in README.md.
@@ -27,9 +33,9 @@ from exurail.scenarios.modes import vehicle_linear_critical_speed
 from exurail.scenarios.run import build_method, build_track
 
 MODEL = Path(__file__).resolve().parents[2] / "models" / "manchester_vehicle"
-#: the study's final bracket on new S1002 with the LUT (README): decays at 61.504, persists
-#: from 61.880 m/s
-STUDY_BRACKET = (61.504, 61.880)
+#: the study's final bracket on new S1002 with the LUT (README, the corrected criterion of the
+#: 2026-12-16 review): decays at 61.880, persists from 62.256 m/s
+STUDY_BRACKET = (61.880, 62.256)
 
 
 @pytest.fixture(scope="module")
@@ -47,10 +53,11 @@ def cheap(tmp_path_factory):
 def test_a_limit_cycle_below_the_linear_critical_speed(cheap):
     assert cheap["linear_mps"] == pytest.approx(80.17, abs=0.05)    # validation/vehicle_modes
     assert cheap["nonlinear_mps"] is not None, cheap["nonlinear_note"]
-    assert cheap["nonlinear_mps"] <= cheap["linear_mps"]
     assert "limit cycle persists" in cheap["nonlinear_note"]
-    runs = cheap["nonlinear_runs"]
-    lo = max(r["speed_mps"] for r in runs if r["outcome"] == "decays")
+    last = {}                        # a speed's judgement: its last (longest) run
+    for r in cheap["nonlinear_runs"]:
+        last[r["speed_mps"]] = r
+    lo = max(v for v, r in last.items() if r["outcome"] == "decays")
     hi = cheap["nonlinear_mps"]
     assert hi - lo <= 2.0 + 1e-9
     # the CI bracket overlaps the study's
@@ -58,7 +65,10 @@ def test_a_limit_cycle_below_the_linear_critical_speed(cheap):
 
 
 def test_the_limit_cycle_matches_the_quasi_linear_model_at_its_amplitude(cheap):
-    run = min((r for r in cheap["nonlinear_runs"] if r["outcome"] == "persists"),
+    last = {}                        # a speed's judgement: its last (longest) run
+    for r in cheap["nonlinear_runs"]:
+        last[r["speed_mps"]] = r
+    run = min((r for r in last.values() if r["outcome"] == "persists"),
               key=lambda r: r["speed_mps"])
     assert run["bounded"]
     a = run["amplitude_m"]
@@ -75,4 +85,38 @@ def test_en14363_on_every_run(cheap):
         e = r["en14363"]
         assert e["limit_N"] == pytest.approx(23.2e3, abs=50.0)     # half of 10 kN + P0/3
         assert e["sumY_rms_max_N"] >= 0 and isinstance(e["unstable"], bool)
-        assert e["unstable"] == (e["sumY_rms_max_N"] > e["limit_N"])
+
+
+def test_en14363_rms_against_an_independent_band_pass(cheap):
+    """One run at the CI limit cycle's speed, recorded: the code's largest ΣY r.m.s. (Butterworth
+    band-pass, sliding 100 m windows) against an FFT brick-wall band-pass f0 ± 2 Hz of the same
+    Y_L - Y_R, r.m.s. over the whole evaluated part (t >= 1 s). A settled limit cycle has one
+    spectral line at f0, passed at unit gain by both filters, and the same r.m.s. in every
+    window: 5 % covers the filters' edge effects over the ~2 s evaluated."""
+    import numpy as np
+
+    from exurail.scenarios.vehicle_stability import (instability_of_run,
+                                                     run_vehicle_constant_speed)
+    m = load_model(MODEL)
+    track = build_track(m, "new")
+    meth = build_method("lut", track, m)
+    v = cheap["nonlinear_mps"]
+    r = run_vehicle_constant_speed(m, track, meth, v, 3.0, 0.005)
+    assert r.status == "complete", r.message
+    d = r.data
+    e = instability_of_run(d, m.vehicle, 1.0, cheap["frequency_Hz"])
+    f0 = e["f0_Hz"]
+    t = np.asarray(d["t_s"])
+    _u, first = np.unique(t, return_index=True)
+    keep = np.zeros(t.size, dtype=bool)
+    keep[first] = True
+    keep &= t >= 1.0
+    dt = float(np.mean(np.diff(t[keep])))
+    rms = []
+    for i in range(1, len(m.vehicle.wheelset_x_m) + 1):
+        sy = np.asarray(d[f"Y_{i}L_N"])[keep] - np.asarray(d[f"Y_{i}R_N"])[keep]
+        spec = np.fft.rfft(sy)
+        f = np.fft.rfftfreq(sy.size, dt)
+        spec[(f < f0 - 2.0) | (f > f0 + 2.0)] = 0.0
+        rms.append(float(np.sqrt(np.mean(np.fft.irfft(spec, sy.size) ** 2))))
+    assert e["sumY_rms_max_N"] == pytest.approx(max(rms), rel=0.05), (e, rms)
