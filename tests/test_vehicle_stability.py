@@ -73,7 +73,8 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "not bounded" in doc["nonlinear_note"]
-    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 ** vs.CONFIRM_REPEATS * vs.VEHICLE_DURATION_S
+    assert (doc["nonlinear_runs"][-1]["duration_s"]
+            == 2 ** vs.CONFIRM_REPEATS * vs.VEHICLE_DURATION_S)
     monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
@@ -223,14 +224,16 @@ def test_a_spectral_peak_at_the_band_floor_is_not_evaluated(model):
     t = np.arange(0.0, 3.0 + 1e-9, 0.005)
     f, at_floor = vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 1.8 * t))
     assert at_floor and f == pytest.approx(vs.F0_BAND_HZ[0], abs=0.1)
-    assert vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 5.5 * t)) == (pytest.approx(5.5, abs=0.1), False)
+    f, at_floor = vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 5.5 * t))
+    assert f == pytest.approx(5.5, abs=0.1) and not at_floor
     d = {"t_s": t, "x_m": 60.0 * t}
     for i in range(1, 5):
         d[f"y_{i}_m"] = 0.004 * np.sin(2 * math.pi * 1.8 * t)
         d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
         d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
     e = vs.instability_of_run(d, model.vehicle, 1.0, 5.0)
-    assert "unstable" not in e and "floor" in e["not_evaluated"] and "f0 > 2 Hz" in e["not_evaluated"]
+    assert "unstable" not in e and "floor" in e["not_evaluated"]
+    assert "f0 > 2 Hz" in e["not_evaluated"]
 
 
 def test_a_run_converging_onto_a_limit_cycle_from_above_persists(monkeypatch, model):

@@ -466,11 +466,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
                  f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and the "
                  f"envelope's growth rate (least-squares slope of ln A over the windows after the "
-                 f"first, the last 3) >= ln 0.98 per second (criterion corrected after the 2026-12-16 "
-                 f"review); limit cycle if it also grows by at most {BOUNDED:.0%} a window, a "
-                 f"still growing or shrinking boundary run repeated up to {CONFIRM_REPEATS} "
-                 f"times twice as long, and so a run decaying slower than by half a second at "
-                 f"a persisting amplitude")
+                 f"first, the last 3) >= ln 0.98 per second (criterion corrected after the "
+                 f"2026-12-16 review); limit cycle if it also grows by at most {BOUNDED:.0%} a "
+                 f"window, a still growing or shrinking boundary run repeated up to "
+                 f"{CONFIRM_REPEATS} times twice as long, and so a run decaying slower than by "
+                 f"half a second at a persisting amplitude")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
            "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None}
     if v_range is None:
