@@ -73,11 +73,16 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "not bounded" in doc["nonlinear_note"]
-    assert doc["nonlinear_runs"][-1]["duration_s"] == 2 * vs.VEHICLE_DURATION_S
+    assert (doc["nonlinear_runs"][-1]["duration_s"]
+            == 2 ** vs.CONFIRM_REPEATS * vs.VEHICLE_DURATION_S)
     monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
+    # the runs that stopped early are named as not evaluated by EN 14363 (review 2026-12-16)
+    assert doc["en14363_not_evaluated"] and "not evaluated at" in doc["en14363_note"]
+    assert {r["speed_mps"] for r in doc["en14363_not_evaluated"]} == {
+        r["speed_mps"] for r in doc["nonlinear_runs"] if "unstable" not in r["en14363"]}
     import json
     json.dumps(doc, allow_nan=False)            # no NaN in the --json document
     assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
@@ -147,3 +152,104 @@ def test_en14363_with_a_repeated_last_time(model):
         d[f"Y_{i}R_N"] = -4e6 * y
     e = vs.instability_of_run(d, model.vehicle, 1.0, 5.5)
     assert "not_evaluated" not in e and e["unstable"]
+
+
+def test_a_slowly_decaying_run_is_no_limit_cycle():
+    """The 2026-12-16 review: a run losing 3.5 % a second (the first criterion's new_lut
+    'limit cycle', last / previous window 0.965) decays; one losing 1 % a second persists
+    (inside ln 0.98 per second), a settled one is bounded, a growing one is not."""
+    t = np.arange(0, 3.0 + 1e-9, 0.005)
+    y = 0.002 * np.sin(2 * math.pi * 6.8 * t)
+    kind, a_last, a_prev, _b, rate = vs.classify(t, [y * np.exp(math.log(0.965) * t)], True,
+                                                 1.0, 0.005)
+    assert kind == "decays" and rate == pytest.approx(math.log(0.965), abs=0.01)
+    kind, *_r, bounded, rate = vs.classify(t, [y * np.exp(math.log(0.99) * t)], True, 1.0, 0.005)
+    assert kind == "persists" and bounded
+    kind, *_r, bounded, rate = vs.classify(t, [y * np.exp(0.3 * t)], True, 1.0, 0.005)
+    assert kind == "persists" and not bounded
+    # six seconds: the rate fitted over five windows
+    t6 = np.arange(0, 6.0 + 1e-9, 0.005)
+    tc, amps = vs.envelope(t6, [0.002 * np.exp(-0.05 * t6) * np.sin(2 * math.pi * 6.8 * t6)], 1.0)
+    assert len(amps) == 5 and vs.growth_rate(tc, amps) == pytest.approx(-0.05, abs=0.005)
+
+
+def test_a_boundary_run_that_decays_when_longer_moves_the_boundary(monkeypatch, model):
+    """Between 71.3 and 74 m/s the synthetic vehicle decays at 1 % a second for 3 s and then
+    at 0.5 1/s: the 3 s runs persist, their 6 s repeat decays, the boundary moves above."""
+    base = _fake(74.0)
+
+    def run(model_, track, method, speed, duration, y_d):
+        if not (71.3 <= speed < 74.0):
+            return base(model_, track, method, speed, duration, y_d)
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        a = y_d * np.where(t <= 3.0, np.exp(-0.01 * t), math.exp(-0.03) * np.exp(-0.5 * (t - 3)))
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = a * np.sin(2 * math.pi * 5.5 * t)
+            d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+            d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+        return SimpleNamespace(data=d, status="complete", message="")
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] is not None and 74.0 <= doc["nonlinear_mps"] <= 74.6
+
+
+@pytest.mark.parametrize("cond", ["dry", "wet"])
+def test_polach_2005_linear_coefficients_match_the_kernel(model, cond):
+    """The linear vehicle's Polach 2005 coefficients (k f11, k f22, f23) against a finite
+    difference of exurail.mechanics.polach's law at small creepage, spin included (the review
+    of 2026-12-16: f23 was scaled by (k_A + k_S)/2 too; red with that)."""
+    from exurail.mechanics.kalker import creep_coefficients
+    from exurail.mechanics.polach import polach_2005
+    sc = vs.polach_creep_scales(model.set([f"polach={cond}"]))
+    q, a, b, nu, g = 55e3, 6.5e-3, 4.5e-3, 0.3, 8.077e10
+    c11, c22, c23 = creep_coefficients(a, b, nu)
+    h = 1e-7
+
+    def force(sx, sy, phi):
+        fx, fy = polach_2005(sx, sy, phi, q, a, b, 0.0, condition=cond, shear_modulus=g,
+                             poisson=nu)
+        return float(np.asarray(fx).ravel()[0]), float(np.asarray(fy).ravel()[0])
+    assert -force(h, 0.0, 0.0)[0] / h == pytest.approx(sc["f11"] * g * a * b * c11, rel=1e-3)
+    assert -force(0.0, h, 0.0)[1] / h == pytest.approx(sc["f22"] * g * a * b * c22, rel=1e-3)
+    phi = h / a
+    assert -force(0.0, 0.0, phi)[1] / phi == pytest.approx(sc["f23"] * g * (a * b) ** 1.5 * c23,
+                                                           rel=1e-3)
+
+
+def test_a_spectral_peak_at_the_band_floor_is_not_evaluated(model):
+    """A 1.8 Hz oscillation (below the 2.5 Hz floor of the f0 search): the search would
+    return its floor; the run's EN 14363 is not evaluated, with the reason (review 2026-12-16)."""
+    t = np.arange(0.0, 3.0 + 1e-9, 0.005)
+    f, at_floor = vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 1.8 * t))
+    assert at_floor and f == pytest.approx(vs.F0_BAND_HZ[0], abs=0.1)
+    f, at_floor = vs.spectral_peak(t, 0.004 * np.sin(2 * math.pi * 5.5 * t))
+    assert f == pytest.approx(5.5, abs=0.1) and not at_floor
+    d = {"t_s": t, "x_m": 60.0 * t}
+    for i in range(1, 5):
+        d[f"y_{i}_m"] = 0.004 * np.sin(2 * math.pi * 1.8 * t)
+        d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+        d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+    e = vs.instability_of_run(d, model.vehicle, 1.0, 5.0)
+    assert "unstable" not in e and "floor" in e["not_evaluated"]
+    assert "f0 > 2 Hz" in e["not_evaluated"]
+
+
+def test_a_run_converging_onto_a_limit_cycle_from_above_persists(monkeypatch, model):
+    """Above 71.3 m/s the 5 mm disturbance shrinks slowly onto a 1.2 mm limit cycle (the CI
+    case at 63 m/s: -2.3 % a second over 3 s): repeated longer, it persists (not 'decays')."""
+    def run(model_, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        a = (1.2e-3 + (y_d - 1.2e-3) * np.exp(-0.8 * t) if speed >= 71.3
+             else y_d * np.exp(-1.0 * t))
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = a * np.sin(2 * math.pi * 5.5 * t)
+            d[f"Y_{i}L_N"] = 4e6 * d[f"y_{i}_m"]
+            d[f"Y_{i}R_N"] = -4e6 * d[f"y_{i}_m"]
+        return SimpleNamespace(data=d, status="complete", message="")
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5) and doc["nonlinear_mps"] >= 71.3
