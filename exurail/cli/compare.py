@@ -6,7 +6,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..scenarios.compare import DEFAULT_SEEDS, compare
+from ..scenarios.compare import compare
+from ..scenarios.ensemble import DEFAULT_SEEDS
 from ..errors import InputError
 from ..modelfile import load_model
 from ..scenarios.run import PROFILES

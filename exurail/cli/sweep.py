@@ -1,5 +1,5 @@
 """``exurail sweep``: errors of each method against the reference over speed and irregularity
-amplitude (:func:`exurail.scenarios.compare.run_sweep`), on local processes or a Dask cluster
+amplitude (:func:`exurail.scenarios.sweep.run_sweep`), on local processes or a Dask cluster
 (:func:`exurail.scenarios.executors.make_executor`)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..scenarios.compare import plot_sweep, run_sweep
+from ..scenarios.sweep import plot_sweep, run_sweep
 from ..scenarios.executors import DEFAULT_WORKERS, EXECUTORS, make_executor
 from ..geometry.readers import atomic_write_text
 from ..scenarios.run import PROFILES

@@ -1,8 +1,8 @@
 """Where a scenario's cases run: local processes or a Dask cluster, behind one
 ``concurrent.futures.Executor`` (:func:`make_executor`).
 
-A case is a module-level function of a plain parameter dict (``compare.sweep_case``,
-``compare.ensemble_case``): only the parameters travel to the worker, which builds the model,
+A case is a module-level function of a plain parameter dict (``sweep.sweep_case``,
+``ensemble.ensemble_case``): only the parameters travel to the worker, which builds the model,
 track and method and solves there, and only plain data comes back. So the same case function
 runs unchanged in a ``ProcessPoolExecutor`` or on Dask workers.
 
