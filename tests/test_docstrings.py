@@ -55,8 +55,8 @@ FORMULAS = (
     "exurail.geometry.conicity.klingel",
     "exurail.geometry.conicity.harmonic",
     "exurail.geometry.conicity.regression",
-    "exurail.geometry.profiles.s1002",
-    "exurail.geometry.profiles.uic60",
+    "exurail.geometry.wheel_profiles.s1002",
+    "exurail.geometry.rail_profiles.uic60",
     "exurail.geometry.expfit.fit_exponential",
 )
 

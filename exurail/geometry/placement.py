@@ -18,7 +18,10 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 
 from ..errors import ProfileError, SetupError
-from .profiles import RAIL, WHEEL, Profile, s1002, uic60
+from .profile_checks import RAIL, WHEEL
+from .profile_spline import Profile
+from .rail_profiles import uic60
+from .wheel_profiles import s1002
 
 #: Spacing of the rail's lookup grid in the side frame [m].
 RAIL_GRID_STEP = 1e-5

@@ -22,7 +22,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ProfileError
-from .profiles import RAIL, WHEEL, Profile, s1002, s1002_worn, uic60
+from .profile_checks import RAIL, WHEEL
+from .profile_spline import Profile
+from .rail_profiles import uic60
+from .wheel_profiles import s1002, s1002_worn
 
 #: Built-in profiles by the names the command line accepts.
 BUILTIN = {"s1002": (WHEEL, s1002), "s1002-worn": (WHEEL, s1002_worn), "uic60": (RAIL, uic60),
