@@ -14,7 +14,6 @@ import numpy as np
 from ..errors import ProfileError
 
 
-
 WHEEL = "wheel"
 
 RAIL = "rail"
@@ -23,7 +22,6 @@ RAIL = "rail"
 #: Steeper tails (the wheel's flange back, the rail's lower gauge face) are trimmed from the
 #: contact domain; they stay in :attr:`Profile.y_raw` for the gauge measurement.
 MAX_CONTACT_SLOPE = 6.0
-
 
 
 def _check_extent(kind: str, y: np.ndarray, z: np.ndarray, where: str) -> None:
@@ -44,7 +42,6 @@ def _check_extent(kind: str, y: np.ndarray, z: np.ndarray, where: str) -> None:
         raise ProfileError(
             f"{where}: the {kind} profile's heights span {wz * 1e3:.4g} mm (0.2 to 200 mm "
             "expected); check the units and the column order (y first, then z)")
-
 
 
 def _contact_domain(kind, y, z, where, lines):

@@ -17,7 +17,6 @@ from ..errors import ProfileError
 from .profile_checks import RAIL, WHEEL, _check_extent, _contact_domain
 
 
-
 @dataclass(frozen=True, eq=False)
 class Profile:
     """A wheel or rail profile as a smooth function ``z(y)`` over its contact domain.

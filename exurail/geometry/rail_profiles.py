@@ -12,7 +12,6 @@ from .profile_checks import RAIL
 from .profile_spline import Profile
 
 
-
 # 60E1 / UIC60 rail head (GENSYS construction, DATA.md section 2)
 def uic60_construction() -> dict:
     """Centres and end points of the 60E1 head arcs (R300, R80, R13) and the 1:20 flank.
@@ -44,7 +43,6 @@ def uic60_construction() -> dict:
                 breaks=(x1, x2, x3), flank_start=flank0)
 
 
-
 def uic60_depth_mm(x_mm):
     """Depth of the 60E1 head below its crown apex.
 
@@ -72,7 +70,6 @@ def uic60_depth_mm(x_mm):
     d = np.where((ax > x2) & (ax <= fx), c3[1] - np.sqrt(np.maximum(r3**2 - (ax - c3[0])**2, 0)), d)
     d = np.where(ax > fx, fd + 20.0 * (ax - fx), d)
     return d
-
 
 
 def uic60(depth: float = 0.040) -> Profile:
@@ -113,7 +110,6 @@ def uic60(depth: float = 0.040) -> Profile:
     d = np.concatenate([dh[:0:-1], dh])
     return Profile(RAIL, x * 1e-3, -d * 1e-3, name="60E1 (UIC60)",
                    source="analytic 60E1 (GENSYS arc construction; EN 13674-1)")
-
 
 
 def circular_rail(radius: float, half_width: float = 0.030, step: float = 1e-4) -> Profile:

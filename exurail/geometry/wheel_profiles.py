@@ -14,7 +14,6 @@ from .profile_checks import WHEEL
 from .profile_spline import Profile
 
 
-
 # S1002 (EN 13715 / UIC 510-2), analytic definition by H. Netter (DLR), see DATA.md section 1.1
 _S1002 = dict(
     AA=1.364323640, BA=0.066666667,
@@ -32,7 +31,6 @@ _S1002 = dict(
 #: Section breakpoints of S1002 in mm (from the field side to the flange back).
 S1002_BREAKPOINTS_MM = (60.0, 32.15796, -26.0, -35.0, -38.426669071, -39.764473993,
                         -49.662510381, -62.764705882, -70.0)
-
 
 
 def s1002_function_mm(s_mm):
@@ -79,7 +77,6 @@ def s1002_function_mm(s_mm):
     return out
 
 
-
 def s1002(step: float = 5e-5) -> Profile:
     """The new S1002 wheel profile (flange height 28 mm, flange thickness 32.5 mm, qR 10.8 mm).
 
@@ -105,7 +102,6 @@ def s1002(step: float = 5e-5) -> Profile:
                    source="analytic S1002 (Netter, DLR; EN 13715)")
 
 
-
 # Synthetic worn S1002 (MODEL.md section 4)
 #: Parameters of the synthetic worn S1002, in metres. Tuned so that exurail's own contact search
 #: on 60E1 1/40, gauge 1.435 m, reproduces the source study's worn-profile figures (flange
@@ -119,7 +115,6 @@ WORN_S1002 = dict(
     flange_wear_start=-20.0e-3,  # the shift fades in between this y ...
     flange_wear_full=-34.0e-3,   # ... and this y (smooth cubic step)
 )
-
 
 
 def worn_s1002_function(y, hollow_depth, hollow_centre, hollow_width, flange_wear,
@@ -162,7 +157,6 @@ def worn_s1002_function(y, hollow_depth, hollow_centre, hollow_width, flange_wea
     return f - hollow_depth * np.exp(-((y - hollow_centre) / hollow_width) ** 2)
 
 
-
 def s1002_worn(step: float = 5e-5, **params) -> Profile:
     """The synthetic worn S1002 (see :func:`worn_s1002_function` and :data:`WORN_S1002`).
 
@@ -194,7 +188,6 @@ def s1002_worn(step: float = 5e-5, **params) -> Profile:
                    source="synthetic worn S1002 (exurail.geometry.profiles.worn_s1002_function)")
 
 
-
 # Simple shapes for validation
 def conical_wheel(conicity: float, width: float = 0.12, step: float = 1e-4) -> Profile:
     """A pure cone without flange: radius increase ``-conicity * y`` (larger towards y < 0).
@@ -215,7 +208,6 @@ def conical_wheel(conicity: float, width: float = 0.12, step: float = 1e-4) -> P
     """
     y = np.arange(-width / 2, width / 2 + 1e-12, step)
     return Profile(WHEEL, y, -conicity * y, name=f"cone {conicity:g}", source="analytic cone")
-
 
 
 def s1002_shape_figures(profile: Profile) -> dict:

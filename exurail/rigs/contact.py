@@ -30,7 +30,7 @@ import numpy as np
 from ..methods.contact_forces import (I_TAIL, N_TAIL, I_LEFT, I_RIGHT, N_OUT, SIDE_KEYS, STATUS,
                                       material_vector, wheelset_kernel)
 from ..errors import InadmissibleBalanceError, InputError, LiftOffError, TableRangeError
-from ..geometry.tables import SHARE_GAP_MAX
+from ..geometry.two_point import SHARE_GAP_MAX
 from ..methods.constrained import I_SECOND, N_GEOMETRY, ContactMethod, geometry_kernel
 
 #: Rig load cases (``--load``).

@@ -52,7 +52,6 @@ __all__ = ["CAPTURE_CORR", "CAPTURE_NRMS", "COLOURS", "CRITERIA_TEXT", "DEFAULT_
            "run_cases", "run_sweep", "sensitivity_case", "summarise_profile", "sweep_case"]
 
 
-
 def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, executor=None,
             progress=True, sensitivity=False, csv=False) -> dict:
     """The four methods on every (profile, seed) case in parallel, with statistics and report.
@@ -133,13 +132,11 @@ def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, e
     return summary
 
 
-
 def _irregularity_text(cases, seeds) -> str:
     """The generator's own description of the first case's irregularities, for all seeds."""
     import re
     src = cases[0]["irregularities"] if cases else ""
     return re.sub(r"\bseed \d+", "seeds " + ", ".join(map(str, seeds)), src)
-
 
 
 def _figures(prof, cases, p, out, model):

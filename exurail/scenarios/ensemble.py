@@ -25,14 +25,12 @@ from ..methods.registry import method_names, method_spec
 from ..outputs.results import write_csv
 
 
-
 #: the methods compared with the reference: those with z and roll constrained (the registry)
 SIMPLIFIED = tuple(n for n in method_names() if method_spec(n).constrained)
 
 QUANTITIES = {"y_m": (1e3, "mm", 1e-3), "yaw_rad": (1e3, "mrad", 1e-3),
               "Fy_left_N": (1e-3, "kN", 500.0), "N_left_N": (1e-3, "kN", 1000.0)}
 """quantity -> (display scale, display unit, band for the distance-within-band figure, SI)"""
-
 
 
 def errors_against(reference, result) -> dict:
@@ -70,7 +68,6 @@ def errors_against(reference, result) -> dict:
     return out
 
 
-
 DEFAULT_SEEDS = tuple(range(1, 21))
 
 METHODS = SIMPLIFIED + ("reference",)
@@ -87,7 +84,6 @@ _WORKER: dict = {}
 contact table is built once per process and profile, not once per case"""
 
 
-
 def _track_and_cache(model: Model, profile: str):
     key = (profile,) + tuple((k, model[k]) for k, spec in SCHEMA.items() if spec[0] != "scenario")
     if key not in _WORKER:
@@ -95,7 +91,6 @@ def _track_and_cache(model: Model, profile: str):
             _WORKER.clear()
         _WORKER[key] = (build_track(model, profile), {})
     return _WORKER[key]
-
 
 
 def ensemble_case(params: dict) -> dict:
@@ -138,7 +133,6 @@ def ensemble_case(params: dict) -> dict:
     return {"profile": prof, "seed": seed, "irregularities": irr.source, "runs": runs}
 
 
-
 def _series(data, key):
     """A run's column; ``N_left_N`` is the left wheel's normal load, all its contact points
     (the primary's plus a second point's: the LUT's two-point bands, the reference's second
@@ -147,7 +141,6 @@ def _series(data, key):
     if key == "N_left_N" and "N2_left_N" in data:
         v = v + np.asarray(data["N2_left_N"], dtype=float)
     return v
-
 
 
 def sensitivity_case(params: dict) -> dict:
@@ -178,10 +171,8 @@ def sensitivity_case(params: dict) -> dict:
     return out
 
 
-
 #: the quasi-static normal force under a peak: running median over this time [s]
 QUASI_STATIC_S = 0.2
-
 
 
 def peak_and_impulse(t, n, quasi_static_s: float = QUASI_STATIC_S) -> dict:
@@ -226,7 +217,6 @@ def peak_and_impulse(t, n, quasi_static_s: float = QUASI_STATIC_S) -> dict:
     return {"N_peak_N": float(n[i]), "N_quasi_static_N": float(qs[i]),
             "N_peak_excess_N": float(n[i] - qs[i]), "impulse_Ns": imp,
             "duration_s": float(t[hi] - t[lo]), "t_peak_s": float(t[i])}
-
 
 
 def run_cases(fn, cases, processes=2, executor=None, progress=True, label="compare",
@@ -276,7 +266,6 @@ def run_cases(fn, cases, processes=2, executor=None, progress=True, label="compa
         if own:
             ex.shutdown(cancel_futures=True)
     return out
-
 
 
 def _describe_case(c) -> str:

@@ -15,7 +15,6 @@ from ..methods.registry import method_spec
 from .ensemble import METHODS, QUANTITIES, SIMPLIFIED
 
 
-
 def plot_against_reference(reference, results, path, title):
     """A grid: rows = quantities, columns = simplified methods, each over the reference.
 
@@ -60,9 +59,7 @@ def plot_against_reference(reference, results, path, title):
     return save(fig, path)
 
 
-
 COLOURS = {"lut": "C0", "expfit": "C1", "conicity": "C2", "reference": "k"}
-
 
 
 def plot_ensemble_errors(cases, p, path, title):
@@ -119,7 +116,6 @@ def plot_ensemble_errors(cases, p, path, title):
     return save(fig, path)
 
 
-
 def plot_ensemble_psd(p, path, title):
     """Power spectral densities of y and the left lateral friction force over wavelength.
 
@@ -163,7 +159,6 @@ def plot_ensemble_psd(p, path, title):
     fig.suptitle(title)
     fig.tight_layout()
     return save(fig, path)
-
 
 
 def plot_ensemble_distributions(p, path, title):

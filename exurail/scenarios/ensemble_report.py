@@ -16,10 +16,8 @@ from .ensemble import METHODS, QUASI_STATIC_S, SIMPLIFIED
 from .findings import CRITERIA_TEXT, _f
 
 
-
 def _k(v, scale):
     return None if v is None else v * scale
-
 
 
 def plain(obj):
@@ -48,13 +46,11 @@ def plain(obj):
     return obj
 
 
-
 def _a(d, scale=1.0, fmt=".2f"):
     """'median [q1 - q3]' of an aggregate."""
     if not d or not d.get("n"):
         return "–"
     return (f"{d['median'] * scale:{fmt}} [{d['q1'] * scale:{fmt}} – {d['q3'] * scale:{fmt}}]")
-
 
 
 def _an(d, scale=1.0, fmt=".2f", unit=""):
@@ -63,10 +59,8 @@ def _an(d, scale=1.0, fmt=".2f", unit=""):
     return f"{_a(d, scale, fmt)}{' ' + unit if unit and n else ''} (n = {n})"
 
 
-
 def _v(value) -> str:
     return "–" if value is None else f"{value:.3g}"
-
 
 
 def report_markdown(summary: dict, model: Model) -> str:

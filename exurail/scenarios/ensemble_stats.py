@@ -13,7 +13,6 @@ from ..methods.registry import method_spec
 from .ensemble import METHODS
 
 
-
 def summarise_profile(cases: list, dx: float, distance_m: float) -> dict:
     """Per-seed statistics of every method against the reference, with median and quartiles.
 
@@ -69,7 +68,6 @@ def summarise_profile(cases: list, dx: float, distance_m: float) -> dict:
             "methods": {m: _aggregate_method(recs[m], wavelength,
                                               method_spec(m).constrained)
                         for m in METHODS}}
-
 
 
 def _aggregate_method(recs, wavelength, constrained) -> dict:

@@ -11,7 +11,6 @@ from ..outputs import stats
 from .ensemble import SIMPLIFIED
 
 
-
 #: a finding about a method is evaluated on phase-free statistics only if at least this share
 #: of its runs completed (else "not evaluable": a verdict on the survivors would select seeds)
 MIN_COMPLETED_FRACTION = 0.5
@@ -92,11 +91,9 @@ over a run), so the mean N_L agrees by vertical equilibrium for any contact geom
 """
 
 
-
 def _f(v, fmt=".2f") -> str:
     """A number for the report, '–' for a missing one (None or NaN)."""
     return "–" if v is None or not math.isfinite(v) else f"{v:{fmt}}"
-
 
 
 def _crit(check, value, holds):
@@ -105,12 +102,10 @@ def _crit(check, value, holds):
     return {"check": check, "value": v, "holds": bool(holds) if v is not None else False}
 
 
-
 def _evaluable(p, methods, n_seeds):
     bad = [m for m in methods
            if p["methods"][m]["completed"] < MIN_COMPLETED_FRACTION * max(n_seeds, 1)]
     return bad
-
 
 
 def evaluate_findings(profile: str, p: dict) -> list:
@@ -220,11 +215,9 @@ def evaluate_findings(profile: str, p: dict) -> list:
     return out
 
 
-
 def _why(bad, M, n):
     return ", ".join(f"{m} completed {M[m]['completed']} of {n} runs" for m in bad) if bad \
         else ""
-
 
 
 def observations(profile: str, p: dict) -> list:

@@ -11,7 +11,6 @@ from ..mbs.simulate import simulate
 from .ensemble import SIMPLIFIED, errors_against, run_cases
 
 
-
 def sweep_case(params: dict) -> dict:
     """One sweep case: the four methods at one speed and irregularity scale.
 
@@ -49,7 +48,6 @@ def sweep_case(params: dict) -> dict:
     return out
 
 
-
 def run_sweep(speeds, scales, distance_m=60.0, profile="new", executor=None, processes=2,
               progress=True) -> list:
     """:func:`sweep_case` over every (speed, scale) pair, in parallel.
@@ -84,12 +82,10 @@ def run_sweep(speeds, scales, distance_m=60.0, profile="new", executor=None, pro
                      _describe_sweep_case)
 
 
-
 def _describe_sweep_case(c) -> str:
     p = c["params"]
     stops = ", ".join(f"{m} stopped at {x:.1f} m" for m, x in c["stopped_at_m"].items())
     return f"[V = {p['speed_mps']:g} m/s, x{p['scale']:g}{': ' + stops if stops else ''}]"
-
 
 
 def plot_sweep(results, path):
