@@ -76,9 +76,7 @@ from ..geometry.contact_search import contact_search
 from ..geometry.conicity import conicity_of_track
 from ..errors import ExurailError, InputError, SetupError, TableRangeError
 from ..geometry.placement import WheelsetTrack
-from ..geometry.lut_interpolation import lut_kernel
-from ..geometry.table_layout import SIDE_COLUMNS
-from ..geometry.tables import ContactTable
+from ..geometry.tables import SIDE_COLUMNS, ContactTable, lut_kernel
 
 METHOD_NAMES = ("lut", "expfit", "conicity")
 LUT, EXPFIT, CONICITY = 0, 1, 2

@@ -31,7 +31,7 @@ from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_cur
 from ..mechanics.normal_force import contact_point_terms, share_load, share_load_from
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
 # point would let the wheelset tip onto it)
-from ..geometry.two_point import SHARE_GAP_MAX
+from ..geometry.tables import SHARE_GAP_MAX
 from ..mechanics.polach import polach_kernel
 
 #: Per-side output quantities, in order.
