@@ -15,9 +15,7 @@ from ..errors import ProfileError
 
 
 WHEEL = "wheel"
-
 RAIL = "rail"
-
 #: Slope beyond which a profile part is taken as unable to carry contact (about 80.5 degrees).
 #: Steeper tails (the wheel's flange back, the rail's lower gauge face) are trimmed from the
 #: contact domain; they stay in :attr:`Profile.y_raw` for the gauge measurement.

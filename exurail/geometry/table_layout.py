@@ -14,27 +14,21 @@ from .contact_search import COLUMNS
 
 #: A contact point that moves more than this on the wheel between grid points is a jump [m].
 JUMP_THRESHOLD = 1.0e-3
-
 #: Per-side columns interpolated with jump handling (``{s}`` = left/right).
 SIDE_COLUMNS = ("r_{s}_m", "delta_{s}_rad", "curv_wheel_{s}_1pm", "curv_rail_{s}_1pm",
                 "ywheel_{s}_m", "yrail_{s}_m", "cy_{s}_m", "cz_{s}_m")
-
 SMOOTH_COLUMNS = ("roll_rigid_rad", "z_rigid_m")
-
 #: Per-side parts of the quasi-elastic correction of roll and z (they add up to
 #: ``roll_rad - roll_rigid_rad`` and ``z_m - z_rigid_m``); interpolated at the side's relative
 #: shift like the side columns, but without jump switching (they are continuous).
 QE_COLUMNS = ("droll_qe_{s}_rad", "dz_qe_{s}_m")
-
 #: Per-side columns of the second contact point, interpolated with their own jump flags; the
 #: first eight correspond one to one to :data:`SIDE_COLUMNS`.
 SECOND_COLUMNS = ("r2_{s}_m", "delta2_{s}_rad", "curv_wheel2_{s}_1pm", "curv_rail2_{s}_1pm",
                   "ywheel2_{s}_m", "yrail2_{s}_m", "cy2_{s}_m", "cz2_{s}_m", "g2_{s}_m",
                   "has2_{s}")
-
 #: Normal gap stored where a wheel has no second contact point [m].
 GAP2_NONE = 1.0
-
 #: Descriptions of the table's own columns (beyond the contact search's).
 TABLE_COLUMNS = {
     "jump_left": "1 where a contact jump lies between this y' and the next (left)",
@@ -62,7 +56,6 @@ TABLE_COLUMNS = {
     "dz_qe_left_m": "part of the quasi-elastic z correction attributed to the left wheel",
     "dz_qe_right_m": "the same, right",
 }
-
 #: The columns the contact-table CSV begins with (the interface of ``exurail geometry``).
 CSV_FIRST = ("y_m", "ga_m", "r_left_m", "r_right_m", "delta_left_rad", "delta_right_rad",
              "dr_m", "roll_rad", "z_m")

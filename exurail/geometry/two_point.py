@@ -57,11 +57,9 @@ from .table_layout import GAP2_NONE, JUMP_THRESHOLD, SECOND_COLUMNS, SIDE_COLUMN
 #: Hertz approach of a 100 kN contact; a point farther away could only be reached by tipping
 #: the wheelset onto it, which the small-offset model does not represent.
 SHARE_GAP_MAX = 1.0e-4
-
 #: Default nominal wheel load of the quasi-elastic two-point geometry [N]: half the weight of
 #: the 1813 kg wheelset (Manchester benchmark vehicle) at g = 9.81 m/s^2.
 NOMINAL_WHEEL_LOAD = 1813.0 * 9.81 / 2
-
 #: Status codes of the quasi-elastic correction (column ``qe_status``).
 QE_STATUS = {0: "ok (correction applied, or no second point carries load)",
              1: "no second point within reach (rigid; no correction needed)",

@@ -27,7 +27,6 @@ _S1002 = dict(
     AG=16.0, BG=12.0, CG=55.0,
     AH=9.519259302, BH=20.5, CH=49.5,
 )
-
 #: Section breakpoints of S1002 in mm (from the field side to the flange back).
 S1002_BREAKPOINTS_MM = (60.0, 32.15796, -26.0, -35.0, -38.426669071, -39.764473993,
                         -49.662510381, -62.764705882, -70.0)

@@ -51,7 +51,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..track.irregularities import lookup_kernel
+from ..track.irregularity_data import lookup_kernel
 from .contact import WheelRailContact, _constraints_all, _forces_all, _jacobian_all
 
 HALF_PI = 0.5 * math.pi

@@ -14,7 +14,7 @@ from ..methods.contact_forces import OUT_KEYS
 from ..methods.reference import EXTRA_KEYS
 from ..methods.registry import spec_of
 from ..errors import ExurailError, SimulationError
-from ..track.irregularities import Irregularities
+from ..track.irregularity_data import Irregularities
 from ..modelfile import Model
 from ..modelfile import start_position
 from ..mechanics.polach import POLACH_PRESETS

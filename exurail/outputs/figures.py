@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from ..track.irregularities import Irregularities
+from ..track.irregularity_data import Irregularities
 
 
 def plot_irregularities(irr: Irregularities, path, x_max=None):

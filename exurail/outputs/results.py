@@ -14,7 +14,7 @@ from ..methods.reference import EXTRA_KEYS
 from ..modelfile import Model
 from ..geometry.readers import atomic_write_text
 from ..errors import InputError
-from ..track.irregularities import CROSS_LEVEL_BASE_M
+from ..track.irregularity_data import CROSS_LEVEL_BASE_M
 from .assessment import (en14363_sliding_mean, count_unloaded, nadal_limit, sum_y, t_gamma,
                          y_over_q)
 

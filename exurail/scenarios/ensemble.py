@@ -27,7 +27,6 @@ from ..outputs.results import write_csv
 
 #: the methods compared with the reference: those with z and roll constrained (the registry)
 SIMPLIFIED = tuple(n for n in method_names() if method_spec(n).constrained)
-
 QUANTITIES = {"y_m": (1e3, "mm", 1e-3), "yaw_rad": (1e3, "mrad", 1e-3),
               "Fy_left_N": (1e-3, "kN", 500.0), "N_left_N": (1e-3, "kN", 1000.0)}
 """quantity -> (display scale, display unit, band for the distance-within-band figure, SI)"""
@@ -69,16 +68,11 @@ def errors_against(reference, result) -> dict:
 
 
 DEFAULT_SEEDS = tuple(range(1, 21))
-
 METHODS = SIMPLIFIED + ("reference",)
-
 SERIES_KEYS = ("t_s", "x_m", "y_m", "yaw_rad", "Fy_left_N", "N_left_N", "y_rel_m", "ga_m",
                "N_left_max_N")
-
 SENSITIVITY_STEPS_S = (2.5e-4, 5e-4, 1e-3)
-
 SENSITIVITY_DAMPING_SPM = (0.25, 0.5, 1.0)
-
 _WORKER: dict = {}
 """per process: (profile, non-scenario model values) -> (track, method cache); the LUT's
 contact table is built once per process and profile, not once per case"""

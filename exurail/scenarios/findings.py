@@ -14,19 +14,13 @@ from .ensemble import SIMPLIFIED
 #: a finding about a method is evaluated on phase-free statistics only if at least this share
 #: of its runs completed (else "not evaluable": a verdict on the survivors would select seeds)
 MIN_COMPLETED_FRACTION = 0.5
-
 #: the normal-force-level consistency check: |mean N_L / mean N_L(reference) - 1| for every run
 LEVEL_TOLERANCE = 0.02
-
 #: finding criteria (see CRITERIA_TEXT)
 CAPTURE_NRMS, CAPTURE_CORR = 0.5, 0.7
-
 RANGE_LO, RANGE_HI = 0.75, 1.0 / 0.75
-
 LITTLE_STD = 0.25
-
 PEAKS_NONE, PEAKS_SOME = 0.5, 0.1
-
 CRITERIA_TEXT = f"""\
 ### Definitions (fixed before the runs)
 
