@@ -253,3 +253,49 @@ def test_a_run_converging_onto_a_limit_cycle_from_above_persists(monkeypatch, mo
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False, linear_frequency=5.5)
     assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5) and doc["nonlinear_mps"] >= 71.3
+
+
+def test_en14363_bisection_on_longer_runs(monkeypatch, model):
+    """en14363_duration: the EN 14363 bisection runs its own, longer runs. Synthetic: the limit
+    cycle of 1 mm + 0.2 mm per m/s above 50 m/s settles at once, but ΣY = 8e6 y (1 - 0.6
+    exp(-t / 2.5 s)) builds up slowly, so a 3 s run's r.m.s. is ~25 % short of the settled one
+    and its EN 14363 speed lies ~7 m/s too high; 10 s runs see the settled ΣY: unstable from
+    about v_en (A = 4.10 mm). Red without the option (or with the short runs' bracket)."""
+    lim = 0.5 * (10e3 + 2 * model.vehicle.static_wheel_load_N() / 3)
+    fake = _fake(50.0, settle=lambda v: 0.001 + 0.0002 * (v - 50.0))
+
+    def run(model_, track, method, speed, duration, y_d):
+        r = fake(model_, track, method, speed, duration, y_d)
+        g = 1.0 - 0.6 * np.exp(-r.data["t_s"] / 2.5)
+        for i in range(1, 5):
+            r.data[f"Y_{i}L_N"] = r.data[f"Y_{i}L_N"] * g
+            r.data[f"Y_{i}R_N"] = r.data[f"Y_{i}R_N"] * g
+        return r
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    kw = dict(progress=False, en14363_tolerance=0.5, v_range=(40.0, 90.0))
+    v_settled = 50.0 + (lim * math.sqrt(2) / 8e6 - 0.001) / 0.0002      # g = 1
+    v_10s = 50.0 + (lim * math.sqrt(2) / 8e6 / 0.98 - 0.001) / 0.0002   # g >= 0.98 after 8 s
+    short = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                                **kw)
+    assert short["en14363_unstable_from_mps"] > v_10s + 3.0    # the 3 s runs' verdict is late
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              en14363_duration=10.0, **kw)
+    lo, hi = doc["en14363_bracket_mps"]
+    assert doc["en14363_unstable_from_mps"] == hi and hi - lo <= 0.5
+    assert v_settled - 0.3 <= hi and lo <= v_10s + 0.3
+    assert doc["en14363_short_unstable_from_mps"] == short["en14363_unstable_from_mps"]
+    assert doc["en14363_duration_s"] == 10.0 and "10 s runs" in doc["en14363_note"]
+    # the bracket's two runs are 10 s long; their independent 100 m windows: >= 5, showing
+    # the synthetic build-up of ΣY (rising, 3 % a window or less at the end)
+    for v in (lo, hi):
+        r = next(q for q in doc["nonlinear_runs"] if q["speed_mps"] == v
+                 and q["duration_s"] == 10.0)
+        w = r["en14363"]["sumY_rms_windows_N"]
+        assert len(w) >= 5 and all(b > a for a, b in zip(w, w[1:]))
+        assert w[0] < 0.8 * w[-1] and w[-1] < 1.03 * w[-2]
+    with pytest.raises(ExurailError, match="en14363_duration"):
+        vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                            progress=False, en14363_duration=10.0)
+    with pytest.raises(ExurailError, match="three"):
+        vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                            en14363_duration=2.0, **kw)

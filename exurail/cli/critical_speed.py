@@ -61,6 +61,10 @@ def add_command(sub):
     p.add_argument("--en14363-tolerance", type=positive_float, default=None,
                    help="a vehicle: also bisect the EN 14363 instability criterion to this width "
                         "[m/s] (default: no; the slowest run judged unstable is reported)")
+    p.add_argument("--en14363-duration", type=positive_float, default=None,
+                   help="a vehicle, with --en14363-tolerance: seconds per run of the EN 14363 "
+                        "bisection (default: --duration), so that the sliding 100 m r.m.s. has "
+                        "several independent windows after the transient")
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
@@ -130,7 +134,8 @@ def cmd_critical_speed(args) -> int:
             y_d=_or(args.disturbance, VEHICLE_DISTURBANCE_M),
             duration=_or(args.duration, VEHICLE_DURATION_S),
             tolerance=_or(args.tolerance, VEHICLE_TOLERANCE_MPS), v_range=v_range,
-            en14363_tolerance=args.en14363_tolerance)
+            en14363_tolerance=args.en14363_tolerance,
+            en14363_duration=args.en14363_duration)
     else:
         doc = critical_speed_of_model(
             model, method, linear_only=args.linear_only, amplitude=args.amplitude,
@@ -166,7 +171,7 @@ def cmd_critical_speed(args) -> int:
 
 #: options of the critical-speed search that a --map run does not use
 MAP_IGNORED = ("linear_only", "disturbance", "duration", "tolerance", "speed_range",
-               "en14363_tolerance")
+               "en14363_tolerance", "en14363_duration")
 
 
 def _check_map_speeds(map_speeds) -> None:

@@ -46,7 +46,10 @@ wheelsets and ``unstable`` (larger than the limit). With ``en14363_tolerance``, 
 bisection over the same kind of runs, between the fastest run judged stable below the slowest
 one judged unstable, gives the speed from which EN 14363 calls the vehicle unstable
 (``en14363_unstable_from_mps``; without it, that is the slowest run judged unstable, an upper
-bound).
+bound). With ``en14363_duration`` that second bisection runs its own runs of that length
+(``--en14363-duration``; e.g. 10 s: >= 5 independent 100 m windows after the transient above
+67 m/s), each run reporting the r.m.s. of its independent 100 m windows
+(``sumY_rms_windows_N``).
 
 The friction and the Polach law are the model's (``friction``; ``polach`` = 1999, dry or wet:
 the 2005 sets replace the friction by their mu0, :mod:`exurail.mechanics.polach`).
@@ -286,7 +289,9 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
     -------
     dict
         ``f0_Hz``, ``sumY_rms_max_N`` (the largest sliding r.m.s. over the wheelsets),
-        ``sumY_rms_max_wheelset``, ``limit_N`` (half Prud'homme), ``unstable``, ``note``; or
+        ``sumY_rms_max_wheelset``, ``limit_N`` (half Prud'homme), ``unstable``,
+        ``sumY_rms_windows_N`` (that wheelset's r.m.s. over consecutive non-overlapping 100 m
+        windows from the start of the evaluated part: is it stationary), ``note``; or
         ``not_evaluated`` with the reason
     """
     t = data["t_s"]
@@ -320,9 +325,15 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
             best = (i, r)
         note = r.note
     i, r = best
+    # the r.m.s. of independent (non-overlapping) 100 m windows of the worst wheelset, counted
+    # from the start of the evaluated part: whether the r.m.s. is stationary over the run
+    c, rms = np.asarray(r.x_m, dtype=float), np.asarray(r.rms_N, dtype=float)
+    n_ind = int(math.floor((c[-1] - c[0]) / r.window_m + 1e-9)) + 1
+    ind = np.interp(c[0] + r.window_m * np.arange(n_ind), c, rms)
     return {"f0_Hz": float(f0), "sumY_rms_max_N": float(r.max_rms_N),
             "sumY_rms_max_wheelset": i, "limit_N": float(r.limit_N),
             "unstable": bool(not r.passed),
+            "sumY_rms_windows_N": [float(q) for q in ind],
             "note": f"from t = {window:g} s to the end; {note}"}
 
 
@@ -406,7 +417,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                                      window: float = VEHICLE_WINDOW_S,
                                      tolerance: float = VEHICLE_TOLERANCE_MPS, v_range=None,
                                      progress: bool = True, max_runs: int = 30,
-                                     en14363_tolerance=None) -> dict:
+                                     en14363_tolerance=None, en14363_duration=None) -> dict:
     """The vehicle's non-linear critical speed (module docstring) and every run's values.
 
     Parameters
@@ -437,6 +448,16 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         most runs of the bisection (the bracket included)
     en14363_tolerance : float or None
         width of the EN 14363 bisection's final bracket [m/s]; None: no such bisection
+    en14363_duration : float or None
+        with ``en14363_tolerance``: the EN 14363 bisection's runs are this long [s] (at least
+        three windows), so that the sliding 100 m r.m.s. has several independent windows after
+        the transient, whatever ``duration`` the critical-speed bisection uses. Seeded from the
+        bisection over the ``duration`` runs: the slowest speed run so far whose long run is
+        unstable, the fastest below it whose long run is stable (speeds already run, stepping
+        up / down), then bisected with long runs only. ``en14363_unstable_from_mps`` and
+        ``en14363_bracket_mps`` are then the long runs'; the ``duration`` runs' are kept as
+        ``en14363_short_unstable_from_mps`` / ``en14363_short_bracket_mps``. None: the EN
+        14363 bisection uses ``duration``
 
     Returns
     -------
@@ -461,6 +482,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                          " the first is the transient, the growth rate needs two more)")
     if not (tolerance > 0):
         raise InputError(f"tolerance = {tolerance!r} m/s: expected > 0")
+    if en14363_duration is not None and not (en14363_duration >= 3 * window):
+        raise InputError(f"en14363_duration = {en14363_duration!r} s must be at least three "
+                         f"windows ({window} s)")
+    if en14363_duration is not None and not en14363_tolerance:
+        raise InputError("en14363_duration needs en14363_tolerance (the EN 14363 bisection)")
     criterion = (f"disturbance: every wheelset {y_d * 1e3:g} mm to the left at t = 0, ideal "
                  f"tangent track, {duration:g} s per constant-speed run; amplitude: the largest "
                  f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
@@ -535,6 +561,37 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             run(0.5 * (max(st) + u))
             n += 1
 
+    def en_long_bisection():
+        """the EN 14363 bisection on runs en14363_duration long (docstring)"""
+        dur = en14363_duration
+
+        def at(v):
+            for q in runs:
+                if q["speed_mps"] == v and abs(q["duration_s"] - dur) < 1e-9:
+                    return q["en14363"].get("unstable")
+            return run(v, dur)["en14363"].get("unstable")
+        uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
+        if not uns:
+            return None
+        speeds = sorted({r["speed_mps"] for r in runs})
+        u = next((v for v in speeds if v >= min(uns) and at(v) is True), None)
+        if u is None:
+            return None
+        s = next((v for v in reversed(speeds) if v < u and at(v) is False), None)
+        n = 0
+        while s is not None and u - s > en14363_tolerance and n < max_runs:
+            m = 0.5 * (s + u)
+            f = at(m)
+            n += 1
+            if f is True:
+                u = m
+            elif f is False:
+                s = m
+            else:                              # not evaluated: stop, the bracket stands
+                break
+        doc["en14363_bracket_mps"] = [s, u]
+        return u
+
     def finish(note):
         doc["nonlinear_note"] = note
         if en14363_tolerance:
@@ -546,6 +603,19 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             f"the slowest run judged unstable by EN 14363 (ΣY r.m.s. > half Prud'homme)"
             + (f", bisection to {en14363_tolerance:g} m/s" if en14363_tolerance else
                " (an upper bound: no EN 14363 bisection)"))
+        if en14363_duration is not None:
+            doc["en14363_short_unstable_from_mps"] = doc["en14363_unstable_from_mps"]
+            doc["en14363_short_bracket_mps"] = doc.pop("en14363_bracket_mps", None)
+            doc["en14363_duration_s"] = float(en14363_duration)
+            u = en_long_bisection()
+            doc["en14363_unstable_from_mps"] = u
+            doc.setdefault("en14363_bracket_mps", None)
+            doc["en14363_note"] = (
+                f"EN 14363 bisection on {en14363_duration:g} s runs: " + (
+                    "no such run judged unstable" if u is None else
+                    f"the slowest {en14363_duration:g} s run judged unstable (ΣY r.m.s. > half "
+                    f"Prud'homme), bisection to {en14363_tolerance:g} m/s")
+                + f"; on the {duration:g} s runs: " + doc["en14363_note"])
         # runs EN 14363 could not judge (stopped early, f0 at the search's floor): named, so
         # that "none" is never read as "stable" (review 2026-12-16)
         ne = sorted({(r["speed_mps"], r["en14363"]["not_evaluated"]) for r in runs
