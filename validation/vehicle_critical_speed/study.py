@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from exurail.modelfile import load_model
 from exurail.scenarios.run import build_method, build_track
 from exurail.scenarios.vehicle_stability import vehicle_critical_speed
@@ -21,9 +23,14 @@ MODEL = HERE.parents[1] / "models" / "manchester_vehicle"
 
 #: case -> (method, profile, --set overrides, keyword arguments of the search)
 EN = {"en14363_tolerance": 1.0}
+#: the EN 14363 bisection of the two main LUT cases on runs of their own length (chosen before
+#: any result, 2026-12-16): 10 s, 9 s after the 1 s transient, >= 600 m (6 independent 100 m
+#: windows) from 66.7 m/s, 720 m at 80 m/s; the critical-speed bisection keeps its 3 s runs
+EN_LONG_S = 10.0
+EN_LONG = {"en14363_tolerance": 1.0, "en14363_duration": EN_LONG_S}
 CASES = {
-    "new_lut": ("lut", "new", [], EN),
-    "worn_lut": ("lut", "worn", [], EN),
+    "new_lut": ("lut", "new", [], EN_LONG),
+    "worn_lut": ("lut", "worn", [], EN_LONG),
     "new_lut_mu0.2": ("lut", "new", ["friction=0.2"], EN),
     "new_lut_mu0.3": ("lut", "new", ["friction=0.3"], EN),
     "new_lut_dry": ("lut", "new", ["polach=dry"], EN),
@@ -92,6 +99,51 @@ def combined_bifurcation(res, path):
     plt.close(fig)
 
 
+def en14363_long_runs(doc, path):
+    """The EN 14363 bisection's long runs of one case: the r.m.s. of ΣY (worst wheelset, f0 ± 2
+    Hz) over consecutive independent 100 m windows after t = 1 s (is it stationary), and the
+    largest sliding r.m.s. over speed of the short and the long runs, against the limit."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    dur = doc["en14363_duration_s"]
+    runs = [r for r in doc["nonlinear_runs"] if "sumY_rms_max_N" in r["en14363"]]
+    long_ = sorted((r for r in runs if abs(r["duration_s"] - dur) < 1e-9),
+                   key=lambda r: r["speed_mps"])
+    short = [r for r in runs if abs(r["duration_s"] - dur) >= 1e-9]
+    lim = runs[0]["en14363"]["limit_N"] * 1e-3
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+    cmap = plt.get_cmap("viridis")
+    for k, r in enumerate(long_):
+        w = np.asarray(r["en14363"]["sumY_rms_windows_N"]) * 1e-3
+        ax.plot(np.arange(1, w.size + 1), w, "o-", ms=4, color=cmap(k / max(len(long_) - 1, 1)),
+                label=f"{r['speed_mps']:.2f} m/s" + (" (unstable)" if r["en14363"]["unstable"]
+                                                     else ""))
+    ax.axhline(lim, color="C3", ls="--", lw=1, label=f"limit {lim:.1f} kN")
+    ax.set_xlabel("independent 100 m window after t = 1 s")
+    ax.set_ylabel(r"$\Sigma Y$ r.m.s. (worst wheelset) [kN]")
+    ax.set_title(f"{dur:g} s runs of the EN 14363 bisection", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    for rr, mk, lab in ((short, "s", "3 s runs (largest sliding r.m.s.)"),
+                        (long_, "o", f"{dur:g} s runs")):
+        rr = sorted(rr, key=lambda r: r["speed_mps"])
+        ax2.plot([r["speed_mps"] for r in rr], [r["en14363"]["sumY_rms_max_N"] * 1e-3
+                                                 for r in rr], mk, mfc="none", label=lab)
+    ax2.axhline(lim, color="C3", ls="--", lw=1)
+    u = doc["en14363_unstable_from_mps"]
+    if u:
+        ax2.axvline(u, color="C3", ls=":", lw=1, label=f"EN 14363 unstable from {u:.2f} m/s "
+                    f"({dur:g} s runs)")
+    ax2.set_xlabel("speed V [m/s]")
+    ax2.set_ylabel(r"largest sliding r.m.s. of $\Sigma Y$ [kN]")
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv):
     if argv and argv[0] == "--figures":
         out = Path(argv[1]) if len(argv) > 1 else HERE / "figures"
@@ -106,6 +158,8 @@ def main(argv):
                              doc.get("nonlinear_boundary_mps"), y_d,
                              amplitude_label=BIFURCATION_LABEL,
                              title=bifurcation_title(doc["method"], y_d))
+            if doc.get("en14363_duration_s"):
+                en14363_long_runs(doc, out / name / "en14363_long_runs.png")
         return
     out = Path(argv[0]) if argv else HERE / "figures"
     names = argv[1:] or list(CASES)
