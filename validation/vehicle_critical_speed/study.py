@@ -80,9 +80,10 @@ def combined_bifurcation(res, path):
                         color=col, mfc="none" if kind == "decays" else col, ms=6)
         nl = doc["nonlinear_mps"]
         ax.axvline(doc["linear_mps"], color=col, ls="--", lw=0.8)
+        b = doc.get("nonlinear_boundary_mps")
         ax.plot([], [], "o", color=col, label=f"{name.replace('_', ' / ')}: non-linear "
-                + (f"{nl:.2f}" if nl else "null") + f" m/s, linear {doc['linear_mps']:.2f} m/s "
-                "(dashed)")
+                + (f"{nl:.2f} m/s" if nl else "null" + (f" (boundary {b:.2f} m/s)" if b else ""))
+                + f", linear {doc['linear_mps']:.2f} m/s (dashed)")
     ax.plot([], [], "kv", mfc="none", label="decays")
     ax.plot([], [], "ko", label="persists (limit cycle where bounded)")
     ax.plot([], [], "k^", label="the run stopped early (max |y| before the stop; the reference "
@@ -152,6 +153,9 @@ def main(argv):
         from exurail.outputs.stability_plots import plot_bifurcation
         from exurail.scenarios.vehicle_stability import BIFURCATION_LABEL, bifurcation_title
         for name, doc in res.items():
+            if not (out / name).is_dir():          # a case whose figures are not kept
+                sys.stderr.write(f"no folder {out / name}: its figures skipped\n")
+                continue
             y_d = CASES[name][3].get("y_d", 0.005)
             plot_bifurcation(doc["nonlinear_runs"], out / name / "bifurcation.png",
                              doc["linear_mps"], doc["nonlinear_mps"],
