@@ -253,3 +253,30 @@ def test_a_run_converging_onto_a_limit_cycle_from_above_persists(monkeypatch, mo
     doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
                                               progress=False, linear_frequency=5.5)
     assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5) and doc["nonlinear_mps"] >= 71.3
+
+
+def test_default_bracket_spans_both_linear_speeds():
+    """With a Polach 2005 set the bracket starts at half the lower linear critical speed."""
+    assert vs.default_bracket(80.0) == pytest.approx((40.0, 88.0))
+    assert vs.default_bracket(83.4, 35.2) == pytest.approx((17.6, 91.74))
+    assert vs.default_bracket(None, None) is None
+
+
+def test_the_wet_search_brackets_the_polach_2005_linear_speed(monkeypatch, model):
+    """Worn S1002, Polach 2005 wet: the default bracket of the non-linear search reaches below
+    the 2005 law's linear critical speed (35.22 m/s), not only below half Kalker's (41.70 m/s:
+    the search stopped there with null; wet_study of validation/vehicle_critical_speed)."""
+    from exurail.scenarios.run import build_method, build_track
+    m = model.set(["polach=wet"])
+    track = build_track(m, "worn")
+    method = build_method("lut", track, m)
+    seen = {}
+
+    def search(model_, track_, method_, linear_mps, **kw):
+        seen.update(kw, linear_mps=linear_mps)
+        return {"nonlinear_mps": None, "nonlinear_note": "not run"}
+    monkeypatch.setattr(vs, "vehicle_nonlinear_critical_speed", search)
+    doc = vs.vehicle_critical_speed(m, track, method, 0.003, progress=False)
+    lo, hi = seen["v_range"]
+    assert lo == pytest.approx(0.5 * doc["linear_polach2005_mps"])
+    assert lo < doc["linear_polach2005_mps"] < doc["linear_mps"] < hi

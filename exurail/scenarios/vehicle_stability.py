@@ -24,7 +24,9 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   times, doubling) before it counts: it may be converging onto a limit cycle from the larger
   disturbance;
 * bisection between a decaying and a persisting speed (default bracket ``0.5 ... 1.1`` times
-  the linear critical speed) down to ``tolerance`` (default 0.5 m/s);
+  the linear critical speed; with a Polach 2005 set 0.5 times the lower of Kalker's and the
+  2005 law's linear critical speed, :func:`default_bracket`) down to ``tolerance`` (default
+  0.5 m/s);
 * a **limit cycle** exists at the upper end ``V_hi`` of the final bracket if its run persisted
   and settled: ``r * window <= ln(1 + BOUNDED)`` (it grows by at most 10 % a window) and
   ``A_last >= A_prev`` is not required, but a persisting run that still grows, or whose last
@@ -628,6 +630,33 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                   f"oscillation {why}")
 
 
+def default_bracket(linear_mps, linear_polach2005_mps=None):
+    """The default bracket of the non-linear search: ``BRACKET`` times the linear critical speed.
+
+    With a Polach 2005 set (``polach = dry | wet``) both linear critical speeds are known,
+    Kalker's and the 2005 law's small-creepage one: the bracket spans ``BRACKET[0]`` times the
+    lower to ``BRACKET[1]`` times the higher (added after the review of the wet set: with
+    Kalker's alone, 41.70 ... 91.74 m/s for worn S1002, wet, the search could not go below
+    41.70 m/s although the 2005 law's linear critical speed is 35.22 m/s).
+
+    Parameters
+    ----------
+    linear_mps : float or None
+        the linear critical speed with Kalker's coefficients [m/s]
+    linear_polach2005_mps : float or None
+        the linear critical speed with the Polach 2005 slope [m/s], None without a 2005 set
+
+    Returns
+    -------
+    tuple of float or None
+        ``(low, high)`` [m/s]; None when neither speed is positive (no bracket)
+    """
+    vs = [v for v in (linear_mps, linear_polach2005_mps) if v]
+    if not vs:
+        return None
+    return (BRACKET[0] * min(vs), BRACKET[1] * max(vs))
+
+
 def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
                            linear_method=None, linear_only: bool = False, progress: bool = True, out_dir=None,
                            **nonlinear) -> dict:
@@ -697,6 +726,9 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     if linear_only:
         doc["nonlinear_note"] = "not searched (--linear-only)"
     else:
+        if nonlinear.get("v_range") is None:
+            nonlinear = dict(nonlinear, v_range=default_bracket(
+                doc["linear_mps"], doc.get("linear_polach2005_mps")))
         doc.update(vehicle_nonlinear_critical_speed(
             model, track, method, doc["linear_mps"], linear_frequency=doc["frequency_Hz"],
             progress=progress, **nonlinear))
