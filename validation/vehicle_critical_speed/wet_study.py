@@ -5,6 +5,9 @@ above the linear one, and whether worn_lut's boundary stands (issue 13; the READ
     .venv/bin/python validation/vehicle_critical_speed/wet_study.py linear
     .venv/bin/python validation/vehicle_critical_speed/wet_study.py runs
     .venv/bin/python validation/vehicle_critical_speed/wet_study.py bisect
+    .venv/bin/python validation/vehicle_critical_speed/wet_study.py runs-worn-wet
+    .venv/bin/python validation/vehicle_critical_speed/wet_study.py allmodes
+    .venv/bin/python validation/vehicle_critical_speed/wet_study.py runs-fold
     .venv/bin/python validation/vehicle_critical_speed/wet_study.py --spin-sx-free runs-diag
     .venv/bin/python validation/vehicle_critical_speed/wet_study.py --spin-sx-free bisect-diag
 
@@ -198,6 +201,37 @@ def linear():
     write("linear", doc)
 
 
+def allmodes():
+    """The first speed at which any oscillatory mode of the linear wet vehicle grows (the linear
+    critical speed only looks at the modes labelled wheelset kinematic, bogie yaw or lateral)."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from exurail.scenarios.modes import vehicle_contact_model
+    from exurail.scenarios.vehicle_stability import polach_creep_scales
+    from exurail.vehicle.modes import linear_vehicle
+    doc = {}
+    for profile in ("new", "worn"):
+        model, _track, meth = setup(profile, ["polach=wet"])
+        k = polach_creep_scales(model)["f11"]
+        for amp in (0.001, 0.003):
+            lm = vehicle_contact_model(model, meth, amp)
+            lv = linear_vehicle(model.vehicle, replace(lm, f11=lm.f11 * k, f22=lm.f22 * k))
+            for v in np.arange(2.0, 60.0, 0.5):
+                ms = [m for m in lv.modes(float(v)) if m["oscillatory"]]
+                top = max(ms, key=lambda m: m["real_1ps"])
+                if top["real_1ps"] > 0:
+                    doc[f"{profile}_{amp * 1e3:g}mm"] = {
+                        "first_growing_speed_mps (0.5 m/s steps)": float(v),
+                        "frequency_Hz": top["frequency_Hz"], "real_1ps": top["real_1ps"],
+                        "description": top["description"],
+                        "energy_share": {b: round(x, 3) for b, x in top["energy_share"].items()}}
+                    break
+    sys.stderr.write(json.dumps(doc, indent=1) + "\n")
+    write("allmodes", doc)
+
+
 NEW_WET = ("new", ["polach=wet"])
 WORN_WET = ("worn", ["polach=wet"])
 
@@ -220,6 +254,15 @@ def main(argv):
             cases.append(("worn", [], v, 96.0, 0.005))
         cases.append(("worn", [], 76.88, 96.0, 0.0005))
         return do_runs(cases, "runs")
+    if part == "runs-worn-wet":                   # worn, wet: the oscillation at 17.6 m/s
+        cases = [(*WORN_WET, v, 24.0, 0.005) for v in (10.0, 17.6)]
+        return do_runs(cases, "runs_worn_wet")
+    if part == "runs-fold":                       # new, wet: the fold of the rerun's boundary
+        return do_runs([(*NEW_WET, 51.396, 48.0, 0.005), (*NEW_WET, 51.129, 48.0, 0.005),
+                        (*NEW_WET, 51.734, 24.0, 0.0005), (*NEW_WET, 54.0, 24.0, 0.0005)],
+                       "runs_fold")
+    if part == "allmodes":
+        return allmodes()
     if part == "runs-diag":                       # with the diagnostic kernel
         cases = [(*NEW_WET, v, 24.0, 0.005) for v in (30.0, 35.0, 40.0, 45.0)]
         cases += [(*NEW_WET, v, 24.0, 0.0005) for v in (35.0, 40.0, 45.0)]
@@ -227,7 +270,8 @@ def main(argv):
     if part in ("bisect", "bisect-diag"):
         from exurail.scenarios.vehicle_stability import vehicle_nonlinear_critical_speed
         tag = "bisect" if part == "bisect" else "bisect_spin_sx_free"
-        todo = {"bisect": [("worn_lut_wet_low", WORN_WET, (17.6, 41.7))],
+        todo = {"bisect": [("worn_lut_wet_low", WORN_WET, (17.6, 41.7)),
+                           ("worn_lut_wet_10", WORN_WET, (10.0, 17.6))],
                 "bisect-diag": [("new_lut_wet_spin_sx_free", NEW_WET, (19.9, 60.0)),
                                 ("worn_lut_wet_spin_sx_free", WORN_WET, (17.6, 60.0))]}[part]
         doc = {}
