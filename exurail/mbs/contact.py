@@ -40,7 +40,7 @@ from exudyn.itemInterface import (MarkerNodeCoordinates, MarkerObjectODE2Coordin
                                   ObjectGenericODE2)
 
 from ..errors import InputError
-from ..methods.constrained import N_GEOMETRY
+from ..methods.constrained import N_GEOMETRY, geometry_kernel
 from ..methods.registry import spec_of
 from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, MULTIPLIER, N_OUT, N_TAIL,
                                       SOFT_STATUS)
@@ -162,6 +162,41 @@ def _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, 
         last_q[i] = q[i]
     last_q[6 * n] = 1.0
     return 0, -1
+
+
+#: half-width of the central difference of the geometry's slopes in y' [m]
+#: (:func:`_geometric_stiffness`)
+GEOMETRIC_STIFFNESS_DY_M = 1e-6
+
+
+@njit(cache=True)
+def _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, loads, f_q, jac,
+                         geo):
+    """Add the z/roll constraint's geometric stiffness to the element's Jacobian ``jac``.
+
+    The constraint's reactions on wheelset k are ``C_q^T lam`` with ``C_y = (-dz/dy',
+    -droll/dy')``; their derivative in y, ``-(lam_z z'' + lam_roll roll'')``, is not in the
+    Jacobian Exudyn builds for a user-function constraint (it takes ``C_q`` only). Without it
+    modified Newton converges linearly wherever the contact geometry is curved. ``loads`` are
+    the last converged multipliers' negatives (multiplier normal forces), ``z''``, ``roll''``
+    the central differences of the geometry's slopes over :data:`GEOMETRIC_STIFFNESS_DY_M`.
+    A Jacobian term only: the converged solution is unchanged. Where a look-up fails (outside
+    the range) the term is left out."""
+    h = GEOMETRIC_STIFFNESS_DY_M
+    for k in range(x_ref.size):
+        o = 6 * k
+        al, ga, _dal, _dga, ok = lookup_kernel(ix0, idx, ial, iga, q[o] + x_ref[k])
+        if not ok:
+            continue
+        y = q[o + 1] - al
+        if geometry_kernel(kind, table, params, y + h, ga, geo) != 0:
+            continue
+        dz, dr = geo[3], geo[2]
+        if geometry_kernel(kind, table, params, y - h, ga, geo) != 0:
+            continue
+        zpp = (dz - geo[3]) / (2.0 * h)
+        rpp = (dr - geo[2]) / (2.0 * h)
+        jac[o + 1, o + 1] += f_q * (loads[k, 0] * zpp + loads[k, 1] * rpp)
 
 
 @njit(cache=True)
@@ -287,6 +322,7 @@ class WheelRailContact:
         self.status = np.zeros(n, dtype=np.int64)
         self._geo = np.empty(N_GEOMETRY)
         self._geo_b = np.empty(N_GEOMETRY)
+        self._geo_s = np.empty(N_GEOMETRY)
         # per wheelset the geometry of the last (y', ga) looked up: key (valid, y', ga)
         self._key = np.zeros((n, 3))
         self._cache = np.zeros((n, N_GEOMETRY))
@@ -312,6 +348,9 @@ class WheelRailContact:
         self._base_out = np.zeros((n, N_OUT))
         self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
+        #: add the z/roll constraint's geometric stiffness to the Jacobian
+        #: (:func:`_geometric_stiffness`; fewer Newton iterations, the same solution)
+        self.geometric_stiffness = True
         self.calls = 0
         self.jacobian_calls = 0
         self.nodes = [c.node for c in wheelsets]
@@ -532,6 +571,9 @@ class WheelRailContact:
                            float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
                            w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache,
                            given, self._base_res, self._base_out, self._base_status)
+        if self.mode == MULTIPLIER and self.geometric_stiffness:
+            _geometric_stiffness(*self._kargs, *self._irr, self.x_ref, q, self.loads,
+                                 float(f_q), self._jac, self._geo_s)
         self._count_clamped()
         if st != 0:
             self._fail(t, q, self.status)
