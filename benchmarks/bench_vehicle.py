@@ -22,14 +22,24 @@ slows all of them alike and the ratios hold):
   contact point (load sharing);
 * from a separate, counted run (user functions wrapped, so not timed above): per step the
   force and Jacobian calls of the contact element, constraint calls, Newton iterations and
-  system Jacobians, and the time inside each user function [us per step].
+  system Jacobians, and the time inside each user function [us per step];
+* ``baseline_*``: the vehicle LUT and the engine floor with the solver settings before the
+  vspeed2 branch (Exudyn's own dense solver instead of Eigen's dense LU, no geometric
+  stiffness of the z/roll constraint in the contact Jacobian), alternating in the same rounds,
+  so before and after come from one run;
+* with ``--floor-variants``: the engine floor stripped step by step (:data:`FLOOR_VARIANTS`),
+  process CPU and wall time per step, Newton iterations and Jacobians per step, best of the
+  rounds; the variants that remove or replace a part of the model are for timing only (their
+  motion differs).
 
     python benchmarks/bench_vehicle.py [--json] [--repeats 3] [--distance 30] [--step S]
+                                       [--floor-variants]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -39,6 +49,7 @@ import numpy as np
 import exudyn as exu
 
 import exurail.mbs.contact as C
+import exurail.mbs.wheelset as W
 from exurail.mbs import vehicle as V
 from exurail.mbs.simulate import simulate
 from exurail.mbs.wheelset import simulation_settings
@@ -57,31 +68,125 @@ def vehicle_model(distance, step=None):
     return load_model(ROOT / "models" / "manchester_vehicle").set(sets)
 
 
-def floor_run(model, track, method, irr):
-    """The engine floor: the vehicle with zero contact forces; returns the solver RTF."""
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    veh = V.create_vehicle(mbs, model.vehicle, method, irr, model["speed_mps"],
-                           V.vehicle_start(model, irr))
-    c = veh.contact
-    n = 6 * c.n
-    zf, zj = np.zeros(n), np.zeros((n, n))
-    mbs.SetObjectParameter(c.contact_object, "forceUserFunction",
-                           lambda mbs_, t, i, q, q_t: zf)
-    mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction",
-                           lambda mbs_, t, i, q, q_t, fq, fqt: zj)
-    mbs.SetPreStepUserFunction(0)
-    mbs.Assemble()
-    end = model["distance_m"] / model["speed_mps"]
-    ss = simulation_settings(end, model["step_s"])
+@contextlib.contextmanager
+def baseline_settings(on=True):
+    """The solver settings before the vspeed2 branch: Exudyn's own dense linear solver, no
+    geometric stiffness of the z/roll constraint in the contact element's Jacobian."""
+    saved = W.LINEAR_SOLVER, C.WheelRailContact.geometric_stiffness
+    if on:
+        W.LINEAR_SOLVER = exu.LinearSolverType.EXUdense
+        C.WheelRailContact.geometric_stiffness = False
+    try:
+        yield
+    finally:
+        W.LINEAR_SOLVER, C.WheelRailContact.geometric_stiffness = saved
+
+
+#: the engine floor stripped step by step (``--floor-variants``): name, what differs from
+#: the floor
+FLOOR_VARIANTS = {
+    "floor": {},
+    "floor, settings before vspeed2": {"baseline": True},
+    "+ a Python pre-step (empty)": {"prestep": True},
+    "EigenSparse": {"solver": exu.LinearSolverType.EigenSparse},
+    "EigenSparse, pattern reused": {"solver": exu.LinearSolverType.EigenSparse, "reuse": True},
+    "Exudyn's dense solver (EXUdense)": {"solver": exu.LinearSolverType.EXUdense},
+    "z/roll: built-in coordinate constraints (z, roll fixed)": {"zroll": "builtin"},
+    "no z/roll constraint": {"zroll": "none"},
+    "no contact element (ObjectGenericODE2 without user functions)": {"contact": "none"},
+    "contact element without Jacobian function (Exudyn differentiates)": {"contact": "nojac"},
+    "no x constraints of car body and frames": {"nox": True},
+    "Newton relative tolerance 1e-5": {"tol": 1e-5},
+    "Newton relative tolerance 1e-4": {"tol": 1e-4},
+    "Jacobian not renewed every step": {"jac_per_step": False},
+    "full Newton": {"full_newton": True},
+    "computeLoadsJacobian off": {"loads_jacobian": False},
+    "numerical Jacobians of the connectors": {"numerical_connectors": True},
+    "no C_qq-type connector derivative (jacobianConnectorDerivative off)": {"jcd": False},
+}
+
+
+def floor_run(model, track, method, irr, variant=None):
+    """The engine floor: the vehicle with zero contact forces, or a variant of it
+    (:data:`FLOOR_VARIANTS`); returns the solver RTF, or with ``variant`` a dict of per-step
+    figures."""
+    v = {} if variant is None else variant
+    with baseline_settings(v.get("baseline", False)):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        veh = V.create_vehicle(mbs, model.vehicle, method, irr, model["speed_mps"],
+                               V.vehicle_start(model, irr))
+        c = veh.contact
+        n = 6 * c.n
+        zf, zj = np.zeros(n), np.zeros((n, n))
+        if v.get("contact") == "none":
+            mbs.SetObjectParameter(c.contact_object, "forceUserFunction", 0)
+            mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction", 0)
+        else:
+            mbs.SetObjectParameter(c.contact_object, "forceUserFunction",
+                                   lambda mbs_, t, i, q, q_t: zf)
+            mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction",
+                                   0 if v.get("contact") == "nojac" else
+                                   (lambda mbs_, t, i, q, q_t, fq, fqt: zj))
+        mbs.SetPreStepUserFunction((lambda mbs_, t: True) if v.get("prestep") else 0)
+        if v.get("zroll"):
+            mbs.SetObjectParameter(c.constraint_object, "activeConnector", False)
+        if v.get("zroll") == "builtin":
+            from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate,
+                                              NodePointGround)
+            g = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()),
+                                                   coordinate=0))
+            for w in c.wheelsets:
+                for j in (2, 3):
+                    m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=w.node, coordinate=j))
+                    mbs.AddObject(CoordinateConstraint(markerNumbers=[g, m]))
+        if v.get("nox"):
+            for b in [veh.car_body] + veh.frames:
+                mbs.SetObjectParameter(b.x_constraint, "activeConnector", False)
+        mbs.Assemble()
+        end = model["distance_m"] / model["speed_mps"]
+        ss = simulation_settings(end, model["step_s"])
+    ti = ss.timeIntegration
+    if "solver" in v:
+        ss.linearSolver.solverType = v["solver"]
+        ss.linearSolver.reuseAnalyzedPattern = bool(v.get("reuse", False))
+    if "tol" in v:
+        ti.newton.relativeTolerance = v["tol"]
+    if "jac_per_step" in v:
+        ti.newton.modifiedNewtonJacUpdatePerStep = v["jac_per_step"]
+    if v.get("full_newton"):
+        ti.newton.useModifiedNewton = False
+    if "loads_jacobian" in v:
+        ti.computeLoadsJacobian = v["loads_jacobian"]
+    if "numerical_connectors" in v:
+        ti.newton.numericalDifferentiation.forODE2Connectors = v["numerical_connectors"]
+    if "jcd" in v:
+        ti.newton.numericalDifferentiation.jacobianConnectorDerivative = v["jcd"]
     exu.config.printToConsole = False
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         mbs.SolveDynamic(ss)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     finally:
         exu.config.printToConsole = True
-    return end / wall
+    if variant is None:
+        return end / wall
+    it = mbs.sys["dynamicSolver"].it
+    steps = ti.numberOfSteps
+    return {"cpu_us_per_step": cpu / steps * 1e6, "wall_us_per_step": wall / steps * 1e6,
+            "newton_iterations_per_step": it.newtonStepsCount / steps,
+            "jacobians_per_step": it.newtonJacobiCount / steps}
+
+
+def floor_variants(model, track, method, irr, repeats):
+    """Every :data:`FLOOR_VARIANTS` entry, alternating, best of ``repeats`` by CPU time."""
+    best = {}
+    for _ in range(repeats):
+        for name, v in FLOOR_VARIANTS.items():
+            r = floor_run(model, track, method, irr, v)
+            if name not in best or r["cpu_us_per_step"] < best[name]["cpu_us_per_step"]:
+                best[name] = r
+    return best
 
 
 def counted_run(model, track, method, irr):
@@ -177,6 +282,8 @@ def main(argv=None):
     ap.add_argument("--wheelset-distance", type=float, default=30.0,
                     help="single wheelset run [m] (at its 5 m/s)")
     ap.add_argument("--step", type=float, default=None, help="vehicle LUT step [s]")
+    ap.add_argument("--floor-variants", action="store_true",
+                    help="also time the engine floor stripped step by step")
     args = ap.parse_args(argv)
     model = vehicle_model(args.distance, args.step)
     track = build_track(model, "new")
@@ -196,13 +303,22 @@ def main(argv=None):
     V.simulate_vehicle(vehicle_model(0.3), track, ref, vehicle_irregularities(vehicle_model(0.3)),
                        "new", progress=False)
     simulate(wmodel.set(["distance_m=2"]), wtrack, wlut, wirr, "new", progress=False)
-    res = {k: [] for k in ("lut", "reference", "floor", "wheelset")}
+    with baseline_settings():
+        V.simulate_vehicle(short, track, lut, vehicle_irregularities(short), "new",
+                           progress=False)
+    res = {k: [] for k in ("lut", "reference", "floor", "wheelset", "baseline_lut",
+                           "baseline_floor")}
     status = {}
     for _ in range(args.repeats):
         r = V.simulate_vehicle(model, track, lut, irr, "new", progress=False)
         res["lut"].append(r.rtf)
         status["lut"] = r.status
         res["floor"].append(floor_run(model, track, lut, irr))
+        with baseline_settings():
+            r = V.simulate_vehicle(model, track, lut, irr, "new", progress=False)
+            res["baseline_lut"].append(r.rtf)
+            status["baseline_lut"] = r.status
+            res["baseline_floor"].append(floor_run(model, track, lut, irr))
         r = simulate(wmodel, wtrack, wlut, wirr, "new", progress=False)
         res["wheelset"].append(r.rtf)
         status["wheelset"] = r.status
@@ -210,7 +326,11 @@ def main(argv=None):
         res["reference"].append(r.rtf)
         status["reference"] = r.status
     counts, snaps = counted_run(model, track, lut, irr)
+    with baseline_settings():
+        base_counts, _snaps = counted_run(model, track, lut, irr)
     us_eval, two = kernel_cost(snaps)
+    variants = floor_variants(model, track, lut, irr, args.repeats) if args.floor_variants \
+        else None
     h = model["step_s"]
     out = {"vehicle_lut_rtf": max(res["lut"]),
            "vehicle_reference_rtf": max(res["reference"]),
@@ -220,8 +340,11 @@ def main(argv=None):
            "two_point_fraction": two,
            "vehicle_lut_us_per_step": h / max(res["lut"]) * 1e6,
            "engine_floor_us_per_step": h / max(res["floor"]) * 1e6,
+           "baseline_vehicle_lut_rtf": max(res["baseline_lut"]),
+           "baseline_engine_floor_rtf": max(res["baseline_floor"]),
            "step_s": h, "reference_step_s": ref_model["reference_step_s"],
-           "status": status, "counted_run": counts,
+           "status": status, "counted_run": counts, "baseline_counted_run": base_counts,
+           "floor_variants": variants,
            "spread": {k: [min(v), max(v)] for k, v in res.items()}}
     if args.json:
         print(json.dumps(out))
@@ -241,6 +364,18 @@ def main(argv=None):
           f"({two * 100:.0f} % with a second contact point)")
     print("  counted run (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in counts.items() if k != "status"))
+    print(f"  before vspeed2 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
+          f"({h / out['baseline_vehicle_lut_rtf'] * 1e6:.0f} us/step), engine floor "
+          f"{out['baseline_engine_floor_rtf']:.2f} "
+          f"({h / out['baseline_engine_floor_rtf'] * 1e6:.0f} us/step)")
+    print("  counted run before vspeed2 (per step): " + ", ".join(
+        f"{k} {v:.2f}" for k, v in base_counts.items() if k != "status"))
+    if variants:
+        print(f"  engine floor variants (best of {args.repeats} by CPU time; us per step):")
+        for name, r in variants.items():
+            print(f"    {name:68s} CPU {r['cpu_us_per_step']:6.0f}  wall "
+                  f"{r['wall_us_per_step']:6.0f}  Newton {r['newton_iterations_per_step']:.2f}"
+                  f"  Jacobians {r['jacobians_per_step']:.2f}")
 
 
 if __name__ == "__main__":

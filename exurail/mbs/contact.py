@@ -278,6 +278,10 @@ class WheelRailContact:
         forward speed V [m/s]
     """
 
+    #: add the z/roll constraint's geometric stiffness to the Jacobian (multiplier normal
+    #: forces; :func:`_geometric_stiffness`: fewer Newton iterations, the same solution)
+    geometric_stiffness = True
+
     def __init__(self, mbs, wheelsets, grounds, speed):
         self.wheelsets = wheelsets
         n = len(wheelsets)
@@ -348,9 +352,6 @@ class WheelRailContact:
         self._base_out = np.zeros((n, N_OUT))
         self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
-        #: add the z/roll constraint's geometric stiffness to the Jacobian
-        #: (:func:`_geometric_stiffness`; fewer Newton iterations, the same solution)
-        self.geometric_stiffness = True
         self.calls = 0
         self.jacobian_calls = 0
         self.nodes = [c.node for c in wheelsets]
