@@ -87,6 +87,7 @@ def baseline_settings(on=True):
 FLOOR_VARIANTS = {
     "floor": {},
     "floor, settings before vspeed2": {"baseline": True},
+    "+ the z/roll constraint's geometric stiffness in the Jacobian": {"contact": "stiffness"},
     "+ a Python pre-step (empty)": {"prestep": True},
     "EigenSparse": {"solver": exu.LinearSolverType.EigenSparse},
     "EigenSparse, pattern reused": {"solver": exu.LinearSolverType.EigenSparse, "reuse": True},
@@ -102,8 +103,32 @@ FLOOR_VARIANTS = {
     "full Newton": {"full_newton": True},
     "computeLoadsJacobian off": {"loads_jacobian": False},
     "numerical Jacobians of the connectors": {"numerical_connectors": True},
-    "no C_qq-type connector derivative (jacobianConnectorDerivative off)": {"jcd": False},
+    "jacobianConnectorDerivative off": {"jcd": False},
 }
+
+
+#: process CPU time of the last ``SolveDynamic`` [s] (:func:`lut_run`)
+_LAST_CPU = [0.0]
+
+
+def lut_run(model, track, method, irr):
+    """:func:`exurail.mbs.vehicle.simulate_vehicle`, its solve's process CPU time measured
+    too (``MainSystem.SolveDynamic`` is Exudyn's Python function: wrapped for the call);
+    returns ``(RunResult, cpu_s)``."""
+    solve = exu.MainSystem.SolveDynamic
+
+    def timed(mbs, *a, **k):
+        c0 = time.process_time()
+        try:
+            return solve(mbs, *a, **k)
+        finally:
+            _LAST_CPU[0] = time.process_time() - c0
+    exu.MainSystem.SolveDynamic = timed
+    try:
+        r = V.simulate_vehicle(model, track, method, irr, "new", progress=False)
+    finally:
+        exu.MainSystem.SolveDynamic = solve
+    return r, _LAST_CPU[0]
 
 
 def floor_run(model, track, method, irr, variant=None):
@@ -123,10 +148,18 @@ def floor_run(model, track, method, irr, variant=None):
             mbs.SetObjectParameter(c.contact_object, "forceUserFunction", 0)
             mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction", 0)
         else:
+            def jac_gs(mbs_, t, i, q, q_t, fq, fqt):
+                # zero contact forces, the z/roll constraint's geometric stiffness at the
+                # t = 0 multipliers (the floor has no pre-step to update them)
+                zj[:] = 0.0
+                C._geometric_stiffness(*c._kargs, *c._irr, c.x_ref, np.asarray(q), c.loads,
+                                       float(fq), zj, c._geo_s)
+                return zj
             mbs.SetObjectParameter(c.contact_object, "forceUserFunction",
                                    lambda mbs_, t, i, q, q_t: zf)
             mbs.SetObjectParameter(c.contact_object, "jacobianUserFunction",
-                                   0 if v.get("contact") == "nojac" else
+                                   0 if v.get("contact") == "nojac" else jac_gs
+                                   if v.get("contact") == "stiffness" else
                                    (lambda mbs_, t, i, q, q_t, fq, fqt: zj))
         mbs.SetPreStepUserFunction((lambda mbs_, t: True) if v.get("prestep") else 0)
         if v.get("zroll"):
@@ -308,15 +341,18 @@ def main(argv=None):
                            progress=False)
     res = {k: [] for k in ("lut", "reference", "floor", "wheelset", "baseline_lut",
                            "baseline_floor")}
+    cpu = {"lut": [], "baseline_lut": []}
     status = {}
     for _ in range(args.repeats):
-        r = V.simulate_vehicle(model, track, lut, irr, "new", progress=False)
+        r, c = lut_run(model, track, lut, irr)
         res["lut"].append(r.rtf)
+        cpu["lut"].append(c)
         status["lut"] = r.status
         res["floor"].append(floor_run(model, track, lut, irr))
         with baseline_settings():
-            r = V.simulate_vehicle(model, track, lut, irr, "new", progress=False)
+            r, c = lut_run(model, track, lut, irr)
             res["baseline_lut"].append(r.rtf)
+            cpu["baseline_lut"].append(c)
             status["baseline_lut"] = r.status
             res["baseline_floor"].append(floor_run(model, track, lut, irr))
         r = simulate(wmodel, wtrack, wlut, wirr, "new", progress=False)
@@ -332,6 +368,7 @@ def main(argv=None):
     variants = floor_variants(model, track, lut, irr, args.repeats) if args.floor_variants \
         else None
     h = model["step_s"]
+    steps = max(1, int(round(model["distance_m"] / model["speed_mps"] / h)))
     out = {"vehicle_lut_rtf": max(res["lut"]),
            "vehicle_reference_rtf": max(res["reference"]),
            "engine_floor_rtf": max(res["floor"]),
@@ -340,6 +377,8 @@ def main(argv=None):
            "two_point_fraction": two,
            "vehicle_lut_us_per_step": h / max(res["lut"]) * 1e6,
            "engine_floor_us_per_step": h / max(res["floor"]) * 1e6,
+           "vehicle_lut_cpu_us_per_step": min(cpu["lut"]) / steps * 1e6,
+           "baseline_vehicle_lut_cpu_us_per_step": min(cpu["baseline_lut"]) / steps * 1e6,
            "baseline_vehicle_lut_rtf": max(res["baseline_lut"]),
            "baseline_engine_floor_rtf": max(res["baseline_floor"]),
            "step_s": h, "reference_step_s": ref_model["reference_step_s"],
@@ -364,6 +403,8 @@ def main(argv=None):
           f"({two * 100:.0f} % with a second contact point)")
     print("  counted run (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in counts.items() if k != "status"))
+    print(f"  vehicle LUT solve, process CPU {out['vehicle_lut_cpu_us_per_step']:.0f} us/step; "
+          f"before vspeed2 {out['baseline_vehicle_lut_cpu_us_per_step']:.0f} us/step")
     print(f"  before vspeed2 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
           f"({h / out['baseline_vehicle_lut_rtf'] * 1e6:.0f} us/step), engine floor "
           f"{out['baseline_engine_floor_rtf']:.2f} "
