@@ -1260,8 +1260,8 @@ def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float =
     # consistent initial accelerations and constraint multipliers (with multiplier normal
     # forces the t = 0 normal forces come from this solve, not from an eq. 9 kick)
     ti.generalizedAlpha.computeInitialAccelerations = initial_accelerations
-    # Eigen's dense LU: the same solution as Exudyn's own dense solver (which inverts the
-    # matrix) to round-off, its factorisation about 5x faster at the vehicle's 57 unknowns
+    # Eigen's dense LU: the same solution as Exudyn's own dense solver (the default) to
+    # round-off, its factorisation about 5x faster at the vehicle's 57 unknowns
     ss.linearSolver.solverType = LINEAR_SOLVER
     ss.solution.file.write = False
     ss.show.computationTime = False
