@@ -70,49 +70,157 @@ def _track_at(cx0, cdx, ck, cphi, s):
 
 
 @njit(cache=True)
-def _to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, speed, qc, vc, rot):
-    """The element's coordinates (6 per wheelset) in each wheelset's canted rail frame.
+def _plan_at(p0, pdx, px, py, th, kp, s):
+    """Centre-line plan position ``(X, Y)`` [m] and heading [rad] at station s: cubic Hermite on
+    the grid with the exact slopes ``(cos theta, sin theta)`` and ``kappa`` (error of order
+    ``h^4 kappa^3``); a station outside the grid raises ValueError (no extrapolation)."""
+    t = (s - p0) / pdx
+    i = int(math.floor(t))
+    if i < 0 or i >= px.size - 1:
+        raise ValueError("exurail.mbs.curve._plan_at: station outside the plan grid "
+                         "(no extrapolation)")
+    u = t - i
+    h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u)
+    h10 = u * (1.0 - u) * (1.0 - u) * pdx
+    h01 = u * u * (3.0 - 2.0 * u)
+    h11 = u * u * (u - 1.0) * pdx
+    a, b = th[i], th[i + 1]
+    x = h00 * px[i] + h10 * math.cos(a) + h01 * px[i + 1] + h11 * math.cos(b)
+    y = h00 * py[i] + h10 * math.sin(a) + h01 * py[i + 1] + h11 * math.sin(b)
+    hd = h00 * a + h10 * kp[i] + h01 * b + h11 * kp[i + 1]
+    return x, y, hd
 
-    ``absolute`` False: ``q`` displacements (the force), True: reference + displacement (the
-    constraint). ``rot[k] = (cos phi, sin phi, phi', kappa, kappa', z_c height, y_c)``."""
+
+@njit(cache=True)
+def _station_of(s_f, big_x, big_y, p0, pdx, px, py, th, kp):
+    """The local rail frame at the foot of a point ``(X, Y)`` of the frame F (F's origin at
+    station ``s_f``): ``(s_i, dtheta, y_l)``, the foot's station, the local heading relative to
+    F and the point's lateral offset from the local centre line (exact chord geometry: the
+    point's along-track offset from the foot is driven below 1e-9 m by fixed-point passes)."""
+    xf, yf, tf = _plan_at(p0, pdx, px, py, th, kp, s_f)
+    cf, sf = math.cos(tf), math.sin(tf)
+    s_i = s_f + big_x
+    d = 0.0
+    y_l = big_y
+    for _ in range(6):
+        xi, yi, ti = _plan_at(p0, pdx, px, py, th, kp, s_i)
+        # the local centre-line point in F
+        dx, dy = xi - xf, yi - yf
+        pX = cf * dx + sf * dy
+        pY = -sf * dx + cf * dy
+        d = ti - tf
+        cd, sd = math.cos(d), math.sin(d)
+        a = cd * (big_x - pX) + sd * (big_y - pY)
+        y_l = -sd * (big_x - pX) + cd * (big_y - pY)
+        s_i += a
+        if abs(a) < 1e-9:
+            break
+    return s_i, d, y_l
+
+
+@njit(cache=True)
+def _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                   p0, pdx, px, py, th, kp, qc, vc, rot):
+    """The element's coordinates (6 per wheelset) in each wheelset's canted local rail frame.
+
+    ``shared`` False: each wheelset's frame F at its own station (the node's x), ``x_i = 0``;
+    True: one frame F for all, moving at ``v_f``, its origin at the station of wheelset 0 less
+    ``s_c`` (wheelset 0's offset from F's origin), the wheelset at ``X = x - s_F`` in F and its contact in the local rail frame at the foot of its centre on
+    the centre line (:func:`_station_of`). ``absolute`` False: ``q`` displacements (the force),
+    True: reference + displacement (the constraint). ``rot[k] = (cos phi, sin phi, phi', kappa,
+    kappa', z_c height, y_c, cos dtheta, sin dtheta, Omega, dOmega/dt, X, kappa_F,
+    kappa_F', V_F)`` with phi, kappa at the wheelset's station, Omega of F."""
     n = x_ref.size
+    # the shared frame's station: wheelset 0's station less its offset ``s_c`` from F's
+    # origin (every node's x moves at V: x = x0 + V t)
+    s_f = q[0] + (0.0 if absolute else x_ref[0]) - s_c
     for k in range(n):
         o = 6 * k
-        s = q[o] + (0.0 if absolute else x_ref[k])
-        kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, s)
-        c, sn = math.cos(phi), math.sin(phi)
+        xa = q[o] + (0.0 if absolute else x_ref[k])
         y = q[o + 1]
         h = q[o + 2] + (0.0 if absolute else z_ref[k])      # axle height above rail-top level
-        yc = c * y + sn * h
-        hc = -sn * y + c * h
+        if shared:
+            big_x = xa - s_f
+            kf, _pf, dkf, _dpf = _track_at(cx0, cdx, ck, cphi, s_f)
+            v = v_f
+            s_i, dth, y_l = _station_of(s_f, big_x, y, p0, pdx, px, py, th, kp)
+            kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, s_i)
+        else:
+            big_x = 0.0
+            kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, xa)
+            kf, dkf = kap, dkap
+            v = q_t[o]                                     # station rate
+            s_i, dth, y_l = xa, 0.0, y
+        c, sn = math.cos(phi), math.sin(phi)
+        cd, sd = math.cos(dth), math.sin(dth)
+        yc = c * y_l + sn * h
+        hc = -sn * y_l + c * h
         for i in range(6):
             qc[o + i] = q[o + i]
             vc[o + i] = q_t[o + i]
+        qc[o] = s_i - (0.0 if absolute else x_ref[k])
         qc[o + 1] = yc
         qc[o + 2] = hc - (0.0 if absolute else z_ref[k])
         qc[o + 3] = q[o + 3] - phi
-        v = q_t[o]                                         # station rate
-        om = kap * v
-        vc[o] = v * (1.0 - kap * y)
-        vc[o + 1] = c * q_t[o + 1] + sn * q_t[o + 2] + dphi * v * hc
-        vc[o + 2] = -sn * q_t[o + 1] + c * q_t[o + 2] - dphi * v * yc
-        vc[o + 3] = q_t[o + 3] - dphi * v
+        # yaw relative to the local tangent: F's heading difference seen about the rolled
+        # vertical (the node's yaw axis; the rest of it is a rotation about the axle)
+        qc[o + 4] = q[o + 4] - dth * c
+        om = kf * v
+        # the centre's absolute velocity in F, then along / across the local tangent
+        u = q_t[o] - om * y
+        w = om * big_x + q_t[o + 1]
+        vt = cd * u + sd * w
+        vn = -sd * u + cd * w
+        vx = q_t[o]
+        vc[o] = vt
+        vc[o + 1] = c * vn + sn * q_t[o + 2] + dphi * vx * hc
+        vc[o + 2] = -sn * vn + c * q_t[o + 2] - dphi * vx * yc
+        vc[o + 3] = q_t[o + 3] - dphi * vx
         vc[o + 4] = q_t[o + 4] + om * c
         vc[o + 5] = q_t[o + 5] - om * sn
         rot[k, 0], rot[k, 1], rot[k, 2] = c, sn, dphi
         rot[k, 3], rot[k, 4], rot[k, 5], rot[k, 6] = kap, dkap, hc, yc
+        rot[k, 7], rot[k, 8], rot[k, 9], rot[k, 10] = cd, sd, om, v * v * dkf
+        rot[k, 11], rot[k, 12], rot[k, 13], rot[k, 14] = big_x, kf, dkf, v
+
+
+#: the columns of the rail-frame array ``rot`` (:func:`_frame_to_rail`)
+N_ROT = 15
+_EMPTY = np.zeros(2)
 
 
 @njit(cache=True)
-def _fictitious(m, ir, iy, isp, q, q_t, kap, dkap, res):
-    """Generalised fictitious loads of F on one wheelset at the frame origin (``x_rel = 0``),
-    into ``res`` (added): :func:`fictitious_loads` with the station rate ``q_t[0]`` as V (the
-    x constraint absorbs the x component)."""
-    fictitious_loads(m, ir, iy, isp, 0.0, 0.0, q_t[0], q, q_t, kap, dkap, res)
+def _to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, speed, qc, vc, rot):
+    """:func:`_frame_to_rail` with each wheelset's own frame (the single wheelset's element):
+    ``rot[k, :7]`` as there."""
+    r = np.zeros((x_ref.size, N_ROT))
+    e = np.zeros(2)
+    _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, False, 0.0, 0.0,
+                   0.0, 1.0, e, e, e, e, qc, vc, r)
+    for k in range(x_ref.size):
+        for i in range(min(rot.shape[1], N_ROT)):
+            rot[k, i] = r[k, i]
+
+
+@njit(cache=True)
+def _fictitious(m, ir, iy, isp, q, q_t, rk, res):
+    """Generalised fictitious loads of F on one wheelset, into ``res`` (added):
+    :func:`fictitious_loads` at the wheelset's position ``X = rk[11]`` in F, F's speed
+    ``rk[14]`` (the single wheelset's own frame: its station rate, ``X = 0``) and curvature
+    ``rk[12]``, ``rk[13]`` at F's station (the x constraint absorbs the x component)."""
+    fictitious_loads(m, ir, iy, isp, rk[11], q_t[0] - rk[14], rk[14], q, q_t, rk[12], rk[13],
+                     res)
 
 
 @njit(cache=True)
 def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
+    """:func:`body_fictitious_loads` of a wheelset node (reference rotation ``Rx(pi/2)``: its
+    local x, y, z the roll, yaw and axle axes, inertias ``ir, iy, isp``)."""
+    body_fictitious_loads(m, ir, iy, isp, HALF_PI, x_rel, vx_rel, v, q, q_t, kap, dkap, res)
+
+
+@njit(cache=True)
+def body_fictitious_loads(m, ir, iy, isp, a0, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
     """Generalised fictitious loads of the frame F on one rigid body, added to ``res``.
 
     F moves along the centre line at speed ``v`` with yaw rate ``Omega = v kappa`` and
@@ -121,14 +229,17 @@ def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
     Parameters
     ----------
     m, ir, iy, isp : float
-        mass [kg] and the inertias about the body's local x, y (yaw) and z (axle) [kg m^2]
+        mass [kg] and the inertias about the body's local x, y and z axes [kg m^2] (a
+        wheelset: roll, yaw, axle; a car body or bogie frame: roll, pitch, yaw)
+    a0 : float
+        the node's reference roll angle [rad] (``pi/2`` for a wheelset, 0 for a car body)
     x_rel, vx_rel : float
         the body's position and velocity along F's X relative to F's origin [m, m/s]
     v : float
         F's speed along the centre line [m/s]
     q, q_t : ndarray
-        the node's coordinates (``NodeRigidBodyRxyz`` with reference rotation ``Rx(pi/2)``:
-        y, z [m], roll, yaw, spin [rad] in ``q[1:6]``) and their rates in F
+        the node's coordinates (``NodeRigidBodyRxyz``, orientation ``Rx(a0 + q[3]) Ry(q[4])
+        Rz(q[5])``: y, z [m] and the three angles [rad] in ``q[1:6]``) and their rates in F
     kap, dkap : float
         curvature [1/m] and its rate [1/m^2] at F's station
     res : ndarray
@@ -141,8 +252,8 @@ def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
     # F = -m [a_O + dOmega x r + Omega x (Omega x r) + 2 Omega x v_rel], a_O = (0, v^2 kappa, 0)
     fx = -m * (-dom * y - om * om * x_rel - 2.0 * om * vy)
     fy = -m * (v * v * kap + dom * x_rel - om * om * y + 2.0 * om * vx_rel)
-    # orientation A = Rx(a) Ry(b) Rz(c), a = pi/2 + roll
-    a = HALF_PI + q[3]
+    # orientation A = Rx(a) Ry(b) Rz(c), a = a0 + roll
+    a = a0 + q[3]
     b = q[4]
     cc = q[5]
     ca, sa = math.cos(a), math.sin(a)
@@ -198,25 +309,49 @@ def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
 
 
 @njit(cache=True)
+def _to_frame_rows(jac, o, ncol, rk):
+    """Rows o..o+5 of ``jac``, derivatives of the rail-frame generalised quantities, into F's:
+    ``M^T`` times them, M the position map (x_c, y_c, z_c) of (X, Y, Z) without its station
+    terms (:func:`_frame_to_rail`)."""
+    c, sn, cd, sd = rk[0], rk[1], rk[7], rk[8]
+    for j in range(ncol):
+        r0, r1, r2 = jac[o, j], jac[o + 1, j], jac[o + 2, j]
+        jac[o + 1, j] = sd * r0 + cd * (c * r1 - sn * r2)
+        jac[o + 2, j] = sn * r1 + c * r2
+
+
+@njit(cache=True)
+def _to_frame_cols(jac, o, nrow, rk):
+    """Columns o..o+5 of ``jac`` (derivatives by the rail-frame coordinates) times M."""
+    c, sn, cd, sd = rk[0], rk[1], rk[7], rk[8]
+    for i in range(nrow):
+        c0, c1, c2 = jac[i, o], jac[i, o + 1], jac[i, o + 2]
+        jac[i, o + 1] = sd * c0 + cd * (c * c1 - sn * c2)
+        jac[i, o + 2] = sn * c1 + c * c2
+
+
+@njit(cache=True)
 def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, z_ref, q, q_t,
                   loads, prev, geo, out, res, qa, status, key, cache, clamp, cx0, cdx, ck, cphi,
-                  inertia, qc, vc, rot, res_c, fict):
+                  inertia, qc, vc, rot, res_c, fict, shared, s_c, v_f, plan):
     """:func:`exurail.mbs.contact._forces_all` in each wheelset's canted rail frame, the forces
-    rotated back into F and F's fictitious loads added (``fict`` False: without them)."""
-    _to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+    carried back into F (``M^T`` of :func:`_to_frame_rows`; F's x component is the x
+    constraint's) and F's fictitious loads added (``fict`` False: without them)."""
+    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
     first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                         loads, prev, geo, out, res_c, qa, status, key, cache, clamp)
     for k in range(x_ref.size):
         o = 6 * k
-        c, sn = rot[k, 0], rot[k, 1]
+        c, sn, cd, sd = rot[k, 0], rot[k, 1], rot[k, 7], rot[k, 8]
         for i in range(6):
             res[o + i] = res_c[o + i]
-        res[o + 1] = c * res_c[o + 1] - sn * res_c[o + 2]
+        res[o + 1] = sd * res_c[o] + cd * (c * res_c[o + 1] - sn * res_c[o + 2])
         res[o + 2] = sn * res_c[o + 1] + c * res_c[o + 2]
         if fict:
             qk = q[o:o + 6].copy()
             _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, q_t[o:o + 6],
-                        rot[k, 3], rot[k, 4], res[o:o + 6])
+                        rot[k], res[o:o + 6])
     return first
 
 
@@ -224,10 +359,12 @@ def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
 def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, z_ref, q,
                     q_t, loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq,
                     vv, status, geo_b, prev_w, key, cache, cx0, cdx, ck, cphi, inertia, qc, vc,
-                    rot, jac_c):
-    """:func:`exurail.mbs.contact._jacobian_all` in the rail frames, ``B J_c B^T`` (B the
-    rotation of the (y, z) pair), plus the fictitious loads' Jacobian by differences."""
-    _to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+                    rot, jac_c, shared, s_c, v_f, plan):
+    """:func:`exurail.mbs.contact._jacobian_all` in the rail frames, ``M^T J_c M`` (M the
+    position map of :func:`_to_frame_rows`, used for the rates too: an iteration matrix), plus
+    the fictitious loads' Jacobian by differences."""
+    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
     first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                           loads, prev, geo, out, f_q, f_qt, jac_c, block, base, pert, pert2, qa,
                           qq, vv, status, geo_b, prev_w, key, cache,
@@ -239,31 +376,23 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
         for j in range(6 * n):
             jac[i, j] = jac_c[i, j]
     for k in range(n):
+        _to_frame_rows(jac, 6 * k, 6 * n, rot[k])
+    for k in range(n):
+        _to_frame_cols(jac, 6 * k, 6 * n, rot[k])
+    for k in range(n):
         o = 6 * k
-        c, sn = rot[k, 0], rot[k, 1]
-        # rows: B J
-        for j in range(6 * n):
-            r1, r2 = jac[o + 1, j], jac[o + 2, j]
-            jac[o + 1, j] = c * r1 - sn * r2
-            jac[o + 2, j] = sn * r1 + c * r2
-        # columns: (B J) B^T
-        for i in range(6 * n):
-            c1, c2 = jac[i, o + 1], jac[i, o + 2]
-            jac[i, o + 1] = c * c1 - sn * c2
-            jac[i, o + 2] = sn * c1 + c * c2
         # fictitious loads: -(f_q dF/dq + f_qt dF/dq_t), one-sided differences
         qk = q[o:o + 6].copy()
         vk = q_t[o:o + 6].copy()
+        rk = rot[k]
         f0 = np.zeros(6)
-        _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3], rot[k, 4],
-                    f0)
+        _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rk, f0)
         for j in range(6):
             if f_q != 0.0 and j != 0:
                 h = 1e-7
                 qk[j] += h
                 f1 = np.zeros(6)
-                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3],
-                            rot[k, 4], f1)
+                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rk, f1)
                 qk[j] -= h
                 for i in range(6):
                     jac[o + i, o + j] -= f_q * (f1[i] - f0[i]) / h
@@ -271,8 +400,7 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
                 h = 1e-6 * max(1.0, abs(vk[j]))
                 vk[j] += h
                 f1 = np.zeros(6)
-                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rot[k, 3],
-                            rot[k, 4], f1)
+                _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, vk, rk, f1)
                 vk[j] -= h
                 for i in range(6):
                     jac[o + i, o + j] -= f_qt * (f1[i] - f0[i]) / h
@@ -282,13 +410,15 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
 @njit(cache=True)
 def _curve_constraints(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, c, cj, c2, cj2,
                        last_q, key, cache, clamped, x_ref, z_ref, cx0, cdx, ck, cphi, qc, vc, rot,
-                       cj_c):
+                       cj_c, shared, s_c, v_f, plan):
     """:func:`exurail.mbs.contact._constraints_all` in the rail frames: the residuals of the
     rail-frame coordinates and their Jacobian ``dc/dq_c dq_c/dq`` (the station column with the
-    cant rate's terms)."""
-    _to_rail(q, q, x_ref, z_ref, True, cx0, cdx, ck, cphi, 0.0, qc, vc, rot)
+    cant rate's and the local heading's terms)."""
+    _frame_to_rail(q, q, x_ref, z_ref, True, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
     # vc is not used (the constraint is on positions); the cache of _constraints_all compares
-    # the rail-frame coordinates, which are a function of q
+    # the rail-frame coordinates, which are a function of q (and of s_c: the shared frame's
+    # station, which moves with q's stations)
     st, kk = _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, qc, geo, c,
                               cj_c, c2, cj2, last_q, key, cache, clamped)
     if st != 0:
@@ -300,14 +430,47 @@ def _curve_constraints(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo
     for k in range(n):
         o = 6 * k
         cs, sn, dphi, hc, yc = rot[k, 0], rot[k, 1], rot[k, 2], rot[k, 5], rot[k, 6]
+        cd, sd, kap = rot[k, 7], rot[k, 8], rot[k, 3]
         for m in range(2):
             r = 2 * k + m
-            jy, jz, jr = cj_c[r, o + 1], cj_c[r, o + 2], cj_c[r, o + 3]
-            # dq_c/dq: y_c = c y + s z, z_c = -s y + c z; station: d y_c/ds = phi' z_c, ...
-            cj[r, o + 1] = jy * cs - jz * sn
+            jx, jy, jz = cj_c[r, o], cj_c[r, o + 1], cj_c[r, o + 2]
+            jr, jw = cj_c[r, o + 3], cj_c[r, o + 4]
+            # dq_c/dq: y_c = c y_l + s z, z_c = -s y_l + c z, y_l = cos(dtheta) Y + ...,
+            # x_c = X + sin(dtheta) Y; station: d y_c/ds = phi' z_c, ..., d yaw_c/dX = -kappa c
+            cj[r, o + 1] = jx * sd + cd * (jy * cs - jz * sn)
             cj[r, o + 2] = jy * sn + jz * cs
-            cj[r, o] = cj_c[r, o] + jy * dphi * hc - jz * dphi * yc - jr * dphi
+            cj[r, o] = jx + jy * dphi * hc - jz * dphi * yc - jr * dphi
+            if shared:
+                cj[r, o] -= jw * kap * cs
     return 0, -1
+
+
+_NO_PLAN = (np.array([0.0, 1.0]), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+def plan_arrays(design, s_start, s_end, step=0.25):
+    """The centre line's plan position and heading on a grid, for :func:`_plan_at`.
+
+    Parameters
+    ----------
+    design : TrackDesign
+        the layout
+    s_start, s_end : float
+        the stations to cover [m] (the grid extends one step beyond both)
+    step : float
+        grid step [m]
+
+    Returns
+    -------
+    tuple
+        ``(array([s0, ds]), X, Y, theta, kappa)`` [m, m, m, rad, 1/m]
+    """
+    n = int(math.ceil((s_end - s_start) / step)) + 3
+    s = s_start - step + step * np.arange(n)
+    p = design.position(s)
+    return (np.array([float(s[0]), float(step)]), np.ascontiguousarray(p[:, 0]),
+            np.ascontiguousarray(p[:, 1]), np.ascontiguousarray(design.heading(s)),
+            np.ascontiguousarray(design.curvature(s)))
 
 
 class CurvedWheelRailContact(WheelRailContact):
@@ -331,21 +494,32 @@ class CurvedWheelRailContact(WheelRailContact):
         the stations the run covers [m] (the kernels' grid extends beyond them)
     fictitious : bool
         add F's fictitious loads (False only for tests of the contact alone)
+    frame_offsets : sequence of float or None
+        None: each wheelset in its own frame F at its station (the single wheelset); else one
+        frame F for all (a vehicle's, MODEL.md §17), the wheelsets' stations relative to F's
+        origin [m] (front positive), their contact in the local rail frame at the foot of
+        each centre on the centre line (exact chord geometry)
     """
 
     def __init__(self, mbs, wheelsets, grounds, speed, design, z_ref, s_range,
-                 fictitious=True):
+                 fictitious=True, frame_offsets=None):
         super().__init__(mbs, wheelsets, grounds, speed)
         self.design = design
         self.z_ref = np.array([float(z) for z in z_ref])
-        self._track = design.arrays(float(s_range[0]) - 5.0, float(s_range[1]) + 5.0, 0.05)
+        lo, hi = float(s_range[0]) - 5.0, float(s_range[1]) + 5.0
+        self._track = design.arrays(lo, hi, 0.05)
         p = wheelsets[0].params
         self._inertia = np.array([p.mass, p.inertia_roll, p.inertia_yaw, p.inertia_spin])
         self.fictitious = bool(fictitious)
+        self.shared = frame_offsets is not None
+        self.frame_offsets = (np.zeros(len(wheelsets)) if frame_offsets is None else
+                              np.array([float(x) for x in frame_offsets]))
+        self._frame = (bool(self.shared), float(self.frame_offsets[0]), float(speed),
+                       plan_arrays(design, lo, hi) if self.shared else _NO_PLAN)
         n = self.n
         self._qc = np.zeros(6 * n)
         self._vc = np.zeros(6 * n)
-        self._rot = np.zeros((n, 7))
+        self._rot = np.zeros((n, N_ROT))
         self._res_c = np.zeros(6 * n)
         self._jac_c = np.zeros((6 * n, 6 * n))
         self._cj_c = np.zeros((2 * n, 6 * n))
@@ -394,7 +568,7 @@ class CurvedWheelRailContact(WheelRailContact):
                            self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
                            self._res, self._qa, self.status, self._key, self._cache, True,
                            *self._track, self._inertia, self._qc, self._vc, self._rot,
-                           self._res_c, self.fictitious)
+                           self._res_c, self.fictitious, *self._frame)
         self._count_clamped()
         if st != 0:
             self._fail(t, self._qc, self.status)
@@ -434,7 +608,7 @@ class CurvedWheelRailContact(WheelRailContact):
                              float(f_q), float(f_qt), self._jac, self._block, w[0], w[1], w[2],
                              w[3], w[4], w[5], self.status, self._geo_b, self._prev_w,
                              self._key, self._cache, *self._track, self._inertia, self._qc,
-                             self._vc, self._rot, self._jac_c)
+                             self._vc, self._rot, self._jac_c, *self._frame)
         self._count_clamped()
         if st != 0:
             self._fail(t, self._qc, self.status)
@@ -446,7 +620,7 @@ class CurvedWheelRailContact(WheelRailContact):
                                    self._geo, self._c, self._cj, self._c2, self._cj2,
                                    self._last_q, self._key, self._cache, self.range_clamps,
                                    self.x_ref, self.z_ref, *self._track, self._qc, self._vc,
-                                   self._rot, self._cj_c)
+                                   self._rot, self._cj_c, *self._frame)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
 
@@ -469,8 +643,11 @@ class CurvedWheelRailContact(WheelRailContact):
         """
         qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
         self._check_stations(math.nan, q)
-        _to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref, self.z_ref,
-                 False, *self._track, 0.0, qc, vc, np.zeros((self.n, 7)))
+        f = self._frame
+        _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
+                       self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
+                       f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
+                       np.zeros((self.n, N_ROT)))
         return qc, vc
 
     def _kernel_state(self, q, v):
@@ -507,7 +684,8 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
         add the frame's fictitious loads (False: tests of the contact alone)
     **kw : dict
         ``y0``, ``yaw0``, ``spin_rate0``, ``friction``, ``young``, ``poisson``, ``polach``,
-        ``normal_forces``, ``liftoff_window``, ``static_load``
+        ``normal_forces``, ``liftoff_window``, ``static_load``, ``frame_offsets`` (one frame
+        for all wheelsets: :class:`CurvedWheelRailContact`)
 
     Returns
     -------
@@ -540,6 +718,7 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
                          "is not built for curves: it leaves out the cant's rotation of "
                          "gravity, the centrifugal force and the gyroscopic moment)")
     liftoff = kw.pop("liftoff_window", 0.03)
+    offsets = kw.pop("frame_offsets", None)
     friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
     poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
     if kw:
@@ -559,4 +738,127 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
         grounds.append(g)
         z_ref.append(float(g0["z_m"]))
     return CurvedWheelRailContact(mbs, wheelsets, grounds[0], speed, design, z_ref,
-                                  (min(xs), max(xs) + float(distance)), fictitious=fictitious)
+                                  (min(xs), max(xs) + float(distance)), fictitious=fictitious,
+                                  frame_offsets=offsets)
+
+
+# -------------------------------------------------------------------------------------------
+# the frame's fictitious loads on the other rigid bodies of a vehicle
+# -------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _bodies_loads(props, x_abs, s_f, v, q, q_t, cx0, cdx, ck, cphi, res):
+    """F's fictitious loads on every body of ``props`` (rows m, I_x, I_y, I_z, a0), 6
+    coordinates per body in ``q`` (x absolute), F's origin at station ``s_f`` moving at ``v``."""
+    kf, _p, dkf, _dp = _track_at(cx0, cdx, ck, cphi, s_f)
+    for k in range(props.shape[0]):
+        o = 6 * k
+        for i in range(6):
+            res[o + i] = 0.0
+        body_fictitious_loads(props[k, 0], props[k, 1], props[k, 2], props[k, 3], props[k, 4],
+                              x_abs[k] - s_f, q_t[o] - v, v, q[o:o + 6], q_t[o:o + 6], kf, dkf,
+                              res[o:o + 6])
+
+
+@njit(cache=True)
+def _bodies_jacobian(props, x_abs, s_f, v, q, q_t, cx0, cdx, ck, cphi, f_q, f_qt, jac, r0, r1):
+    """``-(f_q dF/dq + f_qt dF/dq_t)`` of :func:`_bodies_loads`, block diagonal, by one-sided
+    differences."""
+    n = props.shape[0]
+    for i in range(6 * n):
+        for j in range(6 * n):
+            jac[i, j] = 0.0
+    _bodies_loads(props, x_abs, s_f, v, q, q_t, cx0, cdx, ck, cphi, r0)
+    qk = q.copy()
+    vk = q_t.copy()
+    for j in range(6 * n):
+        b = j // 6
+        if f_q != 0.0 and j % 6 != 0:
+            h = 1e-7
+            qk[j] += h
+            _bodies_loads(props, x_abs, s_f, v, qk, vk, cx0, cdx, ck, cphi, r1)
+            qk[j] -= h
+            for i in range(6 * b, 6 * b + 6):
+                jac[i, j] -= f_q * (r1[i] - r0[i]) / h
+        if f_qt != 0.0:
+            h = 1e-6 * max(1.0, abs(vk[j]))
+            vk[j] += h
+            _bodies_loads(props, x_abs, s_f, v, qk, vk, cx0, cdx, ck, cphi, r1)
+            vk[j] -= h
+            for i in range(6 * b, 6 * b + 6):
+                jac[i, j] -= f_qt * (r1[i] - r0[i]) / h
+
+
+class FrameLoads:
+    """The frame F's fictitious loads on rigid bodies (a vehicle's car body and bogie frames):
+    one ``ObjectGenericODE2`` over their nodes with one force and one Jacobian user function,
+    each one compiled call (:func:`body_fictitious_loads` per body; MODEL.md §17).
+
+    F's origin is on the centre line at station ``s0 + V t`` (the car body's), heading the
+    local tangent, level; each node's x is its absolute station-like coordinate (``x - s_F`` its
+    position in F), y, z and its angles are relative to F.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system
+    nodes : list of int
+        the bodies' ``NodeRigidBodyRxyz`` (x, y, z, three angles)
+    props : array_like
+        per body ``(mass [kg], I_x, I_y, I_z [kg m^2] about its local axes, a0 [rad])``, a0 the
+        node's reference roll (0 for a car body or bogie frame)
+    speed : float
+        F's speed V [m/s]
+    s0 : float
+        F's station at t = 0 [m]
+    design : TrackDesign
+        the layout
+    s_range : tuple of float
+        the stations F covers [m]
+    """
+
+    def __init__(self, mbs, nodes, props, speed, s0, design, s_range):
+        import exudyn as exu
+        from exudyn.itemInterface import ObjectGenericODE2
+        self.nodes = list(nodes)
+        self.props = np.ascontiguousarray(np.array(props, dtype=float).reshape(len(nodes), 5))
+        self.speed, self.s0 = float(speed), float(s0)
+        self._track = design.arrays(float(s_range[0]) - 5.0, float(s_range[1]) + 5.0, 0.05)
+        self.x_ref = np.array([float(mbs.GetNodeParameter(n, "referenceCoordinates")[0])
+                               for n in self.nodes])
+        n = len(self.nodes)
+        self._res = np.zeros(6 * n)
+        self._jac = np.zeros((6 * n, 6 * n))
+        self._r0, self._r1 = np.zeros(6 * n), np.zeros(6 * n)
+        self._xa = np.zeros(n)
+        self.calls = 0
+        self.object = mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=self.nodes, massMatrix=exu.MatrixContainer(),
+            forceUserFunction=self.force, jacobianUserFunction=self.jacobian))
+
+    def _station(self, t, q):
+        s_f = self.s0 + self.speed * float(t)
+        lo = self._track[0]
+        hi = lo + self._track[1] * (self._track[2].size - 1)
+        if not lo <= s_f <= hi:
+            from ..errors import SimulationError
+            raise SimulationError(f"curved track: the vehicle's frame at station {s_f:.3f} m at "
+                                  f"t = {t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}]"
+                                  " m; the layout is not extrapolated")
+        self._xa[:] = self.x_ref + q[0::6]
+        return s_f
+
+    def force(self, mbs, t, itemNumber, q, q_t):
+        """Exudyn force user function: F's fictitious loads on every body [N, N m]."""
+        self.calls += 1
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        s_f = self._station(t, q)
+        _bodies_loads(self.props, self._xa, s_f, self.speed, q, q_t, *self._track, self._res)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        """Exudyn Jacobian user function of :meth:`force`."""
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        s_f = self._station(t, q)
+        _bodies_jacobian(self.props, self._xa, s_f, self.speed, q, q_t, *self._track,
+                         float(f_q), float(f_qt), self._jac, self._r0, self._r1)
+        return self._jac

@@ -97,6 +97,8 @@ class VehicleIndices:
     primary: list = field(default_factory=list)
     secondary: list = field(default_factory=list)
     vehicle: Vehicle | None = None
+    #: the frame's fictitious loads on the car body and the bogie frames (curved track) or None
+    frame_loads: object = None
 
     @property
     def connectors(self):
@@ -206,7 +208,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
                    x0_m: float, y0_m: float = 0.0, yaw0_rad: float = 0.0,
                    friction: float = 0.4, young: float = 2.1e11, poisson: float = 0.3,
                    polach: dict | None = None, normal_forces: str = "multiplier",
-                   liftoff_window: float = 0.03, bump_stops: bool = True) -> VehicleIndices:
+                   liftoff_window: float = 0.03, bump_stops: bool = True,
+                   design=None, distance_m: float | None = None) -> VehicleIndices:
     """Add the whole vehicle: car body, two bogie frames, four wheelsets and the suspension.
 
     The car body at station ``x0_m``, the bogies at ``vehicle.bogie_x_m`` and the wheelsets at
@@ -265,6 +268,16 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         averaging window of the lift-off judgement [s]
     bump_stops : bool
         add the secondary suspension's lateral bump stops
+    design : TrackDesign or None
+        a curved layout (:mod:`exurail.track.design`; issue 12): every body's coordinates are
+        then relative to one level frame F moving along the centre line at the car body's
+        station (MODEL.md §17), the wheelsets' contact in their local canted rail frames
+        (:class:`exurail.mbs.curve.CurvedWheelRailContact` with one shared frame) and F's
+        fictitious loads on the car body and the bogie frames in one more element
+        (:class:`exurail.mbs.curve.FrameLoads`); constraint methods with ``multiplier``
+        normal forces only. None: tangent track
+    distance_m : float or None
+        the run's distance [m] (with ``design``: the stations the layout's grids cover)
 
     Returns
     -------
@@ -296,7 +309,18 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         al, ga = irregularities.at(x)
         geo = method.geometry(float(y0_m) - float(al), float(ga))
         spins.append(2.0 * speed_mps / (float(geo["r_left_m"]) + float(geo["r_right_m"])))
-    if spec_of(method).constrained:
+    if design is not None:
+        from .curve import create_curved_contact
+        if distance_m is None:
+            raise InputError("create_vehicle: a curved layout needs distance_m")
+        contact = create_curved_contact(
+            mbs, method, irregularities, speed_mps, design, ws, x0=xs, distance=distance_m,
+            y0=y0_m, yaw0=yaw0_rad, spin_rate0=spins, friction=friction, young=young,
+            poisson=poisson, polach=polach, normal_forces=normal_forces,
+            liftoff_window=liftoff_window, static_load=static,
+            frame_offsets=list(v.wheelset_x_m))
+        wheelsets = list(contact.wheelsets)
+    elif spec_of(method).constrained:
         contact = create_wheel_rail_contact(
             mbs, method, irregularities, speed_mps, ws, x0=xs, y0=y0_m, yaw0=yaw0_rad,
             spin_rate0=spins, friction=friction, young=young, poisson=poisson, polach=polach,
@@ -329,6 +353,14 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
                                              v.secondary_static_force_N(), bump_stop=bump_stops)
                  for f in frames]
     out = VehicleIndices(body, frames, wheelsets, contact, primary, secondary, v)
+    if design is not None:
+        from .curve import FrameLoads
+        props = [(d.mass_kg, d.inertia_roll_kgm2, d.inertia_pitch_kgm2, d.inertia_yaw_kgm2, 0.0)
+                 for d in [v.car_body] + [v.bogie_frame] * len(frames)]
+        span = max(abs(x) for x in v.wheelset_x_m)
+        out.frame_loads = FrameLoads(mbs, [body.node] + [f.node for f in frames], props,
+                                     speed_mps, x0_m, design,
+                                     (x0_m - span, x0_m + span + float(distance_m)))
     keep = mbs.variables.setdefault("exurail_keep", [])
     keep.append(out)
     return out
@@ -432,6 +464,32 @@ def vehicle_start(model, irr) -> float:
     return irr.x0 + span if model["x0_m"] == AUTO else float(model["x0_m"])
 
 
+def vehicle_design(model, x0: float):
+    """The vehicle model's curved layout, or None for tangent track (``curve_radius_m = inf``).
+
+    :func:`exurail.track.design.design_from_model`, checked with the front wheelset's start
+    (every wheelset must start on the tangent before the curve) and the run's distance.
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model (its ``[curve]`` keys, ``distance_m``)
+    x0 : float
+        the car body's start station [m]
+
+    Returns
+    -------
+    TrackDesign or None
+        the layout
+    """
+    import math
+    from ..track.design import design_from_model
+    if not math.isfinite(float(model["curve_radius_m"])):
+        return None
+    front = x0 + max(model.vehicle.wheelset_x_m)
+    return design_from_model(model, distance=model["distance_m"] - (front - x0), start=front)
+
+
 def simulate_vehicle(model, track, method, irr, profile: str = "", progress: bool = True):
     """One simulation of a vehicle model.
 
@@ -491,11 +549,16 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     constrained = spec_of(method).constrained
+    design = vehicle_design(model, x0)
+    if design is not None and not constrained:
+        raise InputError(f"the {method.name} method does not run the vehicle on curved track "
+                         "yet (its z and roll are free; curve_radius_m = inf for tangent track)")
     veh = create_vehicle(mbs, model.vehicle, method, irr, speed, x0, y0_m=model["y0_m"],
                          yaw0_rad=model["yaw0_rad"], friction=friction,
                          young=model["young_Pa"], poisson=model["poisson"], polach=polach,
                          normal_forces=model["normal_forces"] if constrained else "multiplier",
-                         liftoff_window=model["liftoff_window_s"])
+                         liftoff_window=model["liftoff_window_s"], design=design,
+                         distance_m=model["distance_m"])
     ws = veh.wheelsets
     i_q = (K["force_Z_left"], K["force_Z_right"])
     i_y = (K["force_Y_left"], K["force_Y_right"])
@@ -509,8 +572,14 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
 
     def row(mbs_, t):
         r = [t, x_b + float(mbs_.GetNodeOutput(node_b, coords)[0])]
-        for c in ws:
+        if design is not None:
+            # in the canted local rail frames: y in the track plane relative to the local centre
+            # line, the yaw relative to the local tangent (the angle of attack)
+            qc = veh.contact.rail_state(*veh.contact.coordinates(mbs_))[0]
+        for k, c in enumerate(ws):
             q = mbs_.GetNodeOutput(c.node, coords)
+            if design is not None:
+                q = [0.0, qc[6 * k + 1], 0.0, 0.0, qc[6 * k + 4]]
             o = c.last
             # y relative to the design centre line (tangent track: y = 0); aoa the yaw
             r += [float(q[1]), float(q[4]), float(o[i_q[0]]), float(o[i_q[1]]),

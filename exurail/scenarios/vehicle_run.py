@@ -286,14 +286,7 @@ def run_vehicle(model: Model, methods, profiles, out_dir, progress: bool = True,
     list of RunResult
         one per (speed, profile, method), each with ``speed_mps``
     """
-    import math
     import sys
-    if math.isfinite(float(model["curve_radius_m"])):     # issue 12: the vehicle is not built
-        from ..errors import InputError
-        raise InputError(f"{model.source or 'model'}: curve_radius_m = "
-                         f"{model['curve_radius_m']}: the vehicle runs on tangent track only "
-                         "(curved track is built for the single wheelset; use curve_radius_m = "
-                         "inf)")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     speeds = [float(model["speed_mps"])] if speeds is None else [float(v) for v in speeds]
