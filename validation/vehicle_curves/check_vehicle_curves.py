@@ -213,3 +213,119 @@ def test_leading_wheelset_flange_contact_and_nadal_in_r300():
           f" mrad, quasi-static Y/Q {yq:.3f} against Nadal {nadal:.3f}")
     assert delta > 0.5
     assert yq < nadal
+
+
+def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):
+    """The linear steady-curving solution of one two-axle bogie (built here, MODEL.md §19's
+    model with the car body's secondary yaw restraint ``ks``): wheelsets at ``+-a`` (leading
+    +a) on the primary ``ky`` (lateral) and ``kpsi`` (yaw) per wheelset to a free frame, which
+    ``ks`` restrains in yaw to the car body (straight, heading ``-xb / R`` relative to the bogie
+    centre's tangent, ``xb`` the bogie's station from the car body's centre). Linear creep
+    (``2 f22 psi`` laterally, ``-2 f11 b0 (b0 / R + lambda y / r0)`` in yaw; no spin, no
+    gravitational stiffness), balanced cant (no net lateral load), the secondary's lateral
+    springs unloaded (both bogies alike). Unknowns: each wheelset's lateral position y and
+    angle of attack psi relative to the local centre line and tangent, the frame's lateral
+    position and yaw relative to the bogie centre's. Returns ``(y_lead, psi_lead, y_trail,
+    psi_trail)``."""
+    A = np.zeros((6, 6))
+    rhs = np.zeros(6)
+    yf, pf = 4, 5
+    for w, x in enumerate((a, -a)):
+        iy, ip = 2 * w, 2 * w + 1
+        # lateral: 2 f22 psi - ky (y + x^2/2R - Yf - x Psi_f) = 0
+        A[iy, ip] += 2 * f22
+        A[iy, iy] += -ky
+        A[iy, yf] += ky
+        A[iy, pf] += ky * x
+        rhs[iy] += ky * x * x / (2 * R)
+        # yaw: -2 f11 b0 (b0/R + lam y / r0) - kpsi (psi + x/R - Psi_f) = 0
+        A[ip, iy] += -2 * f11 * b0 * lam / r0
+        A[ip, ip] += -kpsi
+        A[ip, pf] += kpsi
+        rhs[ip] += 2 * f11 * b0 * b0 / R + kpsi * x / R
+        # frame lateral: sum ky (y + x^2/2R - Yf - x Psi_f) = 0
+        A[4, iy] += ky
+        A[4, yf] += -ky
+        A[4, pf] += -ky * x
+        rhs[4] += -ky * x * x / (2 * R)
+        # frame yaw: sum [kpsi (psi + x/R - Psi_f) + x ky (y + x^2/2R - Yf - x Psi_f)]
+        A[5, ip] += kpsi
+        A[5, pf] += -kpsi - ky * x * x
+        A[5, iy] += x * ky
+        A[5, yf] += -x * ky
+        rhs[5] += -kpsi * x / R - x * ky * x * x / (2 * R)
+    # ... - ks (Psi_f + xb / R) = 0
+    A[5, pf] += -ks
+    rhs[5] += ks * xb / R
+    u = np.linalg.solve(A, rhs)
+    return u[0], u[1], u[2], u[3]
+
+
+def elastic_bogie_closed_form(a, R, b0, r0, lam, f11, f22, ky, kpsi):
+    """MODEL.md §19: the angles of attack and lateral positions of a bogie with an elastic
+    primary and a free frame, ``(y_lead, alpha_lead, y_trail, alpha_trail)``."""
+    alpha = -(a / R) / (1 + (4 * b0 * lam * f11 * f22 / r0) * (a * a * ky + kpsi)
+                        / (kpsi ** 2 * ky))
+    den = R * b0 * f11 * lam * (4 * a * a * b0 * f11 * f22 * ky * lam
+                                + 4 * b0 * f11 * f22 * kpsi * lam + kpsi ** 2 * ky * r0)
+
+    def y(s):
+        return -r0 * (s * 2 * a ** 3 * b0 * f11 * f22 * kpsi * ky * lam
+                      + 4 * a * a * b0 ** 3 * f11 ** 2 * f22 * ky * lam
+                      + a * a * f22 * kpsi ** 2 * ky * r0 + s * 2 * a * b0 * f11 * f22 * kpsi ** 2 * lam
+                      + 4 * b0 ** 3 * f11 ** 2 * f22 * kpsi * lam + b0 ** 2 * f11 * kpsi ** 2 * ky * r0
+                      ) / den
+    return y(1.0), alpha, y(-1.0), -alpha
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the leading angles of attack within 5 % of the "
+                   "closed form, the trailing ones +15 / +18 % and the lateral positions +11 ... "
+                   "+44 % off the linear solution (README: not resolved)")
+def test_bogie_steady_curving_r3000():
+    """R 3000 m, balanced cant, 30 m/s, conicity with constant contact angles: each bogie's
+    angles of attack within 5 % of MODEL.md §19's elastic-primary closed form (free frame) and
+    the wheelsets' lateral positions within 5 % of the linear steady-curving solution with the
+    secondary yaw restraint (:func:`bogie_steady_curving`), with exurail's own f11, f22 at the
+    static wheel load."""
+    from exurail.methods.stability import creep_coefficients_at_centre
+    R, V = 3000.0, 30.0
+    h = 1.5 * math.sin(math.atan(V * V / (9.81 * R)))          # balanced: V^2 kappa = g tan phi
+    m, meth, r = _vehicle_run([f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h!r}",
+                               "tangent_m=50", "transition_m=50", "arc_m=200",
+                               "distance_m=276", "irregularities=none",
+                               "conicity_contact_angles=constant"], "conicity")
+    veh = m.vehicle
+    r0, b0, lam = meth.track.r0_left, meth.track.b0, float(meth.params[2])
+    f11, f22, _g, _det = creep_coefficients_at_centre(meth, 2 * veh.static_wheel_load_N(),
+                                                      m["young_Pa"], m["poisson"])
+    a = veh.bogie_frame.semi_wheelbase_m
+    ky = 2 * veh.primary.stiffness_y_Npm
+    kpsi = veh.primary.yaw_stiffness_Nmprad()
+    sec = veh.secondary
+    ks = 2 * sec.stiffness_x_Npm * sec.lateral_semi_spacing_m ** 2 + 2 * sec.yaw_stiffness_Nmprad
+    d = r.data
+    arc = _arc(d)
+    cf = elastic_bogie_closed_form(a, R, b0, r0, lam, f11, f22, ky, kpsi)
+    free = bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, 0.0, 0.0)
+    # the linear model without the secondary is the closed form (the test's own model checked)
+    assert np.allclose(free, cf, rtol=1e-9, atol=0.0)
+    print(f"R3000 balanced (h {h * 1e3:.2f} mm): lambda {lam:.4f}, f11 {f11:.4g} N, f22 "
+          f"{f22:.4g} N, ky {ky:.4g} N/m, kpsi {kpsi:.4g} N m/rad, ks {ks:.4g} N m/rad")
+    print(f"  closed form (free frame): y {cf[0] * 1e3:.4f} / {cf[2] * 1e3:.4f} mm, "
+          f"aoa {cf[1] * 1e3:.4f} / {cf[3] * 1e3:.4f} mrad")
+    worst = []
+    for bogie, xb in ((0, veh.bogie_x_m[0]), (1, veh.bogie_x_m[1])):
+        lin = bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb)
+        i, j = 2 * bogie + 1, 2 * bogie + 2
+        y_l, a_l = float(np.mean(d[f"y_{i}_m"][arc])), float(np.mean(d[f"aoa_{i}_rad"][arc]))
+        y_t, a_t = float(np.mean(d[f"y_{j}_m"][arc])), float(np.mean(d[f"aoa_{j}_rad"][arc]))
+        print(f"  bogie {bogie + 1} (x {xb:+g} m): linear with ks: y {lin[0] * 1e3:.4f} / "
+              f"{lin[2] * 1e3:.4f} mm, aoa {lin[1] * 1e3:.4f} / {lin[3] * 1e3:.4f} mrad; "
+              f"exurail: y {y_l * 1e3:.4f} / {y_t * 1e3:.4f} mm "
+              f"({(y_l / lin[0] - 1) * 100:+.2f} / {(y_t / lin[2] - 1) * 100:+.2f} %), aoa "
+              f"{a_l * 1e3:.4f} / {a_t * 1e3:.4f} mrad ({(a_l / cf[1] - 1) * 100:+.2f} / "
+              f"{(a_t / cf[3] - 1) * 100:+.2f} % of the closed form)")
+        worst.append((y_l, lin[0], y_t, lin[2], a_l, cf[1], a_t, cf[3]))
+    for y_l, yl, y_t, yt, a_l, al, a_t, at in worst:
+        assert a_l == pytest.approx(al, rel=0.05) and a_t == pytest.approx(at, rel=0.05)
+        assert y_l == pytest.approx(yl, rel=0.05) and y_t == pytest.approx(yt, rel=0.05)
