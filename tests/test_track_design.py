@@ -135,13 +135,19 @@ def test_track_files_load_and_set_keys(tmp_path):
     assert float(load_model().set(["curve_radius_m=inf"])["curve_radius_m"]) == math.inf
 
 
-def test_vehicle_on_curved_track_refused(tmp_path):
-    """The vehicle is not built on curved track yet: refused naming the key, before any run."""
-    from exurail.scenarios.vehicle_run import run_vehicle
-    m = load_model(ROOT / "models" / "manchester_vehicle").set(["curve_radius_m=1200"])
-    with pytest.raises(InputError, match="curve_radius_m"):
-        run_vehicle(m, ["conicity"], ["new"], tmp_path / "out", progress=False)
-    assert not (tmp_path / "out").exists()
+def test_vehicle_on_curved_track_refusals():
+    """The vehicle runs on curved track (issue 12) with the constraint methods and multiplier
+    normal forces; eq. 9's balance normal forces on a curve are refused naming the key."""
+    from exurail.mbs.vehicle import simulate_vehicle
+    from exurail.scenarios.run import build_method, build_track
+    from exurail.scenarios.vehicle_run import vehicle_irregularities
+    m = load_model(ROOT / "models" / "manchester_vehicle").set(
+        ["curve_radius_m=1200", "cant_m=0.15", "normal_forces=balance", "distance_m=100",
+         "irregularities=none"])
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m, {})
+    with pytest.raises(InputError, match="normal_forces"):
+        simulate_vehicle(m, track, meth, vehicle_irregularities(m), "new", progress=False)
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "models" / "tracks").glob("*.toml")),

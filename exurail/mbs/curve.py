@@ -34,14 +34,27 @@ in the README):
   lateral offset y), which the kernels use as the forward velocity and the creepages' reference
   speed (the difference in the reference speed is of second order);
 * lateral creepage against the local rail tangent: the yaw is measured from F's X, the local
-  tangent (for a wheelset at the frame origin, ``x_i = 0``, the term ``Omega x_i`` vanishes: a
-  vehicle frame is not built here);
+  tangent (for a wheelset at the frame origin, ``x_i = 0``, the term ``Omega x_i`` vanishes);
 * roll rate with the cant roll: the rates handed to the kernels are those relative to the
   rotating rail frame (``d y_c/dt`` includes ``phi_dot z_c``); with the geometry's roll rate
   this gives the contact points' absolute velocity up to ``phi_dot`` times the contact points'
   height above the pivot (below 1 mm: < 3e-5 m/s at 0.027 rad/s).
 
 Tangent track (``kappa = phi = 0``) gives exactly the tangent-track element's evaluations.
+
+**A vehicle** (``frame_offsets``, :func:`exurail.mbs.vehicle.create_vehicle` with a layout) has
+**one** frame F for all its bodies, its origin on the centre line at the car body's station
+(every node's x moves at V; F's station is wheelset 0's less its offset). Wheelset i at
+``(X, Y)`` in F is evaluated in the canted local rail frame at the foot of its centre on the
+centre line (:func:`_station_of`: exact chord geometry, the local heading ``dtheta`` relative to
+F): ``y_l`` its lateral offset from the local centre line, the angle of attack ``psi - dtheta
+cos(phi)``, and its centre's absolute velocity ``(V - Omega Y, Omega X + dY/dt)`` in F resolved
+along and across the local tangent (so ``Omega x_i`` enters the lateral creepage, and a wheelset
+at rest in F on an arc has no lateral velocity against the rail); the absolute yaw rate is
+``psi_dot + Omega`` with F's Omega. The forces go back into F with the transpose of the position
+map (``M^T``: the local tangent's force has the component ``sin(dtheta)`` along F's Y).
+:class:`FrameLoads` adds F's fictitious loads on the car body and the bogie frames (one
+compiled call for all of them).
 """
 
 from __future__ import annotations

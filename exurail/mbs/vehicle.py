@@ -88,6 +88,9 @@ class VehicleIndices:
         the secondary suspension per bogie, front first
     vehicle : Vehicle or None
         the description the vehicle was built from
+    frame_loads : FrameLoads or None
+        on curved track the frame's fictitious loads on the car body and the bogie frames
+        (:class:`exurail.mbs.curve.FrameLoads`); None on tangent track
     """
 
     car_body: BodyIndices
