@@ -329,3 +329,24 @@ def test_bogie_steady_curving_r3000():
     for y_l, yl, y_t, yt, a_l, al, a_t, at in worst:
         assert a_l == pytest.approx(al, rel=0.05) and a_t == pytest.approx(at, rel=0.05)
         assert y_l == pytest.approx(yl, rel=0.05) and y_t == pytest.approx(yt, rel=0.05)
+
+
+def test_contract_command_vehicle(tmp_path):
+    """The issue's command for the vehicle: the run CSV's ``y_i_m``, ``aoa_i_rad`` relative to
+    the local centre line and tangent (in a left curve the wheelsets run outwards: y < 0, the
+    leading wheelset of each bogie with a negative angle of attack)."""
+    import subprocess
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "exurail", "run", str(VEHICLE), "--method", "conicity",
+           "--profile", "new", "--set", "speed_mps=30", "--set", "curve_radius_m=3000",
+           "--set", "cant_m=0.0", "--set", "tangent_m=50", "--set", "transition_m=50",
+           "--set", "arc_m=200", "--set", "distance_m=150", "--set", "irregularities=none",
+           "--out", str(out), "--quiet"]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    d = np.genfromtxt(out / "new_conicity.csv", delimiter=",", names=True)
+    arc = d["x_m"] >= 131.78
+    assert arc.sum() > 50
+    for i in range(1, 5):
+        assert np.all(d[f"y_{i}_m"][arc] < 0)
+    assert np.mean(d["aoa_1_rad"][arc]) < 0 and np.mean(d["aoa_3_rad"][arc]) < 0
