@@ -227,8 +227,26 @@ def _fictitious(m, ir, iy, isp, q, q_t, rk, res):
 
 @njit(cache=True)
 def fictitious_loads(m, ir, iy, isp, x_rel, vx_rel, v, q, q_t, kap, dkap, res):
-    """:func:`body_fictitious_loads` of a wheelset node (reference rotation ``Rx(pi/2)``: its
-    local x, y, z the roll, yaw and axle axes, inertias ``ir, iy, isp``)."""
+    """Generalised fictitious loads of the frame F on one wheelset, added to ``res``.
+
+    :func:`body_fictitious_loads` of a wheelset node (reference rotation ``Rx(pi/2)``: its
+    local x, y, z the roll, yaw and axle axes; compiled).
+
+    Parameters
+    ----------
+    m, ir, iy, isp : float
+        mass [kg] and the inertias about the roll, yaw and axle axes [kg m^2]
+    x_rel, vx_rel : float
+        the wheelset's position and velocity along F's X relative to F's origin [m, m/s]
+    v : float
+        F's speed along the centre line [m/s]
+    q, q_t : ndarray
+        the node's coordinates (y, z [m], roll, yaw, spin [rad] in ``q[1:6]``) and rates in F
+    kap, dkap : float
+        curvature [1/m] and its rate [1/m^2] at F's station
+    res : ndarray
+        the six generalised forces, added to [N, N m]
+    """
     body_fictitious_loads(m, ir, iy, isp, HALF_PI, x_rel, vx_rel, v, q, q_t, kap, dkap, res)
 
 
@@ -802,8 +820,9 @@ def _bodies_jacobian(props, x_abs, s_f, v, q, q_t, cx0, cdx, ck, cphi, f_q, f_qt
 
 
 class FrameLoads:
-    """The frame F's fictitious loads on rigid bodies (a vehicle's car body and bogie frames):
-    one ``ObjectGenericODE2`` over their nodes with one force and one Jacobian user function,
+    """The frame F's fictitious loads on rigid bodies (a vehicle's car body and bogie frames).
+
+    One ``ObjectGenericODE2`` over their nodes with one force and one Jacobian user function,
     each one compiled call (:func:`body_fictitious_loads` per body; MODEL.md §17).
 
     F's origin is on the centre line at station ``s0 + V t`` (the car body's), heading the
@@ -861,7 +880,24 @@ class FrameLoads:
         return s_f
 
     def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function: F's fictitious loads on every body [N, N m]."""
+        """Exudyn force user function: F's fictitious loads on every body.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s] (F's station ``s0 + V t``)
+        itemNumber : int
+            the object's item number
+        q, q_t : array_like
+            the bodies' coordinates (displacements) and rates [m, rad, m/s, rad/s]
+
+        Returns
+        -------
+        ndarray
+            generalised forces [N, N m], 6 per body
+        """
         self.calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         s_f = self._station(t, q)
@@ -869,7 +905,28 @@ class FrameLoads:
         return self._res
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
-        """Exudyn Jacobian user function of :meth:`force`."""
+        """Exudyn Jacobian user function of :meth:`force`.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s]
+        itemNumber : int
+            the object's item number
+        q, q_t : array_like
+            the bodies' coordinates (displacements) and rates
+        f_q : float
+            factor of the stiffness part [-]
+        f_qt : float
+            factor of the damping part [s]
+
+        Returns
+        -------
+        ndarray
+            ``-(f_q dF/dq + f_qt dF/dq_t)``, (6 N) x (6 N)
+        """
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         s_f = self._station(t, q)
         _bodies_jacobian(self.props, self._xa, s_f, self.speed, q, q_t, *self._track,
