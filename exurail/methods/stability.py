@@ -407,7 +407,7 @@ class CriticalSpeed:
 
 
 def critical_speed(model: LinearWheelset, v_min: float = 0.5, v_max: float = 150.0,
-                   n_scan: int = 300) -> CriticalSpeed:
+                   n_scan: int = 300, eigenvalue=None) -> CriticalSpeed:
     """The linear critical speed: where the kinematic mode's real part crosses zero from below.
 
     The kinematic eigenvalue's real part is evaluated on ``n_scan`` speeds spaced geometrically
@@ -425,6 +425,10 @@ def critical_speed(model: LinearWheelset, v_min: float = 0.5, v_max: float = 150
         highest speed of the scan [m/s], > ``v_min``
     n_scan : int
         number of scanned speeds
+    eigenvalue : callable or None
+        ``speed -> complex``, the eigenvalue followed; None: ``model.kinematic_eigenvalue``
+        (a vehicle's all-mode search passes
+        :meth:`exurail.vehicle.modes.LinearVehicle.least_damped_eigenvalue`)
 
     Returns
     -------
@@ -446,9 +450,13 @@ def critical_speed(model: LinearWheelset, v_min: float = 0.5, v_max: float = 150
     """
     if not (0 < v_min < v_max):
         raise InputError(f"critical speed: need 0 < v_min < v_max (got {v_min}, {v_max})")
+    eig = model.kinematic_eigenvalue if eigenvalue is None else eigenvalue
     speeds = np.geomspace(v_min, v_max, n_scan)
-    re = np.array([model.kinematic_eigenvalue(v).real for v in speeds])
+    re = np.array([eig(v).real for v in speeds])
     scan = (float(v_min), float(v_max))
+    if re[0] >= 0 and eigenvalue is not None:
+        return CriticalSpeed(0.0, None, f"the followed mode grows at every speed scanned from "
+                             f"{v_min:g} m/s", scan)
     if re[0] >= 0:
         kg = getattr(model, "gravitational_stiffness", 0.0)
         ks = getattr(model, "f23", 0.0) * getattr(model, "spin_slope", 0.0)
@@ -462,9 +470,8 @@ def critical_speed(model: LinearWheelset, v_min: float = 0.5, v_max: float = 150
     if up.size == 0:
         return CriticalSpeed(None, None, f"stable over {v_min:g} ... {v_max:g} m/s", scan)
     i = int(up[0])
-    vc = brentq(lambda v: model.kinematic_eigenvalue(v).real, speeds[i], speeds[i + 1],
-                xtol=1e-6, rtol=1e-12)
-    f = abs(model.kinematic_eigenvalue(vc).imag) / (2 * math.pi)
+    vc = brentq(lambda v: eig(v).real, speeds[i], speeds[i + 1], xtol=1e-6, rtol=1e-12)
+    f = abs(eig(vc).imag) / (2 * math.pi)
     return CriticalSpeed(float(vc), float(f), "", scan)
 
 

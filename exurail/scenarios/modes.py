@@ -5,8 +5,11 @@ method's quasi-linear wheelset (:func:`exurail.methods.stability.linear_model_of
 amplitude A and the static wheel load; a single or restrained wheelset model: the 2-DOF
 :class:`~exurail.methods.stability.LinearWheelset` of ``exurail critical-speed``, whose modes
 are all "wheelset kinematic". The vehicle's linear critical speed
-(:func:`vehicle_linear_critical_speed`): where the least damped of its wheelset-kinematic,
-bogie-yaw and bogie-lateral modes crosses zero damping.
+(:func:`vehicle_linear_critical_speed`): the lowest speed at which any of its modes crosses
+zero damping (:meth:`~exurail.vehicle.modes.LinearVehicle.least_damped_eigenvalue`; changed after
+the 2026-12-16 review, which found a car-body mode growing first); the crossing of the
+wheelset-kinematic, bogie-yaw and bogie-lateral modes alone is kept as the hunting crossing
+(:func:`vehicle_hunting_critical_speed`).
 """
 
 from __future__ import annotations
@@ -134,14 +137,105 @@ def vehicle_linear_critical_speed(model: Model, method, amplitude: float = DEFAU
 
     Returns
     -------
-    exurail.methods.stability.CriticalSpeed
-        the speed [m/s] where the least damped wheelset-kinematic, bogie-yaw or bogie-lateral
-        mode's real part crosses zero from below (``brentq``), its frequency [Hz]; with the
-        linear vehicle as ``.model`` in a tuple ``(result, linear_vehicle)``
+    tuple
+        ``(result, linear_vehicle)``: the :class:`~exurail.methods.stability.CriticalSpeed`
+        where the least damped eigenvalue of all modes
+        (:meth:`~exurail.vehicle.modes.LinearVehicle.least_damped_eigenvalue`) crosses zero
+        from below (``brentq``), its frequency [Hz]; and the linear vehicle
     """
     lm = vehicle_contact_model(model, method, amplitude)
     lv = linear_vehicle(model.vehicle, lm)
-    return critical_speed(lv, v_min, v_max, n_scan), lv
+    return vehicle_critical_speed_of(lv, v_min, v_max, n_scan), lv
+
+
+def vehicle_critical_speed_of(lv, v_min: float = 0.5, v_max: float = 150.0, n_scan: int = 150):
+    """The linear critical speed of a linear vehicle: the first zero crossing of any mode.
+
+    Parameters
+    ----------
+    lv : exurail.vehicle.modes.LinearVehicle
+        the linear vehicle
+    v_min, v_max : float
+        the speed range scanned [m/s]
+    n_scan : int
+        speeds in the bracketing scan
+
+    Returns
+    -------
+    exurail.methods.stability.CriticalSpeed
+        speed [m/s] and frequency [Hz]
+    """
+    return critical_speed(lv, v_min, v_max, n_scan, eigenvalue=lv.least_damped_eigenvalue)
+
+
+def vehicle_hunting_critical_speed(lv, v_min: float = 0.5, v_max: float = 150.0,
+                                   n_scan: int = 150):
+    """The crossing of the hunting candidates only (wheelset kinematic, bogie yaw / lateral).
+
+    The vehicle's linear critical speed before the 2026-12-16 review
+    (:meth:`~exurail.vehicle.modes.LinearVehicle.kinematic_eigenvalue`), kept as a second
+    number (``linear_hunting_mps``).
+
+    Parameters
+    ----------
+    lv : exurail.vehicle.modes.LinearVehicle
+        the linear vehicle
+    v_min, v_max : float
+        the speed range scanned [m/s]
+    n_scan : int
+        speeds in the bracketing scan
+
+    Returns
+    -------
+    exurail.methods.stability.CriticalSpeed
+        speed [m/s] and frequency [Hz]
+    """
+    return critical_speed(lv, v_min, v_max, n_scan)
+
+
+def linear_mode_keys(lv, cs, hunting, prefix: str = "linear") -> dict:
+    """The JSON keys of a vehicle's linear result besides ``linear_mps`` / ``frequency_Hz``.
+
+    Parameters
+    ----------
+    lv : exurail.vehicle.modes.LinearVehicle
+        the linear vehicle
+    cs : exurail.methods.stability.CriticalSpeed
+        the all-mode crossing (:func:`vehicle_critical_speed_of`)
+    hunting : exurail.methods.stability.CriticalSpeed
+        the hunting candidates' crossing (:func:`vehicle_hunting_critical_speed`)
+    prefix : str
+        the keys' prefix (``linear`` or ``linear_polach2005``)
+
+    Returns
+    -------
+    dict
+        ``<prefix>_mode`` (the description of the mode crossing at ``cs``, None without a
+        crossing), ``<prefix>_mode_energy_share``, ``<prefix>_hunting_mps``,
+        ``<prefix>_hunting_frequency_Hz``, ``<prefix>_hunting_mode``, and
+        ``<prefix>_zero_eigenvalues_excluded`` (at the scan's lowest speed)
+    """
+    out = {}
+    for key, c, pick in ((prefix, cs, lv.least_damped_mode),
+                         (f"{prefix}_hunting", hunting, None)):
+        mode = None
+        if c.speed:
+            if pick is not None:
+                mode = pick(c.speed)
+            else:
+                lam = lv.kinematic_eigenvalue(c.speed)
+                mode = min(lv.modes(c.speed), key=lambda m: abs(
+                    complex(m["real_1ps"], m["imag_1ps"]) - lam))
+        out[f"{key}_mode"] = mode["description"] if mode else None
+        if key == prefix:
+            out[f"{key}_mode_energy_share"] = (
+                {b: round(x, 4) for b, x in mode["energy_share"].items()} if mode else None)
+        else:
+            out[f"{key}_mps"] = c.speed
+            out[f"{key}_frequency_Hz"] = c.frequency
+    out[f"{prefix}_zero_eigenvalues_excluded"] = lv.zero_eigenvalue_count(
+        cs.scan_mps[0] if cs.scan_mps else 0.5)
+    return out
 
 
 def vehicle_critical_speed_document(model: Model, method,
@@ -165,11 +259,15 @@ def vehicle_critical_speed_document(model: Model, method,
         critical speed (``modes_over_speed``) and the contact linearisation
     """
     cs, lv = vehicle_linear_critical_speed(model, method, amplitude)
+    hunting = vehicle_hunting_critical_speed(lv)
+    keys = linear_mode_keys(lv, cs, hunting)
     lam = lv.contact.info
     if cs.speed:
-        note = (f"least damped of the wheelset-kinematic, bogie-yaw and bogie-lateral modes of "
-                f"the 23-DOF linear vehicle crosses zero damping at {cs.speed:.3f} m/s "
-                f"({cs.frequency:.3f} Hz); lambda_e({amplitude * 1e3:g} mm) = "
+        note = (f"the least damped of all modes of the 23-DOF linear vehicle crosses zero "
+                f"damping at {cs.speed:.3f} m/s ({cs.frequency:.3f} Hz, "
+                f"'{keys['linear_mode']}'); the wheelset-kinematic / bogie-yaw / bogie-lateral "
+                f"modes alone at {hunting.speed if hunting.speed is None else round(hunting.speed, 3)}"
+                f" m/s (linear_hunting_mps); lambda_e({amplitude * 1e3:g} mm) = "
                 f"{lam['conicity']:.4f}, f11 = {lam['f11_N']:.4g} N, f22 = {lam['f22_N']:.4g} N "
                 "at the static wheel load")
     else:
@@ -181,7 +279,7 @@ def vehicle_critical_speed_document(model: Model, method,
         for m in ms:
             m.pop("energy_share", None)
         over.append({"speed_mps": f * ref, "modes": [m for m in ms if m["oscillatory"]]})
-    return {"linear_mps": cs.speed, "frequency_Hz": cs.frequency, "nonlinear_mps": None,
+    return {"linear_mps": cs.speed, "frequency_Hz": cs.frequency, **keys, "nonlinear_mps": None,
             "nonlinear_note": "not searched for a vehicle model: exurail critical-speed computes "
                               "the vehicle's linear critical speed only (exurail modes gives its "
                               "modes)", "linear_note": note, "modes_over_speed": over,

@@ -66,7 +66,9 @@ def map_case(params: dict) -> dict:
         raise InputError(f"map parameter '{params['parameter']}' is unknown; expected one of "
                          f"{', '.join(MAP_PARAMETERS)}")
     m = contact if vehicle is None else linear_vehicle(vehicle, contact)
-    cs = critical_speed(m)
+    # a vehicle: the first zero crossing of any mode, as its linear_mps (review 2026-12-16)
+    cs = critical_speed(m) if vehicle is None else critical_speed(
+        m, eigenvalue=m.least_damped_eigenvalue)
     rl = root_locus(m, params["speeds_mps"])
     return {"value": value, "linear_mps": cs.speed, "frequency_Hz": cs.frequency,
             "damping_ratio": [float(z) for z in rl["damping_ratio"]]}

@@ -767,9 +767,9 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     """
     from dataclasses import replace
 
-    from ..methods.stability import critical_speed
     from ..vehicle.modes import linear_vehicle
-    from .modes import vehicle_contact_model, vehicle_critical_speed_document
+    from .modes import (linear_mode_keys, vehicle_contact_model, vehicle_critical_speed_document,
+                        vehicle_critical_speed_of, vehicle_hunting_critical_speed)
 
     lin = method if linear_method is None else linear_method
     doc = vehicle_critical_speed_document(model, lin, amplitude)
@@ -785,14 +785,19 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     if k != 1.0:
         sc = polach_creep_scales(model)
         lm2 = replace(lm, **{c: getattr(lm, c) * f for c, f in sc.items()})
-        cs = critical_speed(linear_vehicle(model.vehicle, lm2))
+        lv2 = linear_vehicle(model.vehicle, lm2)
+        cs = vehicle_critical_speed_of(lv2)
+        hunt = vehicle_hunting_critical_speed(lv2)
         doc["linear_polach2005_mps"] = cs.speed
         doc["linear_polach2005_frequency_Hz"] = cs.frequency
+        doc.update(linear_mode_keys(lv2, cs, hunt, "linear_polach2005"))
         doc["linear_note"] += (f"; with Polach 2005 '{model['polach']}' the small-creepage "
                                f"slope is (k_A + k_S)/2 = {k:g} of Kalker's "
                                f"(f11, f22; the spin's f23 unscaled): linear V_c "
                                f"{cs.speed if cs.speed is None else round(cs.speed, 3)} m/s "
-                               "(linear_polach2005_mps)")
+                               f"('{doc['linear_polach2005_mode']}', linear_polach2005_mps; "
+                               f"the hunting candidates alone: "
+                               f"{hunt.speed if hunt.speed is None else round(hunt.speed, 3)} m/s)")
     if linear_only:
         doc["nonlinear_note"] = "not searched (--linear-only)"
     else:

@@ -74,6 +74,9 @@ _CAR_WORDS = {"z": "bounce", "pitch": "pitch", "yaw": "yaw"}
 #: a complex eigenvalue is a mode that oscillates if its damping ratio is below 1 - this
 #: (:func:`is_oscillatory`)
 OSCILLATORY_ZETA_MARGIN = 1e-6
+#: a singular value of K (or D) at most this fraction of the largest is zero to rounding
+#: (:meth:`LinearVehicle.zero_eigenvalue_count`)
+ZERO_SINGULAR_RTOL = 1e-10
 
 
 def is_oscillatory(lam: complex) -> bool:
@@ -237,6 +240,85 @@ class LinearVehicle:
         pool = cand or [m for m in modes if m["oscillatory"]] or modes
         best = max(pool, key=lambda m: m["real_1ps"])
         return complex(best["real_1ps"], best["imag_1ps"])
+
+    def zero_eigenvalue_count(self, speed: float) -> int:
+        """How many eigenvalues are zero by construction at ``speed``.
+
+        ``lambda = 0`` is an eigenvalue exactly where ``K(V)`` is singular: a motion no spring,
+        gravitational or creep stiffness restrains (e.g. the whole vehicle's lateral translation
+        with conicity, gravitational stiffness, spin and roll slope all zero). Its algebraic
+        multiplicity is the nullity ``k`` of ``K`` plus ``k - rank(W^T D V)`` (``V``, ``W`` the
+        right and left null vectors of ``K``: where the damping does not act across them the
+        zero is double, and rounding splits it into a pair ``+-i eps`` whose real part has
+        either sign). Zero: singular values at most ``1e-10`` of the largest (rounding). The
+        Manchester vehicle has none (``K`` regular; its smallest ``|lambda|`` grows with V,
+        0.17-0.27 1/s at 0.5 m/s).
+
+        Parameters
+        ----------
+        speed : float
+            running speed [m/s]
+
+        Returns
+        -------
+        int
+            the number of eigenvalues excluded by :meth:`least_damped_eigenvalue`
+        """
+        _M, D, K = self.matrices(speed)
+        u, s, vt = np.linalg.svd(K)
+        zero = s <= ZERO_SINGULAR_RTOL * s[0] if s[0] > 0 else np.ones(s.size, dtype=bool)
+        k = int(np.count_nonzero(zero))
+        if k == 0:
+            return 0
+        coupling = u[:, zero].T @ D @ vt[zero].T            # W^T D V, k x k
+        dmax = max(float(np.linalg.norm(D, 2)), 1e-300)
+        sc = np.linalg.svd(coupling, compute_uv=False)
+        return k + k - int(np.count_nonzero(sc > ZERO_SINGULAR_RTOL * dmax))
+
+    def least_damped_eigenvalue(self, speed: float) -> complex:
+        """The least damped eigenvalue of all modes, oscillatory or not (the linear critical speed).
+
+        Every mode of the coupled vehicle that loses damping draws its energy from the creep
+        forces (the suspension alone is passive), so its zero crossing is a kinematic-coupled
+        instability whatever body dominates it (review of 2026-12-16: for worn S1002 with the
+        Polach 2005 wet set a 1.04 Hz "car body upper sway" grows from 20.0 m/s, long before the
+        modes :meth:`kinematic_eigenvalue` follows). Excluded: only the eigenvalues that are zero
+        by construction (:meth:`zero_eigenvalue_count`, those of smallest ``|lambda|``), whose
+        computed real part is rounding noise of either sign.
+
+        Parameters
+        ----------
+        speed : float
+            running speed [m/s]
+
+        Returns
+        -------
+        complex
+            the eigenvalue [1/s] (imaginary part >= 0)
+        """
+        ev = self.eigenvalues(speed)
+        nz = self.zero_eigenvalue_count(speed)
+        if nz:
+            ev = ev[np.sort(np.argsort(np.abs(ev))[nz:])]
+        best = ev[np.argmax(ev.real)]
+        return complex(best.real, abs(best.imag))
+
+    def least_damped_mode(self, speed: float) -> dict:
+        """The mode (:meth:`modes`) of :meth:`least_damped_eigenvalue` at ``speed``.
+
+        Parameters
+        ----------
+        speed : float
+            running speed [m/s]
+
+        Returns
+        -------
+        dict
+            the entry of :meth:`modes` nearest to that eigenvalue
+        """
+        lam = self.least_damped_eigenvalue(speed)
+        return min(self.modes(speed), key=lambda m: abs(complex(m["real_1ps"], m["imag_1ps"])
+                                                         - lam))
 
     def modes(self, speed: float) -> list:
         """The modes at ``speed``, least damped first.
