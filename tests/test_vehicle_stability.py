@@ -326,3 +326,46 @@ def test_the_wet_search_brackets_the_polach_2005_linear_speed(monkeypatch, model
     lo, hi = seen["v_range"]
     assert lo == pytest.approx(0.5 * doc["linear_polach2005_mps"])
     assert lo < doc["linear_polach2005_mps"] < doc["linear_mps"] < hi
+
+
+def _slow_settling(v_slow, v_fast, settle=0.0011, tau=4.0):
+    """Below v_slow the disturbance decays at 1 1/s; from v_slow to v_fast it shrinks onto a
+    ``settle`` cycle with time constant ``tau`` (still losing > 2 % a second at 12 s, settled
+    by 24 s, like worn S1002's LUT run at 76.88 m/s); from v_fast it settles at once."""
+    def run(model, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.01)
+        if speed < v_slow:
+            a = y_d * np.exp(-1.0 * t)
+        else:
+            k = 1.0 / tau if speed < v_fast else 6.0
+            a = settle + (y_d - settle) * np.exp(-k * t)
+        y = a * np.sin(2 * math.pi * 3.5 * t)
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = y
+            d[f"Y_{i}L_N"] = 4e6 * y
+            d[f"Y_{i}R_N"] = -4e6 * y
+        return SimpleNamespace(data=d, status="complete", message="")
+    return run
+
+
+def test_the_repeat_limit_is_a_parameter(monkeypatch, model):
+    """``max_run_s``: with the default limit (12 s from 3 s runs) a speed whose run settles onto
+    its cycle only after ~12 s counts as decaying (the boundary lands at v_fast, 70 m/s); runs
+    allowed up to 48 s find the cycle there (the boundary at v_slow, 60 m/s). Red without the
+    parameter (the worn-S1002 LUT boundary: 77.27 m/s with 12 s, 76.68 m/s with 96 s runs)."""
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _slow_settling(60.0, 70.0))
+    kw = dict(progress=False, linear_frequency=3.5, v_range=(40.0, 80.0))
+    cheap = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                                **kw)
+    assert cheap["nonlinear_mps"] == pytest.approx(70.0, abs=0.5)
+    assert max(r["duration_s"] for r in cheap["nonlinear_runs"]
+               if r["speed_mps"] < 70.0) == 12.0
+    assert cheap["nonlinear_max_run_s"] is None
+    long = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                               max_run_s=48.0, **kw)
+    assert long["nonlinear_mps"] == pytest.approx(60.0, abs=0.5)
+    assert max(r["duration_s"] for r in long["nonlinear_runs"]) == 48.0
+    assert long["nonlinear_max_run_s"] == 48.0 and "at most 48 s" in long["nonlinear_criterion"]
+    with pytest.raises(ExurailError, match="max_run_s"):
+        vs.vehicle_nonlinear_critical_speed(model, None, None, 70.0, max_run_s=2.0, **kw)

@@ -65,6 +65,10 @@ def add_command(sub):
                    help="a vehicle, with --en14363-tolerance: seconds per run of the EN 14363 "
                         "bisection (default: --duration), so that the sliding 100 m r.m.s. has "
                         "several independent windows after the transient")
+    p.add_argument("--max-run-s", type=positive_float, default=None,
+                   help="a vehicle: the longest run of the repeats [s] (a slowly decaying or "
+                        "unsettled boundary run is repeated twice as long while it stays at "
+                        "most this long; default: 2 doublings per repeat, e.g. 12 s from 3 s)")
     p.add_argument("--out", default=None,
                    help="folder for critical_speed.json and the figures (root_locus.png, "
                         "bifurcation.png); none by default")
@@ -135,8 +139,12 @@ def cmd_critical_speed(args) -> int:
             duration=_or(args.duration, VEHICLE_DURATION_S),
             tolerance=_or(args.tolerance, VEHICLE_TOLERANCE_MPS), v_range=v_range,
             en14363_tolerance=args.en14363_tolerance,
-            en14363_duration=args.en14363_duration)
+            en14363_duration=args.en14363_duration, max_run_s=args.max_run_s)
     else:
+        if args.max_run_s is not None:
+            from ..errors import InputError
+            raise InputError(f"--max-run-s {args.max_run_s:g}: only for a vehicle model (the "
+                             "wheelset search does not repeat its runs)")
         doc = critical_speed_of_model(
             model, method, linear_only=args.linear_only, amplitude=args.amplitude,
             progress=not args.quiet, out_dir=args.out, y_d=_or(args.disturbance, DISTURBANCE_M),
@@ -171,7 +179,7 @@ def cmd_critical_speed(args) -> int:
 
 #: options of the critical-speed search that a --map run does not use
 MAP_IGNORED = ("linear_only", "disturbance", "duration", "tolerance", "speed_range",
-               "en14363_tolerance", "en14363_duration")
+               "en14363_tolerance", "en14363_duration", "max_run_s")
 
 
 def _check_map_speeds(map_speeds) -> None:

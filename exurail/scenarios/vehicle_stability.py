@@ -21,8 +21,8 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   method's lateral range, a solver failure) counts as **left range**, not decaying; otherwise
   it **decays**; a decaying run that still has at least that amplitude and loses less than half
   of it a second (``SLOW_DECAY_RATE``) is repeated twice as long (up to ``CONFIRM_REPEATS``
-  times, doubling) before it counts: it may be converging onto a limit cycle from the larger
-  disturbance;
+  times, doubling; or, with ``max_run_s``, while the doubled run is at most that long) before
+  it counts: it may be converging onto a limit cycle from the larger disturbance;
 * bisection between a decaying and a persisting speed (default bracket ``0.5 ... 1.1`` times
   the linear critical speed; with a Polach 2005 set 0.5 times the lower of Kalker's and the
   2005 law's linear critical speed, :func:`default_bracket`) down to ``tolerance`` (default
@@ -419,7 +419,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                                      window: float = VEHICLE_WINDOW_S,
                                      tolerance: float = VEHICLE_TOLERANCE_MPS, v_range=None,
                                      progress: bool = True, max_runs: int = 30,
-                                     en14363_tolerance=None, en14363_duration=None) -> dict:
+                                     en14363_tolerance=None, en14363_duration=None,
+                                     max_run_s=None) -> dict:
     """The vehicle's non-linear critical speed (module docstring) and every run's values.
 
     Parameters
@@ -460,6 +461,15 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         ``en14363_bracket_mps`` are then the long runs'; the ``duration`` runs' are kept as
         ``en14363_short_unstable_from_mps`` / ``en14363_short_bracket_mps``. None: the EN
         14363 bisection uses ``duration``
+    max_run_s : float or None
+        the longest run of the repeats [s] (``--max-run-s``): a slowly decaying run at a
+        persisting amplitude and an unsettled boundary run are repeated twice as long while the
+        doubled length is at most this. None (the default, cheap): the former limits,
+        ``CONFIRM_REPEATS`` (2) doublings in each of the two repeat loops: a slowly decaying run
+        up to 4 x ``duration`` (12 s with 3 s runs), the boundary run up to 4 x its own length
+        (up to 48 s). Added after the worn-S1002 LUT boundary: 76.88 m/s, still shrinking at 12
+        s, settles onto a 1.09 mm cycle only with a time constant of about 12 s (96 s runs,
+        ``validation/vehicle_critical_speed``)
 
     Returns
     -------
@@ -487,6 +497,9 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     if en14363_duration is not None and not (en14363_duration >= 3 * window):
         raise InputError(f"en14363_duration = {en14363_duration!r} s must be at least three "
                          f"windows ({window} s)")
+    if max_run_s is not None and not (max_run_s >= duration):
+        raise InputError(f"max_run_s = {max_run_s!r} s: expected at least the run length "
+                         f"duration = {duration!r} s")
     if en14363_duration is not None and not en14363_tolerance:
         raise InputError("en14363_duration needs en14363_tolerance (the EN 14363 bisection)")
     criterion = (f"disturbance: every wheelset {y_d * 1e3:g} mm to the left at t = 0, ideal "
@@ -496,11 +509,14 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"envelope's growth rate (least-squares slope of ln A over the windows after the "
                  f"first, the last 3) >= ln 0.98 per second (criterion corrected after the "
                  f"2026-12-16 review); limit cycle if it also grows by at most {BOUNDED:.0%} a "
-                 f"window, a still growing or shrinking boundary run repeated up to "
-                 f"{CONFIRM_REPEATS} times twice as long, and so a run decaying slower than by "
-                 f"half a second at a persisting amplitude")
+                 f"window, a still growing or shrinking boundary run repeated "
+                 + (f"up to {CONFIRM_REPEATS} times twice as long" if max_run_s is None else
+                    f"twice as long while the run stays at most {max_run_s:g} s")
+                 + ", and so a run decaying slower than by half a second at a persisting "
+                 "amplitude")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
-           "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None}
+           "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None,
+           "nonlinear_max_run_s": None if max_run_s is None else float(max_run_s)}
     if v_range is None:
         if not linear_mps:
             doc["nonlinear_note"] = ("no bracket: no linear critical speed and no speed range "
@@ -631,10 +647,16 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             prog(1.0, "done")
         return doc
 
+    def may_repeat(k, dur):
+        """another doubling of a run of ``dur`` s after ``k`` repeats (max_run_s)"""
+        if max_run_s is None:
+            return k < CONFIRM_REPEATS
+        return 2.0 * dur <= max_run_s * (1.0 + 1e-9)
+
     def judged(v):
         """run(v), repeated twice as long while it decays slowly at a persisting amplitude"""
         r, k = run(v), 0
-        while (r["outcome"] == "decays" and k < CONFIRM_REPEATS
+        while (r["outcome"] == "decays" and may_repeat(k, r["duration_s"])
                and (r["amplitude_m"] or 0) >= PERSIST_FRACTION * y_d
                and (r.get("growth_rate_per_s") or -math.inf) >= SLOW_DECAY_RATE):
             k += 1
@@ -660,7 +682,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         # confirm the boundary run: still growing, or its last window smaller than the one
         # before: look longer (doubling), until it settles or decays
         k = 0
-        while (hi_run["outcome"] == "persists" and k < CONFIRM_REPEATS
+        while (hi_run["outcome"] == "persists" and may_repeat(k, hi_run["duration_s"])
                and (not hi_run["bounded"]
                     or (hi_run["amplitude_m"] or 0) < (hi_run["amplitude_prev_m"] or 0))):
             k += 1
