@@ -5,6 +5,7 @@ check (runs twice as long) and a disturbance check (8 mm). Writes ``study.json``
 of figures per case into ``figures/`` (or the folder given).
 
     .venv/bin/python validation/vehicle_critical_speed/study.py [OUT] [CASE ...]
+    .venv/bin/python validation/vehicle_critical_speed/study.py --linear [OUT]   (linear only)
 """
 
 import json
@@ -145,7 +146,29 @@ def en14363_long_runs(doc, path):
     plt.close(fig)
 
 
+def linear_all(out):
+    """The linear part of every case (``linear_only``, cheap): the first zero crossing of any
+    mode (``linear_mps``, ``linear_mode``; Polach 2005: ``linear_polach2005_*``) and the hunting
+    candidates' one (``*_hunting_*``), after the review of 2026-12-16; into
+    ``OUT/linear_all_modes.json``."""
+    res = {}
+    for name, (meth, prof, sets, _kw) in CASES.items():
+        model = load_model(MODEL).set(sets)
+        track = build_track(model, prof)
+        lin = build_method("lut", track, model)      # the reference rows: the LUT's linear part
+        doc = vehicle_critical_speed(model, track, lin, 0.003, linear_only=True, progress=False)
+        res[name] = {k: v for k, v in doc.items() if k.startswith(("linear", "frequency"))
+                     and k != "linear_model"}
+        sys.stderr.write(f"{name}: linear {doc['linear_mps']:.3f} m/s ({doc['linear_mode']}), "
+                         f"Polach 2005 {doc.get('linear_polach2005_mps')} "
+                         f"({doc.get('linear_polach2005_mode')})\n")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "linear_all_modes.json").write_text(json.dumps(res, indent=1, default=float))
+
+
 def main(argv):
+    if argv and argv[0] == "--linear":
+        return linear_all(Path(argv[1]) if len(argv) > 1 else HERE / "figures")
     if argv and argv[0] == "--figures":
         out = Path(argv[1]) if len(argv) > 1 else HERE / "figures"
         res = json.loads((out / "study.json").read_text())
