@@ -254,8 +254,10 @@ def vehicle_critical_speed_document(model: Model, method,
     Returns
     -------
     dict
-        ``linear_mps`` [m/s], ``frequency_Hz`` [Hz], ``nonlinear_mps`` (None: not searched for a
-        vehicle), ``nonlinear_note``, ``linear_note``, the modes at 0.5 ... 1.5 times the
+        ``linear_mps`` [m/s], ``frequency_Hz`` [Hz] (the first zero crossing of any mode),
+        ``linear_mode`` and the other keys of :func:`linear_mode_keys` (``linear_hunting_mps``,
+        ``linear_hunting_frequency_Hz``: the hunting candidates alone), ``nonlinear_mps`` (None:
+        not searched for a vehicle), ``nonlinear_note``, ``linear_note``, the modes at 0.5 ... 1.5 times the
         critical speed (``modes_over_speed``) and the contact linearisation
     """
     cs, lv = vehicle_linear_critical_speed(model, method, amplitude)

@@ -45,6 +45,11 @@ the largest share, its coordinate of largest share summed over that kind's bodie
 bogies). Car body y or roll: a sway, "lower" or "upper" by the roll centre (the height of
 zero lateral motion, ``z_rc = z_cog + y / roll``) below or above its centre of mass, "car body
 roll" if the roll centre lies within 0.1 m of it. Wheelsets: "wheelset kinematic".
+
+The linear critical speed follows :meth:`LinearVehicle.least_damped_eigenvalue`, the least damped
+of all modes (every mode that loses damping draws its energy from the creep forces), with only
+the eigenvalues zero by construction excluded (:meth:`LinearVehicle.zero_eigenvalue_count`);
+:meth:`LinearVehicle.kinematic_eigenvalue` follows the hunting candidates alone.
 """
 
 from __future__ import annotations
