@@ -296,8 +296,15 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
                     t = -1.0
                 h = wheel[k, 0, 1] - wheel[k, 0, 0]
                 sw = sw + t * h
+                # z'' linear between the sample and its neighbour towards the refined point
+                # (not the sample's own value): the Hertz stiffness is then continuous where the
+                # deepest sample changes, instead of a force step there that a finite-difference
+                # Jacobian turns into a stiffness 10^3 too large (issue 13: Newton diverged)
+                f2n = wheel[k, 3, i + 1] if t >= 0.0 else wheel[k, 3, i - 1]
+                f2t = f2 + abs(t) * (f2n - f2)
                 f0 = f0 + t * h * f1
-                f1 = f1 + t * h * f2
+                f1 = f1 + t * h * 0.5 * (f2 + f2t)
+                f2 = f2t
         eta = b + sw
         zeta = -(r0 + f0)
         q = o + eta * c - zeta * s
