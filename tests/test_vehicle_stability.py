@@ -64,7 +64,9 @@ def test_bisection_finds_the_limit_cycle(monkeypatch, model):
                                                                   rel=0.05)
     low = min(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
     assert low["outcome"] == "decays" and not low["en14363"]["unstable"]
-    assert low["en14363"]["f0_Hz"] == 5.5          # a decayed run: the linear frequency
+    # a decayed run whose last window still has 0.5 mm (5 mm e^-2 = 0.68 mm): its own spectrum
+    assert low["amplitude_m"] >= 0.0005
+    assert low["en14363"]["f0_Hz"] == pytest.approx(5.5, abs=0.1)
     assert doc["en14363_unstable_from_mps"] == pytest.approx(doc["nonlinear_mps"])
 
 
@@ -80,7 +82,8 @@ def test_growth_and_range_are_no_limit_cycle(monkeypatch, model):
                                               progress=False)
     assert doc["nonlinear_mps"] is None and "outside the table" in doc["nonlinear_note"]
     # the runs that stopped early are named as not evaluated by EN 14363 (review 2026-12-16)
-    assert doc["en14363_not_evaluated"] and "not evaluated at" in doc["en14363_note"]
+    # (since the f0 fix of the second 2026-12-16 review every run here is evaluated: the
+    # decayed ones still oscillate at >= 0.5 mm and get their own spectrum's f0)
     assert {r["speed_mps"] for r in doc["en14363_not_evaluated"]} == {
         r["speed_mps"] for r in doc["nonlinear_runs"] if "unstable" not in r["en14363"]}
     import json
@@ -326,3 +329,126 @@ def test_the_wet_search_brackets_the_polach_2005_linear_speed(monkeypatch, model
     lo, hi = seen["v_range"]
     assert lo == pytest.approx(0.5 * doc["linear_polach2005_mps"])
     assert lo < doc["linear_polach2005_mps"] < doc["linear_mps"] < hi
+    # the EN 14363 f0 fallback of a decayed run: the 2005 law's linear frequency, not Kalker's
+    # (review 2026-12-16; red with linear_frequency = frequency_Hz)
+    assert seen["linear_frequency"] == doc["linear_polach2005_frequency_Hz"]
+    assert doc["linear_polach2005_frequency_Hz"] != doc["frequency_Hz"]
+    # the wheelset document's keys (review 2026-12-16): the curve over A = 1 ... 5 mm with the
+    # linear vehicle's critical speed per lambda_e(A), and eigenvalues_over_speed (alias of
+    # modes_over_speed, with the eigenvalue pairs)
+    c = doc["conicity_curve"]
+    assert [e["amplitude_m"] for e in c] == pytest.approx([1e-3 + 5e-4 * i for i in range(9)])
+    at3 = next(e for e in c if abs(e["amplitude_m"] - 0.003) < 1e-12)
+    assert at3["linear_mps"] == pytest.approx(doc["linear_mps"], rel=1e-6)
+    assert at3["conicity"] == pytest.approx(doc["linear_model"]["conicity"], rel=1e-12)
+    assert len({round(e["linear_mps"], 3) for e in c}) > 3       # it varies with lambda_e(A)
+    ev = doc["eigenvalues_over_speed"]
+    assert [e["speed_mps"] for e in ev] == [e["speed_mps"] for e in doc["modes_over_speed"]]
+    assert ev[0]["eigenvalues_1ps"][0] == [ev[0]["modes"][0]["real_1ps"],
+                                           ev[0]["modes"][0]["imag_1ps"]]
+
+
+def _runs_at(f_hz, a_of_t):
+    """synthetic runs: every wheelset oscillates at f_hz with the amplitude a_of_t(t, speed)"""
+    def run(model_, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.005)
+        y = a_of_t(t, speed) * np.sin(2 * math.pi * f_hz * t)
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = y
+            d[f"Y_{i}L_N"] = 4e6 * y
+            d[f"Y_{i}R_N"] = -4e6 * y
+        return SimpleNamespace(data=d, status="complete", message="")
+    return run
+
+
+def test_a_growing_boundary_run_is_not_a_settled_limit_cycle(monkeypatch, model):
+    """The review of 2026-12-16: worn_lut_wet at 17.61 m/s grew 0.775 -> 0.891 mm in 12 s
+    (r = +0.094 1/s) and was called a settled limit cycle (the old band let a run grow by up to
+    10 % a window). Above 71.3 m/s the synthetic run grows by 9 % a second for ever: the
+    boundary still persists for the bisection, but nonlinear_mps is null, not_settled, and the
+    note calls it growing (red on the old band: nonlinear_mps 71.3, 'limit cycle persists')."""
+    r = math.log(1.09)
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _runs_at(
+        5.5, lambda t, v: 0.0008 * np.exp(r * t) if v >= 71.3 else 0.005 * np.exp(-1.0 * t)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False)
+    assert doc["nonlinear_mps"] is None and doc["nonlinear_null_reason"] == "not_settled"
+    assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
+    assert "growing" in doc["nonlinear_note"] and "limit cycle persists" not in doc["nonlinear_note"]
+    # a run growing 1.5 % a second is settled (inside ln 1.02)
+    t = np.arange(0, 6.0 + 1e-9, 0.005)
+    y = 0.001 * np.exp(math.log(1.015) * t) * np.sin(2 * math.pi * 5.5 * t)
+    assert vs.classify(t, [y], True, 1.0, 0.005)[3]
+    y = 0.001 * np.exp(math.log(1.03) * t) * np.sin(2 * math.pi * 5.5 * t)
+    kind, *_r, bounded, rate = vs.classify(t, [y], True, 1.0, 0.005)
+    assert kind == "persists" and not bounded
+
+
+def test_the_rate_is_fitted_over_the_second_half_of_a_long_run():
+    """A 12 s run on a settled cycle with a +-2.5 % window-to-window scatter of its amplitude
+    whose last three windows happen to fall by 2.5 % a second: fitted over the run's second
+    half (6 windows) it is settled; over the last 3 windows (the former fit) it is not
+    (review 2026-12-16)."""
+    assert [vs.rate_windows(n) for n in (2, 5, 11, 23)] == [2, 3, 6, 12]
+    t = np.arange(0, 12.0 + 1e-9, 0.005)
+    # window amplitudes (windows 1-2 ... 11-12 s): alternating scatter, a falling end
+    w = 1.2e-3 * np.array([1.0, 1.0, 1.0, 1.0, 1.0, 0.98, 1.025, 1.0, 1.025, 1.0, 0.975])
+    a = w[np.clip(np.floor(t).astype(int) - 1, 0, 10)]
+    y = a * np.sin(2 * math.pi * 5.5 * t)
+    tc, amps = vs.envelope(t, [y], 1.0)
+    assert amps == pytest.approx(w, rel=2e-3)
+    assert vs.growth_rate(tc[-3:], amps[-3:]) < -math.log(1.02)     # the former fit
+    kind, *_r, bounded, rate = vs.classify(t, [y], True, 1.0, 0.005)
+    assert kind == "persists" and bounded and abs(rate) < 0.01
+
+
+def test_a_decayed_run_still_oscillating_gets_its_own_f0(monkeypatch, model):
+    """The review of 2026-12-16: runs judged 'decays' still oscillating at 1.4-2.3 mm at 2.8 Hz
+    got Kalker's linear frequency as EN 14363 f0. A run decaying 5 % a second at 2 mm, 2.8 Hz:
+    f0 from its spectrum (red on the old code: the fallback 8.5 Hz); one decayed below 0.5 mm:
+    the fallback."""
+    for a0, f0 in ((0.002, pytest.approx(2.8, abs=0.15)), (0.0003, 8.5)):
+        monkeypatch.setattr(vs, "run_vehicle_constant_speed", _runs_at(
+            2.8, lambda t, v: a0 * np.exp(-0.05 * t)))
+        doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                                  progress=False, linear_frequency=8.5,
+                                                  v_range=(50.0, 70.0))
+        assert doc["nonlinear_null_reason"] == "above_bracket"
+        assert doc["nonlinear_runs"]
+        for r in doc["nonlinear_runs"]:
+            assert r["outcome"] == "decays" and (r["amplitude_m"] >= 0.0005) == (a0 > 0.001)
+            assert r["en14363"]["f0_Hz"] == f0
+
+
+def test_the_null_reasons(monkeypatch, model):
+    """nonlinear_null_reason and nonlinear_upper_bound_mps (review 2026-12-16): persisting at
+    the bracket's bottom gives below_bracket with V_c <= that speed; decaying at the top
+    above_bracket; a boundary run leaving the range no_limit_cycle; a solver failure
+    run_failed; a limit cycle None."""
+    kw = dict(progress=False, v_range=(40.0, 88.0))
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(1.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0, **kw)
+    assert doc["nonlinear_null_reason"] == "below_bracket"
+    assert doc["nonlinear_upper_bound_mps"] == 40.0 and "V_c <= 40.000" in doc["nonlinear_note"]
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(500.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0, **kw)
+    assert doc["nonlinear_null_reason"] == "above_bracket" and "nonlinear_upper_bound_mps" not in doc
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3, leave=True))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0, **kw)
+    assert doc["nonlinear_null_reason"] == "no_limit_cycle"
+    base = _fake(71.3)
+
+    def crash(model_, track, method, speed, duration, y_d):
+        r = base(model_, track, method, speed, duration, y_d)
+        if speed >= 71.3:
+            r.status, r.message = "incomplete", "solver failure near t = 1.2 s: ValueError: x"
+        return r
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", crash)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0, **kw)
+    assert doc["nonlinear_null_reason"] == "run_failed"
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(71.3))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0, **kw)
+    assert doc["nonlinear_mps"] is not None and doc["nonlinear_null_reason"] is None
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, None, None, progress=False)
+    assert doc["nonlinear_null_reason"] == "no_bracket"

@@ -1,7 +1,9 @@
 """``exurail critical-speed``: the linear and non-linear critical (hunting) speed of a wheelset
 model (:func:`exurail.scenarios.stability.critical_speed_of_model`). Exits 0 whether or not a
 non-linear critical speed was found (``nonlinear_mps`` null with the reason in
-``nonlinear_note``)."""
+``nonlinear_note``; for a vehicle also ``nonlinear_null_reason``: ``above_bracket``,
+``below_bracket`` (with ``nonlinear_upper_bound_mps``), ``not_settled``, ``no_limit_cycle``,
+``run_failed``, ``no_bracket``, :mod:`exurail.scenarios.vehicle_stability`)."""
 
 from __future__ import annotations
 
@@ -85,7 +87,11 @@ def add_command(sub):
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="address of a running Dask scheduler (with --executor dask)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
-    add_json_option(p, "linear_mps, frequency_Hz, nonlinear_mps, nonlinear_note and details")
+    add_json_option(p, "linear_mps, frequency_Hz, nonlinear_mps, nonlinear_note and details (a "
+                       "vehicle: nonlinear_null_reason = above_bracket | below_bracket | "
+                       "not_settled | no_limit_cycle | run_failed | no_bracket, null with a "
+                       "limit cycle; nonlinear_upper_bound_mps where the bracket's bottom "
+                       "persisted; conicity_curve; eigenvalues_over_speed = modes_over_speed)")
     p.set_defaults(func=cmd_critical_speed)
 
 
@@ -160,6 +166,8 @@ def cmd_critical_speed(args) -> int:
     nl = doc["nonlinear_mps"]
     print("  non-linear critical speed: " + (f"{nl:.3f} m/s" if nl is not None else "null"))
     print(f"    {doc['nonlinear_note']}")
+    if doc.get("nonlinear_null_reason"):
+        print(f"    (nonlinear_null_reason: {doc['nonlinear_null_reason']})")
     if model.vehicle is not None and doc.get("nonlinear_runs"):
         from ..scenarios.vehicle_stability import print_runs
         print(f"    criterion: {doc['nonlinear_criterion']}")

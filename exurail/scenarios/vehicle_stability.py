@@ -4,8 +4,10 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
 **The procedure** (stated before any number was looked at):
 
 * disturbance: every wheelset starts ``y_d`` to the left (model key ``y0_m``; default 5 mm;
-  yaw 0; the car body and the bogie frames centred, so the primary lateral springs are
-  stretched), then ideal tangent track (``irregularities = none``), constant speed, ``duration``
+  yaw 0; the car body and the bogie frames centred; the primary lateral springs are built
+  unstretched at this displaced state (:mod:`exurail.mbs.vehicle`), so the disturbance is a
+  kinematic offset, not a spring preload: corrected after the review of 2026-12-16, this
+  docstring said "stretched"), then ideal tangent track (``irregularities = none``), constant speed, ``duration``
   seconds per run (default 3 s);
 * amplitude ``A(w)``: the largest over the four wheelsets of half the peak-to-peak lateral
   displacement ``(max y_i - min y_i) / 2`` over a window ``w``; windows of ``window`` seconds
@@ -14,8 +16,13 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
 * criterion (corrected after the 2026-12-16 review, which found that the first criterion,
   ``A_last >= 0.9 A_prev``, called runs decaying by up to 10 % per second limit cycles): the
   envelope's exponential growth rate ``r`` [1/s] is the least-squares slope of ``ln A`` over
-  the last ``RATE_WINDOWS`` (3) whole windows after the first (the first is the disturbance's
-  transient; 3 s runs: two windows); the oscillation **persists** at a speed if ``A_last >=
+  the whole windows after the first (the first is the disturbance's transient; 3 s runs: two
+  windows) from the run's middle on, at least ``RATE_WINDOWS`` (3) of them (6 s: the last 3;
+  12 s: the last 6; changed after the review of 2026-12-16 from "the last 3": on a settled
+  1.2 mm cycle the 3-window rate scatters by about ±2.5 %/s, more than the 2 % margins below;
+  six windows scatter 2.8 times less, sqrt(17.5 / 2.0). The runs' early windows are not fitted:
+  a run converging from the 5 mm disturbance onto a smaller cycle still shrinks there). Verdicts
+  with ``|r|`` within the scatter of the 2 % margins are noise-limited; the oscillation **persists** at a speed if ``A_last >=
   PERSIST_FRACTION * y_d`` (10 %: 0.5 mm for 5 mm) and ``r >= DECAY_RATE`` (``ln 0.98`` per
   second: it loses less than 2 % a second); a run that stopped early (a wheelset beyond the
   method's lateral range, a solver failure) counts as **left range**, not decaying; otherwise
@@ -28,19 +35,33 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   2005 law's linear critical speed, :func:`default_bracket`) down to ``tolerance`` (default
   0.5 m/s);
 * a **limit cycle** exists at the upper end ``V_hi`` of the final bracket if its run persisted
-  and settled: ``r * window <= ln(1 + BOUNDED)`` (it grows by at most 10 % a window) and
-  ``A_last >= A_prev`` is not required, but a persisting run that still grows, or whose last
+  and settled: ``|r| <= SETTLED_RATE`` (``ln 1.02`` per second: it neither grows nor shrinks
+  by more than 2 % a second; symmetric since the review of 2026-12-16, before which a run
+  growing by up to 10 % a window, ``BOUNDED``, counted as settled: worn_lut_wet at 17.61 m/s,
+  0.775 -> 0.891 mm in 12 s, r = +0.094 1/s) and ``A_last >= A_prev`` is not required, but a
+  persisting run that still grows, or whose last
   window is smaller than the one before, is repeated twice as long (up to
   ``CONFIRM_REPEATS`` times, doubling) and judged again on its fitted rate; where the longer
   run decays, that speed is a decaying one and the bisection goes on above it. Then
   ``nonlinear_mps = V_hi`` (the lowest speed found at which the limit cycle persists, within
-  the tolerance); otherwise None and the note says why.
+  the tolerance); otherwise None, the note says why and ``nonlinear_null_reason`` names the
+  case: ``"above_bracket"`` (the disturbance decays at the top of the bracket: no limit cycle
+  found up to there), ``"below_bracket"`` (it does not decay at the bracket's bottom: the
+  boundary lies lower, ``nonlinear_upper_bound_mps`` = that bottom speed is an upper bound of
+  V_c), ``"not_settled"`` (the boundary run persists but still grows or shrinks by more than
+  2 % a second after the last repeat: the speed counts as persisting for the bisection, but no
+  settled limit cycle, nor its amplitude, is claimed), ``"no_limit_cycle"`` (the boundary run
+  leaves the method's valid range: no limit cycle inside it), ``"run_failed"`` (a boundary
+  run's set-up or solver failed), ``"no_bracket"`` (no linear critical speed and no range).
 
 **EN 14363 instability criterion** on every run
 (:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
 band-passed ``f0 ± 2 Hz`` (f0: the peak of the leading wheelset's lateral-displacement spectrum
-over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay; the linear critical
-frequency for one that did), sliding r.m.s. over 100 m (a shorter evaluated part:
+over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay or whose last window
+still has the persisting amplitude, ``PERSIST_FRACTION * y_d``: such a run still oscillates at
+its own frequency (review of 2026-12-16: runs judged "decays" at 1.4-2.3 mm, ~2.8 Hz, had got
+Kalker's ~5.4 or ~8.5 Hz); otherwise the linear critical frequency, with a Polach 2005 set the
+2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part:
 one r.m.s. over all of it) against half Prud'homme's limit for the static axle load (23.2 kN
 for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
 (the start is the disturbance's transient). Each run reports the largest r.m.s. over the
@@ -83,12 +104,17 @@ PERSIST_FRACTION = 0.1
 #: [1/s]: losing 2 % a second or more is decaying (corrected after the 2026-12-16 review; the
 #: first criterion, A_last >= 0.9 A_prev, let runs decaying by up to 10 % a second persist)
 DECAY_RATE = math.log(0.98)
-#: settled (a limit cycle): growth by at most BOUNDED per window
+#: settled (a limit cycle): |growth rate| <= SETTLED_RATE [1/s], i.e. neither growing nor
+#: shrinking by more than 2 % a second (symmetric since the 2026-12-16 review; before it, a run
+#: counted as settled while growing by up to BOUNDED = 10 % a window)
+SETTLED_RATE = math.log(1.02)
+#: the former (pre-review) settled bound, growth per window; no longer used by the criterion
 BOUNDED = 0.1
 #: how many times an unsettled or shrinking persisting run at the boundary is repeated, doubling
 CONFIRM_REPEATS = 2
-#: the growth rate is fitted over the last RATE_WINDOWS windows (a run converging from the
-#: disturbance onto a limit cycle is judged on its end, not its transient)
+#: the growth rate is fitted over the windows of the run's second half, at least the last
+#: RATE_WINDOWS (a run converging from the disturbance onto a limit cycle is judged on its end,
+#: not its transient; more windows than 3 on long runs: less scatter, review 2026-12-16)
 RATE_WINDOWS = 3
 #: [1/s]: a decaying run that still has the amplitude of a persisting one and loses less than
 #: half its amplitude a second is ambiguous (decaying to zero, or onto a limit cycle from the
@@ -196,18 +222,36 @@ def classify(t, ys, complete: bool, window: float, y_d: float):
     -------
     tuple
         ``outcome`` (``"persists"``, ``"decays"`` or ``"left range"``), ``A_last``, ``A_prev``
-        [m], ``bounded`` (settled: grows by at most ``BOUNDED`` a window) and the envelope's
-        growth rate [1/s]
+        [m], ``bounded`` (settled: ``|rate| <= SETTLED_RATE``) and the envelope's growth rate
+        [1/s] (fitted over :func:`rate_windows` of the envelope)
     """
     if not complete or len(t) < 2 or t[-1] < 2.99 * window:
         a = max(float(np.max(np.abs(y))) for y in ys) if len(t) else float("nan")
         return "left range", a, float("nan"), False, float("nan")
     tc, amps = envelope(t, ys, window)
     a_last, a_prev = float(amps[-1]), float(amps[-2])
-    rate = growth_rate(tc[-RATE_WINDOWS:], amps[-RATE_WINDOWS:])
+    k = rate_windows(len(amps))
+    rate = growth_rate(tc[-k:], amps[-k:])
     persists = a_last >= PERSIST_FRACTION * y_d and rate >= DECAY_RATE
-    bounded = rate * window <= math.log(1.0 + BOUNDED)
+    bounded = abs(rate) <= SETTLED_RATE
     return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded), rate
+
+
+def rate_windows(n: int) -> int:
+    """How many of a run's ``n`` envelope windows (whole windows after the first) the growth
+    rate is fitted over: those of the run's second half, at least ``RATE_WINDOWS``.
+
+    Parameters
+    ----------
+    n : int
+        the envelope's windows
+
+    Returns
+    -------
+    int
+        ``min(n, max(RATE_WINDOWS, (n + 1) // 2))`` (3 s: 2, 6 s: 3, 12 s: 6, 24 s: 12)
+    """
+    return min(n, max(RATE_WINDOWS, (n + 1) // 2))
 
 
 def hunting_frequency(t, y, band=F0_BAND_HZ):
@@ -267,6 +311,29 @@ def spectral_peak(t, y, band=F0_BAND_HZ):
     wide = (f >= 1.0 / (y.size * dt)) & (f <= band[1])
     f_wide = float(f[wide][np.argmax(spec[wide])]) if np.any(wide) else fp
     return fp, bool(fp - band[0] <= 1.0 / (n * dt) + 1e-12 or f_wide < band[0])
+
+
+def spectral_f0(outcome: str, a_last, y_d: float) -> bool:
+    """Whether a run's EN 14363 f0 comes from its spectrum (module docstring).
+
+    Parameters
+    ----------
+    outcome : str
+        the run's outcome (:func:`classify`)
+    a_last : float
+        its last window's amplitude [m]
+    y_d : float
+        the disturbance [m]
+
+    Returns
+    -------
+    bool
+        True unless the run decays and its last window is below ``PERSIST_FRACTION * y_d``
+        (review of 2026-12-16: a run judged "decays" that still oscillates at the persisting
+        amplitude has its own hunting line, not the linear model's frequency)
+    """
+    return outcome != "decays" or bool(a_last is not None and math.isfinite(a_last)
+                                       and a_last >= PERSIST_FRACTION * y_d)
 
 
 def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
@@ -464,8 +531,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     Returns
     -------
     dict
-        ``nonlinear_mps`` (or None), ``nonlinear_note``, ``nonlinear_boundary_mps`` (the
-        lowest speed found not decaying), ``nonlinear_runs`` (per run ``speed_mps``,
+        ``nonlinear_mps`` (or None), ``nonlinear_note``, ``nonlinear_null_reason`` (None with
+        a limit cycle; else ``"above_bracket"``, ``"below_bracket"``, ``"not_settled"``,
+        ``"no_limit_cycle"``, ``"run_failed"`` or ``"no_bracket"``: module docstring),
+        ``nonlinear_upper_bound_mps`` (only where the bracket's bottom persisted: V_c <= it),
+        ``nonlinear_boundary_mps`` (the lowest speed found not decaying), ``nonlinear_runs`` (per run ``speed_mps``,
         ``amplitude_m`` (A_last), ``amplitude_prev_m``, ``outcome``, ``bounded``,
         ``duration_s``, ``message``, ``wall_s``, ``en14363``), ``nonlinear_criterion``,
         ``en14363_unstable_from_mps`` (the lowest run speed judged unstable by EN 14363, or
@@ -494,9 +564,9 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"half peak-to-peak wheelset lateral displacement over a {window:g} s window; "
                  f"persists if the last window's >= {PERSIST_FRACTION * y_d * 1e3:g} mm and the "
                  f"envelope's growth rate (least-squares slope of ln A over the windows after the "
-                 f"first, the last 3) >= ln 0.98 per second (criterion corrected after the "
-                 f"2026-12-16 review); limit cycle if it also grows by at most {BOUNDED:.0%} a "
-                 f"window, a still growing or shrinking boundary run repeated up to "
+                 f"first, those of the run's second half, at least the last 3) >= ln 0.98 per "
+                 f"second (criterion corrected after the 2026-12-16 review); limit cycle if "
+                 f"also |rate| <= ln 1.02 per second (symmetric, review of 2026-12-16), a still growing or shrinking boundary run repeated up to "
                  f"{CONFIRM_REPEATS} times twice as long, and so a run decaying slower than by "
                  f"half a second at a persisting amplitude")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
@@ -505,6 +575,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         if not linear_mps:
             doc["nonlinear_note"] = ("no bracket: no linear critical speed and no speed range "
                                      "given (--speed-range)")
+            doc["nonlinear_null_reason"] = "no_bracket"
             return doc
         v_range = (BRACKET[0] * linear_mps, BRACKET[1] * linear_mps)
     lo, hi = float(v_range[0]), float(v_range[1])
@@ -535,7 +606,7 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
                "wall_s": time.perf_counter() - t0,
                "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
-                                             spectral=kind != "decays")}
+                                             spectral=spectral_f0(kind, a_last, y_d))}
         runs.append(rec)
         if progress:
             e = rec["en14363"]
@@ -594,8 +665,9 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         doc["en14363_bracket_mps"] = [s, u]
         return u
 
-    def finish(note):
+    def finish(note, null_reason=None):
         doc["nonlinear_note"] = note
+        doc["nonlinear_null_reason"] = null_reason
         if en14363_tolerance:
             en_bisection()
         uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
@@ -644,10 +716,18 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     top = judged(hi)
     if top["outcome"] == "decays":
         return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
-                      "searched range: no limit cycle found up to there")
-    if judged(lo)["outcome"] != "decays":
+                      "searched range: no limit cycle found up to there", "above_bracket")
+    bottom = judged(lo)
+    if bottom["outcome"] != "decays":
+        if bottom["outcome"] == "persists":
+            doc["nonlinear_upper_bound_mps"] = lo
         return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
-                      "bottom of the searched range: the boundary lies lower (--speed-range)")
+                      "bottom of the searched range: the boundary lies lower (--speed-range)"
+                      + (f"; it persists there: V_c <= {lo:.3f} m/s (nonlinear_upper_bound_mps)"
+                         if bottom["outcome"] == "persists" else
+                         f"; the run there stops early ({bottom['message']})"),
+                      "below_bracket" if bottom["outcome"] == "persists" or not _run_failed(bottom)
+                      else "run_failed")
     hi_run = top
     while True:
         while hi - lo > tolerance and len(runs) < max_runs:
@@ -685,19 +765,34 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
         return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
                       f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
                       f"after {hi_run['duration_s']:g} s); decays at {lo:.3f} m/s")
-    if hi_run["outcome"] == "persists":
-        why = (f"still not bounded after {hi_run['duration_s']:g} s (amplitude "
-               f"{(hi_run['amplitude_prev_m'] or 0) * 1e3:.2f} -> "
-               f"{(hi_run['amplitude_m'] or 0) * 1e3:.2f} mm)")
-    elif hi_run["outcome"] == "left range":
-        why = f"stops early ({hi_run['message']})"
-    else:
-        why = "decays in the longer run"
     doc["nonlinear_mps"] = None
     doc["nonlinear_boundary_mps"] = hi
+    if hi_run["outcome"] == "persists":
+        r = hi_run.get("growth_rate_per_s") or 0.0
+        return finish(
+            f"no settled limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
+            f"(bisection to {tolerance:g} m/s) but the oscillation is still "
+            f"{'growing' if r > 0 else 'shrinking'} after {hi_run['duration_s']:g} s (last "
+            f"windows {(hi_run['amplitude_prev_m'] or 0) * 1e3:.3f} -> "
+            f"{(hi_run['amplitude_m'] or 0) * 1e3:.3f} mm, {r * 100:+.1f} %/s; not bounded: "
+            f"|rate| > ln 1.02 per second): no limit-cycle amplitude is claimed", "not_settled")
+    if hi_run["outcome"] == "left range":
+        failed = _run_failed(hi_run)
+        return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s "
+                      f"the disturbance no longer decays (bisection to {tolerance:g} m/s) but "
+                      f"the run stops early ({hi_run['message']})",
+                      "run_failed" if failed else "no_limit_cycle")
     return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s the "
                   f"disturbance no longer decays (bisection to {tolerance:g} m/s) but the "
-                  f"oscillation {why}")
+                  f"oscillation decays in the longer run", "no_limit_cycle")
+
+
+def _run_failed(rec: dict) -> bool:
+    """Whether a run that stopped early failed (its set-up, or the solver: the messages of
+    :func:`exurail.mbs.vehicle.simulate_vehicle` and of the search's ``run``) rather than left
+    the method's valid range (an :class:`~exurail.errors.ExurailError` of the method)."""
+    m = rec.get("message") or ""
+    return m.startswith(("set-up failed", "solver failure"))
 
 
 def default_bracket(linear_mps, linear_polach2005_mps=None):
@@ -781,6 +876,7 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     doc["friction"] = float(model["friction"])
     doc["polach"] = model["polach"]
     lm = vehicle_contact_model(model, lin, amplitude)
+    add_amplitude_curve(doc, model, lin)
     k = polach_creep_slope(model)
     if k != 1.0:
         sc = polach_creep_scales(model)
@@ -800,7 +896,8 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
             nonlinear = dict(nonlinear, v_range=default_bracket(
                 doc["linear_mps"], doc.get("linear_polach2005_mps")))
         doc.update(vehicle_nonlinear_critical_speed(
-            model, track, method, doc["linear_mps"], linear_frequency=doc["frequency_Hz"],
+            model, track, method, doc["linear_mps"],
+            linear_frequency=doc.get("linear_polach2005_frequency_Hz") or doc["frequency_Hz"],
             progress=progress, **nonlinear))
     if out_dir is not None:
         from pathlib import Path
@@ -819,6 +916,51 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
                 amplitude_label=BIFURCATION_LABEL,
                 title=bifurcation_title(method.name,
                                         nonlinear.get("y_d", VEHICLE_DISTURBANCE_M)))))
+    return doc
+
+
+def add_amplitude_curve(doc: dict, model: Model, method, amplitudes=None) -> dict:
+    """Add the wheelset document's keys to a vehicle document (review of 2026-12-16).
+
+    ``conicity_curve``: per amplitude A (default the wheelset's, 1 ... 5 mm) the equivalent
+    conicity λe(A) and the linear vehicle's critical speed and frequency with it (or ``error``);
+    ``eigenvalues_over_speed``: the entries of ``modes_over_speed`` (kept, the former name: an
+    alias) each with ``eigenvalues_1ps``, the ``[real, imag]`` pairs [1/s] of its (oscillatory)
+    modes, as the wheelset's.
+
+    Parameters
+    ----------
+    doc : dict
+        the document of :func:`exurail.scenarios.modes.vehicle_critical_speed_document`
+    model : Model
+        the vehicle model
+    method : ContactMethod
+        the constrained method of the linear part
+    amplitudes : sequence of float or None
+        the amplitudes [m]; None: :data:`exurail.methods.stability.CURVE_AMPLITUDES`
+
+    Returns
+    -------
+    dict
+        ``doc``, changed
+    """
+    from ..methods.stability import CURVE_AMPLITUDES, critical_speed
+    from ..vehicle.modes import linear_vehicle
+    from .modes import vehicle_contact_model
+    curve = []
+    for a in (CURVE_AMPLITUDES if amplitudes is None else amplitudes):
+        try:
+            lm = vehicle_contact_model(model, method, a)
+            c = critical_speed(linear_vehicle(model.vehicle, lm))
+            curve.append({"amplitude_m": float(a), "conicity": float(lm.conicity),
+                          "linear_mps": c.speed, "frequency_Hz": c.frequency})
+        except InputError as exc:            # e.g. no oscillation of that amplitude
+            curve.append({"amplitude_m": float(a), "error": str(exc)})
+    doc["conicity_curve"] = curve
+    over = doc.get("modes_over_speed") or []
+    doc["eigenvalues_over_speed"] = [
+        dict(e, eigenvalues_1ps=[[float(m["real_1ps"]), float(m["imag_1ps"])]
+                                 for m in e["modes"]]) for e in over]
     return doc
 
 
