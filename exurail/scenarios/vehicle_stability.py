@@ -19,10 +19,13 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   the whole windows after the first (the first is the disturbance's transient; 3 s runs: two
   windows) from the run's middle on, at least ``RATE_WINDOWS`` (3) of them (6 s: the last 3;
   12 s: the last 6; changed after the review of 2026-12-16 from "the last 3": on a settled
-  1.2 mm cycle the 3-window rate scatters by about ±2.5 %/s, more than the 2 % margins below;
-  six windows scatter 2.8 times less, sqrt(17.5 / 2.0). The runs' early windows are not fitted:
-  a run converging from the 5 mm disturbance onto a smaller cycle still shrinks there). Verdicts
-  with ``|r|`` within the scatter of the 2 % margins are noise-limited; the oscillation **persists** at a speed if ``A_last >=
+  1.2 mm cycle the 3-window rate varies by about ±2.5 %/s, more than the 2 % margins below; for
+  random window-to-window scatter six windows give a 2.8 times smaller error, sqrt(17.5 / 2.0);
+  the early windows are not fitted: a run converging from the 5 mm disturbance onto a smaller
+  cycle still shrinks there; measured on the CI case, new S1002, LUT, 63 m/s: windows 2-12 s
+  1.216 ... 1.275 ... 1.165 mm, rate at 6 s +1.9 %/s, at 12 s -1.0 %/s over the last 6 windows
+  (the last 3: -0.0 %/s), at 24 s 0.00 %/s). Verdicts with ``|r|`` near the 2 % margins are
+  noise-limited; the oscillation **persists** at a speed if ``A_last >=
   PERSIST_FRACTION * y_d`` (10 %: 0.5 mm for 5 mm) and ``r >= DECAY_RATE`` (``ln 0.98`` per
   second: it loses less than 2 % a second); a run that stopped early (a wheelset beyond the
   method's lateral range, a solver failure) counts as **left range**, not decaying; otherwise
