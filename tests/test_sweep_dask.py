@@ -4,7 +4,7 @@ positions, stop messages and errors of every method (only the measured real-time
 differ); the executor on an existing cluster (``--scheduler``); a clear error naming the extra
 when Dask is missing; which option wins.
 
-The cases are chosen so that both kinds of result are compared: at 10 m/s every method
+The cases are chosen so that both kinds of result are compared: at 20 m/s every method
 completes (errors against the reference), at 50 m/s x2 the LUT, conicity and reference runs stop
 (flange climb, range left, lift-off) at their own positions."""
 
@@ -19,7 +19,9 @@ from exurail.errors import InputError
 from exurail.scenarios.compare import run_sweep
 from exurail.scenarios.executors import INSTALL_HINT, make_executor
 
-SPEEDS, SCALES, DISTANCE = [10.0, 50.0], [2.0], 20.0
+#: 20 m/s (was 10 m/s: 1 s of simulated time instead of 2 s per method; review 2026-12-16, the
+#: file took ~66 s on the loaded machine) still completes every method, 50 m/s x2 stops three
+SPEEDS, SCALES, DISTANCE = [20.0, 50.0], [2.0], 20.0
 ARGS = ["--speeds", *map(str, SPEEDS), "--scales", *map(str, SCALES), "--distance", str(DISTANCE)]
 NO_DASK = "Dask is not installed (the optional extra: pip install \"exurail[distributed]\")"
 
