@@ -57,6 +57,7 @@ def run_case(name, out):
     doc["case_wall_s"] = time.perf_counter() - t0
     doc["profile"], doc["sets"] = prof, sets
     doc.pop("modes_over_speed", None)
+    doc.pop("eigenvalues_over_speed", None)          # the same list (alias), review 2026-12-16
     return doc
 
 
