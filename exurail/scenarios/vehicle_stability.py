@@ -241,8 +241,10 @@ def classify(t, ys, complete: bool, window: float, y_d: float):
 
 
 def rate_windows(n: int) -> int:
-    """How many of a run's ``n`` envelope windows (whole windows after the first) the growth
-    rate is fitted over: those of the run's second half, at least ``RATE_WINDOWS``.
+    """How many of a run's last envelope windows the growth rate is fitted over.
+
+    The whole windows after the first that lie in the run's second half, at least
+    ``RATE_WINDOWS`` of them (review of 2026-12-16).
 
     Parameters
     ----------
