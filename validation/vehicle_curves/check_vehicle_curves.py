@@ -164,6 +164,92 @@ def test_tangent_track_unchanged(monkeypatch):
     assert dmax < 1e-6 and da < 1e-6
 
 
+#: the free-wheelset case of validation/curves (the issue's contract settings)
+FREE_CURVE = ["speed_mps=3", "curve_radius_m=1200", "cant_m=0.00115", "tangent_m=20",
+              "transition_m=40", "arc_m=200", "distance_m=260", "irregularities=none",
+              "conicity_contact_angles=constant"]
+
+
+def _offset_wheelset_run(monkeypatch, x_i):
+    """validation/curves' free-wheelset run (``simulate``, conicity) with its wheelset at
+    ``X = x_i`` in a shared frame F (``frame_offsets=[x_i]``, the vehicle's element: F's origin
+    on the centre line ``x_i`` behind the wheelset, F's Omega at F's station, the contact at the
+    wheelset's foot station). Returns ``(model, method, rows)``, rows per output step: the
+    state's time, the wheelset's foot station, F's station, ``y_rel`` (canted track plane,
+    relative to the local centre line), the angle of attack, and the node's Y and yaw in F."""
+    import exurail.mbs.curve as C
+    from exurail.mbs.contact import pre_step_hooks
+    from exurail.mbs.simulate import simulate
+    from exurail.mbs.wheelset import state_time
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    rows = []
+    base = C.CurvedWheelRailContact
+
+    class Offset(base):
+        def __init__(self, mbs, wheelsets, grounds, speed, design, z_ref, s_range,
+                     fictitious=True, frame_offsets=None):
+            assert frame_offsets is None and len(wheelsets) == 1
+            # F's origin lies x_i behind the wheelset: its layout grid covers F's stations too
+            lo, hi = float(s_range[0]) - max(x_i, 0.0), float(s_range[1]) + max(-x_i, 0.0)
+            super().__init__(mbs, wheelsets, grounds, speed, design, z_ref, (lo, hi),
+                             fictitious=fictitious, frame_offsets=[x_i])
+            state = {"next": 0.0}
+            dt = m["output_step_s"]
+
+            def hook(mbs_, t):
+                ts = state_time(mbs_)
+                if ts + 1e-12 < state["next"]:
+                    return True
+                state["next"] += dt
+                q, v = self.coordinates(mbs_)
+                qc, _vc = self.rail_state(q, v)
+                s_w = float(qc[0] + self.x_ref[0])
+                s_f = float(q[0] + self.x_ref[0]) - x_i
+                rows.append((ts, s_w, s_f, qc[1], qc[4], q[1], q[4]))
+                return True
+            pre_step_hooks(mbs).hooks.append(hook)
+
+    monkeypatch.setattr(C, "CurvedWheelRailContact", Offset)
+    m = load_model().set(FREE_CURVE)
+    track = build_track(m, "new")
+    meth = build_method("conicity", track, m)
+    r = simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+    assert r.status == "complete", r.message
+    return m, meth, np.array(rows)
+
+
+@pytest.mark.parametrize("lead", [True, False], ids=["ahead", "behind"])
+def test_free_wheelset_away_from_the_shared_frame_origin(monkeypatch, lead):
+    """validation/curves' free wheelset on a curve (R 1200 m, cant 1.15 mm, 3 m/s, conicity
+    with constant contact angles, no irregularities) run through the vehicle's element with the
+    wheelset at the vehicle's leading wheelset's offset ``x_i = +-10.78 m`` from the shared
+    frame's origin, so that ``Omega x_i`` in the lateral creepage, F's Omega in the yaw rate,
+    the angle of attack ``psi - dtheta cos(phi)`` and the foot station all enter (in F the
+    wheelset sits at ``Y = x_i^2 / 2R`` = 48 mm with a yaw of ``x_i / R`` = 9 mrad): in the
+    arc it settles on the pure-rolling line ``y0 = -r0 b0 / (lambda R)`` within 3 % with a mean
+    angle of attack within 0.05 mrad of 0 (the issue's tolerances)."""
+    x_w = load_model(VEHICLE).vehicle.wheelset_x_m[0]
+    x_i = x_w if lead else -x_w
+    m, meth, a = _offset_wheelset_run(monkeypatch, x_i)
+    r0, lam, b0 = meth.track.r0_left, float(meth.params[2]), meth.track.b0
+    R = float(m["curve_radius_m"])
+    y0 = -r0 * b0 / (lam * R)
+    s_w, s_f = a[:, 1], a[:, 2]
+    # the wheelset 40 m into the arc (60 ... 260 m), F's origin in the arc as well
+    arc = (s_w >= 100.0) & (s_w <= 260.0) & (s_f >= 60.0) & (s_f <= 260.0)
+    y_mean, aoa_mean = float(np.mean(a[arc, 3])), float(np.mean(a[arc, 4]))
+    Y_f, psi_f = float(np.mean(a[arc, 5])), float(np.mean(a[arc, 6]))
+    print(f"x_i {x_i:+.2f} m: y0 = {y0 * 1e3:.4f} mm, mean y_rel = {y_mean * 1e3:.4f} mm "
+          f"({(y_mean / y0 - 1) * 100:+.2f} %), mean aoa = {aoa_mean * 1e3:.4f} mrad; in F: "
+          f"Y {Y_f * 1e3:.3f} mm (x_i^2/2R + y0 = {(x_i ** 2 / (2 * R) + y0) * 1e3:.3f}), "
+          f"yaw {psi_f * 1e3:.4f} mrad (x_i/R = {x_i / R * 1e3:.4f}); {int(arc.sum())} samples")
+    assert arc.sum() > 1000
+    # the offset geometry entered: in F the wheelset is off F's X axis and yawed by dtheta
+    assert abs(Y_f) > 0.04 and abs(psi_f) > 8e-3
+    assert y_mean == pytest.approx(y0, rel=0.03)
+    assert abs(aoa_mean) < 0.05e-3
+
+
 @pytest.mark.parametrize("name", ["R1200", pytest.param("R300", marks=pytest.mark.skipif(
     not SLOW, reason="about 30 s of solve: EXURAIL_SLOW=1"))])
 def test_wheel_loads_and_applied_lateral_forces_sum_to_the_quasi_static_loads(name):
