@@ -176,7 +176,8 @@ def _offset_wheelset_run(monkeypatch, x_i):
     on the centre line ``x_i`` behind the wheelset, F's Omega at F's station, the contact at the
     wheelset's foot station). Returns ``(model, method, rows)``, rows per output step: the
     state's time, the wheelset's foot station, F's station, ``y_rel`` (canted track plane,
-    relative to the local centre line), the angle of attack, and the node's Y and yaw in F."""
+    relative to the local centre line), the angle of attack, and the node's Y, yaw in F and its
+    axle height above rail-top level."""
     import exurail.mbs.curve as C
     from exurail.mbs.contact import pre_step_hooks
     from exurail.mbs.simulate import simulate
@@ -205,7 +206,7 @@ def _offset_wheelset_run(monkeypatch, x_i):
                 qc, _vc = self.rail_state(q, v)
                 s_w = float(qc[0] + self.x_ref[0])
                 s_f = float(q[0] + self.x_ref[0]) - x_i
-                rows.append((ts, s_w, s_f, qc[1], qc[4], q[1], q[4]))
+                rows.append((ts, s_w, s_f, qc[1], qc[4], q[1], q[4], q[2] + self.z_ref[0]))
                 return True
             pre_step_hooks(mbs).hooks.append(hook)
 
@@ -238,16 +239,28 @@ def test_free_wheelset_away_from_the_shared_frame_origin(monkeypatch, lead):
     # the wheelset 40 m into the arc (60 ... 260 m), F's origin in the arc as well
     arc = (s_w >= 100.0) & (s_w <= 260.0) & (s_f >= 60.0) & (s_f <= 260.0)
     y_mean, aoa_mean = float(np.mean(a[arc, 3])), float(np.mean(a[arc, 4]))
-    Y_f, psi_f = float(np.mean(a[arc, 5])), float(np.mean(a[arc, 6]))
+    Y_f, psi_f, h = (float(np.mean(a[arc, k])) for k in (5, 6, 7))
+    # the same state from the node's raw coordinates in F, against the exact arc geometry (not
+    # through the element's rail-frame map): on the pure-rolling line the centre lies y_l0 from
+    # the centre line in the level plane (y0 in the canted plane at axle height h: y0 = cos phi
+    # y_l + sin phi h) at X = x_i, i.e. at the foot's angle theta with (R - y_l0) sin theta =
+    # x_i, so Y = R - (R - y_l0) cos theta, and the node's yaw is the local tangent's heading
+    # theta seen about the rolled vertical, theta cos phi (angle of attack 0)
+    phi = -math.asin(float(m["cant_m"]) / 1.5)        # a left curve: the right rail raised
+    y_l0 = (y0 - math.sin(phi) * h) / math.cos(phi)
+    theta = math.asin(x_i / (R - y_l0))
+    Y_hand, psi_hand = R - (R - y_l0) * math.cos(theta), theta * math.cos(phi)
     print(f"x_i {x_i:+.2f} m: y0 = {y0 * 1e3:.4f} mm, mean y_rel = {y_mean * 1e3:.4f} mm "
           f"({(y_mean / y0 - 1) * 100:+.2f} %), mean aoa = {aoa_mean * 1e3:.4f} mrad; in F: "
-          f"Y {Y_f * 1e3:.3f} mm (x_i^2/2R + y0 = {(x_i ** 2 / (2 * R) + y0) * 1e3:.3f}), "
-          f"yaw {psi_f * 1e3:.4f} mrad (x_i/R = {x_i / R * 1e3:.4f}); {int(arc.sum())} samples")
+          f"Y {Y_f * 1e3:.4f} mm (hand {Y_hand * 1e3:.4f}: {(Y_f - Y_hand) * 1e3:+.4f} mm), "
+          f"yaw {psi_f * 1e3:.4f} mrad (hand {psi_hand * 1e3:.4f}: "
+          f"{(psi_f - psi_hand) * 1e3:+.4f} mrad); {int(arc.sum())} samples")
     assert arc.sum() > 1000
-    # the offset geometry entered: in F the wheelset is off F's X axis and yawed by dtheta
-    assert abs(Y_f) > 0.04 and abs(psi_f) > 8e-3
     assert y_mean == pytest.approx(y0, rel=0.03)
     assert abs(aoa_mean) < 0.05e-3
+    # in F: the same tolerances (3 % of y0, 0.05 mrad) around the hand position and heading
+    assert abs(Y_f - Y_hand) < 0.03 * abs(y0)
+    assert abs(psi_f - psi_hand) < 0.05e-3
 
 
 @pytest.mark.parametrize("name", ["R1200", pytest.param("R300", marks=pytest.mark.skipif(
