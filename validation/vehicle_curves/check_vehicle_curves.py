@@ -26,6 +26,11 @@ SHARP = {"R300": (300.0, 0.12, 16.7), "R1200": (1200.0, 0.15, 48.0)}
 #: the R 300 m case's run takes about 30 s of solve (flange contact): only with EXURAIL_SLOW=1
 SLOW = os.environ.get("EXURAIL_SLOW", "") == "1"
 _RUNS: dict = {}
+#: the applied Sum Y less all bodies' Sum m_i a_i against the quasi-static load (README): the
+#: reference's neglect of the bodies' centres of gravity off the centre line's radius (heights
+#: rolled by the cant: Omega^2 Sum m_i z_i sin(phi) = 10 N, 0.025 % in R 1200 m) and of the
+#: local frames' headings (dtheta 9 mrad) on the wheelsets' longitudinal forces (< 10 N)
+INERTIA_TOL = {"R1200": 0.001}
 
 
 def _vehicle_run(settings, method="lut", applied=False):
@@ -59,13 +64,24 @@ def _vehicle_run(settings, method="lut", applied=False):
                                                           exu.ConfigurationType.Reference)
                                         for n in el.nodes])
             state = {"next": 0.0}
+            # every body's mass and node (the wheelsets, the car body and the bogie frames)
+            m_ws = float(el._inertia[0])
+            fl = veh.frame_loads
+            bodies = [(float(fl.props[k, 0]), n) for k, n in enumerate(fl.nodes)]
 
             def hook(mbs_, t):
                 ts = state_time(mbs_)
                 if ts + 1e-12 < state["next"]:
                     return True
                 state["next"] += m["output_step_s"]
-                q, _v = el.coordinates(mbs_)
+                q, v_ws = el.coordinates(mbs_)
+                # the lateral and vertical momentum of all bodies in F
+                py = m_ws * float(np.sum(v_ws[1::6]))
+                pz = m_ws * float(np.sum(v_ws[2::6]))
+                for mass, n in bodies:
+                    vb = mbs_.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t)
+                    py += mass * float(vb[1])
+                    pz += mass * float(vb[2])
                 # the element's pre-step ran first: el._res holds the generalised contact
                 # forces in the rail frames, el.lam the converged multipliers
                 res_c = el._res.copy()
@@ -73,7 +89,7 @@ def _vehicle_run(settings, method="lut", applied=False):
                 cj = el._cj_c
                 rows.append([ts] + [res_c[6 * i + 1] - cj[2 * i, 6 * i + 1] * el.lam[i, 0]
                                     - cj[2 * i + 1, 6 * i + 1] * el.lam[i, 1]
-                                    for i in range(el.n)])
+                                    for i in range(el.n)] + [py, pz])
                 return True
             pre_step_hooks(mbs).hooks.append(hook)
         return veh
@@ -87,8 +103,10 @@ def _vehicle_run(settings, method="lut", applied=False):
     r.data.update(vehicle_assessment(r.data, r.friction, m.vehicle.static_wheel_load_N()))
     if applied:
         a = np.array(rows)
-        for i in range(1, a.shape[1]):
+        for i in range(1, a.shape[1] - 2):
             r.data[f"applied_Y_{i}_N"] = np.interp(r.data["t_s"], a[:, 0], a[:, i])
+        r.data["momentum_y_Ns"] = np.interp(r.data["t_s"], a[:, 0], a[:, -2])
+        r.data["momentum_z_Ns"] = np.interp(r.data["t_s"], a[:, 0], a[:, -1])
     _RUNS[key] = (m, meth, r)
     return _RUNS[key]
 
@@ -120,9 +138,15 @@ def _sums(m, d):
     y_app = sum(d[f"applied_Y_{i}_N"] for i in range(1, 5))[arc].mean()
     # the car body's lateral inertia over the window, in the canted plane (not subtracted: shown)
     a_cb = (math.cos(phi) * d["acc_y_cb_mps2"] - math.sin(phi) * d["acc_z_cb_mps2"])[arc].mean()
+    # all bodies' mean lateral inertia force over the window, Sum m_i a_i in the canted plane:
+    # the change of their momentum in F over the window's duration
+    t = d["t_s"][arc]
+    p_c = (math.cos(phi) * d["momentum_y_Ns"] - math.sin(phi) * d["momentum_z_Ns"])[arc]
+    y_inert = float((p_c[-1] - p_c[0]) / (t[-1] - t[0]))
     print(f"  car body's mean lateral acceleration over the window {a_cb:.4f} m/s^2 "
-          f"(x {m.vehicle.car_body.mass_kg:g} kg = {a_cb * m.vehicle.car_body.mass_kg:.1f} N)")
-    return q, q_ref, y_rep, y_app, y_ref, int(arc.sum()), M * g
+          f"(x {m.vehicle.car_body.mass_kg:g} kg = {a_cb * m.vehicle.car_body.mass_kg:.1f} N); "
+          f"all bodies' Sum m_i a_i {y_inert:.1f} N")
+    return q, q_ref, y_rep, y_app, y_ref, int(arc.sum()), M * g, y_inert
 
 
 def test_free_car_body_in_the_moving_frame():
@@ -271,14 +295,18 @@ def test_wheel_loads_and_applied_lateral_forces_sum_to_the_quasi_static_loads(na
     constraint's reactions, in the canted rail frames) to M (V^2 kappa cos phi - g sin phi)
     within 3 %: the global test of the fictitious forces and the cant."""
     m, _meth, r = _sharp(name)
-    q, q_ref, y_rep, y_app, y_ref, n, w = _sums(m, r.data)
+    q, q_ref, y_rep, y_app, y_ref, n, w, y_in = _sums(m, r.data)
     print(f"{name}: Sum Q {q:.1f} N against {q_ref:.1f} N ({(q / q_ref - 1) * 100:+.4f} %, "
           f"{q_ref / w:.4f} W); applied Sum Y {y_app:.1f} N against {y_ref:.1f} N "
-          f"({(y_app / y_ref - 1) * 100:+.2f} %); reported {y_rep:.1f} N "
+          f"({(y_app / y_ref - 1) * 100:+.2f} %), less Sum m_i a_i {y_app - y_in:.1f} N "
+          f"({((y_app - y_in) / y_ref - 1) * 100:+.3f} %); reported {y_rep:.1f} N "
           f"({(y_rep / y_ref - 1) * 100:+.2f} %); {n} samples")
     assert n > 100
     assert q == pytest.approx(q_ref, rel=0.005)
     assert y_app == pytest.approx(y_ref, rel=0.03)
+    if name in INERTIA_TOL:
+        # less all bodies' mean lateral inertia over the window (README: the budget)
+        assert y_app - y_in == pytest.approx(y_ref, rel=INERTIA_TOL[name])
 
 
 @pytest.mark.xfail(strict=True, reason="the reported Y of the constraint methods (normal forces "
@@ -290,7 +318,7 @@ def test_wheel_loads_and_applied_lateral_forces_sum_to_the_quasi_static_loads(na
 def test_reported_lateral_forces_sum_to_the_quasi_static_load(name):
     """The issue's check on the reported Y: M (V^2 kappa cos phi - g sin phi) within 3 %."""
     m, _meth, r = _sharp(name)
-    _q, _qr, y_rep, _ya, y_ref, _n, _w = _sums(m, r.data)
+    _q, _qr, y_rep, _ya, y_ref, _n, _w, _yi = _sums(m, r.data)
     print(f"{name}: reported Sum Y {y_rep:.1f} N against {y_ref:.1f} N "
           f"({(y_rep / y_ref - 1) * 100:+.2f} %)")
     assert y_rep == pytest.approx(y_ref, rel=0.03)
