@@ -226,11 +226,13 @@ def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):
     springs unloaded (both bogies alike). Unknowns: each wheelset's lateral position y and
     angle of attack psi relative to the local centre line and tangent, the frame's lateral
     position and yaw relative to the bogie centre's. Returns ``(y_lead, psi_lead, y_trail,
-    psi_trail)``."""
+    psi_trail)``. ``f11``, ``f22`` either one value or a pair (leading, trailing wheelset)."""
     A = np.zeros((6, 6))
     rhs = np.zeros(6)
     yf, pf = 4, 5
+    f11s, f22s = np.broadcast_to(f11, 2), np.broadcast_to(f22, 2)
     for w, x in enumerate((a, -a)):
+        f11, f22 = float(f11s[w]), float(f22s[w])
         iy, ip = 2 * w, 2 * w + 1
         # lateral: 2 f22 psi - ky (y + x^2/2R - Yf - x Psi_f) = 0
         A[iy, ip] += 2 * f22
@@ -261,6 +263,29 @@ def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):
     return u[0], u[1], u[2], u[3]
 
 
+def polach_bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):
+    """:func:`bogie_steady_curving` with the small-creepage limit of Polach's model
+    (``exurail.mechanics.polach``) instead of Kalker's linear theory: for combined creepage
+    Polach's force is ``G a b c_jj`` times the creepage in **both** directions, with
+    ``c_jj = sqrt((c11 s_x / s)^2 + (c22 s_y / s)^2)``, so each wheelset's longitudinal and
+    lateral coefficient is ``sqrt((f11 s_x)^2 + (f22 s_y)^2) / s`` for its own creepages
+    (``s_x = b0 / R + lambda y / r0``, ``s_y = psi``; the same on both wheels). Solved by
+    fixed-point passes on the two wheelsets' coefficients (to 1e-12). Returns
+    ``((y_lead, psi_lead, y_trail, psi_trail), (f_lead, f_trail))``."""
+    f = np.array([f11, f11], dtype=float), np.array([f22, f22], dtype=float)
+    for _ in range(500):
+        u = bogie_steady_curving(a, R, b0, r0, lam, f[0], f[1], ky, kpsi, ks, xb)
+        sx = np.array([b0 / R + lam * u[0] / r0, b0 / R + lam * u[2] / r0])
+        sy = np.array([u[1], u[3]])
+        c = np.hypot(f11 * sx, f22 * sy) / np.hypot(sx, sy)
+        done = np.allclose(c, f[0], rtol=1e-12, atol=0.0) and np.allclose(c, f[1], rtol=1e-12,
+                                                                           atol=0.0)
+        f = c, c.copy()
+        if done:
+            return u, tuple(c)
+    raise AssertionError("the fixed-point passes on Polach's coefficients did not converge")
+
+
 def elastic_bogie_closed_form(a, R, b0, r0, lam, f11, f22, ky, kpsi):
     """MODEL.md §19: the angles of attack and lateral positions of a bogie with an elastic
     primary and a free frame, ``(y_lead, alpha_lead, y_trail, alpha_trail)``."""
@@ -278,22 +303,19 @@ def elastic_bogie_closed_form(a, R, b0, r0, lam, f11, f22, ky, kpsi):
     return y(1.0), alpha, y(-1.0), -alpha
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the leading angles of attack within 5 % of the "
-                   "closed form, the trailing ones +15 / +18 % and the lateral positions +11 ... "
-                   "+44 % off the linear solution (README: not resolved)")
-def test_bogie_steady_curving_r3000():
-    """R 3000 m, balanced cant, 30 m/s, conicity with constant contact angles: each bogie's
-    angles of attack within 5 % of MODEL.md §19's elastic-primary closed form (free frame) and
-    the wheelsets' lateral positions within 5 % of the linear steady-curving solution with the
-    secondary yaw restraint (:func:`bogie_steady_curving`), with exurail's own f11, f22 at the
-    static wheel load."""
+def _bogie_r3000(extra):
+    """The R 3000 m bogie case (balanced cant, 30 m/s, conicity with constant contact angles,
+    the settings ``extra`` added): per bogie the measured means in the arc ``(y_lead, aoa_lead,
+    y_trail, aoa_trail)``, MODEL.md §19's closed form (free frame; Kalker's f11, f22 at the
+    static load), the linear solution with ks (Kalker) and the same with Polach's small-creepage
+    coefficients (:func:`polach_bogie_steady_curving`); printed."""
     from exurail.methods.stability import creep_coefficients_at_centre
     R, V = 3000.0, 30.0
     h = 1.5 * math.sin(math.atan(V * V / (9.81 * R)))          # balanced: V^2 kappa = g tan phi
     m, meth, r = _vehicle_run([f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h!r}",
                                "tangent_m=50", "transition_m=50", "arc_m=200",
                                "distance_m=276", "irregularities=none",
-                               "conicity_contact_angles=constant"], "conicity")
+                               "conicity_contact_angles=constant"] + list(extra), "conicity")
     veh = m.vehicle
     r0, b0, lam = meth.track.r0_left, meth.track.b0, float(meth.params[2])
     f11, f22, _g, _det = creep_coefficients_at_centre(meth, 2 * veh.static_wheel_load_N(),
@@ -309,26 +331,62 @@ def test_bogie_steady_curving_r3000():
     free = bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, 0.0, 0.0)
     # the linear model without the secondary is the closed form (the test's own model checked)
     assert np.allclose(free, cf, rtol=1e-9, atol=0.0)
-    print(f"R3000 balanced (h {h * 1e3:.2f} mm): lambda {lam:.4f}, f11 {f11:.4g} N, f22 "
-          f"{f22:.4g} N, ky {ky:.4g} N/m, kpsi {kpsi:.4g} N m/rad, ks {ks:.4g} N m/rad")
+    print(f"R3000 balanced (h {h * 1e3:.2f} mm), {' '.join(extra)} mu {m['friction']:g}: lambda "
+          f"{lam:.4f}, f11 {f11:.4g} N, f22 {f22:.4g} N, ky {ky:.4g} N/m, kpsi {kpsi:.4g} N m/rad, "
+          f"ks {ks:.4g} N m/rad")
     print(f"  closed form (free frame): y {cf[0] * 1e3:.4f} / {cf[2] * 1e3:.4f} mm, "
           f"aoa {cf[1] * 1e3:.4f} / {cf[3] * 1e3:.4f} mrad")
-    worst = []
+    out = []
     for bogie, xb in ((0, veh.bogie_x_m[0]), (1, veh.bogie_x_m[1])):
         lin = bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb)
+        pol, fp = polach_bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb)
         i, j = 2 * bogie + 1, 2 * bogie + 2
-        y_l, a_l = float(np.mean(d[f"y_{i}_m"][arc])), float(np.mean(d[f"aoa_{i}_rad"][arc]))
-        y_t, a_t = float(np.mean(d[f"y_{j}_m"][arc])), float(np.mean(d[f"aoa_{j}_rad"][arc]))
+        meas = tuple(float(np.mean(d[k][arc])) for k in (f"y_{i}_m", f"aoa_{i}_rad",
+                                                          f"y_{j}_m", f"aoa_{j}_rad"))
+        y_l, a_l, y_t, a_t = meas
         print(f"  bogie {bogie + 1} (x {xb:+g} m): linear with ks: y {lin[0] * 1e3:.4f} / "
               f"{lin[2] * 1e3:.4f} mm, aoa {lin[1] * 1e3:.4f} / {lin[3] * 1e3:.4f} mrad; "
               f"exurail: y {y_l * 1e3:.4f} / {y_t * 1e3:.4f} mm "
               f"({(y_l / lin[0] - 1) * 100:+.2f} / {(y_t / lin[2] - 1) * 100:+.2f} %), aoa "
               f"{a_l * 1e3:.4f} / {a_t * 1e3:.4f} mrad ({(a_l / cf[1] - 1) * 100:+.2f} / "
               f"{(a_t / cf[3] - 1) * 100:+.2f} % of the closed form)")
-        worst.append((y_l, lin[0], y_t, lin[2], a_l, cf[1], a_t, cf[3]))
-    for y_l, yl, y_t, yt, a_l, al, a_t, at in worst:
-        assert a_l == pytest.approx(al, rel=0.05) and a_t == pytest.approx(at, rel=0.05)
-        assert y_l == pytest.approx(yl, rel=0.05) and y_t == pytest.approx(yt, rel=0.05)
+        print(f"    Polach's small-creepage coefficients {fp[0]:.4g} / {fp[1]:.4g} N: y "
+              f"{pol[0] * 1e3:.4f} / {pol[2] * 1e3:.4f} mm, aoa {pol[1] * 1e3:.4f} / "
+              f"{pol[3] * 1e3:.4f} mrad; exurail off by " + " / ".join(
+                  f"{(e / q - 1) * 100:+.2f}" for e, q in zip(meas, pol[:4])) + " %")
+        out.append((meas, cf, lin, pol))
+    return out
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the leading angles of attack within 5 % of the "
+                   "closed form, the trailing ones +15 / +18 % and the lateral positions +11 ... "
+                   "+44 % off the linear solution; with delta0 = 0 and mu 1.0 still -10 % / +14 %: "
+                   "Polach's combined-creepage coefficient is not Kalker's f11, f22 (README)")
+def test_bogie_steady_curving_r3000():
+    """R 3000 m, balanced cant, 30 m/s, conicity with constant contact angles: each bogie's
+    angles of attack within 5 % of MODEL.md §19's elastic-primary closed form (free frame) and
+    the wheelsets' lateral positions within 5 % of the linear steady-curving solution with the
+    secondary yaw restraint (:func:`bogie_steady_curving`), with exurail's own f11, f22 at the
+    static wheel load (the issue's check, on the issue's settings: delta0 auto, mu 0.4)."""
+    for (y_l, a_l, y_t, a_t), cf, lin, _pol in _bogie_r3000([]):
+        assert a_l == pytest.approx(cf[1], rel=0.05) and a_t == pytest.approx(cf[3], rel=0.05)
+        assert y_l == pytest.approx(lin[0], rel=0.05) and y_t == pytest.approx(lin[2], rel=0.05)
+
+
+def test_bogie_steady_curving_r3000_polach_small_creepage():
+    """The same bogie case on the closed form's premise and against exurail's creep law's own
+    small-creepage limit (examined after the check above failed): contact angle 0 (no spin from
+    the cone: with delta0 != 0 and constant angles the cone's spin gives about +-2.6 kN per
+    wheel, cancelling on the wheelset only while creep is linear), mu 1.0 (the schema's upper
+    bound; at mu 0.4 the leading wheelset's longitudinal creepage, about 9e-4, is half-way to
+    saturation), and the linear solution with Polach's combined-creepage coefficient
+    ``sqrt((f11 s_x)^2 + (f22 s_y)^2) / s`` per wheelset (:func:`polach_bogie_steady_curving`)
+    instead of Kalker's f11, f22: every angle of attack and lateral position within 5 % (the
+    issue's tolerance; what remains at mu 1.0 is saturation, 0.3 % with mu 5 set past the
+    schema in an experiment)."""
+    for meas, _cf, _lin, pol in _bogie_r3000(["contact_angle_rad=0", "friction=1.0"]):
+        for e, q in zip(meas, pol[:4]):
+            assert e == pytest.approx(q, rel=0.05)
 
 
 def test_contract_command_vehicle(tmp_path):
