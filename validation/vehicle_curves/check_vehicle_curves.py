@@ -376,8 +376,9 @@ def test_bogie_steady_curving_r3000():
 def test_bogie_steady_curving_r3000_polach_small_creepage():
     """The same bogie case on the closed form's premise and against exurail's creep law's own
     small-creepage limit (examined after the check above failed): contact angle 0 (no spin from
-    the cone: with delta0 != 0 and constant angles the cone's spin gives about +-2.6 kN per
-    wheel, cancelling on the wheelset only while creep is linear), mu 1.0 (the schema's upper
+    the cone: with the auto delta0 0.0898 rad and constant angles each wheel spins at
+    sin(delta0)/r0, about 0.2 1/m, opposite on the two wheels, its lateral forces cancelling on
+    the wheelset only while creep is linear), mu 1.0 (the schema's upper
     bound; at mu 0.4 the leading wheelset's longitudinal creepage, about 9e-4, is half-way to
     saturation), and the linear solution with Polach's combined-creepage coefficient
     ``sqrt((f11 s_x)^2 + (f22 s_y)^2) / s`` per wheelset (:func:`polach_bogie_steady_curving`)
