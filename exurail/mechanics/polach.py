@@ -21,9 +21,15 @@ direction), ``b``, shear modulus ``G`` and Kalker's ``c11, c22, c23``:
 and the force **on the wheel** is ``fx = -F s_x / s_C``, ``fy = -(F s_y / s_C + F_yS)``: it
 opposes the creepage (creepage = wheel velocity relative to the rail over V; spin = the wheel's
 angular velocity about the contact normal, pointing from rail into wheel, over V). Small
-creepage gives Kalker's linear forces ``-G a b c11 s_x (kA + kS)/2`` and ``-G a b c22 s_y
-(kA + kS)/2 - G (a b)^1.5 c23 phi`` (the spin term has no kA / kS factor); large creepage
-saturates at ``mu Q``.
+*pure* creepage (``s_y = 0`` or ``s_x = 0``) gives Kalker's linear forces
+``-G a b c11 s_x (kA + kS)/2`` and ``-G a b c22 s_y (kA + kS)/2 - G (a b)^1.5 c23 phi`` (the
+spin term has no kA / kS factor, and holds for ``|s_x| << |s_yC|``: the spin force falls as
+``s_x`` grows, through ``K_M / s_C``). Under *combined* small creepage both directions share
+Polach's blended coefficient ``c_jj``, which lies between ``c11`` and ``c22``: the longitudinal
+stiffness is then below Kalker's ``c11`` and the lateral above ``c22`` (Polach's definition,
+not Kalker's linear theory; measured in ``validation/vehicle_curves``: on a leading wheelset
+in R 3000 m the lateral coefficient is 24 % above ``c22``). Large creepage saturates at
+``mu Q``.
 """
 
 from __future__ import annotations
