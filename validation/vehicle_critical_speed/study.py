@@ -29,6 +29,11 @@ EN = {"en14363_tolerance": 1.0}
 #: windows) from 66.7 m/s, 720 m at 80 m/s; the critical-speed bisection keeps its 3 s runs
 EN_LONG_S = 10.0
 EN_LONG = {"en14363_tolerance": 1.0, "en14363_duration": EN_LONG_S}
+#: every LUT case's runs are doubled (6, 12, 24, 48, 96 s) while needed up to 96 s
+#: (``max_run_s``; decided by the lead before the regeneration of 2026-12-16, issue 13: worn
+#: S1002 was shown to need up to 96 s to settle, and LUT runs are cheap, ~3x real time); the
+#: reference rows use 48 s (set where they are rerun); the 2 % bands are not changed
+LUT_MAX_RUN_S = 96.0
 CASES = {
     "new_lut": ("lut", "new", [], EN_LONG),
     "worn_lut": ("lut", "worn", [], EN_LONG),
@@ -44,6 +49,8 @@ CASES = {
     "worn_lut_wet": ("lut", "worn", ["polach=wet"], EN),
     "new_lut_mu0.5": ("lut", "new", ["friction=0.5"], EN),
 }
+CASES = {name: (meth, prof, sets, {**kw, "max_run_s": LUT_MAX_RUN_S} if meth == "lut" else kw)
+         for name, (meth, prof, sets, kw) in CASES.items()}
 
 
 def run_case(name, out):
