@@ -496,3 +496,30 @@ def test_the_null_reasons(monkeypatch, model):
     assert doc["nonlinear_mps"] is not None and doc["nonlinear_null_reason"] is None
     doc = vs.vehicle_nonlinear_critical_speed(model, None, None, None, progress=False)
     assert doc["nonlinear_null_reason"] == "no_bracket"
+
+
+def test_en14363_bisection_stops_at_a_run_it_cannot_evaluate(monkeypatch, model):
+    """The EN 14363 bisection (on the critical-speed runs) whose midpoint run stops before EN
+    14363 can judge it (here before t = 1 s, the end of the transient: "fewer than 16 samples
+    after t = 1 s") keeps its bracket and stops, instead of running the same midpoint again
+    until ``max_runs`` (regeneration of 2026-12-16: worn S1002, LUT, 85.48 m/s run 30 times).
+    Synthetic: the cycle of ``test_en14363_bisection`` (unstable from ~65.5 m/s), runs at 68-75
+    m/s stop at 0.9 s."""
+    fake = _fake(50.0, settle=lambda v: 0.001 + 0.0002 * (v - 50.0))
+
+    def run(model_, track, method, speed, duration, y_d):
+        r = fake(model_, track, method, speed, duration, y_d)
+        if 68.0 <= speed <= 75.0:
+            keep = r.data["t_s"] <= 0.9 + 1e-9
+            r.data = {k: v[keep] for k, v in r.data.items()}
+            r.status, r.message = "incomplete", "the run stopped at t = 0.9 s (synthetic)"
+        return r
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", run)
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 70.0,
+                                              progress=False, en14363_tolerance=0.5,
+                                              v_range=(40.0, 80.0))
+    n70 = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == 70.0]
+    assert len(n70) == 1 and n70[0]["en14363"].get("unstable") is None
+    lo, hi = doc["en14363_bracket_mps"]
+    assert hi == 80.0 and lo < 65.5 and doc["en14363_unstable_from_mps"] == 80.0
+    assert any(x["speed_mps"] == 70.0 for x in doc["en14363_not_evaluated"])

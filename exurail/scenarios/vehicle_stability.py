@@ -653,8 +653,14 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             if not st or u - max(st) <= en14363_tolerance or n >= max_runs:
                 doc["en14363_bracket_mps"] = [max(st) if st else None, u]
                 return
-            run(0.5 * (max(st) + u))
+            r = run(0.5 * (max(st) + u))
             n += 1
+            if r["en14363"].get("unstable") is None:
+                # not evaluated (stopped early, f0 at the floor): the bracket stands; running
+                # the same midpoint again gives the same run (regeneration of 2026-12-16:
+                # worn S1002, LUT, 85.48 m/s run 30 times)
+                doc["en14363_bracket_mps"] = [max(st), u]
+                return
 
     def en_long_bisection():
         """the EN 14363 bisection on runs en14363_duration long (docstring)"""
