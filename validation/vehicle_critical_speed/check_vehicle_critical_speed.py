@@ -10,7 +10,8 @@ against
   frequency within 10 % of the run's spectral peak (the limit cycle sits where the quasi-linear
   damping crosses zero at its amplitude);
 * the full study's measurement (README, 2026-12-16): the CI bracket overlaps the study's final
-  bracket [61.88, 62.26] m/s (corrected criterion, regenerated 2026-12-16);
+  bracket [61.88, 62.26] m/s (regenerated 2026-12-16 evening with the current code, commit
+  de41b3c, max_run_s 96: the same bracket as before);
 * EN 14363: every run carries the criterion against half Prud'homme, 23.2 kN, and the code's
   ΣY r.m.s. of one recorded run agrees with an independent band-pass (FFT, f0 ± 2 Hz brick
   wall) of the same recorded Y_L - Y_R.
@@ -33,8 +34,10 @@ from exurail.scenarios.modes import vehicle_linear_critical_speed
 from exurail.scenarios.run import build_method, build_track
 
 MODEL = Path(__file__).resolve().parents[2] / "models" / "manchester_vehicle"
-#: the study's final bracket on new S1002 with the LUT (README, the corrected criterion of the
-#: 2026-12-16 review): decays at 61.880, persists from 62.256 m/s
+#: the study's final bracket on new S1002 with the LUT (README): decays at 61.880, persists from
+#: 62.256 m/s; regenerated 2026-12-16 (evening) with the current code (commit de41b3c: after the
+#: contact-Jacobian change 14117f1 and the procedure's second correction; max_run_s 96), which
+#: gave the same bracket (the boundary run now settled over 48 s: 1.20 mm)
 STUDY_BRACKET = (61.880, 62.256)
 
 
