@@ -44,7 +44,10 @@ N_SIDE = len(SIDE_KEYS)
 #: contact angle of the side's second contact point (0 where there is none), and the normal
 #: force of the balance before clamping at zero (negative: the constraint pulls the wheel onto
 #: its rail; with two points the side's sum), and the roll moment about the centre of mass of
-#: the side's friction forces.
+#: the side's friction forces. With ``multiplier`` normal forces ``force_Y`` is the lateral
+#: force the element applies through the side (:func:`constraint_lateral_share`), not the
+#: normals' own lateral components: the z/roll constraint applies the normal forces laterally
+#: through the geometry's slopes ``dz/dy'``, ``droll/dy'``.
 TAIL_SIDE_KEYS = ("force_Y", "force_Z", "N2", "delta2", "N_balance", "friction_Mx")
 OUT_KEYS = (("Fx", "Fy", "Fz", "Mx", "My", "Mz", "roll", "z", "roll_rate", "z_rate")
             + tuple(f"{k}_left" for k in SIDE_KEYS) + tuple(f"{k}_right" for k in SIDE_KEYS)
@@ -237,6 +240,44 @@ def store_contact(out, base, fx, fy, xi_x, xi_y, phi, a, b):
     out[base + 5] = phi
     out[base + 6] = a
     out[base + 7] = b
+
+
+@njit(cache=True)
+def constraint_lateral_share(nf, nz, lever, dz_dy, droll_dy):
+    """One contact point's share of the lateral force that the z/roll constraint applies (compiled).
+
+    With ``multiplier`` normal forces the z/roll constraint ``z = z(y')``, ``roll = roll(y')``
+    carries the contacts' vertical force ``F_z`` and roll moment ``M_x`` (its multipliers) and,
+    through its Jacobian, the lateral generalised force ``-(dz/dy' F_z + droll/dy' M_x)`` (virtual
+    work: the constraint's reaction does no work along the constraint manifold). The part of
+    ``F_z``, ``M_x`` that the normal forces carry is ``sum_i N_i (n_iz, m_i)`` (the 2x2 balance,
+    ``m_i = (u_i x n_i)_x``), so point i's share of the lateral force is
+    ``-N_i (n_iz dz/dy' + m_i droll/dy')``; the friction forces' share of ``F_z``, ``M_x`` is
+    given back by the element (:func:`exurail.mbs.wheelset._generalized`), so the shares of all
+    points plus the friction forces' lateral components add up to the applied lateral force
+    exactly. Where the geometry closes each contact (rigid contact, ``n_y + n_z dz/dy' +
+    m droll/dy' = 0`` per point: the LUT's single-point tread, the consistent tables of expfit
+    and ``rolled`` conicity) the share is the normal's own lateral component ``N n_y``.
+
+    Parameters
+    ----------
+    nf : float
+        normal force [N] (signed: negative where the constraint pulls the wheel onto its rail)
+    nz : float
+        vertical component of the unit normal [-]
+    lever : float
+        roll lever ``(u x n)_x`` about the centre of mass, as in the balance [m]
+    dz_dy : float
+        the geometry's ``dz/dy'`` [-]
+    droll_dy : float
+        the geometry's ``droll/dy'`` [rad/m]
+
+    Returns
+    -------
+    float
+        the lateral force on the wheel, track Y [N]
+    """
+    return -nf * (nz * dz_dy + lever * droll_dy)
 
 
 @njit(cache=True)
@@ -486,7 +527,12 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
             mz_t += px[i] * fvy - py[i] * fvx
             out[base + 10] += fr_y
             out[base + 11] += fr_z
-            out[tail] += fvy
+            if mode == MULTIPLIER:
+                # the lateral force applied through this point (constraint_lateral_share)
+                out[tail] += fr_y + constraint_lateral_share(nf[i], nzs[i], lev[i], geo[3],
+                                                             geo[2])
+            else:
+                out[tail] += fvy
             out[tail + 1] += fvz
             out[tail + 5] += py[i] * fr_z - pz[i] * fr_y
             ntot += nf[i]
@@ -873,6 +919,13 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
             out[tail] = fvy                          # all contact forces on the wheel, track Y
             out[tail + 1] = fvz                      # ... and Z
             out[tail + 5] = uy * fr_z - uz * fr_y
+        if mode == MULTIPLIER:
+            # the lateral force the element applies through this wheel: its friction force's
+            # plus its share of the z/roll constraint's (constraint_lateral_share)
+            lever = ml if side == 0 else mr
+            nz_s = nlz if side == 0 else nrz
+            fr_lat = fr_y if nf > 0.0 else 0.0
+            out[tail] = fr_lat + constraint_lateral_share(nf, nz_s, lever, geo[3], geo[2])
     out[0] = fx_t
     out[1] = fy_t
     out[2] = fz_t
