@@ -51,6 +51,10 @@ SCHEMA = {
     "young_Pa": ("contact", float, 2.1e11, (1e9, 1e12), "Young's modulus"),
     "poisson": ("contact", float, 0.3, (0.0, 0.5), "Poisson's ratio"),
     "polach": ("contact", str, "1999", None, "Polach model: 1999, dry or wet (2005 sets)"),
+    "creep_law": ("contact", str, "polach", None,
+                  "creep forces: polach (Polach's model, saturating at mu N; the default) or "
+                  "kalker_linear (Kalker's linear theory, f11, f22, f23 from the Hertz ellipse, "
+                  "unsaturated: valid only at small creepage)"),
     "conicity": ("contact", str, AUTO, None, "conicity method: lambda, or auto (EN 15302, 3 mm)"),
     "contact_angle_rad": ("contact", str, AUTO, None, "conicity method: delta0, or auto (at 3 mm)"),
     "conicity_contact_angles": ("contact", str, "rolled", None,
@@ -225,8 +229,8 @@ class Model:
         """Check what a single key's type and range cannot: the keys against each other.
 
         ``output_step_s >= step_s``, the admissible words of ``normal_forces``,
-        ``vertical_irregularities`` (and that it fits ``irregularities``), ``polach`` and
-        ``conicity_contact_angles``, the ranges of ``x0_m``, ``conicity`` and
+        ``vertical_irregularities`` (and that it fits ``irregularities``), ``polach``,
+        ``creep_law`` and ``conicity_contact_angles``, the ranges of ``x0_m``, ``conicity`` and
         ``contact_angle_rad`` when they are numbers, profiles that exist and are of the right
         kind (rail / wheel), and a readable ``inclination``.
 
@@ -261,6 +265,9 @@ class Model:
         speeds_of(self)
         if v["polach"] not in ("1999", "dry", "wet"):
             raise ModelFileError(f"{where}: polach = '{v['polach']}': expected 1999, dry or wet")
+        if v["creep_law"] not in ("polach", "kalker_linear"):
+            raise ModelFileError(f"{where}: creep_law = '{v['creep_law']}': expected polach or "
+                                 "kalker_linear")
         if v["x0_m"] != AUTO and not (-1e6 <= float(v["x0_m"]) <= 1e6):
             raise ModelFileError(f"{where}: x0_m = {v['x0_m']} is outside -1e6 ... 1e6 m")
         for k, (lo, hi) in _NUMBER_OR_AUTO_RANGES.items():

@@ -204,6 +204,8 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
         p = POLACH_PRESETS[model["polach"]]
         polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
         friction = p.mu0
+    if model["creep_law"] != "polach":      # Kalker's linear theory (unsaturated)
+        polach = dict(polach or {}, creep_law=model["creep_law"])
     irr = no_irregularities(speed * duration + 10.0, x_start=0.0)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()

@@ -546,6 +546,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
         p = POLACH_PRESETS[model["polach"]]
         polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
         friction = p.mu0
+    if model["creep_law"] != "polach":      # Kalker's linear theory (unsaturated)
+        polach = dict(polach or {}, creep_law=model["creep_law"])
     speed = model["speed_mps"]
     end_time = model["distance_m"] / speed
     x0 = vehicle_start(model, irr)

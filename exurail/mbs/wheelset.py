@@ -1054,7 +1054,8 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     poisson : float
         Poisson's ratio [-]
     polach : dict or None
-        optional ``ka``, ``ks``, ``friction_ratio``, ``friction_decay`` of the Polach (2005) model
+        optional ``ka``, ``ks``, ``friction_ratio``, ``friction_decay`` of the Polach (2005) model,
+        and ``creep_law`` (``polach`` or ``kalker_linear``, model key ``creep_law``)
     external_force_z : callable or None
         ``f(t)``: a suspension's vertical force on the wheelset [N] (``balance`` only)
     external_moment_x : callable or None
@@ -1126,7 +1127,8 @@ def _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0, spin_
     x0 = _start(irregularities, x0)
     pk = dict(polach or {})
     mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
-                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0))
+                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0),
+                          pk.pop("creep_law", "polach"))
     if pk:
         raise InputError(f"unknown Polach parameter(s) {sorted(pk)}")
     al0, ga0 = irregularities.at(x0)
@@ -1680,6 +1682,7 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
         Poisson's ratio [-]
     polach : dict or None
         optional Polach (2005) parameters (``ka``, ``ks``, ``friction_ratio``, ``friction_decay``)
+        and ``creep_law``
     x0 : float or None
         start position along the track, absolute x [m] (as in :func:`add_wheelset`)
     liftoff_window : float
@@ -1702,7 +1705,8 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
     x0 = _start(irregularities, x0)
     pk = dict(polach or {})
     mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
-                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0))
+                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0),
+                          pk.pop("creep_law", "polach"))
     al0, ga0 = irregularities.at(x0)
     rigid = contact_search(ref.track, np.array([y0 - float(al0)]), float(ga0))
     rigid0 = contact_search(ref.track, np.array([0.0]), 0.0)

@@ -183,6 +183,44 @@ def kalker_coefficients(a, b, poisson=0.3):
     return tuple(o.reshape(a_.shape) for o in out)
 
 
+@njit(cache=True)
+def kalker_linear_kernel(sx, sy, spin, a, b, shear, c11, c22, c23):
+    """Kalker's linear creep forces on the wheel for one contact (compiled scalar kernel).
+
+    ``Fx = -G a b C11 xi_x``, ``Fy = -G a b C22 xi_y - G (a b)^1.5 C23 phi``: the linear theory
+    of rolling contact (the small-creepage limit of the exact theory; Kalker 1967, 1990),
+    **unsaturated**: valid only while ``|F| << mu N`` (small creepage); it never saturates at
+    ``mu N`` (the model key ``creep_law = "kalker_linear"``). The spin moment
+    ``Mz = G (a b)^1.5 C23 xi_y - G (a b)^2 C33 phi`` is not computed (exurail's contact applies
+    no spin moment, with either creep law, and has no C33).
+
+    Parameters
+    ----------
+    sx, sy : float
+        longitudinal and lateral creepage [-]
+    spin : float
+        spin creepage [1/m]
+    a, b : float
+        contact semi-axes [m], ``a`` in the rolling direction
+    shear : float
+        shear modulus G [Pa]
+    c11, c22, c23 : float
+        Kalker's coefficients [-] (:func:`creep_coefficients`)
+
+    Returns
+    -------
+    fx, fy : float
+        force on the wheel [N], longitudinal and lateral in the contact plane
+
+    References
+    ----------
+    J.J. Kalker, *Three-dimensional elastic bodies in rolling contact*, Kluwer 1990, ch. 1 and
+    Table E.3.
+    """
+    ab = a * b
+    return -shear * ab * c11 * sx, -shear * ab * c22 * sy - shear * ab * math.sqrt(ab) * c23 * spin
+
+
 def kalker_table():
     """The published table as ``(ratio_kind, g, C[coefficient, nu])`` rows, for validation.
 

@@ -29,7 +29,9 @@ Polach's blended coefficient ``c_jj``, which lies between ``c11`` and ``c22``: t
 stiffness is then below Kalker's ``c11`` and the lateral above ``c22`` (Polach's definition,
 not Kalker's linear theory; measured in ``validation/vehicle_curves``: on a leading wheelset
 in R 3000 m the lateral coefficient is 24 % above ``c22``). Large creepage saturates at
-``mu Q``.
+``mu Q``. Kalker's linear forces in both directions under combined creepage are the other
+creep law, model key ``creep_law = "kalker_linear"``
+(:func:`exurail.mechanics.kalker.kalker_linear_kernel`: unsaturated, small creepage only).
 """
 
 from __future__ import annotations

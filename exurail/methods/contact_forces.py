@@ -26,7 +26,8 @@ from numba import njit
 
 from ..mechanics.creepage import contact_frame, creepage_kernel
 from ..mechanics.hertz import semi_axes
-from ..mechanics.kalker import creep_coefficients
+from ..errors import InputError
+from ..mechanics.kalker import creep_coefficients, kalker_linear_kernel
 from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_curvature
 from ..mechanics.normal_force import contact_point_terms, share_load, share_load_from
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
@@ -88,12 +89,18 @@ SOFT_STATUS = (3, 4, 12, 13, 14, 15)
 #: the column norms).
 SINGULAR_RTOL = 1e-9
 
-#: Material and friction parameter vector: young, poisson, shear, mu0, A, B, ka, ks.
-N_MATERIAL = 8
+#: Material and friction parameter vector: young, poisson, shear, mu0, A, B, ka, ks, creep law.
+N_MATERIAL = 9
+#: The creep laws (model key ``creep_law``): Polach (1999 / 2005, saturating; the default) or
+#: Kalker's linear theory (unsaturated, small creepage only;
+#: :func:`~exurail.mechanics.kalker.kalker_linear_kernel`).
+CREEP_LAWS = {"polach": 0, "kalker_linear": 1}
+KALKER_LINEAR = 1
 
 
 def material_vector(young=2.1e11, poisson=0.3, shear_modulus=None, friction=0.4,
-                    friction_ratio=1.0, friction_decay=0.0, ka=1.0, ks=1.0) -> np.ndarray:
+                    friction_ratio=1.0, friction_decay=0.0, ka=1.0, ks=1.0,
+                    creep_law="polach") -> np.ndarray:
     """The material and friction parameter vector of the kernels.
 
     Parameters
@@ -112,15 +119,21 @@ def material_vector(young=2.1e11, poisson=0.3, shear_modulus=None, friction=0.4,
         Polach (2005) B [s/m]
     ka, ks : float
         Polach (2005) reduction factors [-]
+    creep_law : str
+        ``polach`` or ``kalker_linear`` (:data:`CREEP_LAWS`; the Polach parameters above are
+        not used by ``kalker_linear``, a friction of 0 still skips the creep forces)
 
     Returns
     -------
     ndarray
-        ``[young, poisson, G, mu0, A, B, ka, ks]`` [SI units]
+        ``[young, poisson, G, mu0, A, B, ka, ks, law]`` [SI units; law: :data:`CREEP_LAWS`]
     """
+    if creep_law not in CREEP_LAWS:
+        raise InputError(f"creep_law = {creep_law!r}: expected "
+                         f"{' or '.join(CREEP_LAWS)}")
     g = young / (2 * (1 + poisson)) if shear_modulus is None else shear_modulus
-    return np.array([young, poisson, g, friction, friction_ratio, friction_decay, ka, ks],
-                    dtype=float)
+    return np.array([young, poisson, g, friction, friction_ratio, friction_decay, ka, ks,
+                     CREEP_LAWS[creep_law]], dtype=float)
 
 
 @njit(cache=True)
@@ -157,6 +170,9 @@ def angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate):
 @njit(cache=True)
 def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, material):
     """One contact's tangential forces: creepages, Hertz ellipse, Kalker, Polach (compiled kernel).
+
+    The creep law is ``material[8]`` (:data:`CREEP_LAWS`): Polach's model, or Kalker's linear
+    theory (:func:`~exurail.mechanics.kalker.kalker_linear_kernel`, unsaturated).
 
     Parameters
     ----------
@@ -205,9 +221,16 @@ def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, m
     xi_x, xi_y, phi = creepage_kernel(speed, vy, vz, wx, wy, wz, px, py, pz, nx, ny, nz, speed)
     a, b, _d, _k, _ok = semi_axes(nf, cx, ky, young, nu)
     c11, c22, c23 = creep_coefficients(a, b, nu)
-    fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
-                                material[5], speed, shear, c11, c22, c23, material[6],
-                                material[7])
+    if material.size > 8 and material[8] == KALKER_LINEAR:
+        # Kalker's linear theory, unsaturated (friction 0: no creep force, as with Polach)
+        if material[3] == 0.0:
+            fx, fy = 0.0, 0.0
+        else:
+            fx, fy = kalker_linear_kernel(xi_x, xi_y, phi, a, b, shear, c11, c22, c23)
+    else:
+        fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
+                                    material[5], speed, shear, c11, c22, c23, material[6],
+                                    material[7])
     tx0, tx1, tx2, ty0, ty1, ty2 = contact_frame(nx, ny, nz)
     return (fx, fy, xi_x, xi_y, phi, a, b, nf * nx + fx * tx0 + fy * ty0,
             nf * ny + fx * tx1 + fy * ty1, nf * nz + fx * tx2 + fy * ty2,

@@ -429,8 +429,8 @@ def polach_creep_slope(model: Model) -> float:
         the spin coefficient f23: the kernel's small-spin force ``G (ab)^1.5 c23 phi`` has no
         k_A / k_S factor (corrected after the 2026-12-16 review, which found f23 scaled too)
     """
-    if model["polach"] == "1999":
-        return 1.0
+    if model["polach"] == "1999" or model["creep_law"] == "kalker_linear":
+        return 1.0          # (kalker_linear: Kalker's coefficients themselves, no k_A / k_S)
     p = POLACH_PRESETS[model["polach"]]
     return 0.5 * (p.ka + p.ks)
 
