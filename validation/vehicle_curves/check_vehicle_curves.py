@@ -107,6 +107,9 @@ def _vehicle_run(settings, method="lut", applied=False):
             r.data[f"applied_Y_{i}_N"] = np.interp(r.data["t_s"], a[:, 0], a[:, i])
         r.data["momentum_y_Ns"] = np.interp(r.data["t_s"], a[:, 0], a[:, -2])
         r.data["momentum_z_Ns"] = np.interp(r.data["t_s"], a[:, 0], a[:, -1])
+        # the samples at a pre-step's state (the run's last row is written after the last step,
+        # which no pre-step follows)
+        r.data["applied_sampled"] = r.data["t_s"] <= a[-1, 0] + 1e-12
     _RUNS[key] = (m, meth, r)
     return _RUNS[key]
 
@@ -309,18 +312,31 @@ def test_wheel_loads_and_applied_lateral_forces_sum_to_the_quasi_static_loads(na
         assert y_app - y_in == pytest.approx(y_ref, rel=INERTIA_TOL[name])
 
 
-@pytest.mark.xfail(strict=True, reason="the reported Y of the constraint methods (normal forces "
-                   "times the contact angles) differs from the lateral force applied through "
-                   "the z/roll constraint (the table's dz/dy, droll/dy) at flange and two-point "
-                   "contact: README")
 @pytest.mark.parametrize("name", ["R1200", pytest.param("R300", marks=pytest.mark.skipif(
     not SLOW, reason="about 30 s of solve: EXURAIL_SLOW=1"))])
 def test_reported_lateral_forces_sum_to_the_quasi_static_load(name):
-    """The issue's check on the reported Y: M (V^2 kappa cos phi - g sin phi) within 3 %."""
+    """The issue's check on the reported Y (the run CSV's ``Y_iL_N, Y_iR_N``, through
+    ``SumY_i_N``): M (V^2 kappa cos phi - g sin phi) within 3 %; and each wheelset's reported
+    lateral force is the one the element applies to it (creep forces plus the z/roll
+    constraint's reaction, ``applied_Y_i_N``) in every output sample, to 1e-6 of the quasi-static
+    load (the normal and creep forces' joint iteration stops at 1e-9 of the load)."""
     m, _meth, r = _sharp(name)
-    _q, _qr, y_rep, _ya, y_ref, _n, _w, _yi = _sums(m, r.data)
+    d = r.data
+    _q, _qr, y_rep, _ya, y_ref, _n, _w, _yi = _sums(m, d)
+    arc = _arc(d)
+    worst = 0.0
+    at = d["applied_sampled"]
+    for i in range(1, 5):
+        # SumY (on the rails, positive to the left) against the applied force on the wheelset
+        diff = (-d[f"SumY_{i}_N"] - d[f"applied_Y_{i}_N"])[at]
+        worst = max(worst, float(np.max(np.abs(diff))))
+        print(f"  wheelset {i}: mean in the arc reported {-np.mean(d[f'SumY_{i}_N'][arc]):.1f} N, "
+              f"applied {np.mean(d[f'applied_Y_{i}_N'][arc]):.1f} N; Y/Q "
+              f"{np.mean(d[f'YQ_{i}L'][arc]):.4f} (L) {np.mean(d[f'YQ_{i}R'][arc]):.4f} (R)")
     print(f"{name}: reported Sum Y {y_rep:.1f} N against {y_ref:.1f} N "
-          f"({(y_rep / y_ref - 1) * 100:+.2f} %)")
+          f"({(y_rep / y_ref - 1) * 100:+.2f} %); max |reported - applied| per wheelset "
+          f"{worst:.3g} N over {int(at.sum())} samples")
+    assert worst < 1e-6 * abs(y_ref)
     assert y_rep == pytest.approx(y_ref, rel=0.03)
 
 

@@ -83,11 +83,12 @@ def verdict(profile, method):
 
 CASES = [(p, m, k) for p in ("new", "worn") for m in ("lut", "expfit", "conicity")
          for k in ("y", "Y", "Q")]
-#: the cases outside their band, with their numbers (measured 2026-12-16, README); the bands
-#: were fixed before (README) and not changed
+#: the cases outside their band, with their numbers (measured 2026-12-16, README; new / lut / Y
+#: remeasured when the reported Y became the applied one); the bands were fixed before (README)
+#: and not changed
 XFAIL = {
     ("new", "lut", "y"): "y_1 leaves its band (0.49 mm) after D_y = 9.1 m < 20 m",
-    ("new", "lut", "Y"): "Y_1L NRMS 0.83, correlation 0.65; Y_1R NRMS 0.62 (0.78) in 20 m",
+    ("new", "lut", "Y"): "Y_1L NRMS 0.90, correlation 0.58; Y_1R NRMS 0.92 (0.55) in 20 m",
     ("new", "expfit", "y"): "y_1 leaves its band (0.49 mm) after D_y = 1.6 m < 20 m",
     ("new", "expfit", "Y"): "Y_1L NRMS 0.95, correlation 0.37; Y_1R 1.17, 0.18 in 20 m",
     ("new", "conicity", "y"): "y_1 leaves its band (0.49 mm) after D_y = 4.9 m < 20 m",
