@@ -501,17 +501,16 @@ def _bogie_r3000(extra):
     return out
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the leading angles of attack within 5 % of the "
-                   "closed form, the trailing ones +15 / +18 % and the lateral positions +11 ... "
-                   "+44 % off the linear solution; with delta0 = 0 and mu 1.0 still -10 % / +14 %: "
-                   "Polach's combined-creepage coefficient is not Kalker's f11, f22 (README)")
 def test_bogie_steady_curving_r3000():
-    """R 3000 m, balanced cant, 30 m/s, conicity with constant contact angles: each bogie's
-    angles of attack within 5 % of MODEL.md §19's elastic-primary closed form (free frame) and
-    the wheelsets' lateral positions within 5 % of the linear steady-curving solution with the
-    secondary yaw restraint (:func:`bogie_steady_curving`), with exurail's own f11, f22 at the
-    static wheel load (the issue's check, on the issue's settings: delta0 auto, mu 0.4)."""
-    for (y_l, a_l, y_t, a_t), cf, lin, _pol in _bogie_r3000([]):
+    """R 3000 m, balanced cant, 30 m/s, conicity with constant contact angles, with the creep law
+    the closed form assumes, Kalker's linear theory (``creep_law = kalker_linear``): each
+    bogie's angles of attack within 5 % of MODEL.md §19's elastic-primary closed form (free
+    frame) and the wheelsets' lateral positions within 5 % of the linear steady-curving solution
+    with the secondary yaw restraint (:func:`bogie_steady_curving`), with exurail's own f11, f22
+    at the static wheel load (the issue's check, on the issue's settings otherwise: delta0
+    auto, mu 0.4). With Polach's law (the default) the same run is off by up to 44 % (README:
+    Polach's combined-creepage coefficient c_jj, not Kalker's f11, f22)."""
+    for (y_l, a_l, y_t, a_t), cf, lin, _pol in _bogie_r3000(["creep_law=kalker_linear"]):
         assert a_l == pytest.approx(cf[1], rel=0.05) and a_t == pytest.approx(cf[3], rel=0.05)
         assert y_l == pytest.approx(lin[0], rel=0.05) and y_t == pytest.approx(lin[2], rel=0.05)
 
