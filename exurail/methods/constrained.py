@@ -39,7 +39,10 @@ that ``z`` and roll, and their rates, follow the geometry). Methods are chosen b
       symmetric sum is): the normals' lateral resultant ``(N_R - N_L) sin(delta0)`` of unequal
       normal forces (roll moments of friction, suspension, roll inertia) is not the
       ``-(sum N n_z) dz/dy' - (sum M) droll/dy' = 0`` the constraint implies, so explicit normal
-      forces and constraint multipliers would act differently; and without a height gradient
+      forces and constraint multipliers would act differently (with ``multiplier`` normal
+      forces a wheel's reported Y is then its creep force alone: the element applies no
+      lateral normal force, :func:`~exurail.methods.contact_forces.constraint_lateral_share`);
+      and without a height gradient
       the wheelset has no gravitational stiffness (on the default scenario of seed 1 it
       wanders to y' = 8.8 mm where ``rolled`` stays within 5.4 mm). Hence ``rolled`` is the
       default.
