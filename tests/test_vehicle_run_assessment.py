@@ -72,12 +72,18 @@ def test_sum_y_sign_on_a_displaced_wheelset(tmp_path):
     """Every wheelset displaced 5 mm to the left (+Y) on ideal track, friction nearly off: the
     left wheel runs on its steeper contact angles (with new S1002 a second point on the flange
     root), the normal forces push the wheelset back to the right, so it pushes the track to the
-    left: ΣY > 0. Without creep forces each wheel's Y follows from Q and its contact points'
-    normal forces and angles: Y = (Q - N2 cos δ2) tan δ + N2 sin δ2 (the creep forces, at most
-    μ N, bound the difference). Mirrored (-5 mm): ΣY < 0, the same magnitude."""
+    left: ΣY > 0. Without creep forces each wheel's Y is the lateral force the z/roll constraint
+    applies through its contact points, ``-sum_i N_i (n_iz dz/dy' + m_i droll/dy')`` with the
+    table's slopes at y' and each point's normal, lever ``m_i = (u_i x n_i)_x`` and normal force
+    (the creep forces, at most μ N, bound the difference). (In this two-point band the normals'
+    own lateral components, ``(Q - N2 cos δ2) tan δ + N2 sin δ2``, differ from it by 2.2 kN on
+    the left wheel: the table's quasi-elastic z and roll are those of the nominal 8.9 kN.)
+    Mirrored (-5 mm): ΣY < 0, the same magnitude."""
+    from exurail.scenarios.run import build_method, build_track
     mu = 0.01
     base = load_model(MODEL).set(["irregularities=none", "distance_m=0.3", f"friction={mu}",
                                   "speed_mps=30"])
+    meth = build_method("lut", build_track(base, "new"), base)
     got = {}
     for y0 in (0.005, -0.005):
         r = run_vehicle(base.set([f"y0_m={y0}"]), ["lut"], ["new"], tmp_path / f"y{y0}",
@@ -85,12 +91,26 @@ def test_sum_y_sign_on_a_displaced_wheelset(tmp_path):
         assert r.status == "complete", r.message
         d = {k: v[0] for k, v in r.data.items()}             # t = 0: the displaced state
         got[y0] = d["SumY_1_N"]
+        g = {k: float(np.asarray(v).ravel()[0]) for k, v in meth.geometry(d["y_1_m"]).items()}
         pred = {}
-        for s in "LR":
+        for s, side, sgn in (("L", "left", 1.0), ("R", "right", -1.0)):
             w = f"1{s}"
-            q, n2, d1, d2 = d[f"Q_{w}_N"], d[f"N2_{w}_N"], d[f"delta_{w}_rad"], \
-                d[f"delta2_{w}_rad"]
-            pred[s] = (q - n2 * np.cos(d2)) * np.tan(d1) + n2 * np.sin(d2)
+            q = d[f"Q_{w}_N"]
+            # the table's points of the wheel (primary, second) by their angles
+            pts = [(g[f"delta_{side}_rad"], g[f"cy_{side}_m"], g[f"cz_{side}_m"])]
+            if g[f"has2_{side}"] > 0.5:
+                pts.append((g[f"delta2_{side}_rad"], g[f"cy2_{side}_m"], g[f"cz2_{side}_m"]))
+            y_rail = 0.0                      # on the rail, positive outward: -sgn (on the wheel)
+            for n, dl in ((d[f"N_{w}_N"], d[f"delta_{w}_rad"]),
+                          (d[f"N2_{w}_N"], d[f"delta2_{w}_rad"])):
+                if n == 0.0:
+                    continue
+                dt, cy, cz = min(pts, key=lambda p: abs(p[0] - dl))
+                assert abs(dt - dl) < 1e-9
+                nz, ny = np.cos(dl), -sgn * np.sin(dl)
+                lever = cy * nz - cz * ny
+                y_rail += sgn * n * (nz * g["dz_dy"] + lever * g["droll_dy"])
+            pred[s] = y_rail
             assert abs(d[f"Y_{w}_N"] - pred[s]) <= 1.5 * mu * q
         tol = 1.5 * mu * (d["Q_1L_N"] + d["Q_1R_N"])
         assert abs(got[y0] - (pred["L"] - pred["R"])) <= tol
