@@ -26,7 +26,8 @@ from numba import njit
 
 from ..mechanics.creepage import contact_frame, creepage_kernel
 from ..mechanics.hertz import semi_axes
-from ..mechanics.kalker import creep_coefficients
+from ..errors import InputError
+from ..mechanics.kalker import creep_coefficients, kalker_linear_kernel
 from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_curvature
 from ..mechanics.normal_force import contact_point_terms, share_load, share_load_from
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
@@ -44,7 +45,10 @@ N_SIDE = len(SIDE_KEYS)
 #: contact angle of the side's second contact point (0 where there is none), and the normal
 #: force of the balance before clamping at zero (negative: the constraint pulls the wheel onto
 #: its rail; with two points the side's sum), and the roll moment about the centre of mass of
-#: the side's friction forces.
+#: the side's friction forces. With ``multiplier`` normal forces ``force_Y`` is the lateral
+#: force the element applies through the side (:func:`constraint_lateral_share`), not the
+#: normals' own lateral components: the z/roll constraint applies the normal forces laterally
+#: through the geometry's slopes ``dz/dy'``, ``droll/dy'``.
 TAIL_SIDE_KEYS = ("force_Y", "force_Z", "N2", "delta2", "N_balance", "friction_Mx")
 OUT_KEYS = (("Fx", "Fy", "Fz", "Mx", "My", "Mz", "roll", "z", "roll_rate", "z_rate")
             + tuple(f"{k}_left" for k in SIDE_KEYS) + tuple(f"{k}_right" for k in SIDE_KEYS)
@@ -85,12 +89,18 @@ SOFT_STATUS = (3, 4, 12, 13, 14, 15)
 #: the column norms).
 SINGULAR_RTOL = 1e-9
 
-#: Material and friction parameter vector: young, poisson, shear, mu0, A, B, ka, ks.
-N_MATERIAL = 8
+#: Material and friction parameter vector: young, poisson, shear, mu0, A, B, ka, ks, creep law.
+N_MATERIAL = 9
+#: The creep laws (model key ``creep_law``): Polach (1999 / 2005, saturating; the default) or
+#: Kalker's linear theory (unsaturated, small creepage only;
+#: :func:`~exurail.mechanics.kalker.kalker_linear_kernel`).
+CREEP_LAWS = {"polach": 0, "kalker_linear": 1}
+KALKER_LINEAR = 1
 
 
 def material_vector(young=2.1e11, poisson=0.3, shear_modulus=None, friction=0.4,
-                    friction_ratio=1.0, friction_decay=0.0, ka=1.0, ks=1.0) -> np.ndarray:
+                    friction_ratio=1.0, friction_decay=0.0, ka=1.0, ks=1.0,
+                    creep_law="polach") -> np.ndarray:
     """The material and friction parameter vector of the kernels.
 
     Parameters
@@ -109,15 +119,21 @@ def material_vector(young=2.1e11, poisson=0.3, shear_modulus=None, friction=0.4,
         Polach (2005) B [s/m]
     ka, ks : float
         Polach (2005) reduction factors [-]
+    creep_law : str
+        ``polach`` or ``kalker_linear`` (:data:`CREEP_LAWS`; the Polach parameters above are
+        not used by ``kalker_linear``, a friction of 0 still skips the creep forces)
 
     Returns
     -------
     ndarray
-        ``[young, poisson, G, mu0, A, B, ka, ks]`` [SI units]
+        ``[young, poisson, G, mu0, A, B, ka, ks, law]`` [SI units; law: :data:`CREEP_LAWS`]
     """
+    if creep_law not in CREEP_LAWS:
+        raise InputError(f"creep_law = {creep_law!r}: expected "
+                         f"{' or '.join(CREEP_LAWS)}")
     g = young / (2 * (1 + poisson)) if shear_modulus is None else shear_modulus
-    return np.array([young, poisson, g, friction, friction_ratio, friction_decay, ka, ks],
-                    dtype=float)
+    return np.array([young, poisson, g, friction, friction_ratio, friction_decay, ka, ks,
+                     CREEP_LAWS[creep_law]], dtype=float)
 
 
 @njit(cache=True)
@@ -154,6 +170,9 @@ def angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate):
 @njit(cache=True)
 def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, material):
     """One contact's tangential forces: creepages, Hertz ellipse, Kalker, Polach (compiled kernel).
+
+    The creep law is ``material[8]`` (:data:`CREEP_LAWS`): Polach's model, or Kalker's linear
+    theory (:func:`~exurail.mechanics.kalker.kalker_linear_kernel`, unsaturated).
 
     Parameters
     ----------
@@ -202,9 +221,16 @@ def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, m
     xi_x, xi_y, phi = creepage_kernel(speed, vy, vz, wx, wy, wz, px, py, pz, nx, ny, nz, speed)
     a, b, _d, _k, _ok = semi_axes(nf, cx, ky, young, nu)
     c11, c22, c23 = creep_coefficients(a, b, nu)
-    fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
-                                material[5], speed, shear, c11, c22, c23, material[6],
-                                material[7])
+    if material.size > 8 and material[8] == KALKER_LINEAR:
+        # Kalker's linear theory, unsaturated (friction 0: no creep force, as with Polach)
+        if material[3] == 0.0:
+            fx, fy = 0.0, 0.0
+        else:
+            fx, fy = kalker_linear_kernel(xi_x, xi_y, phi, a, b, shear, c11, c22, c23)
+    else:
+        fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
+                                    material[5], speed, shear, c11, c22, c23, material[6],
+                                    material[7])
     tx0, tx1, tx2, ty0, ty1, ty2 = contact_frame(nx, ny, nz)
     return (fx, fy, xi_x, xi_y, phi, a, b, nf * nx + fx * tx0 + fy * ty0,
             nf * ny + fx * tx1 + fy * ty1, nf * nz + fx * tx2 + fy * ty2,
@@ -237,6 +263,44 @@ def store_contact(out, base, fx, fy, xi_x, xi_y, phi, a, b):
     out[base + 5] = phi
     out[base + 6] = a
     out[base + 7] = b
+
+
+@njit(cache=True)
+def constraint_lateral_share(nf, nz, lever, dz_dy, droll_dy):
+    """One contact point's share of the lateral force that the z/roll constraint applies (compiled).
+
+    With ``multiplier`` normal forces the z/roll constraint ``z = z(y')``, ``roll = roll(y')``
+    carries the contacts' vertical force ``F_z`` and roll moment ``M_x`` (its multipliers) and,
+    through its Jacobian, the lateral generalised force ``-(dz/dy' F_z + droll/dy' M_x)`` (virtual
+    work: the constraint's reaction does no work along the constraint manifold). The part of
+    ``F_z``, ``M_x`` that the normal forces carry is ``sum_i N_i (n_iz, m_i)`` (the 2x2 balance,
+    ``m_i = (u_i x n_i)_x``), so point i's share of the lateral force is
+    ``-N_i (n_iz dz/dy' + m_i droll/dy')``; the friction forces' share of ``F_z``, ``M_x`` is
+    given back by the element (:func:`exurail.mbs.wheelset._generalized`), so the shares of all
+    points plus the friction forces' lateral components add up to the applied lateral force
+    exactly. Where the geometry closes each contact (rigid contact, ``n_y + n_z dz/dy' +
+    m droll/dy' = 0`` per point: the LUT's single-point tread, the consistent tables of expfit
+    and ``rolled`` conicity) the share is the normal's own lateral component ``N n_y``.
+
+    Parameters
+    ----------
+    nf : float
+        normal force [N] (signed: negative where the constraint pulls the wheel onto its rail)
+    nz : float
+        vertical component of the unit normal [-]
+    lever : float
+        roll lever ``(u x n)_x`` about the centre of mass, as in the balance [m]
+    dz_dy : float
+        the geometry's ``dz/dy'`` [-]
+    droll_dy : float
+        the geometry's ``droll/dy'`` [rad/m]
+
+    Returns
+    -------
+    float
+        the lateral force on the wheel, track Y [N]
+    """
+    return -nf * (nz * dz_dy + lever * droll_dy)
 
 
 @njit(cache=True)
@@ -486,7 +550,12 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
             mz_t += px[i] * fvy - py[i] * fvx
             out[base + 10] += fr_y
             out[base + 11] += fr_z
-            out[tail] += fvy
+            if mode == MULTIPLIER:
+                # the lateral force applied through this point (constraint_lateral_share)
+                out[tail] += fr_y + constraint_lateral_share(nf[i], nzs[i], lev[i], geo[3],
+                                                             geo[2])
+            else:
+                out[tail] += fvy
             out[tail + 1] += fvz
             out[tail + 5] += py[i] * fr_z - pz[i] * fr_y
             ntot += nf[i]
@@ -873,6 +942,13 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
             out[tail] = fvy                          # all contact forces on the wheel, track Y
             out[tail + 1] = fvz                      # ... and Z
             out[tail + 5] = uy * fr_z - uz * fr_y
+        if mode == MULTIPLIER:
+            # the lateral force the element applies through this wheel: its friction force's
+            # plus its share of the z/roll constraint's (constraint_lateral_share)
+            lever = ml if side == 0 else mr
+            nz_s = nlz if side == 0 else nrz
+            fr_lat = fr_y if nf > 0.0 else 0.0
+            out[tail] = fr_lat + constraint_lateral_share(nf, nz_s, lever, geo[3], geo[2])
     out[0] = fx_t
     out[1] = fy_t
     out[2] = fz_t
