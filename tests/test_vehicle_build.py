@@ -207,3 +207,86 @@ def test_balance_follows_the_connectors_not_a_law_of_its_own(setup):
     assert q[0] + q[1] == pytest.approx(w + 3 * P, rel=1e-6)
     assert q[0] - q[1] > 0.5 * P          # the doubled left axlebox loads the left wheel
     assert q[2:] == pytest.approx(np.full(6, w / 2 + P), rel=1e-6)
+
+
+def test_corotating_connectors_carry_the_preloads_and_ignore_the_spin(setup):
+    """The co-rotating suspension (issue 12): at the start every side spring and axlebox
+    carries its preload upward on its upper body (global axes, ``force_on_upper``), and a
+    primary connector's force does not depend on the wheelset's spin angle."""
+    from exurail.mbs.suspension import force_on_upper
+    m, _t, meth = setup
+    v = m.vehicle
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    veh = create_vehicle(mbs, v, meth, from_spec("none", 40.0), 30.0, x0_m=15.0,
+                         corotating_suspension=True)
+    assert all(p.left.corotating and p.right.corotating for p in veh.primary)
+    mbs.Assemble()
+    for s in veh.secondary:
+        for side in (s.left, s.right):
+            assert force_on_upper(mbs, side) == pytest.approx(
+                [0, 0, v.secondary_static_force_N()], rel=1e-12, abs=1e-6)
+        assert np.abs(force_on_upper(mbs, s.bump_stop)).max() < 1e-9
+    for p in veh.primary:
+        for side in (p.left, p.right):
+            assert force_on_upper(mbs, side) == pytest.approx(
+                [0, 0, v.primary_static_force_N()], rel=1e-12, abs=1e-6)
+    with pytest.raises(Exception, match="corotating_suspension with normal_forces"):
+        create_vehicle(exu.SystemContainer().AddSystem(), v, meth, from_spec("none", 40.0),
+                       30.0, x0_m=15.0, normal_forces="balance", corotating_suspension=True)
+    forces = []
+    for spin in (0.0, 0.7, 3.3, 1234.5):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        c = create_wheel_rail_contact(mbs, meth, from_spec("none", 10.0), 5.0, v.wheelset,
+                                      x0=[1.0])
+        w = c.wheelsets[0]
+        z_rail = mbs.GetNodeParameter(w.node, "referenceCoordinates")[2] - 0.46
+        frame = create_bogie_frame(mbs, v.bogie_frame, 1.0 - 1.28, 5.0, z_rail_m=z_rail)
+        p = create_primary_suspension(mbs, frame, w, v.primary, preload_N=1000.0,
+                                      corotating=True)
+        ini = list(mbs.GetNodeParameter(w.node, "initialCoordinates"))
+        ini[1] += 0.002
+        ini[5] = spin
+        mbs.SetNodeParameter(w.node, "initialCoordinates", ini)
+        mbs.Assemble()
+        forces.append([force_on_upper(mbs, s) for s in (p.left, p.right)])
+    f = np.array(forces)
+    assert np.all(np.isfinite(f))
+    assert f[0, 0, 1] == pytest.approx(v.primary.stiffness_y_Npm * 0.002, rel=1e-9)
+    assert np.abs(f - f[0]).max() < 1e-6
+
+
+def test_corotating_spring_turns_with_its_guide(setup):
+    """A secondary side spring guided by the bogie frame: the frame rolled by 0.08 rad with the
+    car body rolled with it (rigidly, about the spring's point) leaves the spring's force the
+    preload along the frame's own (rolled) vertical; the Cartesian spring keeps it along the
+    global vertical."""
+    from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
+
+    from exurail.mbs.suspension import create_secondary_suspension, force_on_upper
+    m, _t, _meth = setup
+    v = m.vehicle
+    phi = 0.08
+    out = {}
+    for corot in (False, True):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        f = create_bogie_frame(mbs, v.bogie_frame, 0.0, 1.0)
+        b = create_car_body(mbs, v.car_body, 0.0, 1.0)
+        s = create_secondary_suspension(mbs, f, b, v.secondary, preload_N=1000.0,
+                                        corotating=corot)
+        # roll both bodies rigidly about the left spring's point
+        pf = np.array(mbs.GetNodeParameter(f.node, "referenceCoordinates")[:3], dtype=float)
+        pb = np.array(mbs.GetNodeParameter(b.node, "referenceCoordinates")[:3], dtype=float)
+        z = pf[2] - f.cog_height_m + v.secondary.height_m
+        c = np.array([0.0, v.secondary.lateral_semi_spacing_m, z])
+        A = np.asarray(RotXYZ2RotationMatrix([phi, 0, 0]))
+        for node, p in ((f.node, pf), (b.node, pb)):
+            mbs.SetNodeParameter(node, "initialCoordinates",
+                                 list(c + A @ (p - c) - p) + [phi, 0.0, 0.0])
+        mbs.Assemble()
+        out[corot] = force_on_upper(mbs, s.left)
+    up = np.array([0.0, -np.sin(phi), np.cos(phi)])
+    assert out[True] == pytest.approx(1000.0 * up, abs=1e-6)
+    assert out[False] == pytest.approx([0.0, 0.0, 1000.0], abs=1e-6)

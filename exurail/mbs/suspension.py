@@ -11,6 +11,22 @@
   stop's piecewise-linear table as a compiled Exudyn symbolic expression (a sum of ramps
   ``s_i max(0, |u| - d_i)``; evaluated in C++, no Python per step).
 
+Co-rotating springs (``corotating=True``, the vehicle on a curved layout, issue 12): the
+Cartesian spring-damper acts along the global axes, which for the vehicle are those of the level
+moving frame F (:mod:`exurail.mbs.curve`): with cant its "vertical" preloads stay vertical and
+the centripetal loads are carried by lateral deflection. Real springs turn with the bodies. The
+co-rotating connector is an ``ObjectConnectorRigidBodySpringDamper`` (non-intrinsic
+formulation: displacement, velocity and force in the frame of marker 0) with translational
+stiffness and damping only, its marker 0 on the *guide* body (the bogie frame, for the primary
+and the secondary alike), so the springs act along the bogie frame's axes X, Y, Z wherever it
+rolls and yaws. The primary's marker on the wheelset is a rigid marker on the axle axis; the
+connector frame (marker 0's ``localHT`` rotation) is the wheelset's initial orientation relative to the frame,
+so the spin is the third Tait-Bryan angle of the relative rotation (never singular); its
+rotational stiffness is zero, so the spin does not enter (no rotational stiffness about the
+axle). Exudyn applies ``+J0 f`` to marker 0 and ``-J0 f`` to marker 1 (measured), ``f = K (u -
+offset) + D v`` in J0's axes. The bump stop is the same connector with a compiled symbolic
+force (lateral along the frame's Y).
+
 Preloads: a connector's ``offset`` is set so that, at the bodies' initial positions, it carries
 ``preload_N`` [N] upward on its upper body (the static load of the load path, so the vehicle
 starts in static equilibrium; :mod:`exurail.mbs.vehicle`). Sign convention of Exudyn's Cartesian
@@ -51,6 +67,14 @@ class SpringDamperIndices:
     object: int
     markers: tuple
     side: str = ""
+    #: ``True``: an ``ObjectConnectorRigidBodySpringDamper`` whose stiffness and damping act along
+    #: the guide body's axes (:func:`create_spring_damper` with ``corotating=True``); Exudyn's
+    #: marker 0 is then the guide's marker (``markers`` stays ``(lower, upper)``)
+    corotating: bool = False
+    #: the guide body's marker (Exudyn's marker 0) and the rotation ``R0`` of the connector's
+    #: frame in it (the marker's ``localHT``), for a co-rotating connector
+    guide_marker: int = -1
+    rotation0: object = None
 
 
 @dataclass
@@ -152,7 +176,7 @@ def _global_of(mbs, node, local):
 
 
 def create_spring_damper(mbs, lower, upper, point, stiffness, damping, preload_N=0.0,
-                         lower_local=None, side=""):
+                         lower_local=None, side="", corotating=False, guide="lower"):
     """A Cartesian spring-damper (along the track axes X, Y, Z) between two bodies.
 
     Placed at the global ``point`` of the initial configuration, or with ``lower_local`` at that
@@ -182,6 +206,13 @@ def create_spring_damper(mbs, lower, upper, point, stiffness, damping, preload_N
         the point in the lower body's coordinates instead of ``point`` [m]
     side : str
         the label of the indices returned
+    corotating : bool
+        ``False``: Exudyn's Cartesian spring-damper (along the global axes); ``True``: a
+        co-rotating ``ObjectConnectorRigidBodySpringDamper`` acting along the ``guide`` body's
+        axes (stiffness, damping, offset and preload in those axes)
+    guide : str
+        ``"lower"`` or ``"upper"``: the body whose axes the co-rotating spring follows (Exudyn's
+        marker 0; ignored when ``corotating`` is False)
 
     Returns
     -------
@@ -191,7 +222,8 @@ def create_spring_damper(mbs, lower, upper, point, stiffness, damping, preload_N
     Raises
     ------
     InputError
-        if a non-zero preload is asked of a connector without vertical stiffness
+        if a non-zero preload is asked of a connector without vertical stiffness, or ``guide``
+        is neither ``"lower"`` nor ``"upper"``
     """
     b0, n0 = _body_and_node(mbs, lower)
     b1, n1 = _body_and_node(mbs, upper)
@@ -206,6 +238,8 @@ def create_spring_damper(mbs, lower, upper, point, stiffness, damping, preload_N
     u0 = _global_of(mbs, n1, l1) - _global_of(mbs, n0, l0)     # zero up to round-off
     if preload_N != 0.0 and not k[2] > 0:
         raise InputError(f"a preload of {preload_N} N needs a vertical stiffness > 0")
+    if corotating:
+        return _corotating(mbs, (b0, n0, l0), (b1, n1, l1), k, damping, preload_N, side, guide)
     offset = u0.copy()
     # force on the upper body (marker 1) is -k (u - offset): +preload at u = u0
     offset[2] += float(preload_N) / k[2] if preload_N != 0.0 else 0.0
@@ -217,8 +251,56 @@ def create_spring_damper(mbs, lower, upper, point, stiffness, damping, preload_N
     return SpringDamperIndices(o, (m0, m1), side)
 
 
+def _corotating(mbs, lower, upper, k, damping, preload_N, side, guide, user=None):
+    """The co-rotating connector of :func:`create_spring_damper`: ``lower``, ``upper`` are
+    ``(body, node, local point)``; ``user``: a symbolic ``springForceTorqueUserFunction``."""
+    if guide not in ("lower", "upper"):
+        raise InputError(f"create_spring_damper: guide = {guide!r}: expected 'lower' or 'upper'")
+    g, o = (lower, upper) if guide == "lower" else (upper, lower)
+    pg, Ag = initial_pose(mbs, g[1])
+    po, Ao = initial_pose(mbs, o[1])
+    # the connector frame J0 = A_g R0 coincides with the other body's at the start: the
+    # relative rotation starts at zero (a wheelset's spin is then its third angle)
+    R0 = Ag.T @ Ao
+    Kg = np.diag(np.asarray(k, dtype=float))
+    Dg = np.diag(np.asarray(damping, dtype=float))
+    u_g = Ag.T @ ((po + Ao @ o[2]) - (pg + Ag @ g[2]))          # zero up to round-off
+    off_g = u_g.copy()
+    if preload_N != 0.0:
+        # +J0 f on marker 0 (the guide), -J0 f on marker 1: +preload upward on the upper body
+        sgn = 1.0 if guide == "upper" else -1.0
+        off_g[2] -= sgn * float(preload_N) / Kg[2, 2]
+    K6, D6, off6 = np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
+    K6[:3, :3], D6[:3, :3], off6[:3] = R0.T @ Kg @ R0, R0.T @ Dg @ R0, R0.T @ off_g
+    # marker 0 carries the connector frame's rotation R0 in the guide body (its localHT)
+    mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=g[0], localHT=exu.HT(
+        rotation=R0.tolist(), translation=list(map(float, g[2])))))
+    mo = mbs.AddMarker(MarkerBodyRigid(bodyNumber=o[0], localPosition=list(map(float, o[2]))))
+    obj = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=[mg, mo], stiffness=K6.tolist(), damping=D6.tolist(),
+        offset=off6.tolist(), useIntrinsicFormulation=False))
+    if user is not None:
+        mbs.SetObjectParameter(obj, "springForceTorqueUserFunction", user)
+    markers = (mg, mo) if guide == "lower" else (mo, mg)
+    return SpringDamperIndices(obj, markers, side, corotating=True, guide_marker=mg,
+                               rotation0=R0)
+
+
+def force_on_upper(mbs, ind: SpringDamperIndices):
+    """The force a connector applies to its upper body, global axes [N] (either kind)."""
+    if not ind.corotating:
+        return -np.asarray(mbs.GetObjectOutput(ind.object, exu.OutputVariableType.Force))
+    A = np.asarray(mbs.GetMarkerOutput(ind.guide_marker, exu.OutputVariableType.RotationMatrix),
+                   dtype=float).reshape(3, 3)
+    # the marker's rotation matrix is the connector frame J0 = A_guide R0
+    f = A @ np.asarray(mbs.GetObjectOutput(ind.object, exu.OutputVariableType.ForceLocal))
+    # +J0 f on marker 0 (the guide)
+    return f if ind.markers[1] == ind.guide_marker else -f
+
+
 def create_primary_suspension(mbs, frame, wheelset, desc: PrimarySuspension,
-                              preload_N: float = 0.0) -> PrimaryIndices:
+                              preload_N: float = 0.0, corotating: bool = False
+                              ) -> PrimaryIndices:
     """The two axlebox spring-dampers of a wheelset to a bogie frame.
 
     On the axle axis at ``Y = +-desc.lateral_semi_spacing_m`` from the wheelset centre (the axle is
@@ -239,6 +321,9 @@ def create_primary_suspension(mbs, frame, wheelset, desc: PrimarySuspension,
     preload_N : float
         the static vertical force per axlebox [N] (car body and frames over 8 for the Manchester
         vehicle)
+    corotating : bool
+        ``True``: the springs act along the bogie frame's axes (co-rotating connectors guided by
+        the frame, :func:`create_spring_damper`); ``False``: along the global axes
 
     Returns
     -------
@@ -250,9 +335,11 @@ def create_primary_suspension(mbs, frame, wheelset, desc: PrimarySuspension,
     c = (desc.damping_x_Nspm, desc.damping_y_Nspm, desc.damping_z_Nspm)
     # the axle is the body's local z, pointing to -Y: the left axlebox (+Y) at local z = -d
     left = create_spring_damper(mbs, wheelset, frame, None, k, c, preload_N,
-                                lower_local=[0.0, 0.0, -d], side="left")
+                                lower_local=[0.0, 0.0, -d], side="left", corotating=corotating,
+                                guide="upper")
     right = create_spring_damper(mbs, wheelset, frame, None, k, c, preload_N,
-                                 lower_local=[0.0, 0.0, d], side="right")
+                                 lower_local=[0.0, 0.0, d], side="right", corotating=corotating,
+                                 guide="upper")
     return PrimaryIndices(left, right)
 
 
@@ -270,7 +357,7 @@ def _rotational(mbs, lower, upper, point, roll, yaw):
 
 
 def create_lateral_bump_stop(mbs, frame, car_body, bump: BumpStop, x_m: float,
-                             z_m: float) -> tuple:
+                             z_m: float, corotating: bool = False) -> tuple:
     """The lateral bump stop, car body to bogie frame, at the global point ``(x_m, 0, z_m)``.
 
     A Cartesian spring-damper without stiffness or damping of its own whose lateral force is
@@ -291,6 +378,9 @@ def create_lateral_bump_stop(mbs, frame, car_body, bump: BumpStop, x_m: float,
         longitudinal position of the stop [m]
     z_m : float
         height of the stop in the global frame [m]
+    corotating : bool
+        ``True``: lateral along the bogie frame's Y (a co-rotating connector guided by the frame,
+        the same compiled table); ``False``: along the global Y
 
     Returns
     -------
@@ -312,6 +402,23 @@ def create_lateral_bump_stop(mbs, frame, car_body, bump: BumpStop, x_m: float,
             f = f + si * esym.max(0.0, a - di)
         return [0.0, esym.sign(uy) * f, 0.0]
 
+    if corotating:
+        def force6(mbs_, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+                   stiffness, damping, rotJ0, rotJ1, offset):
+            # J0 is the frame's axes (frame and car body start aligned): Y is lateral
+            fy = force(mbs_, t, itemNumber, displacement, velocity, stiffness, damping,
+                       offset)[1]
+            return [0.0, fy, 0.0, 0.0, 0.0, 0.0]
+
+        sym = CreateSymbolicUserFunction(mbs, force6, "springForceTorqueUserFunction",
+                                         itemTypeName="ObjectConnectorRigidBodySpringDamper")
+        b0, n0 = _body_and_node(mbs, frame)
+        b1, n1 = _body_and_node(mbs, car_body)
+        point = [x_m, 0.0, z_m]
+        ind = _corotating(mbs, (b0, n0, _local_of(mbs, n0, point)),
+                          (b1, n1, _local_of(mbs, n1, point)), (0.0, 0.0, 0.0),
+                          (0.0, 0.0, 0.0), 0.0, "bump stop", "lower", user=sym)
+        return ind, [sym, force, force6]
     sym = CreateSymbolicUserFunction(mbs, force, "springForceUserFunction",
                                      itemTypeName="ObjectConnectorCartesianSpringDamper")
     ind = create_spring_damper(mbs, frame, car_body, [x_m, 0.0, z_m], (0.0, 0.0, 0.0),
@@ -321,8 +428,8 @@ def create_lateral_bump_stop(mbs, frame, car_body, bump: BumpStop, x_m: float,
 
 
 def create_secondary_suspension(mbs, frame, car_body, desc: SecondarySuspension,
-                                preload_N: float = 0.0, bump_stop: bool = True
-                                ) -> SecondaryIndices:
+                                preload_N: float = 0.0, bump_stop: bool = True,
+                                corotating: bool = False) -> SecondaryIndices:
     """The secondary suspension of one bogie, car body to bogie frame.
 
     Per side a Cartesian spring-damper at ``Y = +-desc.lateral_semi_spacing_m`` from the frame
@@ -347,6 +454,10 @@ def create_secondary_suspension(mbs, frame, car_body, desc: SecondarySuspension,
         the static vertical force per side [N] (car body weight over 4)
     bump_stop : bool
         add the lateral bump stop
+    corotating : bool
+        ``True``: the side springs and the bump stop act along the bogie frame's axes
+        (co-rotating connectors guided by the frame, :func:`create_spring_damper`); ``False``:
+        along the global axes (the rotational connector follows the frame either way)
 
     Returns
     -------
@@ -370,13 +481,14 @@ def create_secondary_suspension(mbs, frame, car_body, desc: SecondarySuspension,
     c = (desc.damping_x_Nspm, desc.damping_y_Nspm, desc.damping_z_Nspm)
     z = z_rail + desc.height_m
     left = create_spring_damper(mbs, frame, car_body, [pf[0], pf[1] + d, z], k, c, preload_N,
-                                side="left")
+                                side="left", corotating=corotating)
     right = create_spring_damper(mbs, frame, car_body, [pf[0], pf[1] - d, z], k, c, preload_N,
-                                 side="right")
+                                 side="right", corotating=corotating)
     rot = _rotational(mbs, frame, car_body, [pf[0], pf[1], z], desc.anti_roll_stiffness_Nmprad,
                       2.0 * desc.yaw_stiffness_Nmprad)
     out = SecondaryIndices(left, right, rot)
     if bump_stop:
         out.bump_stop, out.keep = create_lateral_bump_stop(
-            mbs, frame, car_body, desc.bump_stop, pf[0], z_rail + desc.bump_stop.height_m)
+            mbs, frame, car_body, desc.bump_stop, pf[0], z_rail + desc.bump_stop.height_m,
+            corotating=corotating)
     return out

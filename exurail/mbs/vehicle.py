@@ -212,7 +212,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
                    friction: float = 0.4, young: float = 2.1e11, poisson: float = 0.3,
                    polach: dict | None = None, normal_forces: str = "multiplier",
                    liftoff_window: float = 0.03, bump_stops: bool = True,
-                   design=None, distance_m: float | None = None) -> VehicleIndices:
+                   design=None, distance_m: float | None = None,
+                   corotating_suspension: bool | None = None) -> VehicleIndices:
     """Add the whole vehicle: car body, two bogie frames, four wheelsets and the suspension.
 
     The car body at station ``x0_m``, the bogies at ``vehicle.bogie_x_m`` and the wheelsets at
@@ -281,6 +282,14 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         normal forces only. None: tangent track
     distance_m : float or None
         the run's distance [m] (with ``design``: the stations the layout's grids cover)
+    corotating_suspension : bool or None
+        ``True``: the primary and secondary springs and the bump stops act along the bogie
+        frames' axes (co-rotating connectors, :func:`exurail.mbs.suspension.create_spring_damper`);
+        ``False``: Exudyn's Cartesian spring-dampers along the global axes (F's axes on a curve);
+        None: ``True`` on a curved layout (``design``; with cant the bodies roll by up to 80 mrad
+        and the Cartesian springs would carry the centripetal load by lateral deflection),
+        ``False`` on tangent track (roll and yaw of milliradians; ``balance`` normal forces read
+        the Cartesian connectors' global force outputs and refuse the co-rotating ones)
 
     Returns
     -------
@@ -298,6 +307,10 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         raise InputError(f"create_vehicle: normal_forces = {normal_forces!r}: expected "
                          "'multiplier' or 'balance' ('balance', eq. 9, for the constraint "
                          "methods only: the reference's normal forces are elastic)")
+    corot = (design is not None) if corotating_suspension is None else bool(corotating_suspension)
+    if corot and normal_forces == "balance":
+        raise InputError("create_vehicle: corotating_suspension with normal_forces = 'balance': "
+                         "eq. 9 reads the Cartesian connectors' global force outputs")
     v = vehicle
     ws = v.wheelset
     g = ws.gravity
@@ -345,7 +358,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
     frames = [create_bogie_frame(mbs, v.bogie_frame, x0_m + xb, speed_mps, g, z_rail)
               for xb in v.bogie_x_m]
     primary = [create_primary_suspension(mbs, frames[k // 2], wheelsets[k], v.primary,
-                                         v.primary_static_force_N()) for k in range(4)]
+                                         v.primary_static_force_N(), corotating=corot)
+               for k in range(4)]
     if contact is not None and normal_forces == "balance":
         # eq. 9's right-hand side: the axlebox connectors' own force outputs (their marker 0 is
         # on the wheelset), read in the pre-step; no second implementation of the suspension
@@ -353,7 +367,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
             for side in (p.left, p.right):
                 contact.add_connector_load(mbs, k, side.object, side.markers[0])
     secondary = [create_secondary_suspension(mbs, f, body, v.secondary,
-                                             v.secondary_static_force_N(), bump_stop=bump_stops)
+                                             v.secondary_static_force_N(), bump_stop=bump_stops,
+                                             corotating=corot)
                  for f in frames]
     out = VehicleIndices(body, frames, wheelsets, contact, primary, secondary, v)
     if design is not None:
