@@ -19,6 +19,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(HERE))
 from car_body_alone import run_car_body_alone  # noqa: E402
+from suspension_offset import hand_offset, offsets_run  # noqa: E402
 
 VEHICLE = ROOT / "models" / "manchester_vehicle"
 #: the issue's sharp curves: (R [m], cant [m], V [m/s]), 50 m tangent, 50 m transitions, 200 m arc
@@ -340,6 +341,42 @@ def test_leading_wheelset_flange_contact_and_nadal_in_r300():
           f" mrad, quasi-static Y/Q {yq:.3f} against Nadal {nadal:.3f}")
     assert delta > 0.5
     assert yq < nadal
+
+
+#: the car body's offset against the secondary's lateral law: 2 %, the reference's neglects (the
+#: car body's centre of gravity 0.29 m inside the centre line's radius: 0.1 %; the frames yawed
+#: +-32 mrad against the car body: 0.05 %) and the mean over the window of the lower sway left
+#: from the transition (1 mm, lightly damped, about 8 periods in the window: <= 0.7 %)
+OFFSET_TOL = 0.02
+
+
+@pytest.mark.skipif(not SLOW, reason="about 70 s of solve: EXURAIL_SLOW=1")
+def test_car_body_offset_in_the_canted_arc_follows_the_secondary_lateral_stiffness():
+    """R 300 m, cant 120 mm, 16.7 m/s (the issue's sharp curve, LUT): in the arc the car body
+    sits relative to the bogie frames at secondary height where the four side springs' lateral
+    stiffness carries its in-plane load along the frames' lateral axes, ``u = -M_c (V^2 kappa
+    cos(phi_f) - g sin(phi_f)) / (4 k_y)`` (``phi_f`` the frames' roll, from the run: the cant
+    plus their roll on the primary); mean of the two bogies (their sum is the car body's lateral
+    balance; the front / rear split carries the car body's yaw balance). The co-rotating
+    springs do; Exudyn's Cartesian springs along F's axes put the car body 38 mm outwards,
+    against the bump stops."""
+    name = "R300"
+    R, h, V = SHARP[name]
+    settings = [f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h}", "tangent_m=50",
+                "transition_m=50", "arc_m=200", "distance_m=276", "irregularities=none"]
+    m, d, rec = offsets_run(settings, None)
+    arc = _arc(d)
+    u = 0.5 * (rec["u_front_m"] + rec["u_rear_m"])[arc].mean()
+    phi_f = -0.5 * (rec["roll_f_front"] + rec["roll_f_rear"])[arc].mean()
+    ref = hand_offset(m, phi_f)
+    bump = m.vehicle.secondary.bump_stop
+    print(f"car body offset at secondary height {u * 1e3:.3f} mm (front "
+          f"{rec['u_front_m'][arc].mean() * 1e3:.3f}, rear {rec['u_rear_m'][arc].mean() * 1e3:.3f}"
+          f", std {rec['u_front_m'][arc].std() * 1e3:.3f}) against {ref * 1e3:.3f} mm with the "
+          f"frames' roll {phi_f:.5f} rad ({hand_offset(m) * 1e3:.3f} mm at the cant's "
+          f"{math.asin(h / 1.5):.5f} rad): {u / ref - 1:+.3%}")
+    assert abs(u) < bump.displacement_m[0]
+    assert abs(u / ref - 1) < OFFSET_TOL
 
 
 def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):

@@ -98,16 +98,19 @@ def offsets_run(settings, corotating, method="lut"):
     return m, r.data, rec
 
 
-def hand_offset(m, frame_roll=0.0):
+def hand_offset(m, phi_f=None):
     """The quasi-static lateral offset of the car body relative to the bogie frames at
     secondary height in the arc [m] (positive to the left; a left curve: outwards is negative):
-    the in-plane load on the car body in the frames' axes, ``M_c (V^2 kappa cos(phi_f) - g
-    sin(phi_f))`` with ``phi_f = phi + frame_roll`` (the cant's roll plus the frames' roll
-    relative to the track plane), carried by the four side springs' lateral stiffness,
-    ``u = -F / (4 k_y)`` (no bump stop contact: |u| below its clearance, asserted by the
-    caller)."""
+    the in-plane load on the car body along the frames' lateral axes, ``F = M_c (V^2 kappa
+    cos(phi_f) - g sin(phi_f))``, carried by the four side springs' lateral stiffness,
+    ``u = -F / (4 k_y)`` (no bump stop contact: the caller asserts |u| below its clearance).
+
+    ``phi_f``: the frames' roll towards the inside of the curve [rad] (their roll relative to
+    the level frame F, sign turned); None: the cant's ``asin(h / 1.5)`` (frames rolled with the
+    track plane exactly)."""
     v = m.vehicle
     R, h, V = float(m["curve_radius_m"]), float(m["cant_m"]), float(m["speed_mps"])
-    phi_f = math.asin(h / 1.5) + frame_roll
+    if phi_f is None:
+        phi_f = math.asin(h / 1.5)
     F = v.car_body.mass_kg * (V * V / R * math.cos(phi_f) - 9.81 * math.sin(phi_f))
     return -F / (4.0 * v.secondary.stiffness_y_Npm)
