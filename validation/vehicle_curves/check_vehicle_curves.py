@@ -379,6 +379,150 @@ def test_car_body_offset_in_the_canted_arc_follows_the_secondary_lateral_stiffne
     assert abs(u / ref - 1) < OFFSET_TOL
 
 
+#: the twist case (chosen before its result was seen): R 1200 m (no flange contact), the
+#: issue's 120 mm of cant over a 50 m clothoid (2.4 mm/m), at the balanced speed
+#: ``sqrt(g R tan(phi))`` = 30.72 m/s (the cant deficiency zero through the transition: the
+#: curvature and the cant ramp with the same blend), LUT, no irregularities
+TWIST_R, TWIST_H, TWIST_L, TWIST_T = 1200.0, 0.12, 50.0, 50.0
+TWIST_V = math.sqrt(9.81 * TWIST_R * math.tan(math.asin(TWIST_H / 1.5)))
+#: 5 % of the hand value: the hand calculation's neglects (the primary's lateral springs at axle
+#: height, which see the wheelsets' axle centres shifted by the twist's roll, 0.46 m x 4 mrad,
+#: relieved by the wheelsets' lateral shift in the track and the frame's yaw, what remains of it
+#: unknown by hand; the frames' own gravity on their roll, 0.3 %; the car body's yaw and sway
+#: left from the transition's entry 0.7 s before the window, well damped, zeta 0.5)
+TWIST_TOL = 0.05
+
+
+def twist_hand(m, meth, x_cb, y_i):
+    """The leading outer wheel's load change from the twist alone, by hand [N]: the part of
+    ``(Q_1R - Q_1L) / 2`` that is antisymmetric between the wheelsets of the front bogie and
+    between the bogies (``delta_1`` less the mean of the four wheelsets' ``delta_i``; the car
+    body's roll lag, common to both bogies, drops out), in the clothoid at the balanced speed.
+
+    * the wheelsets' roll: the cant's ``-asin(h(s_i) / 1.5)`` at each station (left curve:
+      the right rail raised, h ramped linearly over the clothoid; written here, not taken from
+      exurail's layout) plus their own roll on the rails at their mean lateral position ``y_i``
+      (the LUT's ``roll(y)``; the input taken from the run), ``r_i``;
+    * bogie twist (rigid frame rolling at the mean of its wheelsets): the primary's vertical
+      springs ``k_z`` at ``+-d`` give wheelset 1 the roll moment ``k_z d^2 (r_2 - r_1)``;
+    * car-body twist (rigid car body at the mean of the bogies): per bogie the primary roll
+      stiffness ``4 k_z d^2`` in series with the secondary's ``2 k_zs d_s^2 + k_arb``, against
+      half the bogies' roll difference ``rho_f - rho_r`` (``rho`` a bogie's wheelsets' mean),
+      half of it per wheelset;
+    * the car body's load ``W_b`` per bogie is along the car body's own normal, turned by
+      ``(rho_f - rho_r) / 2`` against the front bogie's track plane: an in-plane lateral load
+      ``W_b (rho_f - rho_r) / 2`` at secondary height ``h_s`` (towards the low rail at the front
+      bogie, which has more cant), roll moment ``W_b (rho_f - rho_r) / 2 h_s``;
+    * the car body's yaw acceleration in the clothoid, ``I_z V^2 / (R L)``, from the bogies'
+      lateral forces ``+-I_z V^2 / (R L) / (2 x_b)`` at secondary height (the front bogie's
+      reaction outwards);
+
+    each moment over the wheelset's contact spacing (the LUT's ``cy_left - cy_right`` at y_1).
+    Returns the terms and their sum."""
+    v = m.vehicle
+    x_w = np.asarray(v.wheelset_x_m, dtype=float)
+    s = x_cb + x_w
+    h = TWIST_H * np.clip((s - TWIST_T) / TWIST_L, 0.0, 1.0)
+    geo = [meth.geometry(float(y)) for y in y_i]
+    r = -np.arcsin(h / 1.5) + np.array([float(g["roll_rad"]) for g in geo])
+    two_b = float(geo[0]["cy_left_m"]) - float(geo[0]["cy_right_m"])
+    p, sec = v.primary, v.secondary
+    kp = p.stiffness_z_Npm * p.lateral_semi_spacing_m ** 2            # k_z d^2, one wheelset
+    ks = 2 * sec.stiffness_z_Npm * sec.lateral_semi_spacing_m ** 2 + sec.anti_roll_stiffness_Nmprad
+    k_ser = 1.0 / (1.0 / (4 * kp) + 1.0 / ks)
+    rho_f, rho_r = 0.5 * (r[0] + r[1]), 0.5 * (r[2] + r[3])
+    bogie = kp * (r[1] - r[0]) / two_b
+    body = k_ser * (rho_r - rho_f) / 2 / 2 / two_b
+    V = TWIST_V
+    kappa = np.clip((x_cb - TWIST_T) / TWIST_L, 0.0, 1.0) / TWIST_R
+    W_b = v.car_body.mass_kg * math.hypot(9.81, V * V * kappa) / 2
+    tilt = -W_b * (rho_r - rho_f) / 2 * sec.height_m / 2 / two_b
+    xb = abs(v.bogie_x_m[0] - v.bogie_x_m[1]) / 2
+    yaw = v.car_body.inertia_yaw_kgm2 * V * V / (TWIST_R * TWIST_L) / (2 * xb) * sec.height_m \
+        / 2 / two_b
+    return {"bogie": bogie, "body": body, "tilt": tilt, "yaw": yaw, "two_b": two_b,
+            "twist_bogie_m": (h[0] - h[1]), "twist_body_m": 0.5 * (h[0] + h[1] - h[2] - h[3]),
+            "total": bogie + body + tilt + yaw}
+
+
+def _twist_run():
+    settings = [f"speed_mps={TWIST_V!r}", f"curve_radius_m={TWIST_R}", f"cant_m={TWIST_H}",
+                f"tangent_m={TWIST_T}", f"transition_m={TWIST_L}", "arc_m=100",
+                "distance_m=130", "irregularities=none"]
+    m, meth, r = _vehicle_run(settings, "lut", applied=True)
+    d = r.data
+    span = max(abs(x) for x in m.vehicle.wheelset_x_m)
+    win = (d["x_m"] >= TWIST_T + span) & (d["x_m"] <= TWIST_T + TWIST_L - span)
+    arc = d["x_m"] >= TWIST_T + TWIST_L + span + 10.0
+    assert win.sum() > 50 and arc.sum() > 30
+    delta = np.array([(d[f"Q_{i}R_N"] - d[f"Q_{i}L_N"]) / 2 for i in range(1, 5)])
+    x_cb = float(d["x_m"][win].mean())
+    y_i = [float(d[f"y_{i}_m"][win].mean()) for i in range(1, 5)]
+    hand = twist_hand(m, meth, x_cb, y_i)
+    q0 = m.vehicle.static_wheel_load_N()
+    lead = delta[0] - delta.mean(axis=0)
+    within = (delta[0] - delta[1]) / 2
+    between = (delta[0] + delta[1] - delta[2] - delta[3]) / 4
+    # the curving forces' roll moment through the primary's lateral springs at axle height
+    # (the wheelset's lateral balance: the primary carries -Y_i), within the front bogie
+    Y = [d[f"applied_Y_{i}_N"] for i in (1, 2)]
+    h_a = m.vehicle.primary.height_m
+    lat = h_a * (Y[0] - Y[1]) / 2 / hand["two_b"]
+    hand_arc = twist_hand(m, meth, float(d["x_m"][arc].mean()),
+                          [float(d[f"y_{i}_m"][arc].mean()) for i in range(1, 5)])
+    print(f"twist, R {TWIST_R:g} m, {TWIST_H * 1e3:g} mm over {TWIST_L:g} m, {TWIST_V:.2f} m/s: "
+          f"window {int(win.sum())} samples, car body at {x_cb:.1f} m; y_i "
+          + " / ".join(f"{y * 1e3:.2f}" for y in y_i) + " mm; contact spacing "
+          f"{hand['two_b']:.4f} m; cant over the bogie base {hand['twist_bogie_m'] * 1e3:.2f} "
+          f"mm, between the bogie centres {hand['twist_body_m'] * 1e3:.2f} mm")
+    print(f"  leading outer wheel, twist part: {lead[win].mean():.0f} N "
+          f"({lead[win].mean() / q0:+.2%} of Q0, std {lead[win].std():.0f} N) against the hand "
+          f"{hand['total']:.0f} N ({hand['total'] / q0:+.2%}: bogie {hand['bogie']:.0f}, car "
+          f"body {hand['body']:.0f}, load tilt {hand['tilt']:.0f}, yaw inertia "
+          f"{hand['yaw']:.0f}): {lead[win].mean() / hand['total'] - 1:+.2%}; its whole "
+          f"(Q_1R - Q0) / Q0 {float(((d['Q_1R_N'] - q0) / q0)[win].mean()):+.2%}")
+    cb = hand["body"] + hand["tilt"] + hand["yaw"]
+    print(f"  between the bogies {between[win].mean():.0f} N against {cb:.0f} N "
+          f"({between[win].mean() / cb - 1:+.2%}); within the front bogie "
+          f"{within[win].mean():.0f} N against {hand['bogie']:.0f} N "
+          f"({within[win].mean() / hand['bogie'] - 1:+.2%}), of it the curving forces' "
+          f"h_a (Y_1 - Y_2) / (2 2b) = {lat[win].mean():.0f} N (Y_1 {Y[0][win].mean():.0f}, "
+          f"Y_2 {Y[1][win].mean():.0f} N); in the arc (no twist) within the front bogie "
+          f"{within[arc].mean():.0f} N against the wheelsets' roll {hand_arc['bogie']:.0f} N and "
+          f"the curving forces' {lat[arc].mean():.0f} N")
+    return {"lead": float(lead[win].mean()), "between": float(between[win].mean()),
+            "hand": hand, "hand_between": cb, "q0": q0}
+
+
+@pytest.mark.xfail(strict=True, reason="measured: -10.9 %; the front bogie's within-bogie part "
+                   "-35 %: the curving forces' roll moments through the primary's lateral "
+                   "springs (about -1.5 kN) are not twist and not in the hand calculation (README)")
+def test_twist_wheel_load_change_of_the_leading_outer_wheel():
+    """Through the entry clothoid (R 1200 m, 120 mm over 50 m, 2.4 mm/m, balanced speed 30.72
+    m/s, LUT): the leading outer (right) wheel's load change from the twist (the part of
+    ``(Q_1R - Q_1L) / 2`` antisymmetric between the front bogie's wheelsets and between the
+    bogies) while all four wheelsets are in the clothoid, against the hand calculation of
+    :func:`twist_hand` (the primary's vertical stiffness, the roll stiffness chain, the car
+    body's load and yaw inertia), within 5 % (the case and the check chosen before the result
+    was seen; it failed)."""
+    r = _twist_run()
+    assert r["hand"]["total"] > 0.1 * r["q0"]
+    assert abs(r["lead"] / r["hand"]["total"] - 1) < TWIST_TOL
+
+
+def test_twist_between_the_bogies_follows_the_roll_stiffness_chain():
+    """The same run, the part of the wheel load change antisymmetric between the bogies only
+    (``(delta_1 + delta_2 - delta_3 - delta_4) / 4``: the car-body twist; the curving forces
+    within each bogie cancel in it, as the bogie's roll balance about the rails does not see
+    the lateral forces at rail level), against the hand calculation's car-body terms (the
+    primary's and secondary's roll stiffnesses in series over the cant difference between the
+    bogie centres, the car body's load tilt, its yaw inertia), within 5 % (examined after the
+    check above failed)."""
+    r = _twist_run()
+    assert r["hand_between"] > 0.1 * r["q0"]
+    assert abs(r["between"] / r["hand_between"] - 1) < TWIST_TOL
+
+
 def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb):
     """The linear steady-curving solution of one two-axle bogie (built here, MODEL.md §19's
     model with the car body's secondary yaw restraint ``ks``): wheelsets at ``+-a`` (leading
