@@ -62,17 +62,21 @@ class SpringDamperIndices:
         its two marker numbers ``(lower, upper)``
     side : str
         a label: ``"left"``, ``"right"``, ``"rotational"``, ``"bump stop"`` or empty
+    corotating : bool
+        ``True``: an ``ObjectConnectorRigidBodySpringDamper`` whose stiffness and damping act
+        along the guide body's axes (:func:`create_spring_damper` with ``corotating=True``);
+        Exudyn's marker 0 is then the guide's marker (``markers`` stays ``(lower, upper)``)
+    guide_marker : int
+        the guide body's marker (Exudyn's marker 0) of a co-rotating connector; -1: none
+    rotation0 : ndarray or None
+        the rotation ``R0`` of the co-rotating connector's frame in the guide body (the
+        marker's ``localHT``), shape (3, 3)
     """
 
     object: int
     markers: tuple
     side: str = ""
-    #: ``True``: an ``ObjectConnectorRigidBodySpringDamper`` whose stiffness and damping act along
-    #: the guide body's axes (:func:`create_spring_damper` with ``corotating=True``); Exudyn's
-    #: marker 0 is then the guide's marker (``markers`` stays ``(lower, upper)``)
     corotating: bool = False
-    #: the guide body's marker (Exudyn's marker 0) and the rotation ``R0`` of the connector's
-    #: frame in it (the marker's ``localHT``), for a co-rotating connector
     guide_marker: int = -1
     rotation0: object = None
 
@@ -287,7 +291,20 @@ def _corotating(mbs, lower, upper, k, damping, preload_N, side, guide, user=None
 
 
 def force_on_upper(mbs, ind: SpringDamperIndices):
-    """The force a connector applies to its upper body, global axes [N] (either kind)."""
+    """The force a connector applies to its upper body, global axes [N] (either kind).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system, assembled
+    ind : SpringDamperIndices
+        the connector (Cartesian or co-rotating)
+
+    Returns
+    -------
+    ndarray
+        the force on the upper body at the current state, shape (3,) [N]
+    """
     if not ind.corotating:
         return -np.asarray(mbs.GetObjectOutput(ind.object, exu.OutputVariableType.Force))
     A = np.asarray(mbs.GetMarkerOutput(ind.guide_marker, exu.OutputVariableType.RotationMatrix),

@@ -198,10 +198,12 @@ def plot_methods_geometry(track, path, y_max=0.009, methods=None):
     return save(fig, path)
 
 
-def plot_comparison(results, path, title):
+def plot_comparison(results, path, title, layout=None):
     """Lateral displacement, yaw, left lateral friction force and left normal force over distance.
 
-    The methods side by side.
+    The methods side by side; with ``layout`` (a curve run,
+    :func:`exurail.outputs.layout_figures.layout_of`) a panel of the curvature and cant over the
+    same stations on top and the note of the planar contact geometry under the figure.
 
     Parameters
     ----------
@@ -211,6 +213,8 @@ def plot_comparison(results, path, title):
         the PNG file to write
     title : str
         the figure title
+    layout : dict or None
+        the curve's layout, or None (tangent track)
 
     Returns
     -------
@@ -218,7 +222,9 @@ def plot_comparison(results, path, title):
         the file written
     """
     from .plots import plt, save
-    fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
+    extra = 0 if layout is None else 1
+    fig, axs = plt.subplots(4 + extra, 1, figsize=(10, 11 + 2.2 * extra), sharex=True)
+    ax = axs[extra:]
     spec = [("y_m", 1e3, "lateral displacement $y$ [mm]"), ("yaw_rad", 1e3, "yaw angle [mrad]"),
             ("Fy_left_N", 1e-3, "left lateral friction force $F_{y,L}$ [kN]"),
             ("N_left_N", 1e-3, "left wheel $N_L + N_{2,L}$ [kN]")]
@@ -228,8 +234,13 @@ def plot_comparison(results, path, title):
         col, ls = styles.get(r.method, ("C3", "-"))
         lab = r.method + ("" if r.status == "complete" else " (stopped early)")
         for a, (k, s, _) in zip(ax, spec):
+            if k == "y_m" and layout is not None and "y_rel_m" in r.data:
+                k = "y_rel_m"            # on a curve: relative to the local centre line
             v = r.data[k] + (r.data["N2_left_N"] if k == "N_left_N" else 0.0)
             a.plot(r.data["x_m"], v * s, color=col, ls=ls, lw=1.1, label=lab)
+    if layout is not None:
+        spec[0] = ("y_rel_m", 1e3, "lateral displacement $y$ [mm]\n(relative to the local "
+                   "centre line)")
     for a, (_, _, lab) in zip(ax, spec):
         a.set_ylabel(lab)
         a.grid(True, alpha=0.3)
@@ -237,6 +248,13 @@ def plot_comparison(results, path, title):
         ax[0].plot(results[0].data["x_m"], results[0].data["al_m"] * 1e3, color="0.6", lw=0.8,
                    label="alignment $al$")
     ax[0].legend(fontsize=8, ncol=5)
-    ax[-1].set_xlabel("distance travelled $x$ [m]")
-    ax[0].set_title(title)
+    ax[-1].set_xlabel("distance travelled $x$ [m]" if layout is None else
+                      "station $x$ along the centre line [m]")
+    if layout is not None:
+        from .layout_figures import add_note, draw_layout
+        draw_layout(axs[0], layout)
+        axs[0].set_title(f"{title}\nlayout: {layout['describe']}")
+        add_note(fig)
+    else:
+        ax[0].set_title(title)
     return save(fig, path)

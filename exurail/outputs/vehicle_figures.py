@@ -4,7 +4,11 @@ leading wheelset's Q, Y and Y/Q with its Nadal limit, the car body's lateral and
 accelerations. matplotlib is imported only when a figure is drawn (:mod:`exurail.outputs.plots`).
 
 Each function takes the runs (:class:`~exurail.outputs.results.RunResult` with the columns of
-:func:`exurail.mbs.vehicle.vehicle_columns` in ``data``), the PNG path and a title."""
+:func:`exurail.mbs.vehicle.vehicle_columns` in ``data``), the PNG path and a title; with a
+``layout`` (:func:`exurail.outputs.layout_figures.layout_of`, a curve run) the figures are drawn
+over the station x [m] (each wheelset at its own station, the car body at its centre's) with
+the curvature and cant in a panel above, and the Y/Q figure carries the note of the planar
+contact geometry (:data:`exurail.outputs.layout_figures.YAW_LEAD_NOTE`)."""
 
 from __future__ import annotations
 
@@ -15,20 +19,36 @@ import numpy as np
 FLANGE_ANGLE_DEG = 70.0
 
 
-def _grid(results, n_rows, title, height=2.4):
+def _grid(results, n_rows, title, height=2.4, layout=None, xlabel="time t [s]"):
+    """The panels, one column per run; with ``layout`` one more row on top with the curve's
+    curvature and cant (returned are the data rows only)."""
     from .plots import plt
     n = len(results)
-    fig, ax = plt.subplots(n_rows, n, figsize=(3.6 * n + 1.0, height * n_rows + 0.8),
+    extra = 0 if layout is None else 1
+    fig, ax = plt.subplots(n_rows + extra, n,
+                           figsize=(3.6 * n + 1.0, height * (n_rows + extra) + 0.8),
                            sharex="col", sharey="row", squeeze=False)
-    fig.suptitle(title, fontsize=9)
+    fig.suptitle(title if layout is None else f"{title}\nlayout: {layout['describe']}",
+                 fontsize=9)
     for j, r in enumerate(results):
         head = r.method if r.status == "complete" else f"{r.method} (stopped early)"
         ax[0, j].set_title(head, fontsize=9)
-        ax[-1, j].set_xlabel("time t [s]")
-    return fig, ax
+        ax[-1, j].set_xlabel(xlabel if layout is None else "station x [m]")
+        if layout is not None:
+            from .layout_figures import draw_layout
+            draw_layout(ax[0, j], layout, legend=(j == n - 1))
+    return fig, ax[extra:]
 
 
-def plot_wheelsets(results, path, title=""):
+def _x(d, layout, i=None):
+    """The abscissa: time, or with a layout the station (of wheelset ``i``, 1 the front)."""
+    if layout is None:
+        return d["t_s"]
+    off = layout["offsets_m"]
+    return d["x_m"] + (off[i - 1] if i is not None and len(off) >= i else 0.0)
+
+
+def plot_wheelsets(results, path, title="", layout=None):
     """The four wheelsets' lateral displacements [mm] and angles of attack [mrad] over time.
 
     One column per method, the four wheelsets in each panel.
@@ -41,6 +61,9 @@ def plot_wheelsets(results, path, title=""):
         the PNG file to write
     title : str
         the figure's title
+    layout : dict or None
+        a curve run's layout (:func:`exurail.outputs.layout_figures.layout_of`): over the
+        stations, each wheelset at its own, with the layout panel on top
 
     Returns
     -------
@@ -48,19 +71,20 @@ def plot_wheelsets(results, path, title=""):
         the file written
     """
     from .plots import MM, save
-    fig, ax = _grid(results, 2, title)
+    fig, ax = _grid(results, 2, title, layout=layout)
     for j, r in enumerate(results):
         d = r.data
         for i in range(1, 5):
-            ax[0, j].plot(d["t_s"], d[f"y_{i}_m"] * MM, lw=0.8, label=f"wheelset {i}")
-            ax[1, j].plot(d["t_s"], d[f"aoa_{i}_rad"] * 1e3, lw=0.8, label=f"wheelset {i}")
+            x = _x(d, layout, i)
+            ax[0, j].plot(x, d[f"y_{i}_m"] * MM, lw=0.8, label=f"wheelset {i}")
+            ax[1, j].plot(x, d[f"aoa_{i}_rad"] * 1e3, lw=0.8, label=f"wheelset {i}")
     ax[0, 0].set_ylabel("lateral displacement y [mm]")
     ax[1, 0].set_ylabel("angle of attack [mrad]")
     ax[0, -1].legend(fontsize=7, loc="upper right")
     return save(fig, path)
 
 
-def plot_leading_wheelset(results, path, title=""):
+def plot_leading_wheelset(results, path, title="", layout=None):
     """The leading wheelset's Q, Y [kN] and Y/Q [-] over time, with the Nadal limit.
 
     Forces on the rails; the Nadal limit of each wheel (drawn where it is positive: at
@@ -75,6 +99,9 @@ def plot_leading_wheelset(results, path, title=""):
         the PNG file to write
     title : str
         the figure's title
+    layout : dict or None
+        a curve run's layout: over the leading wheelset's station with the layout panel on top
+        and the note of the planar contact geometry under the figure
 
     Returns
     -------
@@ -82,10 +109,10 @@ def plot_leading_wheelset(results, path, title=""):
         the file written
     """
     from .plots import save
-    fig, ax = _grid(results, 3, title)
+    fig, ax = _grid(results, 3, title, layout=layout)
     for j, r in enumerate(results):
         d = r.data
-        t = d["t_s"]
+        t = _x(d, layout, 1)
         for s, name, c in (("L", "left", "C0"), ("R", "right", "C3")):
             ax[0, j].plot(t, d[f"Q_1{s}_N"] * 1e-3, lw=0.8, color=c, label=f"{name} wheel")
             ax[1, j].plot(t, d[f"Y_1{s}_N"] * 1e-3, lw=0.8, color=c, label=f"{name} wheel")
@@ -108,10 +135,13 @@ def plot_leading_wheelset(results, path, title=""):
     ax[2, 0].set_ylabel("Y/Q wheelset 1 [-]")
     ax[0, -1].legend(fontsize=7, loc="upper right")
     ax[2, -1].legend(fontsize=7, loc="center right", ncol=2)
+    if layout is not None:
+        from .layout_figures import add_note
+        add_note(fig)
     return save(fig, path)
 
 
-def plot_car_body(results, path, title=""):
+def plot_car_body(results, path, title="", layout=None):
     """The car body's lateral and vertical acceleration [m/s²] over time.
 
     At its centre of mass; one column per method, their RMS in the legends.
@@ -124,6 +154,8 @@ def plot_car_body(results, path, title=""):
         the PNG file to write
     title : str
         the figure's title
+    layout : dict or None
+        a curve run's layout: over the car body's station with the layout panel on top
 
     Returns
     -------
@@ -131,12 +163,12 @@ def plot_car_body(results, path, title=""):
         the file written
     """
     from .plots import save
-    fig, ax = _grid(results, 2, title)
+    fig, ax = _grid(results, 2, title, layout=layout)
     for j, r in enumerate(results):
         d = r.data
         for k, (col, c) in enumerate((("acc_y_cb_mps2", "C2"), ("acc_z_cb_mps2", "C4"))):
             v = d[col]
-            ax[k, j].plot(d["t_s"], v, lw=0.8, color=c,
+            ax[k, j].plot(_x(d, layout), v, lw=0.8, color=c,
                           label=f"RMS {np.sqrt(np.mean(v ** 2)):.3f} m/s²")
             ax[k, j].legend(fontsize=7, loc="upper right")
     ax[0, 0].set_ylabel("car body lateral\nacceleration [m/s²]")

@@ -171,7 +171,8 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
                                            for n in METHOD_NAMES})
         plot_comparison(prof_results, out / f"{prof}_comparison.png",
                         f"{track.wheel_left.name} on {track.rail_left.name}: "
-                        f"V = {model['speed_mps']} m/s, {model['distance_m']:g} m")
+                        f"V = {model['speed_mps']} m/s, {model['distance_m']:g} m",
+                        layout=_layout(model, prof_results))
         results += prof_results
     if fits:
         from ..outputs.figures import plot_fit
@@ -187,3 +188,20 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))
     atomic_write_text(out / "summary.md", summary_markdown(results, model))
     return results
+
+
+def _layout(model, results, offsets=None):
+    """The curve's layout over the runs' stations for the figures (issue 12), None on tangent
+    track (:func:`exurail.outputs.layout_figures.layout_of`)."""
+    import math
+
+    import numpy as np
+
+    from ..outputs.layout_figures import layout_of
+    xs = [r.data["x_m"] for r in results if r.data["x_m"].size]
+    if not xs or not math.isfinite(float(model["curve_radius_m"])):
+        return None
+    off = [0.0] + [float(o) for o in (offsets or [])]
+    lo = min(float(np.min(x)) for x in xs) + min(off)
+    hi = max(float(np.max(x)) for x in xs) + max(off)
+    return layout_of(model, lo, hi, offsets=offsets)

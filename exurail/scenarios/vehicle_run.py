@@ -361,9 +361,11 @@ def _figures(results, model, out, multi):
         title = (f"{model.vehicle.name}, {prof} wheels ({model[prof]}), V = {v:g} m/s, "
                  f"{model['distance_m']:g} m, irregularities '{model['irregularities']}'"
                  f" + vertical '{model['vertical_irregularities']}'")
+        from .run import _layout
+        layout = _layout(model, rs, offsets=list(model.vehicle.wheelset_x_m))
         for fn, tag in ((plot_wheelsets, "wheelsets"), (plot_leading_wheelset, "leading"),
                         (plot_car_body, "car_body")):
-            path = fn(rs, out / f"{stem}_{tag}.png", title)
+            path = fn(rs, out / f"{stem}_{tag}.png", title, layout=layout)
             for r in rs:
                 r.files.append(path)
 
