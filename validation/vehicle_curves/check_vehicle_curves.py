@@ -166,9 +166,18 @@ def test_free_car_body_in_the_moving_frame():
 def test_tangent_track_unchanged(monkeypatch):
     """The curved vehicle (one moving frame, the curved contact element, the frame's loads on
     every body) on a layout of zero curvature gives the tangent-track vehicle run (default
-    lateral and vertical irregularities) within 1e-6 m over the first 20 m."""
+    lateral and vertical irregularities) within 1e-6 m over the first 20 m (both with the
+    co-rotating suspension)."""
     import exurail.mbs.vehicle as V
     base = ["speed_mps=30", "distance_m=20", "irregularities=default"]
+    # both vehicles with the curve runs' co-rotating suspension (tangent runs default to the
+    # Cartesian springs): the check is of the moving frame and the curved element
+    orig = V.create_vehicle
+
+    def corotating(mbs, *a, **k):
+        return orig(mbs, *a, **dict(k, corotating_suspension=True))
+    monkeypatch.setattr(V, "create_vehicle", corotating)
+    _RUNS.clear()
     _m, _meth, ref = _vehicle_run(base, "conicity")
     monkeypatch.setattr(V, "vehicle_design", lambda model, x0: TrackDesign.standard(math.inf))
     _RUNS.clear()
