@@ -229,3 +229,18 @@ def test_filters_refuse_an_unknown_kind_and_bad_edges():
         A.butterworth_gain("bandpass", (5.0, 3.0), 100.0, 4.0)
     with pytest.raises(InputError, match="edge"):
         A.filtfilt("bandpass", (5.0,), 100.0, x)
+
+
+def test_instability_of_a_section_shorter_than_100_m_is_not_evaluated():
+    """EN 14363's r.m.s. window is 100 m: a 60 m section gets no verdict (evaluated False,
+    passed None) however large its ΣY (review of 2026-12-16: it got one r.m.s. and a verdict)."""
+    V, f0 = 30.0, 5.0
+    t = np.arange(0, 2.0, 1 / 500.0)
+    s = 60e3 * np.sin(2 * math.pi * f0 * t)
+    r = a.en14363_instability(V * t, s, f0, V, 109.1e3)
+    assert not r.evaluated and r.passed is None and "not evaluated" in r.note
+    assert r.summary()["evaluated"] is False
+    r = a.en14363_instability(V * np.arange(0, 4.0, 1 / 500.0),
+                              60e3 * np.sin(2 * math.pi * f0 * np.arange(0, 4.0, 1 / 500.0)),
+                              f0, V, 109.1e3)
+    assert r.evaluated and r.passed is False

@@ -63,7 +63,10 @@ def test_bisection_finds_the_limit_cycle(monkeypatch, model):
     assert e["unstable"] and e["sumY_rms_max_N"] == pytest.approx(8e6 * 0.006 / math.sqrt(2),
                                                                   rel=0.05)
     low = min(doc["nonlinear_runs"], key=lambda r: r["speed_mps"])
-    assert low["outcome"] == "decays" and not low["en14363"]["unstable"]
+    # the bracket's bottom, 40 m/s: 2 s x 40 m/s = 80 m evaluated, shorter than EN 14363's
+    # 100 m window: not judged (review of 2026-12-16)
+    assert low["outcome"] == "decays" and "unstable" not in low["en14363"]
+    assert low["en14363"]["not_evaluated"].startswith("section < 100 m")
     # a decayed run whose last window still has 0.5 mm (5 mm e^-2 = 0.68 mm): its own spectrum
     assert low["amplitude_m"] >= 0.0005
     assert low["en14363"]["f0_Hz"] == pytest.approx(5.5, abs=0.1)
@@ -496,3 +499,28 @@ def test_the_null_reasons(monkeypatch, model):
     assert doc["nonlinear_mps"] is not None and doc["nonlinear_null_reason"] is None
     doc = vs.vehicle_nonlinear_critical_speed(model, None, None, None, progress=False)
     assert doc["nonlinear_null_reason"] == "no_bracket"
+
+
+def test_a_run_shorter_than_100_m_is_not_judged_by_en14363(monkeypatch, model):
+    """The evaluated part of a 3 s run at 30 m/s is 60 m, shorter than EN 14363's 100 m window:
+    not evaluated, reason 'section < 100 m', listed in en14363_not_evaluated and not fed into
+    en14363_unstable_from_mps (review of 2026-12-16: judged on one r.m.s. over the 60 m)."""
+    t = np.arange(0.0, 3.0 + 1e-9, 0.01)
+    y = 0.006 * np.sin(2 * math.pi * 5.5 * t)
+    d = {"t_s": t, "x_m": 30.0 * t}
+    for i in range(1, 5):
+        d[f"y_{i}_m"] = y
+        d[f"Y_{i}L_N"] = 4e6 * y
+        d[f"Y_{i}R_N"] = -4e6 * y
+    e = vs.instability_of_run(d, model.vehicle, 1.0, 5.5)
+    assert "unstable" not in e and e["not_evaluated"].startswith("section < 100 m")
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _fake(35.0))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 40.0,
+                                              progress=False, linear_frequency=5.5,
+                                              v_range=(20.0, 60.0))
+    short = [r for r in doc["nonlinear_runs"] if r["speed_mps"] * 2.0 < 100.0]
+    assert short and all("unstable" not in r["en14363"] for r in short)
+    listed = {q["speed_mps"] for q in doc["en14363_not_evaluated"]
+              if q["reason"].startswith("section < 100 m")}
+    assert {r["speed_mps"] for r in short} <= listed
+    assert doc["en14363_unstable_from_mps"] is None or doc["en14363_unstable_from_mps"] >= 50.0

@@ -711,8 +711,9 @@ class Instability:
         Its maximum [N].
     limit_N : float
         Half of Prud'homme's limit, ``α (10 kN + P0/3) / 2`` [N].
-    passed : bool
-        ``max_rms_N <= limit_N``.
+    passed : bool or None
+        ``max_rms_N <= limit_N``; None where the section is shorter than one window (not
+        evaluated, ``evaluated`` False).
     band_Hz : tuple of float
         The pass band ``(f0 - half band, f0 + half band)`` [Hz].
     window_m : float
@@ -720,16 +721,20 @@ class Instability:
         requested window).
     note : str
         How the evaluation was done (windows, resampling, a short section).
+    evaluated : bool
+        False where the section is shorter than one window (``window_m``, EN 14363: 100 m):
+        the one r.m.s. over all of it is informative only, no verdict (review of 2026-12-16).
     """
 
     x_m: np.ndarray          # window centres [m]
     rms_N: np.ndarray        # sliding r.m.s. of the band-passed ΣY [N]
     max_rms_N: float
     limit_N: float           # half of Prud'homme's limit
-    passed: bool
+    passed: bool | None
     band_Hz: tuple
     window_m: float
     note: str
+    evaluated: bool = True
 
     def summary(self) -> dict:
         """The record without the series (JSON-ready).
@@ -741,7 +746,8 @@ class Instability:
             ``note``.
         """
         return {"max_rms_N": self.max_rms_N, "limit_N": self.limit_N, "passed": self.passed,
-                "band_Hz": list(self.band_Hz), "window_m": self.window_m, "note": self.note}
+                "band_Hz": list(self.band_Hz), "window_m": self.window_m, "note": self.note,
+                "evaluated": self.evaluated}
 
 
 def en14363_instability(x_m, sum_y_N, f0_Hz, speed_mps, axle_load_static_N, window_m=100.0,
@@ -779,7 +785,9 @@ def en14363_instability(x_m, sum_y_N, f0_Hz, speed_mps, axle_load_static_N, wind
     -------
     Instability
         The r.m.s. series, its maximum, the limit and ``passed = max <= limit``; a section
-        shorter than one window is evaluated as one window over all of it (``note`` says so).
+        shorter than one window is **not evaluated** (``evaluated`` False, ``passed`` None;
+        EN 14363 needs the 100 m window): its one r.m.s. over all of it is informative only
+        (``note`` says so; review of 2026-12-16, which found such a section judged).
 
     Raises
     ------
@@ -809,11 +817,12 @@ def en14363_instability(x_m, sum_y_N, f0_Hz, speed_mps, axle_load_static_N, wind
     note = "resampled onto a uniform time grid; " if resampled else ""
     length = x[-1] - x[0]
     sq = np.concatenate([[0.0], np.cumsum(0.5 * (vb[1:] ** 2 + vb[:-1] ** 2) * np.diff(x))])
-    if length < window_m - 1e-9:
+    short = length < window_m - 1e-9
+    if short:
         w = length
         c = np.array([x[0] + 0.5 * length])
-        note += (f"the section ({length:g} m) is shorter than the {window_m:g} m window: one "
-                 "r.m.s. over all of it")
+        note += (f"not evaluated: the section ({length:g} m) is shorter than the {window_m:g} m "
+                 "window (one r.m.s. over all of it, informative only)")
     else:
         w = window_m
         k = int(math.floor((length - window_m) / step_m + 1e-9)) + 1
@@ -823,4 +832,5 @@ def en14363_instability(x_m, sum_y_N, f0_Hz, speed_mps, axle_load_static_N, wind
     hi = np.interp(c + 0.5 * w, x, sq)
     rms = np.sqrt(np.maximum(hi - lo, 0.0) / w)
     mx = float(np.max(rms))
-    return Instability(c, rms, mx, float(limit), bool(mx <= limit), band, float(w), note)
+    return Instability(c, rms, mx, float(limit), None if short else bool(mx <= limit), band,
+                       float(w), note, evaluated=not short)

@@ -64,8 +64,9 @@ over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay or whose la
 still has the persisting amplitude, ``PERSIST_FRACTION * y_d``: such a run still oscillates at
 its own frequency (review of 2026-12-16: runs judged "decays" at 1.4-2.3 mm, ~2.8 Hz, had got
 Kalker's ~5.4 or ~8.5 Hz); otherwise the linear critical frequency, with a Polach 2005 set the
-2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part:
-one r.m.s. over all of it) against half Prud'homme's limit for the static axle load (23.2 kN
+2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part
+is not evaluated, reason ``"section < 100 m"``, listed in ``en14363_not_evaluated``; review of
+2026-12-16: before it such a part got one r.m.s. over all of it and a verdict) against half Prud'homme's limit for the static axle load (23.2 kN
 for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
 (the start is the disturbance's transient). Each run reports the largest r.m.s. over the
 wheelsets and ``unstable`` (larger than the limit). With ``en14363_tolerance``, a second
@@ -395,6 +396,11 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
             r = en14363_instability(data["x_m"][sel] + xw, sy, f0, None, p0, t_s=t[sel])
         except InputError as exc:
             return {"not_evaluated": str(exc), "f0_Hz": f0}
+        if not r.evaluated:                 # EN 14363 needs the 100 m window
+            return {"not_evaluated": (f"section < 100 m ({r.window_m:.1f} m evaluated after "
+                                      f"t = {window:g} s)"),
+                    "f0_Hz": float(f0), "section_m": float(r.window_m),
+                    "sumY_rms_section_N": float(r.max_rms_N)}
         if best is None or r.max_rms_N > best[1].max_rms_N:
             best = (i, r)
         note = r.note
