@@ -212,3 +212,63 @@ def test_closed_forms_refuse_a_zero_conicity():
         rigid_bogie_large_creep_speed(2615.0, 1476.0, 5e5, 2e6, 0.0, 0.46, 0.75, 1.28, 0.795)
     assert large_creep_critical_speed(1813.0, 1120.0, 5e5, 2e6, 0.15, 0.46, 0.75,
                                       0.795) > 0
+
+
+def test_creep_coefficients_sum_both_contact_points_of_the_lut_at_the_centre():
+    """The review of 2026-12-16: the LUT of new S1002 on 60E1 1/40 has a second contact point at
+    y' = 0 (gap ~8.5 um) that carries about 15.7 of the 54.5 kN wheel load in the vehicle; f11,
+    f22 came from the primary point carrying all of it. The load shares are recomputed here
+    independently (Hertz N_i = K_i <p_i>^1.5 of each point, vertical and roll balance solved by
+    scipy), then each point's Kalker coefficients G a b C_jj summed per wheel (red on the old
+    code: no points, f11 of the primary point alone, ~8 % lower)."""
+    from scipy.optimize import fsolve
+
+    from exurail.mechanics.hertz import hertz_ellipse
+    from exurail.mechanics.kalker import kalker_coefficients
+    from exurail.methods.stability import creep_coefficients_at_centre
+    from exurail.scenarios.run import build_method, build_track
+    m = load_model(ROOT / "models" / "manchester_vehicle")
+    meth = build_method("lut", build_track(m, "new"), m)
+    W = 2 * m.vehicle.static_wheel_load_N()
+    E, nu = m["young_Pa"], m["poisson"]
+    f11, f22, gamma, det = creep_coefficients_at_centre(meth, W, E, nu)
+    g = meth.geometry(0.0, 0.0)
+    pts = []
+    for sgn, s in ((1.0, "left"), (-1.0, "right")):
+        for t in ("", "2"):
+            if t and not (g[f"has2_{s}"] > 0.5 and g[f"gap2_{s}_m"] < 1e-4):
+                continue
+            d, r = float(g[f"delta{t}_{s}_rad"]), float(g[f"r{t}_{s}_m"])
+            ky = float(g[f"curv_y{t}_{s}_1pm"])
+            K = hertz_ellipse(1e4, math.cos(d) / r, ky, E, nu).stiffness
+            lever = float(g[f"cy{t}_{s}_m"]) * math.cos(d) + sgn * float(g[f"cz{t}_{s}_m"]) * math.sin(d)
+            pts.append((K, math.cos(d), lever, float(g[f"gap2_{s}_m"]) if t else 0.0, d, r, ky))
+    assert len(pts) == 4                                  # two points on each wheel
+
+    def forces(x):
+        return [K * max(-(nz * x[0] + lev * x[1]) - gap, 0.0) ** 1.5
+                for K, nz, lev, gap, *_ in pts]
+
+    def balance(x):
+        n = forces(x)
+        return [sum(f * p[1] for f, p in zip(n, pts)) / W - 1.0,
+                sum(f * p[2] for f, p in zip(n, pts)) / W]
+    x = fsolve(balance, [-1e-4, 0.0], xtol=1e-13)
+    n = forces(x)
+    assert det["contact_points"] == 4
+    got = sorted(p["normal_force_N"] for p in det["points"])
+    assert got == pytest.approx(sorted(n), rel=1e-5)
+    assert 10e3 < min(n) < 25e3                           # the second points carry ~16 kN
+    G = E / (2 * (1 + nu))
+    f = [0.0, 0.0]
+    for (K, nz, lev, gap, d, r, ky), nf in zip(pts, n):
+        e = hertz_ellipse(nf, math.cos(d) / r, ky, E, nu)
+        c11, c22, _c23 = kalker_coefficients(e.a, e.b, nu)
+        f[0] += 0.5 * G * e.a * e.b * c11
+        f[1] += 0.5 * G * e.a * e.b * c22
+    assert f11 == pytest.approx(f[0], rel=1e-5) and f22 == pytest.approx(f[1], rel=1e-5)
+    # one point per wheel (the conicity method): eq. 9's W / 2 per wheel at a contact angle 0
+    c = build_method("conicity", build_track(m.set(["contact_angle_rad=0"]), "new"),
+                     m.set(["contact_angle_rad=0"]))
+    _a, _b, _g, dc = creep_coefficients_at_centre(c, W, E, nu)
+    assert dc["contact_points"] == 2 and dc["normal_force_N"] == pytest.approx(W / 2, rel=1e-9)

@@ -11,9 +11,11 @@ The quasi-linearised wheelset, coordinates ``q = (y, psi)``, state ``(y, psi, y_
     K   = [[k_y + k_g, -2 f22], [2 f11 b0 lambda / r0, k_psi]]
 
 with, per wheel, Kalker's linear creep coefficients ``f11 = G a b C11``, ``f22 = G a b C22``
-(the Hertz ellipse the contact method uses at y' = 0: its curvatures there, normal force
-``W / (2 cos delta(0))`` of the centred wheelset, ``W`` weight plus axle load;
-:mod:`exurail.mechanics.hertz`, :mod:`exurail.mechanics.kalker`). The contact is linearised at an
+(the Hertz ellipses the contact method uses at y' = 0: its curvatures there, the load ``W``
+(weight plus axle load) of the centred wheelset shared among its contact points as the
+non-linear method shares it, ``W / (2 cos delta(0))`` per wheel with one point each, summed
+over a wheel's points where the LUT has a loaded second point (:func:`centre_contact_points`;
+review of 2026-12-16); :mod:`exurail.mechanics.hertz`, :mod:`exurail.mechanics.kalker`). The contact is linearised at an
 amplitude ``A`` of the lateral motion (default 3 mm, EN 15302 / UIC 518 practice), each
 non-linear function of the method's own geometry at ``ga = 0`` replaced by its describing
 (first-harmonic) slope at that amplitude, never by its tangent at y' = 0:
@@ -38,6 +40,22 @@ non-linear function of the method's own geometry at ``ga = 0`` replaced by its d
   ``2 psi_t / V`` (about 0.1 % of the lateral force at 5 Hz and 48 m/s). exurail's Polach law
   (like Polach's) scales the spin force by ``|s_yC| / s_C``, which no linear model has, and
   applies no spin moment; neither is the spin moment (f33) here.
+
+**Two contact points at y' = 0** (review of 2026-12-16; the LUT of new S1002 on 60E1 1/40 has a
+second point at a gap of 8.5 um that carries 15.6 of 54.5 kN in the Manchester vehicle): the
+creep coefficients f11, f22, f23 are summed over every loaded point (above); the other
+quantities stay as they are, and why: ``k_g`` and ``rho`` are the describing slopes of the
+table's z(y') and roll(y'), which in the LUT's two-point band are already the quasi-elastic
+values of the shared load (virtual-work consistent, MODEL.md §12; at the table's nominal load);
+``lambda_e`` is the equivalent conicity of the primary points' rolling-radius difference, the
+quantity EN 15302 defines and the one the issue's numbers (0.177 at 3 mm) are; the cone spin is
+that of the primary points. Measured once (Manchester vehicle load, points shared as here at each
+y', radii and spins weighted by each point's f11 resp. f23): the weighted Delta r changes
+lambda_e(3 mm) by -0.27 % for new S1002 (second points at |y'| <= 0.46 mm and from 4.6 mm) and
+by +3.05 % for worn S1002 (whose centre has one point per wheel, so its f11, f22 are unchanged,
+but which has second points at 2.5 <= |y'| <= 3.4 mm, where a 3 mm oscillation spends its
+peaks); the spin slope by -0.32 % (new) and -5.2 % (worn).
+Not done: a worn V_c with the weighted Delta r would lie about 1.5 % lower (V_c ~ lambda^-1/2).
 
 Not linearised (small for the cases here): the tilt of the contact plane (cos delta0 >= 0.996
 on the tread); the variation of the normal forces and ellipses during the oscillation (second
@@ -567,13 +585,91 @@ def describing_slope(y, f, amplitude: float, n: int = 2048) -> float:
     return float(np.mean(np.interp(yy, y, f) * s) * 2.0 / a)
 
 
+def centre_contact_points(method, weight: float, young: float, poisson: float, y: float = 0.0):
+    """The loaded contact points of a method's centred wheelset (``y' = 0, ga = 0``).
+
+    Every primary point and each wheel's second point where the method has one within reach
+    (``has2`` = 1, normal gap below :data:`~exurail.geometry.tables.SHARE_GAP_MAX`, positive
+    curvature sum: the selection of the non-linear method's
+    :func:`exurail.methods.contact_forces.two_point_kernel`), the weight ``W`` shared among them
+    by the same :func:`exurail.mechanics.normal_force.share_load` (MODEL.md §12: Hertz constants
+    from each point's own curvatures, its tabulated gap, no roll moment). With one point per
+    wheel this is eq. 9's mapping (``W / (2 cos delta)`` per wheel on a symmetric wheelset).
+
+    Parameters
+    ----------
+    method : ContactMethod
+        a constrained contact method with ``geometry``
+    weight : float
+        the vertical load both wheels carry together, W [N]
+    young : float
+        Young's modulus E [Pa]
+    poisson : float
+        Poisson's ratio nu [-]
+    y : float
+        the lateral position y' [m] (0: centred; others for the measurement of the README)
+
+    Returns
+    -------
+    list of dict
+        per loaded point ``side`` (0 left, 1 right), ``point`` (1 primary, 2 second),
+        ``normal_force_N``, ``delta_rad``, ``r_m``, ``curv_y_1pm``, ``gap_m``
+
+    Raises
+    ------
+    InputError
+        where the sharing has no solution
+    """
+    from ..geometry.tables import SHARE_GAP_MAX
+    from ..mechanics.normal_force import contact_point_terms, share_load
+
+    g = method.geometry(float(y), 0.0)
+    pts = []
+    for side, s in ((0, "left"), (1, "right")):
+        sgn = 1.0 if side == 0 else -1.0
+        cand = [(1, "", 0.0)]
+        if float(g[f"has2_{s}"]) > 0.5 and float(g[f"gap2_{s}_m"]) < SHARE_GAP_MAX:
+            cand.append((2, "2", max(float(g[f"gap2_{s}_m"]), 0.0)))
+        for k, t, gap in cand:
+            d, r = float(g[f"delta{t}_{s}_rad"]), float(g[f"r{t}_{s}_m"])
+            cy, cz = float(g[f"cy{t}_{s}_m"]), float(g[f"cz{t}_{s}_m"])
+            ky = float(g[f"curv_y{t}_{s}_1pm"])
+            kk, nz, lev, ok = contact_point_terms(sgn, d, r, cy, cz, ky, young, poisson)
+            if not ok:
+                if k == 1:
+                    raise InputError(f"{method.name}: the centred wheelset's {s} contact has no "
+                                     f"Hertz stiffness (lateral curvature sum {ky:g} 1/m)")
+                continue
+            pts.append({"side": side, "point": k, "K": kk, "nz": nz, "lever": lev, "gap_m": gap,
+                        "delta_rad": d, "r_m": r, "curv_y_1pm": ky})
+    n = len(pts)
+    out = np.zeros(n)
+    st, _dz, _dp = share_load(float(weight), 0.0, np.array([p["K"] for p in pts]),
+                              np.array([p["nz"] for p in pts]),
+                              np.array([p["lever"] for p in pts]),
+                              np.array([p["gap_m"] for p in pts]), n, out)
+    if st != 0:
+        raise InputError(f"{method.name}: the centred wheelset's load {weight:g} N cannot be "
+                         f"shared among its contact points (share_load status {st})")
+    res = []
+    for p, nf in zip(pts, out):
+        if nf > 0.0:
+            res.append({k: p[k] for k in ("side", "point", "delta_rad", "r_m", "curv_y_1pm",
+                                          "gap_m")} | {"normal_force_N": float(nf)})
+    return res
+
+
 def creep_coefficients_at_centre(method, weight: float, young: float, poisson: float):
     """Kalker's linear creep coefficients per wheel of a method's centred wheelset.
 
-    For the Hertz ellipse the method uses at ``y' = 0, ga = 0``: its contact angles, rolling radii
-    and curvature sums there, the normal force ``W / (2 cos delta)`` per wheel; ``f11 = G a b C11``,
-    ``f22 = G a b C22``, ``f23 = G (ab)^1.5 C23`` with ``G = E / (2 (1 + nu))``, each the mean of
-    both wheels.
+    For the Hertz ellipses the method uses at ``y' = 0, ga = 0``: every loaded contact point of
+    :func:`centre_contact_points` (the LUT's second point too where it carries load: new S1002
+    on 60E1 1/40 has one at a gap of 8.5 um; review of 2026-12-16, before which the primary point
+    carried the whole ``W / (2 cos delta)``), each with its own contact angle, rolling radius,
+    curvature sums and share of the load; ``f11 = G a b C11``, ``f22 = G a b C22``,
+    ``f23 = G (ab)^1.5 C23`` with ``G = E / (2 (1 + nu))``, summed over a wheel's points (the
+    points' creepages are equal to first order at the centre: the same wheelset motion), each
+    the mean of both wheels.
 
     Parameters
     ----------
@@ -595,36 +691,41 @@ def creep_coefficients_at_centre(method, weight: float, young: float, poisson: f
     gamma : float
         ``f22 / f11`` [-]
     details : dict
-        ``normal_force_N``, ``a_m``, ``b_m``, ``C11``, ``C22``, ``C23`` of the left wheel, and
-        ``f23_Nm``, the mean lateral-spin coefficient [N m]
+        ``normal_force_N``, ``a_m``, ``b_m``, ``C11``, ``C22``, ``C23`` of the left wheel's
+        primary point, ``f23_Nm``, the mean lateral-spin coefficient [N m], ``contact_points``
+        (the number of loaded points) and ``points`` (per point ``side``, ``point``,
+        ``normal_force_N``, ``a_m``, ``b_m``, ``f11_N``, ``f22_N``)
 
     References
     ----------
     J.J. Kalker, *Three-dimensional elastic bodies in rolling contact*, Kluwer, Dordrecht, 1990,
     Table E.3. K.L. Johnson, *Contact Mechanics*, Cambridge University Press, 1985, ch. 4.
+    J. Piotrowski & H. Chollet, Vehicle System Dynamics 43 (2005) 455-483 (multi-point contact).
     """
     from ..mechanics.hertz import hertz_ellipse
     from ..mechanics.kalker import kalker_coefficients
     from .constrained import longitudinal_curvature
 
-    g = method.geometry(0.0, 0.0)
     G = young / (2.0 * (1.0 + poisson))
-    out = []
-    for side, s in ((0, "left"), (1, "right")):
-        delta = float(g[f"delta_{s}_rad"])
-        r = float(g[f"r_{s}_m"])
-        kx = float(longitudinal_curvature(method.kind, method.params, delta, r, side))
-        ky = float(g[f"curv_y_{s}_1pm"])
-        n = weight / (2.0 * math.cos(delta))
-        e = hertz_ellipse(n, kx, ky, young, poisson)
+    f = np.zeros((2, 3))
+    det, points = None, []
+    for p in centre_contact_points(method, weight, young, poisson):
+        side, delta, r = p["side"], p["delta_rad"], p["r_m"]
+        kx = (float(longitudinal_curvature(method.kind, method.params, delta, r, side))
+              if p["point"] == 1 else math.cos(delta) / r)
+        e = hertz_ellipse(p["normal_force_N"], kx, p["curv_y_1pm"], young, poisson)
         c11, c22, c23 = kalker_coefficients(e.a, e.b, poisson)
-        out.append((G * e.a * e.b * c11, G * e.a * e.b * c22, e.a, e.b, c11, c22, n,
-                    G * (e.a * e.b) ** 1.5 * c23, c23))
-    f11 = 0.5 * (out[0][0] + out[1][0])
-    f22 = 0.5 * (out[0][1] + out[1][1])
-    det = {"normal_force_N": out[0][6], "a_m": out[0][2], "b_m": out[0][3], "C11": out[0][4],
-           "C22": out[0][5], "C23": out[0][8], "f23_Nm": 0.5 * (out[0][7] + out[1][7])}
-    return f11, f22, f22 / f11, det
+        fi = (G * e.a * e.b * c11, G * e.a * e.b * c22, G * (e.a * e.b) ** 1.5 * c23)
+        f[side] += fi
+        points.append({"side": side, "point": p["point"], "normal_force_N": p["normal_force_N"],
+                       "a_m": float(e.a), "b_m": float(e.b), "f11_N": float(fi[0]),
+                       "f22_N": float(fi[1])})
+        if det is None and side == 0 and p["point"] == 1:
+            det = {"normal_force_N": p["normal_force_N"], "a_m": float(e.a), "b_m": float(e.b),
+                   "C11": float(c11), "C22": float(c22), "C23": float(c23)}
+    f11, f22, f23 = (0.5 * (f[0, c] + f[1, c]) for c in range(3))
+    det = dict(det or {}, f23_Nm=float(f23), contact_points=len(points), points=points)
+    return float(f11), float(f22), float(f22 / f11), det
 
 
 def linear_model_of_method(method, mass: float, inertia_yaw: float, weight: float, *,

@@ -4,7 +4,7 @@ exurail.scenarios.vehicle_stability run through ``exurail critical-speed --json`
 against
 
 * (that the non-linear one lies at or below the linear critical speed is guaranteed here by the
-  bracket, 56-70 m/s below 80.17 m/s, so it is not checked here: the study's runs show it);
+  bracket, 56-70 m/s below 83.53 m/s, so it is not checked here: the study's runs show it);
 * the quasi-linear (describing-function) model at the limit cycle's own amplitude A: the linear
   vehicle with lambda_e(A) has its critical speed within 10 % of the speed of the run and its
   frequency within 10 % of the run's spectral peak (the limit cycle sits where the quasi-linear
@@ -51,7 +51,9 @@ def cheap(tmp_path_factory):
 
 
 def test_a_limit_cycle_below_the_linear_critical_speed(cheap):
-    assert cheap["linear_mps"] == pytest.approx(80.17, abs=0.05)    # validation/vehicle_modes
+    # validation/vehicle_modes; 83.53 since the review of 2026-12-16 (f11, f22 sum both of the
+    # LUT's contact points at y' = 0; 80.17 with the primary point alone)
+    assert cheap["linear_mps"] == pytest.approx(83.53, abs=0.05)
     assert cheap["nonlinear_mps"] is not None, cheap["nonlinear_note"]
     assert "limit cycle persists" in cheap["nonlinear_note"]
     last = {}                        # a speed's judgement: its last (longest) run
