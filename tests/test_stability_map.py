@@ -87,3 +87,34 @@ def test_map_options_refused_before_the_executor_starts(capsys, monkeypatch):
     monkeypatch.undo()
     main(base + ["--map-speeds", "5", "120", "3", "--tolerance", "1", "--linear-only", "--quiet"])
     assert "ignored (the map is linear): --linear-only, --tolerance" in capsys.readouterr().err
+
+
+def test_vehicle_map_and_root_locus_follow_the_eigenvalue_of_linear_mps():
+    """The review of 2026-12-16: the map's damping ratio and the root locus followed the
+    hunting candidates while linear_mps follows the least damped of all modes. Worn S1002 with
+    the Polach 2005 wet slope: a car-body upper sway crosses at 19.67 m/s, the hunting modes at
+    35.2 m/s. The map's damping ratio of the model's own value changes sign at its linear_mps
+    (red on the old code: still positive at 25 and 30 m/s), and the hunting crossing is given
+    apart."""
+    from dataclasses import replace
+
+    from exurail.methods.stability import root_locus
+    from exurail.scenarios.modes import vehicle_contact_model
+    from exurail.scenarios.stability_map import map_case
+    from exurail.scenarios.vehicle_stability import polach_creep_scales
+    from exurail.vehicle.modes import linear_vehicle
+    m = load_model(ROOT / "models" / "manchester_vehicle").set(["polach=wet"])
+    meth = build_method("lut", build_track(m, "worn"), m)
+    lm = vehicle_contact_model(m, meth, 0.003)
+    lm = replace(lm, **{c: getattr(lm, c) * f for c, f in polach_creep_scales(m).items()})
+    speeds = [10.0, 15.0, 19.0, 21.0, 25.0, 30.0]
+    out = map_case({"parameter": "primary_yaw_stiffness_Nmprad", "speeds_mps": speeds,
+                    "value": m.vehicle.primary.yaw_stiffness_Nmprad(), "contact": lm,
+                    "vehicle": m.vehicle})
+    assert out["linear_mps"] == pytest.approx(19.67, abs=0.05)
+    assert out["hunting_mps"] == pytest.approx(35.2, abs=0.1)
+    z = np.array(out["damping_ratio"])
+    assert np.all(z[:3] > 0) and np.all(z[3:] < 0), z
+    lv = linear_vehicle(m.vehicle, lm)
+    rl = root_locus(lv, speeds)
+    assert np.allclose(rl["damping_ratio"], z, rtol=0, atol=1e-12)

@@ -836,15 +836,26 @@ def linear_model_of_method(method, mass: float, inertia_yaw: float, weight: floa
                           spin_slope=spin_slope if spin else 0.0, info=info)
 
 
-def root_locus(model: LinearWheelset, speeds) -> dict:
-    """Damping ratio and frequency of the kinematic mode over speed (for the root-locus figure).
+def root_locus(model: LinearWheelset, speeds, eigenvalue=None) -> dict:
+    """Damping ratio and frequency over speed of the mode the linear critical speed follows.
+
+    By default the eigenvalue of ``linear_mps``: a linear vehicle's least damped of all modes
+    (:meth:`exurail.vehicle.modes.LinearVehicle.least_damped_eigenvalue`, as
+    :func:`exurail.scenarios.modes.vehicle_critical_speed_of`), a wheelset's kinematic mode
+    (:meth:`LinearWheelset.kinematic_eigenvalue`, as :func:`critical_speed`); before the review
+    of 2026-12-16 a vehicle's root locus and map followed the hunting candidates instead, so
+    their zero crossing could differ from ``linear_mps`` (worn S1002, Polach 2005 wet: 35.2
+    against 19.7 m/s).
 
     Parameters
     ----------
-    model : LinearWheelset
+    model : LinearWheelset or LinearVehicle
         the linear model
     speeds : array_like
         the speeds [m/s], each > 0
+    eigenvalue : callable or None
+        ``speed -> complex``, the eigenvalue followed; None: the model's
+        ``least_damped_eigenvalue`` where it has one, else its ``kinematic_eigenvalue``
 
     Returns
     -------
@@ -854,7 +865,9 @@ def root_locus(model: LinearWheelset, speeds) -> dict:
         ``speeds``
     """
     v = np.asarray(speeds, dtype=float)
-    lam = np.array([model.kinematic_eigenvalue(s) for s in v])
+    eig = eigenvalue or getattr(model, "least_damped_eigenvalue", None) \
+        or model.kinematic_eigenvalue
+    lam = np.array([complex(eig(s)) for s in v])
     return {"speed_mps": v, "damping_ratio": -lam.real / np.abs(lam),
             "frequency_Hz": np.abs(lam.imag) / (2 * math.pi), "real_1ps": lam.real}
 
@@ -873,5 +886,13 @@ def with_conicity(model: LinearWheelset, conicity: float) -> LinearWheelset:
     -------
     LinearWheelset
         a copy with ``conicity`` replaced (the other coefficients, ``info`` included, unchanged)
+
+    Notes
+    -----
+    Only lambda changes: the roll slope ``rho``, the gravitational stiffness ``k_g`` and the
+    cone spin's slope stay those of the model's own amplitude, although on a real profile they
+    vary with lambda_e (a cone's rho is ``sigma lambda / b0``); the root locus and the map over
+    conicity are therefore sensitivities to lambda alone, not models of other profiles (their
+    figures say so; review of 2026-12-16).
     """
     return replace(model, conicity=float(conicity))

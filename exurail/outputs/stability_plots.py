@@ -10,6 +10,9 @@ from ..methods.stability import critical_speed, root_locus, with_conicity
 
 #: the conicities of the root locus besides the model's own
 LOCUS_CONICITIES = (0.05, 0.1, 0.2, 0.3, 0.4)
+#: the figures' note on the other conicities (:func:`exurail.methods.stability.with_conicity`)
+WITH_CONICITY_NOTE = ("other lambda_e: only lambda changed; roll slope, gravitational stiffness "
+                      "and spin slope kept at the model's")
 
 
 def plot_root_locus(model, path, linear_mps=None, conicities=LOCUS_CONICITIES, v_max=None):
@@ -19,7 +22,9 @@ def plot_root_locus(model, path, linear_mps=None, conicities=LOCUS_CONICITIES, v
     each of ``conicities`` (:func:`exurail.methods.stability.with_conicity`), over 400 speeds from
     0.5 m/s to ``v_max``; where a curve has a critical speed
     (:func:`exurail.methods.stability.critical_speed`) its zero crossing is marked and the legend
-    gives it.
+    gives it. The other conicities keep the model's roll slope, gravitational stiffness and
+    spin slope (:func:`~exurail.methods.stability.with_conicity`): a sensitivity to lambda
+    alone, as the figure's note says.
 
     Parameters
     ----------
@@ -66,6 +71,8 @@ def plot_root_locus(model, path, linear_mps=None, conicities=LOCUS_CONICITIES, v
                  % (model.ky, model.kpsi), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
+    ax.text(0.01, 0.01, WITH_CONICITY_NOTE, transform=ax.transAxes, fontsize=7, va="bottom",
+            color="0.3")
     return save(fig, path)
 
 
@@ -153,13 +160,18 @@ def plot_bifurcation(runs, path, linear_mps=None, nonlinear_mps=None, boundary_m
 
 def plot_vehicle_root_locus(vehicle_model, path, linear_mps=None, conicities=LOCUS_CONICITIES,
                             v_max=None, n_speeds=150):
-    """Root-locus figure of a linear vehicle: damping ratio of its hunting candidate over speed.
+    """Root-locus figure of a linear vehicle: damping ratio of its least damped mode over speed.
 
-    The least damped of the wheelset-kinematic, bogie-yaw and bogie-lateral modes
-    (:meth:`exurail.vehicle.modes.LinearVehicle.kinematic_eigenvalue`) for the model's own
-    lambda_e (bold black) and each of ``conicities`` (every wheelset's contact with that
-    conicity, :func:`exurail.methods.stability.with_conicity`), over ``n_speeds`` speeds from
-    1 m/s to ``v_max``; a curve's critical speed is marked and given in the legend.
+    The least damped of all modes (:meth:`exurail.vehicle.modes.LinearVehicle.least_damped_eigenvalue`,
+    the eigenvalue of ``linear_mps``; review of 2026-12-16, before which the figure followed the
+    hunting candidates) for the model's own lambda_e (bold black) and each of ``conicities``
+    (every wheelset's contact with that conicity, :func:`exurail.methods.stability.with_conicity`:
+    roll slope, gravitational stiffness and spin slope kept, the figure's note), over
+    ``n_speeds`` speeds from 1 m/s to ``v_max``; a curve's critical speed (the first zero
+    crossing of any mode) is marked with a dot and given in the legend; where the hunting
+    candidates alone (wheelset kinematic, bogie yaw, bogie lateral:
+    :meth:`~exurail.vehicle.modes.LinearVehicle.kinematic_eigenvalue`) cross elsewhere, that
+    crossing is marked with a cross and given too.
 
     Parameters
     ----------
@@ -194,19 +206,27 @@ def plot_vehicle_root_locus(vehicle_model, path, linear_mps=None, conicities=LOC
         own = abs(lam - lam0) <= 1e-4
         m = vehicle_model if own else replace(
             vehicle_model, contact=with_conicity(vehicle_model.contact, lam))
-        rl = root_locus(m, v)
-        cs = critical_speed(m, v_max=150.0)
+        rl = root_locus(m, v, eigenvalue=m.least_damped_eigenvalue)
+        cs = critical_speed(m, v_max=150.0, eigenvalue=m.least_damped_eigenvalue)
+        hunt = critical_speed(m, v_max=150.0)
         lab = rf"$\lambda_e$ = {lam:.3f}" + (" (model)" if own else "")
         if cs.speed:
             lab += f": $V_c$ = {cs.speed:.1f} m/s, {cs.frequency:.2f} Hz"
+        other = bool(hunt.speed and (not cs.speed or abs(hunt.speed - cs.speed) > 1e-3))
+        if other:
+            lab += f" (hunting modes alone: {hunt.speed:.1f} m/s, x)"
         line, = ax.plot(rl["speed_mps"], rl["damping_ratio"], lw=2.4 if own else 1.2,
                         color="k" if own else f"C{i}", label=lab)
         if cs.speed and cs.speed <= v_max:
             ax.plot([cs.speed], [0.0], "o", color=line.get_color(), ms=5)
+        if other and hunt.speed <= v_max:
+            ax.plot([hunt.speed], [0.0], "x", color=line.get_color(), ms=7)
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("speed V [m/s]")
     ax.set_ylabel("damping ratio $-\\mathrm{Re}\\,s/|s|$ of the least damped\n"
-                  "wheelset-kinematic / bogie-yaw / bogie-lateral mode [-]")
+                  "of all modes (the eigenvalue of linear_mps) [-]")
+    ax.text(0.01, 0.01, WITH_CONICITY_NOTE, transform=ax.transAxes, fontsize=7, va="bottom",
+            color="0.3")
     ax.set_title("Root locus of the linear vehicle (every wheelset at the same $\\lambda_e$)",
                  fontsize=9)
     ax.grid(True, alpha=0.3)
@@ -240,7 +260,8 @@ def plot_critical_speed_map(doc, path):
     lim = max(float(np.nanmax(np.abs(z))), 1e-6)
     if x.size > 1 and v.size > 1:
         pc = ax.pcolormesh(x, v, z, cmap="RdBu", vmin=-lim, vmax=lim, shading="nearest")
-        fig.colorbar(pc, ax=ax, label="damping ratio of the kinematic mode [-]")
+        fig.colorbar(pc, ax=ax, label="damping ratio [-] (vehicle: least damped of all modes, "
+                     "as linear_mps; wheelset: kinematic mode)")
         ax.contour(x, v, z, levels=[0.0], colors="k", linewidths=1.0)
     vc = [(a, b) for a, b in zip(x, doc["linear_mps"]) if b]
     if vc:
@@ -255,5 +276,8 @@ def plot_critical_speed_map(doc, path):
     ax.set_ylim(v.min(), v.max())
     ax.set_title(f"Critical-speed map ({doc['model_kind']} model, {doc['method']}; "
                  f"lambda_e at {doc['conicity_amplitude_m'] * 1e3:g} mm)", fontsize=9)
+    if doc["parameter"] == "conicity":
+        ax.text(0.01, 0.01, WITH_CONICITY_NOTE, transform=ax.transAxes, fontsize=7,
+                va="bottom", color="0.3")
     ax.legend(fontsize=8, loc="upper right")
     return save(fig, path)

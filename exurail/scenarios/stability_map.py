@@ -6,7 +6,9 @@ Parameters (:data:`MAP_PARAMETERS`):
 
 * ``conicity``: the equivalent conicity lambda_e of the quasi-linear contact (a wheelset model's
   :class:`~exurail.methods.stability.LinearWheelset`, or every wheelset of a vehicle's linear
-  model), the other coefficients as at the model's amplitude;
+  model), the other coefficients as at the model's amplitude: the roll slope rho, the
+  gravitational stiffness k_g and the spin slope are kept fixed
+  (:func:`~exurail.methods.stability.with_conicity`), a sensitivity to lambda alone;
 * ``primary_yaw_stiffness_Nmprad`` (vehicles): the primary yaw ("bending") stiffness per
   wheelset ``k_psi = 2 k_x d^2``, set through the axleboxes' longitudinal stiffness
   ``k_x = k_psi / (2 d^2)``.
@@ -14,7 +16,10 @@ Parameters (:data:`MAP_PARAMETERS`):
 The quasi-linear contact is built once here (it needs the contact method's tables); each case
 gets it and its parameter value, builds its linear model and returns plain data: the critical
 speed and frequency (:func:`exurail.methods.stability.critical_speed`) and the damping ratio at
-every speed of the map (:func:`exurail.methods.stability.root_locus`).
+every speed of the map (:func:`exurail.methods.stability.root_locus`) of the same eigenvalue: a
+vehicle's least damped of all modes, as its ``linear_mps`` (a wheelset's kinematic mode); the
+hunting candidates' crossing alone is ``hunting_mps`` (review of 2026-12-16: the damping map
+followed the hunting candidates while ``linear_mps`` followed all modes).
 """
 
 from __future__ import annotations
@@ -52,7 +57,8 @@ def map_case(params: dict) -> dict:
     -------
     dict
         ``value``, ``linear_mps`` [m/s] (or None), ``frequency_Hz`` [Hz] (or None),
-        ``damping_ratio`` (list over ``speeds_mps``) [-]
+        ``hunting_mps`` (the hunting candidates' crossing; a wheelset's: ``linear_mps``),
+        ``damping_ratio`` (list over ``speeds_mps``, of ``linear_mps``'s eigenvalue) [-]
     """
     from ..vehicle.modes import linear_vehicle
     contact, value, vehicle = params["contact"], float(params["value"]), params.get("vehicle")
@@ -66,11 +72,14 @@ def map_case(params: dict) -> dict:
         raise InputError(f"map parameter '{params['parameter']}' is unknown; expected one of "
                          f"{', '.join(MAP_PARAMETERS)}")
     m = contact if vehicle is None else linear_vehicle(vehicle, contact)
-    # a vehicle: the first zero crossing of any mode, as its linear_mps (review 2026-12-16)
-    cs = critical_speed(m) if vehicle is None else critical_speed(
-        m, eigenvalue=m.least_damped_eigenvalue)
-    rl = root_locus(m, params["speeds_mps"])
+    # a vehicle: the first zero crossing of any mode, as its linear_mps (review 2026-12-16),
+    # and the damping ratio of that same eigenvalue; the hunting candidates' crossing apart
+    eig = m.kinematic_eigenvalue if vehicle is None else m.least_damped_eigenvalue
+    cs = critical_speed(m, eigenvalue=None if vehicle is None else eig)
+    rl = root_locus(m, params["speeds_mps"], eigenvalue=eig)
+    hunt = cs if vehicle is None else critical_speed(m)
     return {"value": value, "linear_mps": cs.speed, "frequency_Hz": cs.frequency,
+            "hunting_mps": hunt.speed,
             "damping_ratio": [float(z) for z in rl["damping_ratio"]]}
 
 
@@ -101,8 +110,9 @@ def critical_speed_map(model: Model, method, parameter: str, values, speeds, exe
     Returns
     -------
     dict
-        ``parameter``, ``parameter_label``, ``values``, ``speeds_mps``, ``linear_mps`` and
-        ``frequency_Hz`` (lists over the values), ``damping_ratio`` (values x speeds), ``model``,
+        ``parameter``, ``parameter_label``, ``values``, ``speeds_mps``, ``linear_mps``,
+        ``frequency_Hz`` and ``hunting_mps`` (lists over the values), ``damping_ratio`` (values x
+        speeds, of the eigenvalue ``linear_mps`` follows), ``model``,
         ``method``, ``model_value`` (the model's own value of the parameter)
 
     Raises
@@ -154,6 +164,7 @@ def critical_speed_map(model: Model, method, parameter: str, values, speeds, exe
             "values": values, "speeds_mps": speeds,
             "linear_mps": [o["linear_mps"] for o in out],
             "frequency_Hz": [o["frequency_Hz"] for o in out],
+            "hunting_mps": [o["hunting_mps"] for o in out],
             "damping_ratio": [o["damping_ratio"] for o in out],
             "model": model.source or model.name, "method": method.name, "model_kind": kind,
             "model_value": float(own), "conicity_amplitude_m": float(amplitude)}
