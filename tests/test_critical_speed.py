@@ -119,13 +119,14 @@ class _Method:
         return "|u| within 15 mm"
 
 
-def _fake_runner(v_boundary, limit_cycle, gain=0.8):
+def _fake_runner(v_boundary, limit_cycle, gain=0.8, jump=0.0):
     """Constant-speed runs of a synthetic system: below v_boundary the disturbance decays;
-    above it the oscillation grows at gain x (V - v_boundary) [1/s], then either settles at
-    6 mm (limit_cycle) or leaves the range at 15 mm (or is still inside it at the end)."""
+    above it the oscillation grows at jump + gain x (V - v_boundary) [1/s], then either
+    settles at 6 mm (limit_cycle) or leaves the range at 15 mm (or is still inside it at the
+    end)."""
     def run(model, method, speed, duration, y_d, **_kw):
         t = np.arange(0.0, duration, 1e-3)
-        rate = gain * (speed - v_boundary)
+        rate = gain * (speed - v_boundary) + (jump if speed >= v_boundary else 0.0)
         if rate < 0 or not limit_cycle:
             a = y_d * np.exp(rate * t)
         else:
@@ -139,21 +140,33 @@ def _fake_runner(v_boundary, limit_cycle, gain=0.8):
     return run
 
 
-@pytest.mark.parametrize("limit_cycle", [True, False])
-def test_nonlinear_bisection_logic(monkeypatch, limit_cycle):
+@pytest.mark.parametrize("limit_cycle, jump", [(True, 0.0), (False, 0.0), (False, 0.5)])
+def test_nonlinear_bisection_logic(monkeypatch, limit_cycle, jump):
+    """Since the review of 2026-12-16 the vehicle search's classification, repeats and
+    limit-cycle test: a settled 6 mm cycle reached from both disturbances is a limit cycle at
+    the boundary speed itself; an oscillation still growing by 2.3 %/s after the repeats is
+    not settled (the former test, 2 % above the boundary, saw it leave the range); one growing
+    fast leaves the range: no limit cycle inside it."""
     import exurail.mbs.restrained as restrained
     from exurail.scenarios.stability import nonlinear_critical_speed
-    monkeypatch.setattr(restrained, "run_constant_speed", _fake_runner(41.3, limit_cycle))
+    monkeypatch.setattr(restrained, "run_constant_speed", _fake_runner(41.3, limit_cycle,
+                                                                       jump=jump))
     res = nonlinear_critical_speed(None, _Method(), 40.0, progress=False)
     assert res.boundary == pytest.approx(41.3, abs=0.1)
     if limit_cycle:
-        assert res.speed == pytest.approx(41.3, abs=0.1)
-        assert "limit cycle persists" in res.note
+        assert res.speed == pytest.approx(41.3, abs=0.1) and res.speed >= 41.3
+        assert "limit cycle persists" in res.note and res.null_reason is None
+        assert res.confirmation["agrees"] and res.confirmation["y_d_m"] == 0.0025
+        assert res.confirmation["amplitude_m"] == pytest.approx(0.006, rel=0.01)
+    elif jump == 0.0:
+        assert res.speed is None and res.null_reason == "not_settled"
+        assert "growing" in res.note
     else:
-        assert res.speed is None
+        assert res.speed is None and res.null_reason == "no_limit_cycle"
         assert "no limit cycle inside the model's valid range" in res.note
         assert "15 mm" in res.note
-    assert len(res.runs) <= 2 + 1 + math.ceil(math.log2(40.0 / 0.1))
+    # the bisection's speeds (the slowly decaying ones and the boundary run repeated)
+    assert len({r["speed_mps"] for r in res.runs}) <= 2 + math.ceil(math.log2(40.0 / 0.1))
 
 
 def test_nonlinear_search_without_a_bracket(monkeypatch):
@@ -169,14 +182,41 @@ def test_nonlinear_search_without_a_bracket(monkeypatch):
 
 
 def test_slow_growth_is_no_limit_cycle(monkeypatch):
-    """Growing at 0.04 1/s at the limit-cycle test (4 % per window, but 17 % over the second
-    half of the run) stays in range and is not taken for a limit cycle."""
+    """Growing at <= 1 %/s at the boundary (inside the settled band, |r| <= ln 1.02): the run
+    from half the disturbance ends at half the amplitude, so the limit-cycle test disagrees
+    and nothing is claimed (not_confirmed; review of 2026-12-16: the soft-spring restrained
+    wheelset grew +0.61 %/s and was called a limit cycle)."""
     import exurail.mbs.restrained as restrained
     from exurail.scenarios.stability import nonlinear_critical_speed
     monkeypatch.setattr(restrained, "run_constant_speed", _fake_runner(41.3, False, gain=0.05))
     res = nonlinear_critical_speed(None, _Method(), 40.0, progress=False, tolerance=0.2)
-    assert res.runs[-1]["outcome"] == "persists"      # the test run stayed in range
-    assert res.speed is None and "is not bounded" in res.note
+    assert res.runs[-1]["outcome"] == "persists" and res.runs[-1]["bounded"]
+    assert res.speed is None and res.null_reason == "not_confirmed"
+    assert "no confirmed limit cycle" in res.note
+    c = res.confirmation
+    assert not c["agrees"] and c["y_d_m"] == 0.0025
+    assert c["amplitude_m"] == pytest.approx(0.5 * res.runs[-1]["amplitude_m"], rel=0.05)
+
+
+def test_a_run_shrinking_onto_a_smaller_cycle_is_judged_on_its_rate(monkeypatch):
+    """Above 41.3 m/s the 5 mm disturbance shrinks by 1.5 %/s onto a 1 mm cycle far away (a
+    slow approach): the former criterion (last window >= the one before) called it decaying;
+    now it persists (rate >= ln 0.98) and, as it is not yet on its cycle, the run from 2.5 mm
+    ends elsewhere: no limit cycle claimed (red on the old code: 'decays' at the top)."""
+    import exurail.mbs.restrained as restrained
+    from exurail.mbs.restrained import StabilityRun
+    from exurail.scenarios.stability import nonlinear_critical_speed
+
+    def run(model, method, speed, duration, y_d, **_kw):
+        t = np.arange(0.0, duration, 1e-3)
+        a = (0.001 + (y_d - 0.001) * np.exp(-0.015 * t) if speed >= 41.3
+             else y_d * np.exp(-1.0 * t))
+        y = a * np.sin(2 * math.pi * 5 * t)
+        return StabilityRun(speed, t, y, 0 * y, "complete", "", 0.0)
+    monkeypatch.setattr(restrained, "run_constant_speed", run)
+    res = nonlinear_critical_speed(None, _Method(), 40.0, progress=False, tolerance=0.2)
+    assert res.boundary == pytest.approx(41.3, abs=0.2)
+    assert res.speed is None and res.null_reason == "not_confirmed"
 
 
 def test_exurail_run_applies_the_springs():

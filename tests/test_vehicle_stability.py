@@ -524,3 +524,56 @@ def test_a_run_shorter_than_100_m_is_not_judged_by_en14363(monkeypatch, model):
               if q["reason"].startswith("section < 100 m")}
     assert {r["speed_mps"] for r in short} <= listed
     assert doc["en14363_unstable_from_mps"] is None or doc["en14363_unstable_from_mps"] >= 50.0
+
+
+def _runs_from(f_hz, a_of):
+    """synthetic runs whose amplitude depends on the disturbance: a_of(t, speed, y_d)"""
+    def run(model_, track, method, speed, duration, y_d):
+        t = np.arange(0.0, duration + 1e-9, 0.005)
+        y = a_of(t, speed, y_d) * np.sin(2 * math.pi * f_hz * t)
+        d = {"t_s": t, "x_m": speed * t}
+        for i in range(1, 5):
+            d[f"y_{i}_m"] = y
+            d[f"Y_{i}L_N"] = 4e6 * y
+            d[f"Y_{i}R_N"] = -4e6 * y
+        return SimpleNamespace(data=d, status="complete", message="")
+    return run
+
+
+def test_a_slowly_growing_settled_run_is_not_confirmed(monkeypatch, model):
+    """The review of 2026-12-16 (the restrained soft-spring wheelset: +0.61 %/s, called a limit
+    cycle): above 71.3 m/s the oscillation grows by 0.6 % a second from wherever it starts,
+    inside the settled band (|r| <= ln 1.02). The limit-cycle test, the same speed from half the
+    disturbance as long as the boundary run, ends at half the amplitude: null, not_confirmed,
+    recorded in nonlinear_confirmation (red on the old code: 'limit cycle persists'). A true
+    cycle (the amplitude forgets the disturbance) is confirmed."""
+    r = math.log(1.006)
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _runs_from(
+        5.5, lambda t, v, y0: y0 * np.exp(r * t) if v >= 71.3 else y0 * np.exp(-1.0 * t)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] is None and doc["nonlinear_null_reason"] == "not_confirmed"
+    assert doc["nonlinear_boundary_mps"] == pytest.approx(71.3, abs=0.5)
+    c = doc["nonlinear_confirmation"]
+    assert c["y_d_m"] == 0.0025 and not c["agrees"]
+    hi_run = [q for q in doc["nonlinear_runs"] if q["speed_mps"] == c["speed_mps"]][-1]
+    assert c["duration_s"] == hi_run["duration_s"]
+    assert c["amplitude_m"] == pytest.approx(0.5 * hi_run["amplitude_m"], rel=1e-6)
+    assert "no confirmed limit cycle" in doc["nonlinear_note"]
+    assert all(q["speed_mps"] != c["speed_mps"] or q["duration_s"] != c["duration_s"]
+               or q["amplitude_m"] != c["amplitude_m"] for q in doc["nonlinear_runs"])
+    # the same with a cycle of 1.5 mm reached from any disturbance: confirmed
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _runs_from(
+        5.5, lambda t, v, y0: (1.5e-3 + (y0 - 1.5e-3) * np.exp(-3.0 * t)) if v >= 71.3
+        else y0 * np.exp(-1.0 * t)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5)
+    assert doc["nonlinear_mps"] == pytest.approx(71.3, abs=0.5)
+    assert doc["nonlinear_confirmation"]["agrees"] and doc["nonlinear_null_reason"] is None
+    # on an existing result (study.py --confirm): the speed, the run length, the amplitude
+    c = vs.confirm_vehicle_limit_cycle(model, None, None, doc["nonlinear_mps"], 12.0, 1.5e-3)
+    assert c["agrees"] and c["y_d_m"] == 0.0025 and c["duration_s"] == 12.0
+    c = vs.confirm_vehicle_limit_cycle(model, None, None, doc["nonlinear_mps"], 12.0, 2.0e-3)
+    assert not c["agrees"]                          # 1.5 mm is not within 10 % of 2 mm
+    c = vs.confirm_vehicle_limit_cycle(model, None, None, doc["nonlinear_mps"], 12.0)
+    assert c["agrees"] and c["reference_amplitude_m"] == pytest.approx(1.5e-3, rel=1e-3)

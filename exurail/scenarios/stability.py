@@ -3,24 +3,43 @@ system (:mod:`exurail.methods.stability`) and the non-linear one by bisection ov
 Exudyn runs (:mod:`exurail.mbs.restrained`). The ``exurail critical-speed`` command is
 :mod:`exurail.cli.critical_speed`.
 
-**Non-linear critical speed** (the lowest speed at which an oscillation persists):
+**Non-linear critical speed** (the lowest speed at which a limit cycle persists; the procedure
+of the vehicle's search, :mod:`exurail.scenarios.vehicle_stability`, whose classification and
+bisection it shares since the review of 2026-12-16: :func:`~exurail.scenarios.vehicle_stability.classify`,
+:func:`~exurail.scenarios.vehicle_stability.boundary_search`,
+:func:`~exurail.scenarios.vehicle_stability.confirmation_of`):
 
 * disturbance: an initial lateral offset ``y_d`` (default 5 mm; yaw 0, at rest laterally,
   spin V/r0) on ideal tangent track, each run ``duration`` seconds (default 4 s) at constant
   speed;
-* amplitude: ``max |y|`` over a window of ``window`` seconds (default 1 s, about 5 periods of a
-  5 Hz mode); criterion: the oscillation **persists** at a speed if the amplitude in the last
-  window is at least that of the window before it (not decaying) and above 0.1 % of ``y_d``,
-  or if the run stopped early
-  (it grew out of the model's valid range: the lateral position beyond the method's range,
-  or a stop at flange contact such as lift-off); otherwise it **decays**;
+* amplitude: half the peak-to-peak lateral displacement over windows of ``window`` seconds
+  (default 1 s, about 5 periods of a 5 Hz mode); the envelope's growth rate ``r`` [1/s] is the
+  least-squares slope of ``ln A`` over the whole windows after the first from the run's
+  middle on, at least 3 of them; the oscillation **persists** if the last window's amplitude
+  is at least 10 % of ``y_d`` and ``r >= ln 0.98`` per second; a run that stopped early (the
+  lateral position beyond the method's range, a stop at flange contact such as lift-off, a
+  set-up failure) is **left range**; otherwise it **decays**; a decaying run at a persisting
+  amplitude losing less than half of it a second is repeated twice as long (up to 2 times)
+  before it counts;
 * bisection between a decaying and a persisting speed (bracket ``0.5 ... 1.5`` times the
-  linear critical speed, or the given ``v_range``) down to ``tolerance`` (default 0.1 m/s);
-* a **limit cycle** exists at the boundary if a run 2 % above it, twice as long, stays inside
-  the valid range with the amplitude of its last window within 5 % of that of the window
-  ending at half the run (bounded: it has settled, neither growing nor decaying). Where none does (e.g. the conicity method, which has no flange: the oscillation grows until it leaves
-  |u| <= 15 mm), ``nonlinear_mps`` is None and ``nonlinear_note`` gives the reason and the
-  boundary speed found.
+  linear critical speed, or the given ``v_range``) down to ``tolerance`` (default 0.1 m/s); the
+  run at the final bracket's top ``V_hi`` that persists but still grows or shrinks by more than
+  2 % a second (``|r| > ln 1.02``, symmetric), or whose last window is smaller than the one
+  before, is repeated twice as long (up to 2 times); where the longer run decays the bisection
+  goes on above it;
+* a **limit cycle** exists at ``V_hi`` if its (longest) run persists and is settled
+  (``|r| <= ln 1.02`` per second) **and** the limit-cycle test agrees: a second run at ``V_hi``
+  from half the disturbance, ``y_d / 2``, as long as the boundary run, ends with its last window
+  within 10 % of the boundary run's amplitude (both converge to one attractor;
+  ``nonlinear_confirmation``). Then ``nonlinear_mps = V_hi`` (the speed at which the cycle
+  was shown, not a speed below it: before the review the test ran 2 % above the boundary, and
+  "bounded" was the last window within 5 % of the one at half the run, which let a run growing
+  by up to ~1.2 %/s over 8 s pass). Otherwise ``nonlinear_mps`` is None, ``nonlinear_note``
+  says why and ``nonlinear_null_reason`` names it: ``"above_bracket"``, ``"below_bracket"``,
+  ``"not_settled"``, ``"no_limit_cycle"`` (the boundary run leaves the method's valid range,
+  e.g. the conicity method, which has no flange: the oscillation grows until it leaves
+  |u| <= 15 mm), ``"run_failed"``, ``"no_bracket"`` or ``"not_confirmed"``.
+  :func:`confirm_limit_cycle` runs the limit-cycle test on an existing result.
 
 The bifurcation figure plots each run's last-window amplitude over its speed.
 """
@@ -43,8 +62,6 @@ DISTURBANCE_M = 0.005
 DURATION_S = 4.0
 WINDOW_S = 1.0
 TOLERANCE_MPS = 0.1
-BOUNDED = 0.05
-LIMIT_CYCLE_MARGIN = 0.02
 
 
 def linear_of_model(model: Model, method, amplitude: float = DEFAULT_AMPLITUDE,
@@ -145,39 +162,114 @@ class NonlinearResult:
     Parameters
     ----------
     speed : float or None
-        the non-linear critical speed [m/s]: the boundary speed where a bounded limit cycle was
-        found just above it; None otherwise (``note`` says why)
+        the non-linear critical speed [m/s]: the boundary speed where a settled, confirmed limit
+        cycle was found (module docstring); None otherwise (``note`` says why)
     note : str
         what was found, or why no critical speed
     boundary : float or None
         the bisection's boundary speed [m/s], the lowest tested speed at which the disturbance
         did not decay; None where no bracket was found
     runs : list of dict
-        every run in order: ``speed_mps`` [m/s], ``amplitude_m`` (of the last window, or
-        ``max |y|`` before an early stop) [m], ``outcome`` (``"decays"``, ``"persists"`` or
-        ``"left range"``), ``bounded``, ``message``; the limit-cycle test run last, with
-        ``limit_cycle_test``
+        every run of the bisection in order: ``speed_mps`` [m/s], ``amplitude_m`` (of the last
+        window, or ``max |y|`` before an early stop) [m], ``amplitude_prev_m``,
+        ``growth_rate_per_s``, ``outcome`` (``"decays"``, ``"persists"`` or ``"left range"``),
+        ``bounded`` (settled), ``duration_s``, ``message``
+    null_reason : str or None
+        None with a limit cycle, else the reason (module docstring)
+    confirmation : dict or None
+        the limit-cycle test's run (:func:`~exurail.scenarios.vehicle_stability.confirmation_of`:
+        ``y_d_m``, ``duration_s``, ``amplitude_m``, ``agrees``, ...); None where the boundary
+        run did not settle
     """
     speed: float | None
     note: str
     boundary: float | None
-    runs: list = field(default_factory=list)   # (speed, amplitude, outcome)
+    runs: list = field(default_factory=list)
+    null_reason: str | None = None
+    confirmation: dict | None = None
 
 
-def _classify(run, window: float, y_d: float):
-    """('persists' | 'decays' | 'left range', last-window amplitude, bounded)."""
-    if run.status != "complete":
-        return "left range", float(np.max(np.abs(run.y))) if run.y.size else float("nan"), False
-    t_end = run.t[-1]
-    last = run.t >= t_end - window
-    prev = (run.t >= t_end - 2 * window) & ~last
-    a_last = float(np.max(np.abs(run.y[last])))
-    a_prev = float(np.max(np.abs(run.y[prev])))
-    persists = a_last >= a_prev and a_last > 1e-3 * y_d     # a vanished one has decayed
-    mid = (run.t >= 0.5 * t_end - window) & (run.t < 0.5 * t_end)
-    a_mid = float(np.max(np.abs(run.y[mid]))) if np.any(mid) else a_prev
-    bounded = abs(a_last - a_mid) <= BOUNDED * max(a_mid, 1e-12)
-    return ("persists" if persists else "decays"), a_last, bounded
+def run_record(model: Model, method, speed: float, duration: float, y0: float,
+               window: float = WINDOW_S, y_d=None) -> dict:
+    """One constant-speed run of the restrained wheelset from ``y0``, classified.
+
+    :func:`exurail.mbs.restrained.run_constant_speed` judged by the vehicle search's
+    :func:`~exurail.scenarios.vehicle_stability.classify` (one wheelset).
+
+    Parameters
+    ----------
+    model : Model
+        the restrained wheelset model
+    method : ContactMethod
+        the contact method
+    speed : float
+        the speed [m/s]
+    duration : float
+        simulated time [s]
+    y0 : float
+        initial lateral offset [m]
+    window : float
+        amplitude window [s]
+    y_d : float or None
+        the disturbance of the persisting threshold (10 % of it); None: ``y0``
+
+    Returns
+    -------
+    dict
+        ``speed_mps``, ``amplitude_m``, ``amplitude_prev_m``, ``growth_rate_per_s``,
+        ``outcome``, ``bounded``, ``duration_s``, ``message``
+    """
+    from ..errors import ExurailError
+    from ..mbs.restrained import run_constant_speed
+    from .vehicle_stability import _finite, classify
+    try:
+        r = run_constant_speed(model, method, speed, duration, y0)
+    except ExurailError as exc:
+        return {"speed_mps": float(speed), "amplitude_m": None, "amplitude_prev_m": None,
+                "growth_rate_per_s": None, "outcome": "left range", "bounded": False,
+                "duration_s": float(duration), "message": f"set-up failed: {exc}"}
+    kind, a_last, a_prev, bounded, rate = classify(r.t, [r.y], r.status == "complete", window,
+                                                   y0 if y_d is None else y_d)
+    return {"speed_mps": float(speed), "amplitude_m": _finite(a_last),
+            "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
+            "outcome": kind, "bounded": bool(bounded), "duration_s": float(duration),
+            "message": r.message}
+
+
+def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amplitude=None, *,
+                        y_d: float = DISTURBANCE_M, window: float = WINDOW_S) -> dict:
+    """The limit-cycle test of a wheelset result (module docstring), also for an existing one.
+
+    A run at ``speed`` from ``y_d / 2``, ``duration`` seconds, must end within 10 % of the
+    boundary run's last-window amplitude.
+
+    Parameters
+    ----------
+    model : Model
+        the restrained wheelset model
+    method : ContactMethod
+        the contact method
+    speed : float
+        the boundary speed [m/s]
+    duration : float
+        the boundary run's (longest) length [s]
+    amplitude : float or None
+        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
+    y_d : float
+        the search's disturbance [m]
+    window : float
+        amplitude window [s]
+
+    Returns
+    -------
+    dict
+        :func:`~exurail.scenarios.vehicle_stability.confirmation_of`'s record
+    """
+    from .vehicle_stability import confirmation_of
+    ref = (run_record(model, method, speed, duration, y_d, window) if amplitude is None
+           else {"amplitude_m": float(amplitude)})
+    rec = run_record(model, method, speed, duration, 0.5 * y_d, window, y_d)
+    return confirmation_of(ref, rec, 0.5 * y_d)
 
 
 def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = DISTURBANCE_M,
@@ -186,10 +278,9 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
                              progress: bool = True, max_runs: int = 40) -> NonlinearResult:
     """The non-linear critical speed by bisection over constant-speed Exudyn runs.
 
-    The procedure of the module docstring: the top of the bracket must not decay and the bottom
-    must decay (otherwise the result names which and gives no speed), bisection down to
-    ``tolerance`` or ``max_runs`` runs, then the limit-cycle test 2 % above the boundary with a run
-    of twice ``duration``.
+    The procedure of the module docstring (the vehicle search's classification, bisection and
+    repeats, :func:`~exurail.scenarios.vehicle_stability.boundary_search`, then the limit-cycle
+    test at the boundary speed from half the disturbance).
 
     Parameters
     ----------
@@ -203,7 +294,7 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     y_d : float
         the initial lateral offset of every run [m], 0 < y_d <= 10 mm
     duration : float
-        simulated time of each run [s], at least ``2 * window``
+        simulated time of each run [s], at least ``3 * window``
     window : float
         the window of the amplitude [s], > 0
     tolerance : float
@@ -213,30 +304,33 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     progress : bool
         show a progress display on stderr
     max_runs : int
-        stop the bisection after this many runs (the two bracket runs included; the limit-cycle
-        test comes on top)
+        stop the bisection after this many runs (the bracket runs and repeats included; the
+        limit-cycle test comes on top)
 
     Returns
     -------
     NonlinearResult
-        the speed (or None), the note, the boundary and every run
+        the speed (or None), the note, the boundary, every run, the null reason and the
+        limit-cycle test
 
     Raises
     ------
     InputError
         for ``y_d``, ``duration`` or ``v_range`` out of range
     """
-    from ..mbs.restrained import run_constant_speed
+    from .vehicle_stability import (CONFIRM_REPEATS, boundary_search, confirmation_of,
+                                    not_confirmed_note, not_settled_note)
 
     if not (0.0 < y_d <= 0.01):
         raise InputError(f"disturbance y_d = {y_d!r} m: expected 0 < y_d <= 10 mm")
-    if not (duration >= 2 * window > 0):
-        raise InputError(f"duration = {duration} s must be at least two windows ({window} s)")
+    if not (duration >= 3 * window > 0):
+        raise InputError(f"duration = {duration} s must be at least three windows ({window} s:"
+                         " the first is the transient, the growth rate needs two more)")
     if v_range is None:
         if not linear_mps:
             return NonlinearResult(None, "no bracket: the linear model is unstable at every "
                                    "speed (or stable at all), and no speed range was given "
-                                   "(v_range)", None)
+                                   "(v_range)", None, null_reason="no_bracket")
         v_range = (0.5 * linear_mps, 1.5 * linear_mps)
     lo, hi = float(v_range[0]), float(v_range[1])
     if not (0 < lo < hi <= 150.0):
@@ -245,54 +339,57 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     n_est = 2 + int(math.ceil(math.log2(max((hi - lo) / tolerance, 2.0))))
     prog = Progress(f"critical speed (non-linear, {method.name})", enabled=progress)
 
-    def outcome(v):
-        prog(len(runs) / n_est, f"run {len(runs) + 1}: {v:.3f} m/s")
-        r = run_constant_speed(model, method, v, duration, y_d)
-        kind, amp, bounded = _classify(r, window, y_d)
-        runs.append({"speed_mps": v, "amplitude_m": amp, "outcome": kind, "bounded": bounded,
-                     "message": r.message})
-        return kind
+    def run(v, dur=duration, y0=y_d, record=True):
+        prog(min(len(runs) / n_est, 1.0), f"run {len(runs) + 1}: {v:.3f} m/s, {dur:g} s"
+             + ("" if record else f", limit-cycle test from {y0 * 1e3:g} mm"))
+        rec = run_record(model, method, v, dur, y0, window, y_d)
+        if record:
+            runs.append(rec)
+        return rec
 
-    if outcome(hi) == "decays":
+    b = boundary_search(run, lo, hi, tolerance=tolerance, max_runs=max_runs, y_d=y_d,
+                        may_repeat=lambda k, _dur: k < CONFIRM_REPEATS, runs=runs)
+    if b["stage"] == "above_bracket":
         prog(1.0)
         return NonlinearResult(None, f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, "
                                "the top of the searched range: no persisting oscillation found",
-                               None, runs)
-    if outcome(lo) != "decays":
+                               None, runs, "above_bracket")
+    if b["stage"] == "below_bracket":
         prog(1.0)
         return NonlinearResult(None, f"the {y_d * 1e3:g} mm disturbance does not decay at "
                                f"{lo:.3f} m/s, the bottom of the searched range: the boundary "
-                               "lies lower", None, runs)
-    while hi - lo > tolerance and len(runs) < max_runs:
-        mid = 0.5 * (lo + hi)
-        if outcome(mid) == "decays":
-            lo = mid
-        else:
-            hi = mid
-    prog(1.0)
+                               "lies lower", None, runs, "below_bracket")
+    lo, hi, hi_run = b["lo"], b["hi"], b["hi_run"]
     boundary = hi
-    # the limit-cycle test: just above the boundary, a run twice as long must stay in range
-    # with the amplitudes of its last two windows within BOUNDED of each other
-    v_test = boundary * (1.0 + LIMIT_CYCLE_MARGIN)
-    prog(1.0, f"limit-cycle test at {v_test:.3f} m/s")
-    r = run_constant_speed(model, method, v_test, 2.0 * duration, y_d)
-    kind, amp, bounded = _classify(r, window, y_d)
-    runs.append({"speed_mps": v_test, "amplitude_m": amp, "outcome": kind, "bounded": bounded,
-                 "message": r.message, "limit_cycle_test": True})
-    if kind == "persists" and bounded:
-        return NonlinearResult(boundary, f"a limit cycle persists from {boundary:.3f} m/s "
-                               f"(bisection to {tolerance:g} m/s, disturbance {y_d * 1e3:g} mm; "
-                               f"at {v_test:.3f} m/s its amplitude settles at {amp * 1e3:.2f} mm "
-                               f"over {2 * duration:g} s)", boundary, runs)
-    why = (f"grows until the run stops ({r.message})" if kind == "left range" else
-           f"is not bounded after {2 * duration:g} s at {v_test:.3f} m/s (amplitude "
-           f"{amp * 1e3:.2f} mm, last window not within {BOUNDED:.0%} of the one at half the run)")
     rng = getattr(method, "range_text", None)
+    rng = f" ({rng()})" if callable(rng) else ""
+    if hi_run["outcome"] == "persists" and hi_run["bounded"]:
+        conf = confirmation_of(hi_run, run(hi, hi_run["duration_s"], 0.5 * y_d, False),
+                               0.5 * y_d)
+        prog(1.0)
+        if conf["agrees"]:
+            return NonlinearResult(boundary, (
+                f"a limit cycle persists from {boundary:.3f} m/s (bisection to {tolerance:g} "
+                f"m/s, disturbance {y_d * 1e3:g} mm; at {boundary:.3f} m/s its amplitude "
+                f"settles at {hi_run['amplitude_m'] * 1e3:.2f} mm after "
+                f"{hi_run['duration_s']:g} s, and at {conf['amplitude_m'] * 1e3:.2f} mm from "
+                f"{0.5 * y_d * 1e3:g} mm: confirmed); decays at {lo:.3f} m/s"),
+                boundary, runs, None, conf)
+        return NonlinearResult(None, not_confirmed_note(hi, tolerance, hi_run, conf), boundary,
+                               runs, "not_confirmed", conf)
+    prog(1.0)
+    if hi_run["outcome"] == "persists":
+        return NonlinearResult(None, not_settled_note(hi, tolerance, hi_run), boundary, runs,
+                               "not_settled")
+    from .vehicle_stability import _run_failed
+    why = (f"the run stops early ({hi_run['message']})" if hi_run["outcome"] == "left range"
+           else "the oscillation decays in the longer run")
     return NonlinearResult(None, (
-        f"no limit cycle inside the model's valid range"
-        f"{' (' + rng() + ')' if callable(rng) else ''}: from {boundary:.3f} m/s (bisection to "
-        f"{tolerance:g} m/s, disturbance {y_d * 1e3:g} mm) the disturbance no longer decays, and "
-        f"{LIMIT_CYCLE_MARGIN:.0%} above it the oscillation {why}"), boundary, runs)
+        f"no limit cycle inside the model's valid range{rng}: from {boundary:.3f} m/s (bisection "
+        f"to {tolerance:g} m/s, disturbance {y_d * 1e3:g} mm) the disturbance no longer decays, "
+        f"but {why}"), boundary, runs,
+        "run_failed" if hi_run["outcome"] == "left range" and _run_failed(hi_run)
+        else "no_limit_cycle")
 
 
 def critical_speed_of_model(model: Model, method, linear_only: bool = False,
@@ -324,8 +421,8 @@ def critical_speed_of_model(model: Model, method, linear_only: bool = False,
     dict
         ``linear_mps``, ``frequency_Hz``, ``nonlinear_mps`` (None without a limit cycle or
         search), ``nonlinear_note``, the other entries of :func:`linear_result` (but ``_model``),
-        ``model`` (its source or name), ``method``; after a search ``nonlinear_boundary_mps`` and
-        ``nonlinear_runs``; with ``out_dir`` ``figures`` (the paths written). Speeds [m/s],
+        ``model`` (its source or name), ``method``; after a search ``nonlinear_boundary_mps``,
+        ``nonlinear_null_reason``, ``nonlinear_confirmation`` and ``nonlinear_runs``; with ``out_dir`` ``figures`` (the paths written). Speeds [m/s],
         frequency [Hz].
     """
     lin = linear_result(model, method, amplitude)
@@ -345,6 +442,8 @@ def critical_speed_of_model(model: Model, method, linear_only: bool = False,
         doc["nonlinear_mps"] = nl.speed
         doc["nonlinear_note"] = nl.note
         doc["nonlinear_boundary_mps"] = nl.boundary
+        doc["nonlinear_null_reason"] = nl.null_reason
+        doc["nonlinear_confirmation"] = nl.confirmation
         doc["nonlinear_runs"] = nl.runs
         runs = nl.runs
     if out_dir is not None:

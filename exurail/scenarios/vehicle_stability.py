@@ -55,7 +55,19 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   2 % a second after the last repeat: the speed counts as persisting for the bisection, but no
   settled limit cycle, nor its amplitude, is claimed), ``"no_limit_cycle"`` (the boundary run
   leaves the method's valid range: no limit cycle inside it), ``"run_failed"`` (a boundary
-  run's set-up or solver failed), ``"no_bracket"`` (no linear critical speed and no range).
+  run's set-up or solver failed), ``"no_bracket"`` (no linear critical speed and no range),
+  ``"not_confirmed"`` (the limit-cycle test below disagrees);
+* **the limit-cycle test** (added after the review of 2026-12-16, the lead's choice stated
+  before any run; :func:`confirmation_of`): a persisting, settled run at ``V_hi`` counts as a
+  limit cycle only if a second run at the same speed from a different disturbance, half of it
+  (``y_d / 2``, every wheelset), as long as the boundary run's longest, ends with its last
+  window within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's amplitude: both converge to
+  one attractor. Otherwise ``nonlinear_mps`` is None with ``"not_confirmed"``. The run is
+  recorded in ``nonlinear_confirmation`` (``y_d_m``, ``duration_s``, ``amplitude_m``,
+  ``agrees``, ...), not among ``nonlinear_runs``; :func:`confirm_vehicle_limit_cycle` runs the
+  test on an existing result (``validation/vehicle_critical_speed/study.py --confirm``). Both
+  searches, the wheelset's (:mod:`exurail.scenarios.stability`) and this one, share
+  :func:`classify`, :func:`boundary_search` and :func:`confirmation_of`.
 
 **EN 14363 instability criterion** on every run
 (:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
@@ -491,6 +503,95 @@ def run_vehicle_constant_speed(model: Model, track, method, speed: float, durati
     return simulate_vehicle(m, track, method, irr, progress=False)
 
 
+def vehicle_run_record(model: Model, track, method, speed: float, duration: float, y0: float,
+                       window: float = VEHICLE_WINDOW_S, y_d=None):
+    """One constant-speed vehicle run from ``y0``, classified (:func:`classify`).
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method
+    speed : float
+        the speed [m/s]
+    duration : float
+        simulated time [s]
+    y0 : float
+        the initial lateral offset of every wheelset [m]
+    window : float
+        amplitude window [s]
+    y_d : float or None
+        the disturbance of the persisting threshold (``PERSIST_FRACTION * y_d``); None: ``y0``
+
+    Returns
+    -------
+    tuple
+        the record (``speed_mps``, ``amplitude_m``, ``amplitude_prev_m``,
+        ``growth_rate_per_s``, ``outcome``, ``bounded``, ``duration_s``, ``message``) and the
+        recorded columns (None after a set-up failure: outcome ``"left range"``)
+    """
+    try:
+        r = run_vehicle_constant_speed(model, track, method, speed, duration, y0)
+    except ExurailError as exc:                 # set-up failure: outside the valid range
+        return ({"speed_mps": float(speed), "amplitude_m": None, "amplitude_prev_m": None,
+                 "outcome": "left range", "bounded": False, "duration_s": duration,
+                 "message": f"set-up failed: {exc}"}, None)
+    d = r.data
+    ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
+    kind, a_last, a_prev, bounded, rate = classify(d["t_s"], ys, r.status == "complete",
+                                                   window, y0 if y_d is None else y_d)
+    return ({"speed_mps": float(speed), "amplitude_m": _finite(a_last),
+             "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
+             "outcome": kind, "bounded": bounded, "duration_s": duration,
+             "message": r.message}, d)
+
+
+def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, duration: float,
+                                amplitude=None, *, y_d: float = VEHICLE_DISTURBANCE_M,
+                                window: float = VEHICLE_WINDOW_S) -> dict:
+    """The limit-cycle test of a vehicle result (review of 2026-12-16), also for a result
+    computed before it (``study.py --confirm``).
+
+    A run at ``speed`` from half the disturbance, ``y_d / 2``, ``duration`` seconds (the
+    boundary run's longest) must end within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's
+    last-window amplitude: both converge to one attractor.
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method
+    speed : float
+        the non-linear critical speed found (the boundary run's speed) [m/s]
+    duration : float
+        the boundary run's (longest) length [s]
+    amplitude : float or None
+        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
+    y_d : float
+        the search's disturbance [m]
+    window : float
+        amplitude window [s]
+
+    Returns
+    -------
+    dict
+        :func:`confirmation_of`'s record (``y_d_m``, ``duration_s``, ``amplitude_m``,
+        ``agrees``, ...)
+    """
+    if amplitude is None:
+        ref, _d = vehicle_run_record(model, track, method, speed, duration, y_d, window)
+    else:
+        ref = {"amplitude_m": float(amplitude)}
+    rec, _d = vehicle_run_record(model, track, method, speed, duration, 0.5 * y_d, window, y_d)
+    return confirmation_of(ref, rec, 0.5 * y_d)
+
+
 def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                                      linear_frequency=None, y_d: float = VEHICLE_DISTURBANCE_M,
                                      duration: float = VEHICLE_DURATION_S,
@@ -554,7 +655,9 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     dict
         ``nonlinear_mps`` (or None), ``nonlinear_note``, ``nonlinear_null_reason`` (None with
         a limit cycle; else ``"above_bracket"``, ``"below_bracket"``, ``"not_settled"``,
-        ``"no_limit_cycle"``, ``"run_failed"`` or ``"no_bracket"``: module docstring),
+        ``"no_limit_cycle"``, ``"run_failed"``, ``"no_bracket"`` or ``"not_confirmed"``: module
+        docstring), ``nonlinear_confirmation`` (the limit-cycle test's run, None where the
+        boundary run did not settle),
         ``nonlinear_upper_bound_mps`` (only where the bracket's bottom persisted: V_c <= it),
         ``nonlinear_boundary_mps`` (the lowest speed found not decaying), ``nonlinear_runs`` (per run ``speed_mps``,
         ``amplitude_m`` (A_last), ``amplitude_prev_m``, ``outcome``, ``bounded``,
@@ -595,9 +698,12 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  + (f"up to {CONFIRM_REPEATS} times twice as long" if max_run_s is None else
                     f"twice as long while the run stays at most {max_run_s:g} s")
                  + ", and so a run decaying slower than by half a second at a persisting "
-                 "amplitude")
+                 "amplitude; confirmed if a run at the same speed from half the disturbance, as "
+                 f"long as the boundary run, ends within {CONFIRM_AGREEMENT:.0%} of its amplitude "
+                 "(review of 2026-12-16)")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
            "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None,
+           "nonlinear_confirmation": None,
            "nonlinear_max_run_s": None if max_run_s is None else float(max_run_s)}
     if v_range is None:
         if not linear_mps:
@@ -614,28 +720,22 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     prog = Progress(f"critical speed (non-linear, vehicle, {method.name})", enabled=progress)
     t_all = time.perf_counter()
 
-    def run(v, dur=duration):
+    def run(v, dur=duration, y0=y_d, record=True):
         t0 = time.perf_counter()
-        try:
-            r = run_vehicle_constant_speed(model, track, method, v, dur, y_d)
-        except ExurailError as exc:                 # set-up failure: outside the valid range
-            rec = {"speed_mps": v, "amplitude_m": None, "amplitude_prev_m": None,
-                   "outcome": "left range", "bounded": False, "duration_s": dur,
-                   "message": f"set-up failed: {exc}", "wall_s": time.perf_counter() - t0,
-                   "en14363": {"not_evaluated": "no run"}}
-            runs.append(rec)
-            return rec
-        d = r.data
-        ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
-        kind, a_last, a_prev, bounded, rate = classify(d["t_s"], ys, r.status == "complete",
-                                                       window, y_d)
-        rec = {"speed_mps": float(v), "amplitude_m": _finite(a_last),
-               "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
-               "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
-               "wall_s": time.perf_counter() - t0,
-               "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
-                                             spectral=spectral_f0(kind, a_last, y_d))}
+        rec, d = vehicle_run_record(model, track, method, v, dur, y0, window, y_d)
+        if d is None:                               # set-up failure: outside the valid range
+            rec["en14363"] = {"not_evaluated": "no run"}
+        elif record:
+            rec["en14363"] = instability_of_run(d, model.vehicle, window, linear_frequency,
+                                                spectral=spectral_f0(rec["outcome"],
+                                                                     rec["amplitude_m"], y_d))
+        rec["wall_s"] = time.perf_counter() - t0
+        if not record:                              # the limit-cycle test's run: not a run of
+            return rec                              # the bisection (nonlinear_confirmation)
         runs.append(rec)
+        if d is None:
+            return rec
+        kind, a_last = rec["outcome"], rec["amplitude_m"] or float("nan")
         if progress:
             e = rec["en14363"]
             en = (f"EN 14363 ΣY rms max {e['sumY_rms_max_N'] / 1e3:.2f} kN "
@@ -737,6 +837,104 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             return k < CONFIRM_REPEATS
         return 2.0 * dur <= max_run_s * (1.0 + 1e-9)
 
+    b = boundary_search(run, lo, hi, tolerance=tolerance, max_runs=max_runs, y_d=y_d,
+                        may_repeat=may_repeat, runs=runs)
+    if b["stage"] == "above_bracket":
+        return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
+                      "searched range: no limit cycle found up to there", "above_bracket")
+    if b["stage"] == "below_bracket":
+        bottom = b["bottom"]
+        if bottom["outcome"] == "persists":
+            doc["nonlinear_upper_bound_mps"] = lo
+        return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
+                      "bottom of the searched range: the boundary lies lower (--speed-range)"
+                      + (f"; it persists there: V_c <= {lo:.3f} m/s (nonlinear_upper_bound_mps)"
+                         if bottom["outcome"] == "persists" else
+                         f"; the run there stops early ({bottom['message']})"),
+                      "below_bracket" if bottom["outcome"] == "persists" or not _run_failed(bottom)
+                      else "run_failed")
+    lo, hi, hi_run = b["lo"], b["hi"], b["hi_run"]
+    rng = getattr(method, "range_text", None)
+    rng = f" ({rng()})" if callable(rng) else ""
+    if hi_run["outcome"] == "persists" and hi_run["bounded"]:
+        # the limit-cycle test (review of 2026-12-16): the same speed from half the
+        # disturbance, as long as the boundary run, must end on the same amplitude
+        if progress:
+            prog(1.0, f"limit-cycle test: {hi:.3f} m/s from {0.5 * y_d * 1e3:g} mm, "
+                 f"{hi_run['duration_s']:g} s")
+        conf = confirmation_of(hi_run, run(hi, hi_run["duration_s"], y0=0.5 * y_d,
+                                           record=False), 0.5 * y_d)
+        doc["nonlinear_confirmation"] = conf
+        if conf["agrees"]:
+            doc["nonlinear_mps"] = hi
+            return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
+                          f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
+                          f"after {hi_run['duration_s']:g} s, and "
+                          f"{conf['amplitude_m'] * 1e3:.2f} mm from {0.5 * y_d * 1e3:g} mm: "
+                          f"confirmed); decays at {lo:.3f} m/s")
+        doc["nonlinear_mps"] = None
+        doc["nonlinear_boundary_mps"] = hi
+        return finish(not_confirmed_note(hi, tolerance, hi_run, conf), "not_confirmed")
+    doc["nonlinear_mps"] = None
+    doc["nonlinear_boundary_mps"] = hi
+    if hi_run["outcome"] == "persists":
+        return finish(not_settled_note(hi, tolerance, hi_run), "not_settled")
+    if hi_run["outcome"] == "left range":
+        failed = _run_failed(hi_run)
+        return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s "
+                      f"the disturbance no longer decays (bisection to {tolerance:g} m/s) but "
+                      f"the run stops early ({hi_run['message']})",
+                      "run_failed" if failed else "no_limit_cycle")
+    return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s the "
+                  f"disturbance no longer decays (bisection to {tolerance:g} m/s) but the "
+                  f"oscillation decays in the longer run", "no_limit_cycle")
+
+
+#: the limit-cycle test: the run from half the disturbance ends within this fraction of the
+#: boundary run's amplitude (review of 2026-12-16; the lead's choice, stated before any run)
+CONFIRM_AGREEMENT = 0.10
+
+
+def boundary_search(run, lo: float, hi: float, *, tolerance: float, max_runs: int, y_d: float,
+                    may_repeat, runs: list) -> dict:
+    """The bisection of the non-linear searches, shared by the wheelset's and the vehicle's.
+
+    The bracket's top must not decay and its bottom must (each run judged as below), then
+    bisection down to ``tolerance`` (or ``max_runs`` runs); a decaying run that still has the
+    persisting amplitude (``PERSIST_FRACTION * y_d``) and loses less than half of it a second
+    (``SLOW_DECAY_RATE``) is repeated twice as long while ``may_repeat`` allows, before it
+    counts; the run at the final bracket's top that persists but is not settled (``|rate| >
+    SETTLED_RATE``) or whose last window is smaller than the one before is repeated twice as
+    long likewise, and where the longer run decays the bisection goes on above it (module
+    docstring).
+
+    Parameters
+    ----------
+    run : callable
+        ``run(v, dur)`` -> a run record (``speed_mps``, ``outcome``, ``amplitude_m``,
+        ``amplitude_prev_m``, ``growth_rate_per_s``, ``bounded``, ``duration_s``), appended by
+        it to ``runs``; ``run(v)``: the search's run length
+    lo, hi : float
+        the bracket [m/s]
+    tolerance : float
+        width of the final bracket [m/s]
+    max_runs : int
+        most runs of the bisection
+    y_d : float
+        the disturbance [m]
+    may_repeat : callable
+        ``may_repeat(k, dur)``: whether a run of ``dur`` s repeated ``k`` times may be doubled
+    runs : list
+        the run records so far (appended by ``run``)
+
+    Returns
+    -------
+    dict
+        ``stage`` (``"above_bracket"``: the top decays; ``"below_bracket"``: the bottom does
+        not; ``"boundary"``), ``top``, ``bottom`` (records; ``bottom`` None above the bracket),
+        and for ``"boundary"`` ``lo``, ``hi`` (the final bracket [m/s]) and ``hi_run`` (the
+        judged, longest run at ``hi``)
+    """
     def judged(v):
         """run(v), repeated twice as long while it decays slowly at a persisting amplitude"""
         r, k = run(v), 0
@@ -749,19 +947,10 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
 
     top = judged(hi)
     if top["outcome"] == "decays":
-        return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
-                      "searched range: no limit cycle found up to there", "above_bracket")
+        return {"stage": "above_bracket", "top": top, "bottom": None}
     bottom = judged(lo)
     if bottom["outcome"] != "decays":
-        if bottom["outcome"] == "persists":
-            doc["nonlinear_upper_bound_mps"] = lo
-        return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
-                      "bottom of the searched range: the boundary lies lower (--speed-range)"
-                      + (f"; it persists there: V_c <= {lo:.3f} m/s (nonlinear_upper_bound_mps)"
-                         if bottom["outcome"] == "persists" else
-                         f"; the run there stops early ({bottom['message']})"),
-                      "below_bracket" if bottom["outcome"] == "persists" or not _run_failed(bottom)
-                      else "run_failed")
+        return {"stage": "below_bracket", "top": top, "bottom": bottom}
     hi_run = top
     while True:
         while hi - lo > tolerance and len(runs) < max_runs:
@@ -792,33 +981,65 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             break
         hi_run = min(above, key=lambda r: r["speed_mps"])
         hi = hi_run["speed_mps"]
-    rng = getattr(method, "range_text", None)
-    rng = f" ({rng()})" if callable(rng) else ""
-    if hi_run["outcome"] == "persists" and hi_run["bounded"]:
-        doc["nonlinear_mps"] = hi
-        return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
-                      f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
-                      f"after {hi_run['duration_s']:g} s); decays at {lo:.3f} m/s")
-    doc["nonlinear_mps"] = None
-    doc["nonlinear_boundary_mps"] = hi
-    if hi_run["outcome"] == "persists":
-        r = hi_run.get("growth_rate_per_s") or 0.0
-        return finish(
-            f"no settled limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
+    return {"stage": "boundary", "top": top, "bottom": bottom, "lo": lo, "hi": hi,
+            "hi_run": hi_run}
+
+
+def confirmation_of(ref: dict, rec: dict, y0: float) -> dict:
+    """The limit-cycle test's verdict: does the run from the other disturbance end on the same
+    amplitude as the boundary run (review of 2026-12-16)?
+
+    Parameters
+    ----------
+    ref : dict
+        the boundary run's record (its ``amplitude_m``, last window) or ``{"amplitude_m": A}``
+    rec : dict
+        the run from the other disturbance ``y0`` (same speed, as long as the boundary run)
+    y0 : float
+        that disturbance [m]
+
+    Returns
+    -------
+    dict
+        ``y_d_m``, ``duration_s``, ``amplitude_m`` (its last window [m], or None),
+        ``reference_amplitude_m``, ``speed_mps``, ``outcome``, ``growth_rate_per_s``,
+        ``message`` and ``agrees``: the run reached its end and its last window's amplitude
+        lies within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's (both converge to one
+        attractor)
+    """
+    a, a_ref = rec.get("amplitude_m"), ref.get("amplitude_m")
+    agrees = bool(rec["outcome"] != "left range" and a is not None and a_ref
+                  and abs(a - a_ref) <= CONFIRM_AGREEMENT * a_ref)
+    return {"y_d_m": float(y0), "duration_s": float(rec["duration_s"]),
+            "amplitude_m": a, "reference_amplitude_m": a_ref,
+            "speed_mps": float(rec["speed_mps"]), "outcome": rec["outcome"],
+            "growth_rate_per_s": rec.get("growth_rate_per_s"), "message": rec.get("message", ""),
+            "agrees": agrees}
+
+
+def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) -> str:
+    """The ``nonlinear_note`` of a settled boundary run whose limit-cycle test disagrees."""
+    a = conf["amplitude_m"]
+    return (f"no confirmed limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
+            f"(bisection to {tolerance:g} m/s) and the run settles at "
+            f"{(hi_run['amplitude_m'] or 0) * 1e3:.3f} mm after {hi_run['duration_s']:g} s "
+            f"({(hi_run.get('growth_rate_per_s') or 0) * 100:+.2f} %/s), but the same speed "
+            f"from {conf['y_d_m'] * 1e3:g} mm ends at "
+            + ("(stopped early: " + (conf["message"] or "") + ")" if a is None or
+               conf["outcome"] == "left range" else f"{a * 1e3:.3f} mm")
+            + f", not within {CONFIRM_AGREEMENT:.0%} of it: the two runs do not converge to one "
+            "attractor (a slowly growing or shrinking oscillation, not a limit cycle)")
+
+
+def not_settled_note(hi: float, tolerance: float, hi_run: dict) -> str:
+    """The ``nonlinear_note`` of a persisting boundary run that is still growing or shrinking."""
+    r = hi_run.get("growth_rate_per_s") or 0.0
+    return (f"no settled limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
             f"(bisection to {tolerance:g} m/s) but the oscillation is still "
             f"{'growing' if r > 0 else 'shrinking'} after {hi_run['duration_s']:g} s (last "
             f"windows {(hi_run['amplitude_prev_m'] or 0) * 1e3:.3f} -> "
             f"{(hi_run['amplitude_m'] or 0) * 1e3:.3f} mm, {r * 100:+.1f} %/s; not bounded: "
-            f"|rate| > ln 1.02 per second): no limit-cycle amplitude is claimed", "not_settled")
-    if hi_run["outcome"] == "left range":
-        failed = _run_failed(hi_run)
-        return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s "
-                      f"the disturbance no longer decays (bisection to {tolerance:g} m/s) but "
-                      f"the run stops early ({hi_run['message']})",
-                      "run_failed" if failed else "no_limit_cycle")
-    return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s the "
-                  f"disturbance no longer decays (bisection to {tolerance:g} m/s) but the "
-                  f"oscillation decays in the longer run", "no_limit_cycle")
+            f"|rate| > ln 1.02 per second): no limit-cycle amplitude is claimed")
 
 
 def _run_failed(rec: dict) -> bool:

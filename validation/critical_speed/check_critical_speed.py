@@ -146,8 +146,12 @@ def test_exudyn_runs_decay_below_and_grow_above(case, linear_vc, factor, grows):
 def test_contract_command_with_the_nonlinear_search(tmp_path, capsys):
     """The issue's contract, the non-linear search included (coarser bisection than the
     default to stay quick): exits 0; the conicity method has no flange, so the oscillation that
-    no longer decays grows until it leaves the method's range: nonlinear_mps is null with the
-    reason, and the boundary lies within a few per cent above the linear critical speed."""
+    no longer decays cannot settle on a cycle: nonlinear_mps is null with the reason, and the
+    boundary lies within a few per cent above the linear critical speed. Since the review of
+    2026-12-16 (the limit cycle judged at the boundary itself, the vehicle's criterion) the
+    boundary run grows too slowly to leave the range in its repeats; it is inside the settled
+    band, and the limit-cycle test (from half the disturbance) disagrees: not_confirmed (before:
+    a run 2 % above the boundary left the range, 'no limit cycle inside the valid range')."""
     import json
 
     from exurail.cli.parser import main
@@ -158,9 +162,40 @@ def test_contract_command_with_the_nonlinear_search(tmp_path, capsys):
     assert rc == 0
     assert doc["linear_mps"] == pytest.approx(47.7, rel=0.02)
     assert doc["nonlinear_mps"] is None
-    assert "no limit cycle inside the model's valid range" in doc["nonlinear_note"]
+    assert doc["nonlinear_null_reason"] in ("no_limit_cycle", "not_confirmed"), doc
+    if doc["nonlinear_null_reason"] == "no_limit_cycle":
+        assert "no limit cycle inside the model's valid range" in doc["nonlinear_note"]
+    else:
+        assert not doc["nonlinear_confirmation"]["agrees"]
+        assert "no confirmed limit cycle" in doc["nonlinear_note"]
     assert doc["linear_mps"] < doc["nonlinear_boundary_mps"] < 1.05 * doc["linear_mps"]
     assert (tmp_path / "root_locus.png").is_file() and (tmp_path / "bifurcation.png").is_file()
+
+
+def test_soft_springs_grow_or_shrink_slowly_no_limit_cycle(capsys):
+    """The review of 2026-12-16: with soft springs (k_y 50 kN/m, k_psi 0.2 MNm/rad; linear V_c
+    14.6 m/s, 1.5 Hz) the former search called a run at 15.36 m/s growing 5.06 -> 5.99 mm over
+    30 s (+0.61 %/s) a limit cycle (nonlinear_mps 15.062). The conicity method has no flange:
+    whatever persists cannot settle on a cycle, so the answer must be null. Now the boundary
+    run, inside the settled band, fails the limit-cycle test: from half the disturbance the same
+    speed ends at about half the amplitude (not_confirmed), recorded in the JSON."""
+    import json
+
+    from exurail.cli.parser import main
+    sets = ["conicity=0.15", "contact_angle_rad=0", "ky_Npm=5e4", "kpsi_Nmprad=2e5",
+            "axle_load_N=92000"]
+    rc = main(["critical-speed", str(MODEL), "--method", "conicity", *sum(
+        (["--set", s] for s in sets), []), "--tolerance", "0.5", "--json", "--quiet"])
+    doc = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert doc["nonlinear_mps"] is None, doc["nonlinear_note"]
+    assert "limit cycle persists" not in doc["nonlinear_note"]
+    c = doc["nonlinear_confirmation"]
+    print(f"soft springs: linear {doc['linear_mps']:.3f} m/s, boundary "
+          f"{doc['nonlinear_boundary_mps']:.3f} m/s, {doc['nonlinear_null_reason']}; "
+          f"confirmation {c}")
+    assert doc["nonlinear_null_reason"] == "not_confirmed" and not c["agrees"]
+    assert c["y_d_m"] == pytest.approx(0.0025)
 
 
 @pytest.mark.parametrize("ky, kpsi", [(5e5, 2e6), (5e6, 2e7)])

@@ -6,6 +6,15 @@ of figures per case into ``figures/`` (or the folder given).
 
     .venv/bin/python validation/vehicle_critical_speed/study.py [OUT] [CASE ...]
     .venv/bin/python validation/vehicle_critical_speed/study.py --linear [OUT]   (linear only)
+    .venv/bin/python validation/vehicle_critical_speed/study.py --confirm OUT [CASE ...]
+
+``--confirm`` runs the limit-cycle test (review of 2026-12-16,
+:func:`exurail.scenarios.vehicle_stability.confirm_vehicle_limit_cycle`) on rows computed before
+it: for each case of ``OUT/study.json`` (or the named ones) with a non-null ``nonlinear_mps``, a
+run at that speed from half the case's disturbance, as long as the longest run there, must end
+within 10 % of that run's amplitude; the record goes into the case's ``nonlinear_confirmation``
+(``nonlinear_mps`` is left as it was: where ``agrees`` is False the procedure's answer is null,
+``not_confirmed``).
 """
 
 import json
@@ -167,7 +176,48 @@ def linear_all(out):
     (out / "linear_all_modes.json").write_text(json.dumps(res, indent=1, default=float))
 
 
+def confirm_cases(out, names=None):
+    """``--confirm``: the limit-cycle test of every case with a V_c (module docstring)."""
+    from exurail.scenarios.vehicle_stability import confirm_vehicle_limit_cycle
+    path = out / "study.json"
+    res = json.loads(path.read_text())
+    names = names or [n for n in res if res[n].get("nonlinear_mps") is not None]
+    for k, name in enumerate(names, 1):
+        doc = res[name]
+        v = doc.get("nonlinear_mps")
+        if v is None:
+            sys.stderr.write(f"=== {name}: no V_c, nothing to confirm\n")
+            continue
+        at = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == v
+              and r.get("amplitude_m") is not None]
+        if not at:
+            sys.stderr.write(f"=== {name}: no run at V_c = {v} m/s with an amplitude, skipped\n")
+            continue
+        ref = max(at, key=lambda r: r["duration_s"])
+        meth, prof, sets, kw = CASES[name]
+        model = load_model(MODEL).set(sets)
+        track = build_track(model, prof)
+        method = build_method(meth, track, model)
+        sys.stderr.write(f"=== [{k}/{len(names)}] confirm {name}: {v:.3f} m/s, "
+                         f"{ref['duration_s']:g} s, A = {ref['amplitude_m'] * 1e3:.3f} mm\n")
+        t0 = time.perf_counter()
+        c = confirm_vehicle_limit_cycle(model, track, method, v, ref["duration_s"],
+                                        ref["amplitude_m"], y_d=kw.get("y_d", 0.005))
+        c["wall_s"] = time.perf_counter() - t0
+        c["confirmed_afterwards"] = True
+        doc["nonlinear_confirmation"] = c
+        a = c["amplitude_m"]
+        sys.stderr.write(f"=== {name}: from {c['y_d_m'] * 1e3:g} mm "
+                         + (f"{a * 1e3:.3f} mm" if a is not None else c["outcome"])
+                         + f", agrees {c['agrees']}, {c['wall_s']:.0f} s\n")
+        path.write_text(json.dumps(res, indent=1, default=float))
+
+
 def main(argv):
+    if argv and argv[0] == "--confirm":
+        if len(argv) < 2:
+            sys.exit("usage: study.py --confirm OUT [CASE ...]")
+        return confirm_cases(Path(argv[1]), argv[2:] or None)
     if argv and argv[0] == "--linear":
         return linear_all(Path(argv[1]) if len(argv) > 1 else HERE / "figures")
     if argv and argv[0] == "--figures":
