@@ -5,9 +5,9 @@ Exudyn runs (:mod:`exurail.mbs.restrained`). The ``exurail critical-speed`` comm
 
 **Non-linear critical speed** (the lowest speed at which a limit cycle persists; the procedure
 of the vehicle's search, :mod:`exurail.scenarios.vehicle_stability`, whose classification and
-bisection it shares since the review of 2026-12-16: :func:`~exurail.scenarios.vehicle_stability.classify`,
-:func:`~exurail.scenarios.vehicle_stability.boundary_search`,
-:func:`~exurail.scenarios.vehicle_stability.confirmation_of`):
+bisection it shares since the review of 2026-12-16: :func:`~exurail.scenarios.limit_cycle.classify`,
+:func:`~exurail.scenarios.limit_cycle.boundary_search`,
+:func:`~exurail.scenarios.limit_cycle.confirmation_of`):
 
 * disturbance: an initial lateral offset ``y_d`` (default 5 mm; yaw 0, at rest laterally,
   spin V/r0) on ideal tangent track, each run ``duration`` seconds (default 4 s) at constant
@@ -177,7 +177,7 @@ class NonlinearResult:
     null_reason : str or None
         None with a limit cycle, else the reason (module docstring)
     confirmation : dict or None
-        the limit-cycle test's run (:func:`~exurail.scenarios.vehicle_stability.confirmation_of`:
+        the limit-cycle test's run (:func:`~exurail.scenarios.limit_cycle.confirmation_of`:
         ``y_d_m``, ``duration_s``, ``amplitude_m``, ``agrees``, ...); None where the boundary
         run did not settle
     """
@@ -194,7 +194,7 @@ def run_record(model: Model, method, speed: float, duration: float, y0: float,
     """One constant-speed run of the restrained wheelset from ``y0``, classified.
 
     :func:`exurail.mbs.restrained.run_constant_speed` judged by the vehicle search's
-    :func:`~exurail.scenarios.vehicle_stability.classify` (one wheelset).
+    :func:`~exurail.scenarios.limit_cycle.classify` (one wheelset).
 
     Parameters
     ----------
@@ -221,7 +221,7 @@ def run_record(model: Model, method, speed: float, duration: float, y0: float,
     """
     from ..errors import ExurailError
     from ..mbs.restrained import run_constant_speed
-    from .vehicle_stability import _finite, classify
+    from .limit_cycle import _finite, classify
     try:
         r = run_constant_speed(model, method, speed, duration, y0)
     except ExurailError as exc:
@@ -263,9 +263,9 @@ def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amp
     Returns
     -------
     dict
-        :func:`~exurail.scenarios.vehicle_stability.confirmation_of`'s record
+        :func:`~exurail.scenarios.limit_cycle.confirmation_of`'s record
     """
-    from .vehicle_stability import confirmation_of
+    from .limit_cycle import confirmation_of
     ref = (run_record(model, method, speed, duration, y_d, window) if amplitude is None
            else {"amplitude_m": float(amplitude)})
     rec = run_record(model, method, speed, duration, 0.5 * y_d, window, y_d)
@@ -279,7 +279,7 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     """The non-linear critical speed by bisection over constant-speed Exudyn runs.
 
     The procedure of the module docstring (the vehicle search's classification, bisection and
-    repeats, :func:`~exurail.scenarios.vehicle_stability.boundary_search`, then the limit-cycle
+    repeats, :func:`~exurail.scenarios.limit_cycle.boundary_search`, then the limit-cycle
     test at the boundary speed from half the disturbance).
 
     Parameters
@@ -318,8 +318,8 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     InputError
         for ``y_d``, ``duration`` or ``v_range`` out of range
     """
-    from .vehicle_stability import (CONFIRM_REPEATS, boundary_search, confirmation_of,
-                                    not_confirmed_note, not_settled_note)
+    from .limit_cycle import (CONFIRM_REPEATS, boundary_search, confirmation_of,
+                              not_confirmed_note, not_settled_note)
 
     if not (0.0 < y_d <= 0.01):
         raise InputError(f"disturbance y_d = {y_d!r} m: expected 0 < y_d <= 10 mm")
@@ -381,7 +381,7 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     if hi_run["outcome"] == "persists":
         return NonlinearResult(None, not_settled_note(hi, tolerance, hi_run), boundary, runs,
                                "not_settled")
-    from .vehicle_stability import _run_failed
+    from .limit_cycle import _run_failed
     why = (f"the run stops early ({hi_run['message']})" if hi_run["outcome"] == "left range"
            else "the oscillation decays in the longer run")
     return NonlinearResult(None, (
