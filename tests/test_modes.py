@@ -289,10 +289,12 @@ def test_primary_stiffness_follows_the_model_files_k_x(tmp_path, capsys):
 
 
 def test_a_nearly_double_real_eigenvalue_is_overdamped_not_a_mode(cli_doc):
-    """At 5 m/s the vehicle has a nearly double real eigenvalue near -4.005 1/s (split into
-    -4.005 +- 3.7e-4j, zeta = 1 - 4e-9): two overdamped entries, no 0.637 Hz "mode" at zeta 1."""
+    """At 5 m/s the vehicle has a nearly double real eigenvalue near -3.405 1/s (split into
+    -3.405 +- 4.9e-4j, zeta = 1 - 1e-8): two overdamped entries, no 0.54 Hz "mode" at zeta 1.
+    (-4.005 +- 3.7e-4j before the review of 2026-12-16 summed both of the LUT's contact points
+    at y' = 0 into f11, f22: a wheelset creep-damping eigenvalue, |lambda| ~ 1 / f22.)"""
     assert all(m["damping_ratio"] < 1.0 - 1e-6 for m in cli_doc["modes"])
-    near = [m for m in cli_doc["overdamped"] if abs(m["real_1ps"] + 4.005) < 0.01]
+    near = [m for m in cli_doc["overdamped"] if abs(m["real_1ps"] + 3.405) < 0.01]
     assert len(near) == 2, cli_doc["overdamped"]
     assert all(m["imag_1ps"] < 1e-3 for m in near)
 
