@@ -276,7 +276,7 @@ def plot_critical_speed_map(doc, path):
     ax.set_ylim(v.min(), v.max())
     ax.set_title(f"Critical-speed map ({doc['model_kind']} model, {doc['method']}; "
                  f"lambda_e at {doc['conicity_amplitude_m'] * 1e3:g} mm)", fontsize=9)
-    if doc["parameter"] == "conicity":
+    if doc["parameter_label"].startswith("equivalent conicity"):
         ax.text(0.01, 0.01, WITH_CONICITY_NOTE, transform=ax.transAxes, fontsize=7,
                 va="bottom", color="0.3")
     ax.legend(fontsize=8, loc="upper right")

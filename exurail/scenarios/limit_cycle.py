@@ -264,8 +264,9 @@ def boundary_search(run, lo: float, hi: float, *, tolerance: float, max_runs: in
 
 
 def confirmation_of(ref: dict, rec: dict, y0: float) -> dict:
-    """The limit-cycle test's verdict: does the run from the other disturbance end on the same
-    amplitude as the boundary run (review of 2026-12-16)?
+    """The limit-cycle test's verdict: the run from the other disturbance ends on the same amplitude?
+
+    Review of 2026-12-16: both runs must converge to one attractor.
 
     Parameters
     ----------
@@ -296,7 +297,24 @@ def confirmation_of(ref: dict, rec: dict, y0: float) -> dict:
 
 
 def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) -> str:
-    """The ``nonlinear_note`` of a settled boundary run whose limit-cycle test disagrees."""
+    """The ``nonlinear_note`` of a settled boundary run whose limit-cycle test disagrees.
+
+    Parameters
+    ----------
+    hi : float
+        the boundary speed [m/s]
+    tolerance : float
+        the bisection's tolerance [m/s]
+    hi_run : dict
+        the boundary run's record
+    conf : dict
+        the limit-cycle test's record (:func:`confirmation_of`)
+
+    Returns
+    -------
+    str
+        the note
+    """
     a = conf["amplitude_m"]
     return (f"no confirmed limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
             f"(bisection to {tolerance:g} m/s) and the run settles at "
@@ -310,7 +328,22 @@ def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) ->
 
 
 def not_settled_note(hi: float, tolerance: float, hi_run: dict) -> str:
-    """The ``nonlinear_note`` of a persisting boundary run that is still growing or shrinking."""
+    """The ``nonlinear_note`` of a persisting boundary run that is still growing or shrinking.
+
+    Parameters
+    ----------
+    hi : float
+        the boundary speed [m/s]
+    tolerance : float
+        the bisection's tolerance [m/s]
+    hi_run : dict
+        the boundary run's record
+
+    Returns
+    -------
+    str
+        the note
+    """
     r = hi_run.get("growth_rate_per_s") or 0.0
     return (f"no settled limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
             f"(bisection to {tolerance:g} m/s) but the oscillation is still "

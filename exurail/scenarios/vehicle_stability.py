@@ -405,9 +405,9 @@ def vehicle_run_record(model: Model, track, method, speed: float, duration: floa
 def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, duration: float,
                                 amplitude=None, *, y_d: float = VEHICLE_DISTURBANCE_M,
                                 window: float = VEHICLE_WINDOW_S) -> dict:
-    """The limit-cycle test of a vehicle result (review of 2026-12-16), also for a result
-    computed before it (``study.py --confirm``).
+    """The limit-cycle test of a vehicle result (review of 2026-12-16), also of an older one.
 
+    For rows computed before the test: ``study.py --confirm``.
     A run at ``speed`` from half the disturbance, ``y_d / 2``, ``duration`` seconds (the
     boundary run's longest) must end within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's
     last-window amplitude: both converge to one attractor.
