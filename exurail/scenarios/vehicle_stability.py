@@ -55,7 +55,19 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   2 % a second after the last repeat: the speed counts as persisting for the bisection, but no
   settled limit cycle, nor its amplitude, is claimed), ``"no_limit_cycle"`` (the boundary run
   leaves the method's valid range: no limit cycle inside it), ``"run_failed"`` (a boundary
-  run's set-up or solver failed), ``"no_bracket"`` (no linear critical speed and no range).
+  run's set-up or solver failed), ``"no_bracket"`` (no linear critical speed and no range),
+  ``"not_confirmed"`` (the limit-cycle test below disagrees);
+* **the limit-cycle test** (added after the review of 2026-12-16, the lead's choice stated
+  before any run; :func:`confirmation_of`): a persisting, settled run at ``V_hi`` counts as a
+  limit cycle only if a second run at the same speed from a different disturbance, half of it
+  (``y_d / 2``, every wheelset), as long as the boundary run's longest, ends with its last
+  window within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's amplitude: both converge to
+  one attractor. Otherwise ``nonlinear_mps`` is None with ``"not_confirmed"``. The run is
+  recorded in ``nonlinear_confirmation`` (``y_d_m``, ``duration_s``, ``amplitude_m``,
+  ``agrees``, ...), not among ``nonlinear_runs``; :func:`confirm_vehicle_limit_cycle` runs the
+  test on an existing result (``validation/vehicle_critical_speed/study.py --confirm``). Both
+  searches, the wheelset's (:mod:`exurail.scenarios.stability`) and this one, share
+  :func:`classify`, :func:`boundary_search` and :func:`confirmation_of`.
 
 **EN 14363 instability criterion** on every run
 (:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
@@ -64,8 +76,9 @@ over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay or whose la
 still has the persisting amplitude, ``PERSIST_FRACTION * y_d``: such a run still oscillates at
 its own frequency (review of 2026-12-16: runs judged "decays" at 1.4-2.3 mm, ~2.8 Hz, had got
 Kalker's ~5.4 or ~8.5 Hz); otherwise the linear critical frequency, with a Polach 2005 set the
-2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part:
-one r.m.s. over all of it) against half Prud'homme's limit for the static axle load (23.2 kN
+2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part
+is not evaluated, reason ``"section < 100 m"``, listed in ``en14363_not_evaluated``; review of
+2026-12-16: before it such a part got one r.m.s. over all of it and a verdict) against half Prud'homme's limit for the static axle load (23.2 kN
 for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
 (the start is the disturbance's transient). Each run reports the largest r.m.s. over the
 wheelsets and ``unstable`` (larger than the limit). With ``en14363_tolerance``, a second
@@ -94,6 +107,12 @@ from ..mechanics.polach import POLACH_PRESETS
 from ..modelfile import Model
 from ..outputs.assessment import en14363_instability, prudhomme_limit_N, sum_y
 from ..outputs.progress import Progress
+# the shared limit-cycle judgement (re-exported: the names were defined here before)
+from .limit_cycle import (CONFIRM_AGREEMENT, CONFIRM_REPEATS, DECAY_RATE,  # noqa: F401
+                          PERSIST_FRACTION, RATE_WINDOWS, SETTLED_RATE, SLOW_DECAY_RATE, BOUNDED,
+                          _finite, _run_failed, boundary_search, classify, confirmation_of,
+                          envelope, growth_rate, not_confirmed_note, not_settled_note,
+                          rate_windows, window_amplitudes)
 
 #: defaults of the vehicle's non-linear search (module docstring)
 VEHICLE_DISTURBANCE_M = 0.005
@@ -102,161 +121,8 @@ VEHICLE_WINDOW_S = 1.0
 VEHICLE_TOLERANCE_MPS = 0.5
 #: the bracket as factors of the linear critical speed
 BRACKET = (0.5, 1.1)
-#: persists: A_last >= PERSIST_FRACTION * y_d and the envelope's growth rate >= DECAY_RATE
-PERSIST_FRACTION = 0.1
-#: [1/s]: losing 2 % a second or more is decaying (corrected after the 2026-12-16 review; the
-#: first criterion, A_last >= 0.9 A_prev, let runs decaying by up to 10 % a second persist)
-DECAY_RATE = math.log(0.98)
-#: settled (a limit cycle): |growth rate| <= SETTLED_RATE [1/s], i.e. neither growing nor
-#: shrinking by more than 2 % a second (symmetric since the 2026-12-16 review; before it, a run
-#: counted as settled while growing by up to BOUNDED = 10 % a window)
-SETTLED_RATE = math.log(1.02)
-#: the former (pre-review) settled bound, growth per window; no longer used by the criterion
-BOUNDED = 0.1
-#: how many times an unsettled or shrinking persisting run at the boundary is repeated, doubling
-CONFIRM_REPEATS = 2
-#: the growth rate is fitted over the windows of the run's second half, at least the last
-#: RATE_WINDOWS (a run converging from the disturbance onto a limit cycle is judged on its end,
-#: not its transient; more windows than 3 on long runs: less scatter, review 2026-12-16)
-RATE_WINDOWS = 3
-#: [1/s]: a decaying run that still has the amplitude of a persisting one and loses less than
-#: half its amplitude a second is ambiguous (decaying to zero, or onto a limit cycle from the
-#: larger disturbance): repeated twice as long (up to CONFIRM_REPEATS times) before it counts
-SLOW_DECAY_RATE = math.log(0.5)
 #: the spectral band in which the hunting frequency f0 is looked for [Hz]
 F0_BAND_HZ = (2.5, 20.0)
-
-
-def _finite(x):
-    """``x`` as a float, or None where it is not finite (JSON has no NaN)."""
-    return float(x) if x is not None and math.isfinite(x) else None
-
-
-def window_amplitudes(t, ys, window: float):
-    """``(A_last, A_prev)``: the largest half peak-to-peak lateral amplitude of the wheelsets.
-
-    Parameters
-    ----------
-    t : array
-        sample times [s]
-    ys : sequence of array
-        lateral displacement of each wheelset [m] at ``t``
-    window : float
-        window length [s]
-
-    Returns
-    -------
-    tuple of float
-        the amplitude [m] over the last ``window`` seconds and over the window before it
-    """
-    a = envelope(t, ys, window)[1]
-    return (a[-1] if a.size else float("nan")), (a[-2] if a.size > 1 else float("nan"))
-
-
-def envelope(t, ys, window: float):
-    """The window amplitudes of every whole window after the first, counted back from the end.
-
-    Parameters
-    ----------
-    t : array
-        sample times [s]
-    ys : sequence of array
-        lateral displacement of each wheelset [m] at ``t``
-    window : float
-        window length [s]
-
-    Returns
-    -------
-    tuple of array
-        the windows' centre times [s] and amplitudes [m] (largest half peak-to-peak over the
-        wheelsets), oldest first
-    """
-    t = np.asarray(t, dtype=float)
-    n = max(int(math.floor(t[-1] / window + 0.01)) - 1, 0) if t.size else 0
-    tc, amps = [], []
-    for k in range(n, 0, -1):
-        hi = t[-1] - (k - 1) * window
-        sel = (t >= hi - window) & (t <= hi) if k == 1 else (t >= hi - window) & (t < hi)
-        if not np.any(sel):
-            continue
-        tc.append(hi - 0.5 * window)
-        amps.append(max(0.5 * float(np.max(y[sel]) - np.min(y[sel])) for y in ys))
-    return np.array(tc), np.array(amps)
-
-
-def growth_rate(tc, amps) -> float:
-    """The envelope's exponential growth rate: the least-squares slope of ``ln A`` [1/s].
-
-    Parameters
-    ----------
-    tc : array
-        window centre times [s]
-    amps : array
-        window amplitudes [m]
-
-    Returns
-    -------
-    float
-        the rate [1/s]; NaN with fewer than two windows
-    """
-    if len(amps) < 2:
-        return float("nan")
-    la = np.log(np.maximum(np.asarray(amps, dtype=float), 1e-15))
-    return float(np.polyfit(np.asarray(tc, dtype=float), la, 1)[0])
-
-
-def classify(t, ys, complete: bool, window: float, y_d: float):
-    """The outcome of one run: ``(outcome, A_last, A_prev, bounded, rate)`` (module docstring).
-
-    Parameters
-    ----------
-    t : array
-        sample times [s]
-    ys : sequence of array
-        lateral displacement of each wheelset [m]
-    complete : bool
-        whether the run reached its end
-    window : float
-        window length [s]
-    y_d : float
-        the disturbance [m]
-
-    Returns
-    -------
-    tuple
-        ``outcome`` (``"persists"``, ``"decays"`` or ``"left range"``), ``A_last``, ``A_prev``
-        [m], ``bounded`` (settled: ``|rate| <= SETTLED_RATE``) and the envelope's growth rate
-        [1/s] (fitted over :func:`rate_windows` of the envelope)
-    """
-    if not complete or len(t) < 2 or t[-1] < 2.99 * window:
-        a = max(float(np.max(np.abs(y))) for y in ys) if len(t) else float("nan")
-        return "left range", a, float("nan"), False, float("nan")
-    tc, amps = envelope(t, ys, window)
-    a_last, a_prev = float(amps[-1]), float(amps[-2])
-    k = rate_windows(len(amps))
-    rate = growth_rate(tc[-k:], amps[-k:])
-    persists = a_last >= PERSIST_FRACTION * y_d and rate >= DECAY_RATE
-    bounded = abs(rate) <= SETTLED_RATE
-    return ("persists" if persists else "decays"), a_last, a_prev, bool(bounded), rate
-
-
-def rate_windows(n: int) -> int:
-    """How many of a run's last envelope windows the growth rate is fitted over.
-
-    The whole windows after the first that lie in the run's second half, at least
-    ``RATE_WINDOWS`` of them (review of 2026-12-16).
-
-    Parameters
-    ----------
-    n : int
-        the envelope's windows
-
-    Returns
-    -------
-    int
-        ``min(n, max(RATE_WINDOWS, (n + 1) // 2))`` (3 s: 2, 6 s: 3, 12 s: 6, 24 s: 12)
-    """
-    return min(n, max(RATE_WINDOWS, (n + 1) // 2))
 
 
 def hunting_frequency(t, y, band=F0_BAND_HZ):
@@ -395,6 +261,11 @@ def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
             r = en14363_instability(data["x_m"][sel] + xw, sy, f0, None, p0, t_s=t[sel])
         except InputError as exc:
             return {"not_evaluated": str(exc), "f0_Hz": f0}
+        if not r.evaluated:                 # EN 14363 needs the 100 m window
+            return {"not_evaluated": (f"section < 100 m ({r.window_m:.1f} m evaluated after "
+                                      f"t = {window:g} s)"),
+                    "f0_Hz": float(f0), "section_m": float(r.window_m),
+                    "sumY_rms_section_N": float(r.max_rms_N)}
         if best is None or r.max_rms_N > best[1].max_rms_N:
             best = (i, r)
         note = r.note
@@ -485,6 +356,95 @@ def run_vehicle_constant_speed(model: Model, track, method, speed: float, durati
     return simulate_vehicle(m, track, method, irr, progress=False)
 
 
+def vehicle_run_record(model: Model, track, method, speed: float, duration: float, y0: float,
+                       window: float = VEHICLE_WINDOW_S, y_d=None):
+    """One constant-speed vehicle run from ``y0``, classified (:func:`classify`).
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method
+    speed : float
+        the speed [m/s]
+    duration : float
+        simulated time [s]
+    y0 : float
+        the initial lateral offset of every wheelset [m]
+    window : float
+        amplitude window [s]
+    y_d : float or None
+        the disturbance of the persisting threshold (``PERSIST_FRACTION * y_d``); None: ``y0``
+
+    Returns
+    -------
+    tuple
+        the record (``speed_mps``, ``amplitude_m``, ``amplitude_prev_m``,
+        ``growth_rate_per_s``, ``outcome``, ``bounded``, ``duration_s``, ``message``) and the
+        recorded columns (None after a set-up failure: outcome ``"left range"``)
+    """
+    try:
+        r = run_vehicle_constant_speed(model, track, method, speed, duration, y0)
+    except ExurailError as exc:                 # set-up failure: outside the valid range
+        return ({"speed_mps": float(speed), "amplitude_m": None, "amplitude_prev_m": None,
+                 "outcome": "left range", "bounded": False, "duration_s": duration,
+                 "message": f"set-up failed: {exc}"}, None)
+    d = r.data
+    ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
+    kind, a_last, a_prev, bounded, rate = classify(d["t_s"], ys, r.status == "complete",
+                                                   window, y0 if y_d is None else y_d)
+    return ({"speed_mps": float(speed), "amplitude_m": _finite(a_last),
+             "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
+             "outcome": kind, "bounded": bounded, "duration_s": duration,
+             "message": r.message}, d)
+
+
+def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, duration: float,
+                                amplitude=None, *, y_d: float = VEHICLE_DISTURBANCE_M,
+                                window: float = VEHICLE_WINDOW_S) -> dict:
+    """The limit-cycle test of a vehicle result (review of 2026-12-16), also of an older one.
+
+    For rows computed before the test: ``study.py --confirm``.
+    A run at ``speed`` from half the disturbance, ``y_d / 2``, ``duration`` seconds (the
+    boundary run's longest) must end within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's
+    last-window amplitude: both converge to one attractor.
+
+    Parameters
+    ----------
+    model : Model
+        the vehicle model
+    track : WheelsetTrack
+        the wheelset-track geometry
+    method : ContactMethod
+        the contact method
+    speed : float
+        the non-linear critical speed found (the boundary run's speed) [m/s]
+    duration : float
+        the boundary run's (longest) length [s]
+    amplitude : float or None
+        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
+    y_d : float
+        the search's disturbance [m]
+    window : float
+        amplitude window [s]
+
+    Returns
+    -------
+    dict
+        :func:`confirmation_of`'s record (``y_d_m``, ``duration_s``, ``amplitude_m``,
+        ``agrees``, ...)
+    """
+    if amplitude is None:
+        ref, _d = vehicle_run_record(model, track, method, speed, duration, y_d, window)
+    else:
+        ref = {"amplitude_m": float(amplitude)}
+    rec, _d = vehicle_run_record(model, track, method, speed, duration, 0.5 * y_d, window, y_d)
+    return confirmation_of(ref, rec, 0.5 * y_d)
+
+
 def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                                      linear_frequency=None, y_d: float = VEHICLE_DISTURBANCE_M,
                                      duration: float = VEHICLE_DURATION_S,
@@ -548,7 +508,9 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     dict
         ``nonlinear_mps`` (or None), ``nonlinear_note``, ``nonlinear_null_reason`` (None with
         a limit cycle; else ``"above_bracket"``, ``"below_bracket"``, ``"not_settled"``,
-        ``"no_limit_cycle"``, ``"run_failed"`` or ``"no_bracket"``: module docstring),
+        ``"no_limit_cycle"``, ``"run_failed"``, ``"no_bracket"`` or ``"not_confirmed"``: module
+        docstring), ``nonlinear_confirmation`` (the limit-cycle test's run, None where the
+        boundary run did not settle),
         ``nonlinear_upper_bound_mps`` (only where the bracket's bottom persisted: V_c <= it),
         ``nonlinear_boundary_mps`` (the lowest speed found not decaying), ``nonlinear_runs`` (per run ``speed_mps``,
         ``amplitude_m`` (A_last), ``amplitude_prev_m``, ``outcome``, ``bounded``,
@@ -589,9 +551,12 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  + (f"up to {CONFIRM_REPEATS} times twice as long" if max_run_s is None else
                     f"twice as long while the run stays at most {max_run_s:g} s")
                  + ", and so a run decaying slower than by half a second at a persisting "
-                 "amplitude")
+                 "amplitude; confirmed if a run at the same speed from half the disturbance, as "
+                 f"long as the boundary run, ends within {CONFIRM_AGREEMENT:.0%} of its amplitude "
+                 "(review of 2026-12-16)")
     doc = {"nonlinear_mps": None, "nonlinear_boundary_mps": None, "nonlinear_runs": [],
            "nonlinear_criterion": criterion, "en14363_unstable_from_mps": None,
+           "nonlinear_confirmation": None,
            "nonlinear_max_run_s": None if max_run_s is None else float(max_run_s)}
     if v_range is None:
         if not linear_mps:
@@ -608,28 +573,22 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     prog = Progress(f"critical speed (non-linear, vehicle, {method.name})", enabled=progress)
     t_all = time.perf_counter()
 
-    def run(v, dur=duration):
+    def run(v, dur=duration, y0=y_d, record=True):
         t0 = time.perf_counter()
-        try:
-            r = run_vehicle_constant_speed(model, track, method, v, dur, y_d)
-        except ExurailError as exc:                 # set-up failure: outside the valid range
-            rec = {"speed_mps": v, "amplitude_m": None, "amplitude_prev_m": None,
-                   "outcome": "left range", "bounded": False, "duration_s": dur,
-                   "message": f"set-up failed: {exc}", "wall_s": time.perf_counter() - t0,
-                   "en14363": {"not_evaluated": "no run"}}
-            runs.append(rec)
-            return rec
-        d = r.data
-        ys = [d[f"y_{i}_m"] for i in range(1, len(model.vehicle.wheelset_x_m) + 1)]
-        kind, a_last, a_prev, bounded, rate = classify(d["t_s"], ys, r.status == "complete",
-                                                       window, y_d)
-        rec = {"speed_mps": float(v), "amplitude_m": _finite(a_last),
-               "amplitude_prev_m": _finite(a_prev), "growth_rate_per_s": _finite(rate),
-               "outcome": kind, "bounded": bounded, "duration_s": dur, "message": r.message,
-               "wall_s": time.perf_counter() - t0,
-               "en14363": instability_of_run(d, model.vehicle, window, linear_frequency,
-                                             spectral=spectral_f0(kind, a_last, y_d))}
+        rec, d = vehicle_run_record(model, track, method, v, dur, y0, window, y_d)
+        if d is None:                               # set-up failure: outside the valid range
+            rec["en14363"] = {"not_evaluated": "no run"}
+        elif record:
+            rec["en14363"] = instability_of_run(d, model.vehicle, window, linear_frequency,
+                                                spectral=spectral_f0(rec["outcome"],
+                                                                     rec["amplitude_m"], y_d))
+        rec["wall_s"] = time.perf_counter() - t0
+        if not record:                              # the limit-cycle test's run: not a run of
+            return rec                              # the bisection (nonlinear_confirmation)
         runs.append(rec)
+        if d is None:
+            return rec
+        kind, a_last = rec["outcome"], rec["amplitude_m"] or float("nan")
         if progress:
             e = rec["en14363"]
             en = (f"EN 14363 ΣY rms max {e['sumY_rms_max_N'] / 1e3:.2f} kN "
@@ -737,22 +696,13 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             return k < CONFIRM_REPEATS
         return 2.0 * dur <= max_run_s * (1.0 + 1e-9)
 
-    def judged(v):
-        """run(v), repeated twice as long while it decays slowly at a persisting amplitude"""
-        r, k = run(v), 0
-        while (r["outcome"] == "decays" and may_repeat(k, r["duration_s"])
-               and (r["amplitude_m"] or 0) >= PERSIST_FRACTION * y_d
-               and (r.get("growth_rate_per_s") or -math.inf) >= SLOW_DECAY_RATE):
-            k += 1
-            r = run(v, r["duration_s"] * 2.0)
-        return r
-
-    top = judged(hi)
-    if top["outcome"] == "decays":
+    b = boundary_search(run, lo, hi, tolerance=tolerance, max_runs=max_runs, y_d=y_d,
+                        may_repeat=may_repeat, runs=runs)
+    if b["stage"] == "above_bracket":
         return finish(f"the {y_d * 1e3:g} mm disturbance decays at {hi:.3f} m/s, the top of the "
                       "searched range: no limit cycle found up to there", "above_bracket")
-    bottom = judged(lo)
-    if bottom["outcome"] != "decays":
+    if b["stage"] == "below_bracket":
+        bottom = b["bottom"]
         if bottom["outcome"] == "persists":
             doc["nonlinear_upper_bound_mps"] = lo
         return finish(f"the {y_d * 1e3:g} mm disturbance does not decay at {lo:.3f} m/s, the "
@@ -762,54 +712,32 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                          f"; the run there stops early ({bottom['message']})"),
                       "below_bracket" if bottom["outcome"] == "persists" or not _run_failed(bottom)
                       else "run_failed")
-    hi_run = top
-    while True:
-        while hi - lo > tolerance and len(runs) < max_runs:
-            mid = 0.5 * (lo + hi)
-            r = judged(mid)
-            if r["outcome"] == "decays":
-                lo = mid
-            else:
-                hi, hi_run = mid, r
-        # confirm the boundary run: still growing, or its last window smaller than the one
-        # before: look longer (doubling), until it settles or decays
-        k = 0
-        while (hi_run["outcome"] == "persists" and may_repeat(k, hi_run["duration_s"])
-               and (not hi_run["bounded"]
-                    or (hi_run["amplitude_m"] or 0) < (hi_run["amplitude_prev_m"] or 0))):
-            k += 1
-            hi_run = run(hi, hi_run["duration_s"] * 2.0)
-        if hi_run["outcome"] != "decays" or len(runs) >= max_runs:
-            break
-        # the longer run decays: hi is a decaying speed; go on above it
-        lo = hi
-        # the speeds above whose last (longest) run did not decay
-        last = {}
-        for q in runs:
-            last[q["speed_mps"]] = q
-        above = [q for v, q in last.items() if v > lo and q["outcome"] != "decays"]
-        if not above:
-            break
-        hi_run = min(above, key=lambda r: r["speed_mps"])
-        hi = hi_run["speed_mps"]
+    lo, hi, hi_run = b["lo"], b["hi"], b["hi_run"]
     rng = getattr(method, "range_text", None)
     rng = f" ({rng()})" if callable(rng) else ""
     if hi_run["outcome"] == "persists" and hi_run["bounded"]:
-        doc["nonlinear_mps"] = hi
-        return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
-                      f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
-                      f"after {hi_run['duration_s']:g} s); decays at {lo:.3f} m/s")
+        # the limit-cycle test (review of 2026-12-16): the same speed from half the
+        # disturbance, as long as the boundary run, must end on the same amplitude
+        if progress:
+            prog(1.0, f"limit-cycle test: {hi:.3f} m/s from {0.5 * y_d * 1e3:g} mm, "
+                 f"{hi_run['duration_s']:g} s")
+        conf = confirmation_of(hi_run, run(hi, hi_run["duration_s"], y0=0.5 * y_d,
+                                           record=False), 0.5 * y_d)
+        doc["nonlinear_confirmation"] = conf
+        if conf["agrees"]:
+            doc["nonlinear_mps"] = hi
+            return finish(f"a limit cycle persists from {hi:.3f} m/s (bisection to {tolerance:g} "
+                          f"m/s; at {hi:.3f} m/s amplitude {hi_run['amplitude_m'] * 1e3:.2f} mm "
+                          f"after {hi_run['duration_s']:g} s, and "
+                          f"{conf['amplitude_m'] * 1e3:.2f} mm from {0.5 * y_d * 1e3:g} mm: "
+                          f"confirmed); decays at {lo:.3f} m/s")
+        doc["nonlinear_mps"] = None
+        doc["nonlinear_boundary_mps"] = hi
+        return finish(not_confirmed_note(hi, tolerance, hi_run, conf), "not_confirmed")
     doc["nonlinear_mps"] = None
     doc["nonlinear_boundary_mps"] = hi
     if hi_run["outcome"] == "persists":
-        r = hi_run.get("growth_rate_per_s") or 0.0
-        return finish(
-            f"no settled limit cycle: from {hi:.3f} m/s the disturbance no longer decays "
-            f"(bisection to {tolerance:g} m/s) but the oscillation is still "
-            f"{'growing' if r > 0 else 'shrinking'} after {hi_run['duration_s']:g} s (last "
-            f"windows {(hi_run['amplitude_prev_m'] or 0) * 1e3:.3f} -> "
-            f"{(hi_run['amplitude_m'] or 0) * 1e3:.3f} mm, {r * 100:+.1f} %/s; not bounded: "
-            f"|rate| > ln 1.02 per second): no limit-cycle amplitude is claimed", "not_settled")
+        return finish(not_settled_note(hi, tolerance, hi_run), "not_settled")
     if hi_run["outcome"] == "left range":
         failed = _run_failed(hi_run)
         return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s "
@@ -819,14 +747,6 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
     return finish(f"no limit cycle inside the model's valid range{rng}: from {hi:.3f} m/s the "
                   f"disturbance no longer decays (bisection to {tolerance:g} m/s) but the "
                   f"oscillation decays in the longer run", "no_limit_cycle")
-
-
-def _run_failed(rec: dict) -> bool:
-    """Whether a run that stopped early failed (its set-up, or the solver: the messages of
-    :func:`exurail.mbs.vehicle.simulate_vehicle` and of the search's ``run``) rather than left
-    the method's valid range (an :class:`~exurail.errors.ExurailError` of the method)."""
-    m = rec.get("message") or ""
-    return m.startswith(("set-up failed", "solver failure"))
 
 
 def default_bracket(linear_mps, linear_polach2005_mps=None):
