@@ -372,7 +372,18 @@ def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
                    plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
     first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                         loads, prev, geo, out, res_c, qa, status, key, cache, clamp)
-    for k in range(x_ref.size):
+    forces_to_frame(res_c, res, rot, q, q_t, inertia, fict)
+    return first
+
+
+@njit(cache=True)
+def forces_to_frame(res_c, res, rot, q, q_t, inertia, fict):
+    """The frame hook's way back (shared by the elements of every contact model): the
+    generalised forces ``res_c`` in the wheelsets' canted rail frames (6 per wheelset, as the
+    tangent-track kernels return them at :func:`_frame_to_rail`'s coordinates) into F's
+    (``M^T``, :func:`_to_frame_rows`; F's x component is the x constraint's), and F's
+    fictitious loads on every wheelset added (``fict`` False: without them), into ``res``."""
+    for k in range(rot.shape[0]):
         o = 6 * k
         c, sn, cd, sd = rot[k, 0], rot[k, 1], rot[k, 7], rot[k, 8]
         for i in range(6):
@@ -383,7 +394,6 @@ def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
             qk = q[o:o + 6].copy()
             _fictitious(inertia[0], inertia[1], inertia[2], inertia[3], qk, q_t[o:o + 6],
                         rot[k], res[o:o + 6])
-    return first
 
 
 @njit(cache=True)
@@ -402,7 +412,17 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
                           # never a reused base point: the curved element's residual is in the
                           # moving frame with the fictitious loads (the arrays are not read)
                           False, q, out, status)
-    n = x_ref.size
+    jacobian_to_frame(jac_c, jac, rot, q, q_t, inertia, f_q, f_qt)
+    return first
+
+
+@njit(cache=True)
+def jacobian_to_frame(jac_c, jac, rot, q, q_t, inertia, f_q, f_qt):
+    """The frame hook's way back for the Jacobian (shared by the elements of every contact
+    model): ``M^T J_c M`` of the rail-frame Jacobian ``jac_c`` (M the position map of
+    :func:`_to_frame_rows`, used for the rates too: an iteration matrix) plus the fictitious
+    loads' ``-(f_q dF/dq + f_qt dF/dq_t)`` by one-sided differences, into ``jac``."""
+    n = rot.shape[0]
     for i in range(6 * n):
         for j in range(6 * n):
             jac[i, j] = jac_c[i, j]
@@ -435,7 +455,6 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
                 vk[j] -= h
                 for i in range(6):
                     jac[o + i, o + j] -= f_qt * (f1[i] - f0[i]) / h
-    return first
 
 
 @njit(cache=True)
@@ -504,7 +523,83 @@ def plan_arrays(design, s_start, s_end, step=0.25):
             np.ascontiguousarray(design.curvature(s)))
 
 
-class CurvedWheelRailContact(WheelRailContact):
+class RailFrames:
+    """The frame hook shared by the curved-track contact elements of every contact model (the
+    constraint methods' :class:`CurvedWheelRailContact`, the reference's
+    :class:`exurail.mbs.curve_reference.CurvedReferenceContact`): the layout's grids, the frame
+    F (each wheelset's own, or one shared), the station checks and the map of the element's
+    coordinates into the canted local rail frames (:func:`_frame_to_rail`); the kernels that
+    evaluate the contact in those frames are the tangent-track ones, unchanged, and their forces
+    go back into F through :func:`forces_to_frame` / :func:`jacobian_to_frame`."""
+
+    def _init_frames(self, wheelsets, speed, design, z_ref, s_range, fictitious, frame_offsets):
+        """Set the layout's grids, F and the rail-frame work arrays (``self.n`` wheelsets)."""
+        self.design = design
+        self.z_ref = np.array([float(z) for z in z_ref])
+        lo, hi = float(s_range[0]) - 5.0, float(s_range[1]) + 5.0
+        self._track = design.arrays(lo, hi, 0.05)
+        p = wheelsets[0].params
+        self._inertia = np.array([p.mass, p.inertia_roll, p.inertia_yaw, p.inertia_spin])
+        self.fictitious = bool(fictitious)
+        self.shared = frame_offsets is not None
+        self.frame_offsets = (np.zeros(len(wheelsets)) if frame_offsets is None else
+                              np.array([float(x) for x in frame_offsets]))
+        self._frame = (bool(self.shared), float(self.frame_offsets[0]), float(speed),
+                       plan_arrays(design, lo, hi) if self.shared else _NO_PLAN)
+        n = self.n
+        self._qc = np.zeros(6 * n)
+        self._vc = np.zeros(6 * n)
+        self._rot = np.zeros((n, N_ROT))
+        self._res_c = np.zeros(6 * n)
+        self._jac_c = np.zeros((6 * n, 6 * n))
+        s0, ds, ck = self._track[0], self._track[1], self._track[2]
+        self._s_grid = (float(s0), float(s0 + ds * (ck.size - 1)))
+
+    def _check_stations(self, t, q, absolute=False):
+        """Stop with a SimulationError when a wheelset's station lies outside the layout's grid
+        (the run's stations +-5 m): the layout is never extrapolated."""
+        s = np.asarray(q, dtype=float)[0::6] + (0.0 if absolute else self.x_ref)
+        lo, hi = self._s_grid
+        bad = np.nonzero((s < lo) | (s > hi))[0]
+        if bad.size:
+            from ..errors import SimulationError
+            k = int(bad[0])
+            raise SimulationError(f"curved track: wheelset {k} at station {s[k]:.3f} m at t = "
+                                  f"{t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}] m "
+                                  "(the run's stations +-5 m); the layout is not extrapolated")
+
+    def rail_state(self, q, v):
+        """The element's coordinates and rates in each wheelset's canted rail frame.
+
+        Parameters
+        ----------
+        q : array_like
+            per wheelset station, y, z [m], roll, yaw, spin [rad] in F (displacements)
+        v : array_like
+            their rates
+
+        Returns
+        -------
+        q_c : ndarray
+            the same in the rail frames (y, z, roll relative to the canted track)
+        v_c : ndarray
+            their rates as the kernels see them (absolute yaw rate, forward speed V (1 - kappa y))
+        """
+        qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
+        self._check_stations(math.nan, q)
+        f = self._frame
+        _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
+                       self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
+                       f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
+                       np.zeros((self.n, N_ROT)))
+        return qc, vc
+
+    def _kernel_state(self, q, v):
+        return self.rail_state(q, v)
+
+
+
+class CurvedWheelRailContact(RailFrames, WheelRailContact):
     """:class:`~exurail.mbs.contact.WheelRailContact` on a curved, canted track (module docstring).
 
     Parameters
@@ -535,40 +630,8 @@ class CurvedWheelRailContact(WheelRailContact):
     def __init__(self, mbs, wheelsets, grounds, speed, design, z_ref, s_range,
                  fictitious=True, frame_offsets=None):
         super().__init__(mbs, wheelsets, grounds, speed)
-        self.design = design
-        self.z_ref = np.array([float(z) for z in z_ref])
-        lo, hi = float(s_range[0]) - 5.0, float(s_range[1]) + 5.0
-        self._track = design.arrays(lo, hi, 0.05)
-        p = wheelsets[0].params
-        self._inertia = np.array([p.mass, p.inertia_roll, p.inertia_yaw, p.inertia_spin])
-        self.fictitious = bool(fictitious)
-        self.shared = frame_offsets is not None
-        self.frame_offsets = (np.zeros(len(wheelsets)) if frame_offsets is None else
-                              np.array([float(x) for x in frame_offsets]))
-        self._frame = (bool(self.shared), float(self.frame_offsets[0]), float(speed),
-                       plan_arrays(design, lo, hi) if self.shared else _NO_PLAN)
-        n = self.n
-        self._qc = np.zeros(6 * n)
-        self._vc = np.zeros(6 * n)
-        self._rot = np.zeros((n, N_ROT))
-        self._res_c = np.zeros(6 * n)
-        self._jac_c = np.zeros((6 * n, 6 * n))
-        self._cj_c = np.zeros((2 * n, 6 * n))
-        s0, ds, ck = self._track[0], self._track[1], self._track[2]
-        self._s_grid = (float(s0), float(s0 + ds * (ck.size - 1)))
-
-    def _check_stations(self, t, q, absolute=False):
-        """Stop with a SimulationError when a wheelset's station lies outside the layout's grid
-        (the run's stations +-5 m): the layout is never extrapolated."""
-        s = np.asarray(q, dtype=float)[0::6] + (0.0 if absolute else self.x_ref)
-        lo, hi = self._s_grid
-        bad = np.nonzero((s < lo) | (s > hi))[0]
-        if bad.size:
-            from ..errors import SimulationError
-            k = int(bad[0])
-            raise SimulationError(f"curved track: wheelset {k} at station {s[k]:.3f} m at t = "
-                                  f"{t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}] m "
-                                  "(the run's stations +-5 m); the layout is not extrapolated")
+        self._init_frames(wheelsets, speed, design, z_ref, s_range, fictitious, frame_offsets)
+        self._cj_c = np.zeros((2 * self.n, 6 * self.n))
 
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
@@ -654,36 +717,6 @@ class CurvedWheelRailContact(WheelRailContact):
                                    self._rot, self._cj_c, *self._frame)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
-
-    def rail_state(self, q, v):
-        """The element's coordinates and rates in each wheelset's canted rail frame.
-
-        Parameters
-        ----------
-        q : array_like
-            per wheelset station, y, z [m], roll, yaw, spin [rad] in F (displacements)
-        v : array_like
-            their rates
-
-        Returns
-        -------
-        q_c : ndarray
-            the same in the rail frames (y, z, roll relative to the canted track)
-        v_c : ndarray
-            their rates as the kernels see them (absolute yaw rate, forward speed V (1 - kappa y))
-        """
-        qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
-        self._check_stations(math.nan, q)
-        f = self._frame
-        _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
-                       self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
-                       f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
-                       np.zeros((self.n, N_ROT)))
-        return qc, vc
-
-    def _kernel_state(self, q, v):
-        return self.rail_state(q, v)
-
 
 def create_curved_contact(mbs, method, irregularities, speed, design, params, x0, distance,
                           fictitious=True, **kw) -> CurvedWheelRailContact:
