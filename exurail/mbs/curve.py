@@ -731,7 +731,8 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
     mbs : exudyn.MainSystem
         the system to add to
     method : ContactMethod
-        a constraint-based contact method
+        a constraint-based contact method, or the reference (handed to
+        :func:`exurail.mbs.curve_reference.create_curved_reference`)
     irregularities : Irregularities
         alignment and gauge over the station [m]
     speed : float
@@ -753,15 +754,17 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
 
     Returns
     -------
-    CurvedWheelRailContact
+    CurvedWheelRailContact or CurvedReferenceContact
         the element; ``.wheelsets[k]`` per wheelset
     """
     from ..errors import InputError
     from ..methods.registry import spec_of
     from .wheelset import _create_wheelset
     if not spec_of(method).constrained:
-        raise InputError("create_curved_contact: the reference method is not available on "
-                         "curved track (its z and roll are free: not built for issue 12 yet)")
+        # z and roll free (the reference): its own element around the same frame hook
+        from .curve_reference import create_curved_reference
+        return create_curved_reference(mbs, method, irregularities, speed, design, params, x0,
+                                       distance, fictitious=fictitious, **kw)
     xs = [float(v) for v in np.atleast_1d(x0)]
     n = len(xs)
 

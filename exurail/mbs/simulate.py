@@ -83,11 +83,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     design = curve_design(model, irr)
     if design is not None:
         # curved track: the track-following frame and the canted rail frame (issue 12)
-        from ..errors import InputError
         from .curve import create_curved_contact
-        if not constrained:
-            raise InputError(f"the {method.name} method does not run on curved track yet "
-                             "(curve_radius_m = inf for tangent track)")
         element = create_curved_contact(mbs, method, irr, speed, design, params,
                                         x0=[start_position(model, irr)],
                                         distance=model["distance_m"],
@@ -170,7 +166,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     def extra_of(cc):
         return _CONSTRAINT_EXTRA if constrained else cc.last_extra
 
-    if constrained:
+    if constrained or design is not None:
         pre_step_hooks(mbs).hooks.append(record)     # after the element's own pre-step
     else:
         install_pre_step(mbs, [c], record)

@@ -553,9 +553,6 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     mbs = SC.AddSystem()
     constrained = spec_of(method).constrained
     design = vehicle_design(model, x0)
-    if design is not None and not constrained:
-        raise InputError(f"the {method.name} method does not run the vehicle on curved track "
-                         "yet (its z and roll are free; curve_radius_m = inf for tangent track)")
     veh = create_vehicle(mbs, model.vehicle, method, irr, speed, x0, y0_m=model["y0_m"],
                          yaw0_rad=model["yaw0_rad"], friction=friction,
                          young=model["young_Pa"], poisson=model["poisson"], polach=polach,

@@ -1651,7 +1651,8 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
                            polach: dict | None = None,
                            x0: float | None = None,
                            liftoff_window: float = 0.03,
-                           static_load: float = 0.0) -> ReferenceContact:
+                           static_load: float = 0.0, x_constraint=True,
+                           element: bool = True) -> ReferenceContact:
     """Add a wheelset with the reference (online elastic) contact; ``z`` and roll free.
 
     Parameters
@@ -1689,6 +1690,11 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
         the vertical load the wheelset carries at the start beyond its weight and axle load
         (a preloaded suspension's, :mod:`exurail.mbs.vehicle`) [N]: the initial penetration
         carries it; it is not applied
+    x_constraint : bool or str
+        as :func:`_add_body` (``"velocity"``: ``dx/dt = V`` at velocity level, no Python)
+    element : bool
+        add the wheelset's own contact element (False: an element over several wheelsets
+        evaluates it, :mod:`exurail.mbs.curve_reference`)
 
     Returns
     -------
@@ -1719,7 +1725,9 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
     _vl0, _rl0, vvl0, vrl0 = _rails(*irregularities.vertical_arrays(), np.array([float(x0)]),
                                     float(speed))
     _add_body(mbs, c, x0, params, speed, z_ref,
-              [0.0, y0, z_static - z_ref, roll0, yaw0, 0.0], spin0, vvl0, vrl0)
+              [0.0, y0, z_static - z_ref, roll0, yaw0, 0.0], spin0, vvl0, vrl0, x_constraint)
+    if not element:
+        return c
     c.contact_object = mbs.AddObject(ObjectGenericODE2(
         nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(), forceUserFunction=c.force,
         jacobianUserFunction=c.jacobian))
