@@ -129,3 +129,52 @@ def test_station_beyond_the_layout_grid_is_an_error():
     assert _track_at(s0, ds, ck, cph, 54.9)[0] == pytest.approx(1 / 300.0)    # in the arc
     with pytest.raises(ValueError, match="outside the layout's grid"):
         _track_at(s0, ds, ck, cph, 55.5)
+
+
+def test_reference_curved_run_smoke():
+    """About 1.2 s of the reference (online elastic contact, z and roll free) on a curved run
+    (R 1200 m, 30 mm cant over a 6 m clothoid, 10 m/s, new S1002): it completes with finite
+    outputs over tangent, transition and arc, and in the arc the wheels carry the wheelset's
+    weight and the cant's share within the transient's 10 % (tests/ alone catches a broken
+    curved reference element: validation/curves checks its force sums)."""
+    from exurail.mbs.simulate import simulate
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    m = load_model().set(["speed_mps=10", "curve_radius_m=1200", "cant_m=0.03", "tangent_m=2",
+                          "transition_m=6", "arc_m=20", "distance_m=12", "irregularities=none"])
+    track = build_track(m, "new")
+    meth = build_method("reference", track, m)
+    r = simulate(m, track, meth, irregularities_for(m), "new", progress=False)
+    assert r.status == "complete", r.message
+    d = r.data
+    assert d["x_m"][-1] == pytest.approx(12.0, abs=0.05)
+    for col in ("y_rel_m", "aoa_rad", "Q_left_N", "Q_right_N", "Y_left_N", "Y_right_N", "z_m",
+                "roll_rad", "uncompensated_acc_mps2"):
+        assert np.all(np.isfinite(d[col])), col
+    arc = d["x_m"] >= 9.0
+    assert np.allclose(d["curvature_1pm"][arc], 1 / 1200.0)
+    q = d["Q_left_N"][arc] + d["Q_right_N"][arc]
+    assert np.mean(q) == pytest.approx(m["mass_kg"] * m["gravity_mps2"], rel=0.1)
+
+
+def test_reference_balance_normal_forces_refused_on_a_curve():
+    """The reference's normal forces are elastic: ``normal_forces = 'balance'`` handed to the
+    curved element with the reference is refused with an InputError naming the key (the model
+    file's key is the constraint methods' and is not handed to the reference, as on tangent
+    track)."""
+    import exudyn as exu
+
+    from exurail.errors import InputError
+    from exurail.mbs.curve import create_curved_contact
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.track.design import TrackDesign
+    from exurail.vehicle.wheelset import WheelsetParameters
+    m = load_model().set(["irregularities=none", "distance_m=50"])
+    meth = build_method("reference", build_track(m, "new"), m)
+    mbs = exu.SystemContainer().AddSystem()
+    design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
+    with pytest.raises(InputError, match="normal_forces = 'balance' with the reference"):
+        create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design,
+                              WheelsetParameters(), x0=[0.0], distance=50.0,
+                              normal_forces="balance")

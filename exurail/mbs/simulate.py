@@ -84,10 +84,11 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if design is not None:
         # curved track: the track-following frame and the canted rail frame (issue 12)
         from .curve import create_curved_contact
+        if constrained:         # the constraint methods' key (the reference's are elastic)
+            kw["normal_forces"] = model["normal_forces"]
         element = create_curved_contact(mbs, method, irr, speed, design, params,
                                         x0=[start_position(model, irr)],
-                                        distance=model["distance_m"],
-                                        normal_forces=model["normal_forces"], **kw)
+                                        distance=model["distance_m"], **kw)
         c = element.wheelsets[0]
     elif constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)

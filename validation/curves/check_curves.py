@@ -192,3 +192,47 @@ def test_gyroscopic_roll_moment_in_the_wheel_loads():
     assert np.mean(d["y_rel_m"][arc]) == pytest.approx(-r0 * b0 / (lam * R), rel=0.03)
     assert abs(np.mean(d["aoa_rad"][arc])) < 0.01e-3
     assert dq == pytest.approx(hand, rel=0.05)
+
+
+#: the reference on a canted curve (CI speed: 9 s simulated, about 25 s): R 1200 m with 60 mm
+#: cant (excess) at 10 m/s, a 40 m clothoid (1.5 mm/m of twist), 60 m of arc
+REFERENCE_CURVE = ["speed_mps=10", "curve_radius_m=1200", "cant_m=0.06", "tangent_m=5",
+                   "transition_m=40", "arc_m=60", "distance_m=90", "irregularities=none"]
+
+
+def test_reference_wheel_forces_sum_to_the_quasi_static_loads_in_a_canted_curve():
+    """The reference (online elastic contact, z and roll free) on a canted curve, new S1002 on
+    60E1: in the arc (15 m after its start, to the run's end) its wheels' forces in the canted
+    track frame sum to m (g cos|phi| + V^2 kappa sin|phi|) and, less the wheelset's mean
+    lateral inertia over the window (m times its lateral velocity's change in the canted plane
+    over the window's duration), to m (V^2 kappa cos|phi| - g sin|phi|), both within 0.5 % (as
+    the constraint method's check above: the steady balance is exact for one wheelset). The
+    reported forces are the elastic contacts' own (normal and creep forces in the rail frame),
+    so this is the global check of the fictitious forces, the cant and the rail-frame map for the
+    reference's element."""
+    m, _meth, r = _run(REFERENCE_CURVE, method="reference")
+    d = r.data
+    x = d["x_m"]
+    arc = x >= 60.0
+    mass, g, V, R = m["mass_kg"], m["gravity_mps2"], m["speed_mps"], float(m["curve_radius_m"])
+    phi = math.asin(float(m["cant_m"]) / 1.5)
+    weight = m["axle_load_N"]
+    assert weight == 0.0
+    q_sum = float(np.mean(d["Q_left_N"][arc] + d["Q_right_N"][arc]))
+    y_sum = float(np.mean(-d["Y_left_N"][arc] + d["Y_right_N"][arc]))
+    # the lateral velocity in the canted plane (a left curve: the track rolled by -phi)
+    v_c = np.cos(phi) * d["vy_mps"][arc] - np.sin(phi) * d["vz_mps"][arc]
+    t = d["t_s"][arc]
+    inertia = mass * float(v_c[-1] - v_c[0]) / float(t[-1] - t[0])
+    q_ref = mass * (g * math.cos(phi) + V ** 2 / R * math.sin(phi))
+    y_ref = mass * (V ** 2 / R * math.cos(phi) - g * math.sin(phi))
+    print(f"reference, R {R:g} m, cant {float(m['cant_m']) * 1e3:g} mm, V {V:g} m/s (solve "
+          f"{r.wall_s:.1f} s for {r.simulated_s:.1f} s): sum Q = {q_sum:.1f} N (hand "
+          f"{q_ref:.1f}, {(q_sum / q_ref - 1) * 100:+.4f} %), sum Y = {y_sum:.2f} N, less the "
+          f"mean inertia {inertia:.2f} N: {y_sum - inertia:.2f} N (hand {y_ref:.2f}, "
+          f"{((y_sum - inertia) / y_ref - 1) * 100:+.3f} %); mean y_rel "
+          f"{np.mean(d['y_rel_m'][arc]) * 1e3:.3f} mm, aoa {np.mean(d['aoa_rad'][arc]) * 1e3:.3f}"
+          f" mrad; {int(arc.sum())} samples")
+    assert arc.sum() > 250 and abs(y_ref) > 500.0
+    assert q_sum == pytest.approx(q_ref, rel=0.005)
+    assert y_sum - inertia == pytest.approx(y_ref, rel=0.005)

@@ -113,9 +113,11 @@ def _vehicle_run(settings, method="lut", applied=False):
 
 def _sharp(name, method="lut"):
     R, h, v = SHARP[name]
+    # the applied forces' hook reads the z/roll constraint (none for the reference: its
+    # reported forces are the elastic contacts' own, the applied ones)
     return _vehicle_run([f"speed_mps={v}", f"curve_radius_m={R}", f"cant_m={h}", "tangent_m=50",
                          "transition_m=50", "arc_m=200", "distance_m=276",
-                         "irregularities=none"], method, applied=True)
+                         "irregularities=none"], method, applied=method != "reference")
 
 
 def _arc(d):
@@ -536,3 +538,68 @@ def test_contract_command_vehicle(tmp_path):
     for i in range(1, 5):
         assert np.all(d[f"y_{i}_m"][arc] < 0)
     assert np.mean(d["aoa_1_rad"][arc]) < 0 and np.mean(d["aoa_3_rad"][arc]) < 0
+
+
+# -------------------------------------------------------------------------------------------
+# the reference method on curves (README: "The reference method on curves")
+# -------------------------------------------------------------------------------------------
+def _reported_sums(m, d):
+    """``(Sum Q, its hand value, Sum Y reported, its hand value, samples)`` in the arc window."""
+    R, h, V = float(m["curve_radius_m"]), float(m["cant_m"]), float(m["speed_mps"])
+    M = float(m.vehicle.total_mass_kg)
+    g, phi = 9.81, math.asin(h / 1.5)
+    arc = _arc(d)
+    q = sum(d[f"Q_{i}{s}_N"] for i in range(1, 5) for s in "LR")[arc].mean()
+    y = -sum(d[f"SumY_{i}_N"] for i in range(1, 5))[arc].mean()
+    return (q, M * (g * math.cos(phi) + V * V / R * math.sin(phi)), y,
+            M * (V * V / R * math.cos(phi) - g * math.sin(phi)), int(arc.sum()))
+
+
+@pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
+                    "EXURAIL_SLOW=1")
+@pytest.mark.parametrize("name", ["R1200", "R300"])
+def test_reference_wheel_loads_and_lateral_forces_sum_to_the_quasi_static_loads(name):
+    """The reference on the vehicle in the issue's sharp curves: in the arc the wheels' Q sum to
+    M (g cos phi + V^2 kappa sin phi) within 0.5 % and their Y (the run CSV's, the elastic
+    contacts' own forces: reported = applied) to M (V^2 kappa cos phi - g sin phi) within 3 %."""
+    m, _meth, r = _sharp(name, "reference")
+    q, q_ref, y, y_ref, n = _reported_sums(m, r.data)
+    print(f"{name} reference (solve {r.wall_s:.1f} s for {r.simulated_s:.2f} s simulated): "
+          f"Sum Q {q:.1f} N against {q_ref:.1f} N ({(q / q_ref - 1) * 100:+.4f} %); Sum Y "
+          f"{y:.1f} N against {y_ref:.1f} N ({(y / y_ref - 1) * 100:+.2f} %); {n} samples")
+    assert n > 100
+    assert q == pytest.approx(q_ref, rel=0.005)
+    assert y == pytest.approx(y_ref, rel=0.03)
+
+
+#: the comparison's band (README, written before the comparison): 10 % of the reference's
+#: quasi-static Y_1R plus 1 kN
+BAND_REL, BAND_ABS_N = 0.10, 1000.0
+
+
+def _leading_outer(d):
+    arc = _arc(d)
+    return {k: float(np.mean(d[k][arc])) for k in ("Y_1R_N", "Y_1L_N", "Q_1R_N", "Q_1L_N",
+                                                   "y_1_m", "aoa_1_rad", "delta_1R_rad")}
+
+
+@pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
+                    "EXURAIL_SLOW=1")
+@pytest.mark.parametrize("name", ["R1200", "R300"])
+@pytest.mark.parametrize("method", ["lut", "expfit", "conicity"])
+def test_leading_outer_wheel_lateral_force_against_the_reference(method, name):
+    """The constraint methods against the reference on the leading outer wheel's quasi-static
+    lateral force (the mean of the run CSV's ``Y_1R_N`` over the arc window): within
+    ``0.10 |Y_ref| + 1 kN`` (README: the band and its reasons, written before the comparison)."""
+    _m, _mr, ref = _sharp(name, "reference")
+    _m, _mm, run = _sharp(name, method)
+    a, b = _leading_outer(ref.data), _leading_outer(run.data)
+    band = BAND_REL * abs(a["Y_1R_N"]) + BAND_ABS_N
+    print(f"{name} {method}: Y_1R {b['Y_1R_N']:.0f} N against the reference's {a['Y_1R_N']:.0f}"
+          f" N (difference {b['Y_1R_N'] - a['Y_1R_N']:+.0f} N, band {band:.0f} N); Y_1L "
+          f"{b['Y_1L_N']:.0f} / {a['Y_1L_N']:.0f} N, Q_1R {b['Q_1R_N']:.0f} / {a['Q_1R_N']:.0f} N,"
+          f" Q_1L {b['Q_1L_N']:.0f} / {a['Q_1L_N']:.0f} N, y_1 {b['y_1_m'] * 1e3:.2f} / "
+          f"{a['y_1_m'] * 1e3:.2f} mm, aoa_1 {b['aoa_1_rad'] * 1e3:.2f} / "
+          f"{a['aoa_1_rad'] * 1e3:.2f} mrad, delta_1R {b['delta_1R_rad']:.3f} / "
+          f"{a['delta_1R_rad']:.3f} rad")
+    assert abs(b["Y_1R_N"] - a["Y_1R_N"]) <= band
