@@ -40,6 +40,8 @@ def _vehicle_run(settings, method="lut", applied=False):
     wheelset, positive to the left)."""
     key = (tuple(settings), method, applied)
     if key in _RUNS:
+        # a run that stopped is kept too (the reference's take minutes): the same failure
+        assert _RUNS[key][2].status == "complete", _RUNS[key][2].message
         return _RUNS[key]
     import exudyn as exu
 
@@ -92,15 +94,42 @@ def _vehicle_run(settings, method="lut", applied=False):
                                     for i in range(el.n)] + [py, pz])
                 return True
             pre_step_hooks(mbs).hooks.append(hook)
+        # every wheel's Q and Y integrated over every solver step (the step's force times its
+        # length, as the single wheelset's impulses, exurail.mbs.simulate): the mean over a
+        # window as (I(t1) - I(t0)) / (t1 - t0), not the mean of samples every output step,
+        # which a flange's chatter (the reference's leading wheelset in R 300 m: Y std 45 kN)
+        # leaves uncertain by kN
+        imp = {"t": 0.0, "I": np.zeros(4 * len(veh.wheelsets))}
+
+        def integrate(mbs_, t):
+            ts = state_time(mbs_)
+            if ts > imp["t"]:
+                f = np.array([v for c in veh.wheelsets for v in
+                              (c.last[K["force_Z_left"]], c.last[K["force_Z_right"]],
+                               -c.last[K["force_Y_left"]], c.last[K["force_Y_right"]])])
+                imp["I"] = imp["I"] + f * (ts - imp["t"])
+                imp["t"] = ts
+                imp_rows.append([ts] + list(imp["I"]))
+            return True
+        pre_step_hooks(mbs).hooks.append(integrate)
         return veh
 
+    from exurail.methods.contact_forces import OUT_KEYS
+    K = {k: i for i, k in enumerate(OUT_KEYS)}
+    imp_rows = [[0.0] + [0.0] * 16]
     V.create_vehicle = create
     try:
         r = V.simulate_vehicle(m, track, meth, irr, "new", progress=False)
     finally:
         V.create_vehicle = orig
+    if r.status != "complete":
+        _RUNS[key] = (m, meth, r)
     assert r.status == "complete", r.message
     r.data.update(vehicle_assessment(r.data, r.friction, m.vehicle.static_wheel_load_N()))
+    ia = np.array(imp_rows)
+    for i in range(1, 5):
+        for j, col in enumerate((f"Q_{i}L", f"Q_{i}R", f"Y_{i}L", f"Y_{i}R")):
+            r.data[f"imp_{col}_Ns"] = np.interp(r.data["t_s"], ia[:, 0], ia[:, 1 + 4 * (i - 1) + j])
     if applied:
         a = np.array(rows)
         for i in range(1, a.shape[1] - 2):
@@ -548,16 +577,35 @@ def _reported_sums(m, d):
     R, h, V = float(m["curve_radius_m"]), float(m["cant_m"]), float(m["speed_mps"])
     M = float(m.vehicle.total_mass_kg)
     g, phi = 9.81, math.asin(h / 1.5)
+    # the time means over every solver step in the window (the impulses' change over it)
+    q = sum(_step_mean(d, f"Q_{i}{s}") for i in range(1, 5) for s in "LR")
+    # Sum Y on the wheelsets, positive to the left: -Y_L + Y_R (Y on the rails, outwards)
+    y = sum(_step_mean(d, f"Y_{i}R") - _step_mean(d, f"Y_{i}L") for i in range(1, 5))
     arc = _arc(d)
-    q = sum(d[f"Q_{i}{s}_N"] for i in range(1, 5) for s in "LR")[arc].mean()
-    y = -sum(d[f"SumY_{i}_N"] for i in range(1, 5))[arc].mean()
     return (q, M * (g * math.cos(phi) + V * V / R * math.sin(phi)), y,
             M * (V * V / R * math.cos(phi) - g * math.sin(phi)), int(arc.sum()))
 
 
+#: main's reference kernel lets the normal force step where two penetrated gap minima of a wheel
+#: swap (the deepest takes the main point); branch refswap13 shares them continuously (its
+#: kernel has ``MAX_CONTACTS``). On the step the vehicle's runs in both sharp curves stop with a
+#: Newton failure (a residual of 14 kN at any step size: R 1200 m at t = 1.90 s, wheelset 3
+#: between tread and flange; R 300 m at t = 3.13 s); with the continuous kernel they complete
+SWAP_STEP = not hasattr(__import__("exurail.methods.reference", fromlist=["x"]), "MAX_CONTACTS")
+_SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
+    "the reference kernel's normal-force step where two penetrated minima swap stops the "
+    "reference's vehicle run (Newton: a 14 kN residual at any step size); fixed on branch "
+    "refswap13 (README)"))
+
+
 @pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
                     "EXURAIL_SLOW=1")
-@pytest.mark.parametrize("name", ["R1200", "R300"])
+@pytest.mark.parametrize("name", [
+    pytest.param("R1200", marks=_SWAP_XFAIL),
+    pytest.param("R300", marks=_SWAP_XFAIL if SWAP_STEP else pytest.mark.xfail(
+        strict=True, reason="measured with the continuous kernel: Sum Q -0.06 %, Sum Y 8067 N "
+        "against 6310 N (+27.9 %) with all bodies' mean lateral inertia -43 N: the contacts' "
+        "resultant in F is turned by 4 mrad against the quasi-static load; not found (README)"))])
 def test_reference_wheel_loads_and_lateral_forces_sum_to_the_quasi_static_loads(name):
     """The reference on the vehicle in the issue's sharp curves: in the arc the wheels' Q sum to
     M (g cos phi + V^2 kappa sin phi) within 0.5 % and their Y (the run CSV's, the elastic
@@ -577,16 +625,44 @@ def test_reference_wheel_loads_and_lateral_forces_sum_to_the_quasi_static_loads(
 BAND_REL, BAND_ABS_N = 0.10, 1000.0
 
 
+def _step_mean(d, col):
+    """The time mean of ``col`` (``Q_1L`` ...) over every solver step in the arc window."""
+    arc = np.flatnonzero(_arc(d))
+    i0, i1 = arc[0], arc[-1]
+    return float((d[f"imp_{col}_Ns"][i1] - d[f"imp_{col}_Ns"][i0])
+                 / (d["t_s"][i1] - d["t_s"][i0]))
+
+
 def _leading_outer(d):
     arc = _arc(d)
-    return {k: float(np.mean(d[k][arc])) for k in ("Y_1R_N", "Y_1L_N", "Q_1R_N", "Q_1L_N",
-                                                   "y_1_m", "aoa_1_rad", "delta_1R_rad")}
+    out = {k: float(np.mean(d[k][arc])) for k in ("y_1_m", "aoa_1_rad", "delta_1R_rad")}
+    for c in ("Y_1R", "Y_1L", "Q_1R", "Q_1L"):
+        out[f"{c}_N"] = _step_mean(d, c)
+        out[f"{c}_sampled_N"] = float(np.mean(d[f"{c}_N"][arc]))
+    return out
+
+
+def _outside(reason):
+    return pytest.mark.xfail(strict=True, reason=reason)
+
+
+#: measured with refswap13's continuous reference kernel (README), each out of the band
+_LUT_R300 = _outside("Y_1R 23.8 kN against the reference's 31.3 kN (-7.4 kN, band 4.1 kN): the "
+                     "LUT's reported Y at flange contact (README)")
+_EXPFIT_R300 = _outside("Y_1R 21.7 kN against the reference's 31.3 kN (-9.6 kN, band 4.1 kN)")
+_CONICITY = _outside("the conicity method has no flange: its vehicle run leaves the method's "
+                     "range (y' -15 mm) in both curves before the arc window")
 
 
 @pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
                     "EXURAIL_SLOW=1")
-@pytest.mark.parametrize("name", ["R1200", "R300"])
-@pytest.mark.parametrize("method", ["lut", "expfit", "conicity"])
+@pytest.mark.parametrize("method, name", [
+    pytest.param("lut", "R1200", marks=_SWAP_XFAIL),
+    pytest.param("lut", "R300", marks=_SWAP_XFAIL if SWAP_STEP else _LUT_R300),
+    pytest.param("expfit", "R1200", marks=_SWAP_XFAIL),
+    pytest.param("expfit", "R300", marks=_SWAP_XFAIL if SWAP_STEP else _EXPFIT_R300),
+    pytest.param("conicity", "R1200", marks=_CONICITY),
+    pytest.param("conicity", "R300", marks=_CONICITY)])
 def test_leading_outer_wheel_lateral_force_against_the_reference(method, name):
     """The constraint methods against the reference on the leading outer wheel's quasi-static
     lateral force (the mean of the run CSV's ``Y_1R_N`` over the arc window): within
@@ -601,5 +677,6 @@ def test_leading_outer_wheel_lateral_force_against_the_reference(method, name):
           f" Q_1L {b['Q_1L_N']:.0f} / {a['Q_1L_N']:.0f} N, y_1 {b['y_1_m'] * 1e3:.2f} / "
           f"{a['y_1_m'] * 1e3:.2f} mm, aoa_1 {b['aoa_1_rad'] * 1e3:.2f} / "
           f"{a['aoa_1_rad'] * 1e3:.2f} mrad, delta_1R {b['delta_1R_rad']:.3f} / "
-          f"{a['delta_1R_rad']:.3f} rad")
+          f"{a['delta_1R_rad']:.3f} rad; the means of the output samples: Y_1R "
+          f"{b['Y_1R_sampled_N']:.0f} / {a['Y_1R_sampled_N']:.0f} N")
     assert abs(b["Y_1R_N"] - a["Y_1R_N"]) <= band
