@@ -1694,7 +1694,7 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
         as :func:`_add_body` (``"velocity"``: ``dx/dt = V`` at velocity level, no Python)
     element : bool
         add the wheelset's own contact element (False: an element over several wheelsets
-        evaluates it, :mod:`exurail.mbs.curve_reference`)
+        evaluates it, :class:`exurail.mbs.curve.CurvedReferenceContact`)
 
     Returns
     -------
