@@ -600,16 +600,14 @@ _SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
 
 @pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
                     "EXURAIL_SLOW=1")
-@pytest.mark.parametrize("name", [
-    pytest.param("R1200", marks=_SWAP_XFAIL),
-    pytest.param("R300", marks=_SWAP_XFAIL if SWAP_STEP else pytest.mark.xfail(
-        strict=True, reason="measured with the continuous kernel: Sum Q -0.06 %, Sum Y 8067 N "
-        "against 6310 N (+27.9 %) with all bodies' mean lateral inertia -43 N: the contacts' "
-        "resultant in F is turned by 4 mrad against the quasi-static load; not found (README)"))])
+@pytest.mark.parametrize("name", [pytest.param("R1200", marks=_SWAP_XFAIL),
+                                  pytest.param("R300", marks=_SWAP_XFAIL)])
 def test_reference_wheel_loads_and_lateral_forces_sum_to_the_quasi_static_loads(name):
     """The reference on the vehicle in the issue's sharp curves: in the arc the wheels' Q sum to
     M (g cos phi + V^2 kappa sin phi) within 0.5 % and their Y (the run CSV's, the elastic
-    contacts' own forces: reported = applied) to M (V^2 kappa cos phi - g sin phi) within 3 %."""
+    contacts' own forces: reported = applied) to M (V^2 kappa cos phi - g sin phi) within 3 %,
+    both as time means over every solver step (the means of the 10 ms output samples are not:
+    the leading wheelset's flange chatter in R 300 m, Y std 45 kN, left them 1.8 kN off)."""
     m, _meth, r = _sharp(name, "reference")
     q, q_ref, y, y_ref, n = _reported_sums(m, r.data)
     print(f"{name} reference (solve {r.wall_s:.1f} s for {r.simulated_s:.2f} s simulated): "
@@ -647,9 +645,10 @@ def _outside(reason):
 
 
 #: measured with refswap13's continuous reference kernel (README), each out of the band
-_LUT_R300 = _outside("Y_1R 23.8 kN against the reference's 31.3 kN (-7.4 kN, band 4.1 kN): the "
-                     "LUT's reported Y at flange contact (README)")
-_EXPFIT_R300 = _outside("Y_1R 21.7 kN against the reference's 31.3 kN (-9.6 kN, band 4.1 kN)")
+_LUT_R300 = _outside("Y_1R 23.8 kN against the reference's 30.0 kN (-6.2 kN, band 4.0 kN) with "
+                     "y_1 and aoa_1 within 0.04 mm and 0.08 mrad: the LUT's reported Y at "
+                     "flange contact (README)")
+_EXPFIT_R300 = _outside("Y_1R 21.7 kN against the reference's 30.0 kN (-8.3 kN, band 4.0 kN)")
 _CONICITY = _outside("the conicity method has no flange: its vehicle run leaves the method's "
                      "range (y' -15 mm) in both curves before the arc window")
 
