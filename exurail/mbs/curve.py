@@ -383,11 +383,28 @@ def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
 
 @njit(cache=True)
 def forces_to_frame(res_c, res, rot, q, q_t, inertia, fict):
-    """The frame hook's way back (shared by the elements of every contact model): the
-    generalised forces ``res_c`` in the wheelsets' canted rail frames (6 per wheelset, as the
-    tangent-track kernels return them at :func:`_frame_to_rail`'s coordinates) into F's
+    """The frame hook's way back for the forces (shared by every contact model's element).
+
+    The generalised forces ``res_c`` in the wheelsets' canted rail frames (6 per wheelset, as
+    the tangent-track kernels return them at :func:`_frame_to_rail`'s coordinates) into F's
     (``M^T``, :func:`_to_frame_rows`; F's x component is the x constraint's), and F's
-    fictitious loads on every wheelset added (``fict`` False: without them), into ``res``."""
+    fictitious loads on every wheelset added (compiled).
+
+    Parameters
+    ----------
+    res_c : ndarray
+        generalised forces in the rail frames [N, N m], 6 per wheelset
+    res : ndarray
+        output: the generalised forces in F [N, N m]
+    rot : ndarray
+        the rail frames of :func:`_frame_to_rail` (``N_ROT`` columns per wheelset)
+    q, q_t : ndarray
+        the element's coordinates (displacements) and rates in F [m, rad, m/s, rad/s]
+    inertia : ndarray
+        the wheelset's mass and inertias (roll, yaw, axle) [kg, kg m^2]
+    fict : bool
+        add F's fictitious loads (False: without them)
+    """
     for k in range(rot.shape[0]):
         o = 6 * k
         c, sn, cd, sd = rot[k, 0], rot[k, 1], rot[k, 7], rot[k, 8]
@@ -423,10 +440,29 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
 
 @njit(cache=True)
 def jacobian_to_frame(jac_c, jac, rot, q, q_t, inertia, f_q, f_qt):
-    """The frame hook's way back for the Jacobian (shared by the elements of every contact
-    model): ``M^T J_c M`` of the rail-frame Jacobian ``jac_c`` (M the position map of
+    """The frame hook's way back for the Jacobian (shared by every contact model's element).
+
+    ``M^T J_c M`` of the rail-frame Jacobian ``jac_c`` (M the position map of
     :func:`_to_frame_rows`, used for the rates too: an iteration matrix) plus the fictitious
-    loads' ``-(f_q dF/dq + f_qt dF/dq_t)`` by one-sided differences, into ``jac``."""
+    loads' ``-(f_q dF/dq + f_qt dF/dq_t)`` by one-sided differences (compiled).
+
+    Parameters
+    ----------
+    jac_c : ndarray
+        the Jacobian in the rail frames' coordinates, (6 N) x (6 N)
+    jac : ndarray
+        output: the Jacobian in F's coordinates, (6 N) x (6 N)
+    rot : ndarray
+        the rail frames of :func:`_frame_to_rail`
+    q, q_t : ndarray
+        the element's coordinates (displacements) and rates in F
+    inertia : ndarray
+        the wheelset's mass and inertias (roll, yaw, axle) [kg, kg m^2]
+    f_q : float
+        factor of the stiffness part [-]
+    f_qt : float
+        factor of the damping part [s]
+    """
     n = rot.shape[0]
     for i in range(6 * n):
         for j in range(6 * n):
@@ -529,10 +565,11 @@ def plan_arrays(design, s_start, s_end, step=0.25):
 
 
 class RailFrames:
-    """The frame hook shared by the curved-track contact elements of every contact model (the
-    constraint methods' :class:`CurvedWheelRailContact`, the reference's
-    :class:`CurvedReferenceContact`): the layout's grids, the frame
-    F (each wheelset's own, or one shared), the station checks and the map of the element's
+    """The frame hook shared by the curved-track contact elements of every contact model.
+
+    For the constraint methods' :class:`CurvedWheelRailContact` and the reference's
+    :class:`CurvedReferenceContact`: the layout's grids, the frame F (each wheelset's own, or
+    one shared), the station checks and the map of the element's
     coordinates into the canted local rail frames (:func:`_frame_to_rail`); the kernels that
     evaluate the contact in those frames are the tangent-track ones, unchanged, and their forces
     go back into F through :func:`forces_to_frame` / :func:`jacobian_to_frame`."""
@@ -1157,8 +1194,9 @@ class CurvedReferenceContact(RailFrames):
                 c.fail(st, t, qa)
 
     def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function: the elastic contact forces in the rail frames and F's
-        fictitious loads, all wheelsets in one compiled call.
+        """Exudyn force user function: the elastic contacts and F's fictitious loads (one call).
+
+        All wheelsets in one compiled call: the contacts in the rail frames, the forces in F.
 
         Parameters
         ----------
@@ -1226,8 +1264,9 @@ class CurvedReferenceContact(RailFrames):
         return self._jac
 
     def pre_step(self, mbs, t):
-        """Every wheelset at the converged state of the last step, in its rail frame: the
-        outputs stored and the checks of :class:`~exurail.mbs.wheelset.ReferenceContact`
+        """Every wheelset at the converged state of the last step, in its rail frame.
+
+        The outputs stored and the checks of :class:`~exurail.mbs.wheelset.ReferenceContact`
         (its pre-step's, in the same order).
 
         Parameters
