@@ -85,15 +85,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     design = curve_design(model, irr)
     if design is not None:
         # curved track: the track-following frame and the canted rail frame (issue 12)
-        from ..errors import InputError
         from .curve import create_curved_contact
-        if not constrained:
-            raise InputError(f"the {method.name} method does not run on curved track yet "
-                             "(curve_radius_m = inf for tangent track)")
+        if constrained:         # the constraint methods' key (the reference's are elastic)
+            kw["normal_forces"] = model["normal_forces"]
         element = create_curved_contact(mbs, method, irr, speed, design, params,
                                         x0=[start_position(model, irr)],
-                                        distance=model["distance_m"],
-                                        normal_forces=model["normal_forces"], **kw)
+                                        distance=model["distance_m"], **kw)
         c = element.wheelsets[0]
     elif constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
@@ -172,7 +169,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     def extra_of(cc):
         return _CONSTRAINT_EXTRA if constrained else cc.last_extra
 
-    if constrained:
+    if constrained or design is not None:
         pre_step_hooks(mbs).hooks.append(record)     # after the element's own pre-step
     else:
         install_pre_step(mbs, [c], record)
