@@ -25,7 +25,9 @@ def test_short_reference_run_has_free_z_roll_and_contact_columns():
     assert np.all(d["n_contacts_left"] >= 1) and np.all(d["n_contacts_right"] >= 1)
     assert np.all((d["penetration_left_m"] > 0) & (d["penetration_left_m"] < 1e-4))
     weight = 1813 * 9.81
-    assert np.mean(d["N_left_N"] + d["N_right_N"]) == pytest.approx(weight, rel=0.02)
+    # the wheels' normal loads: each wheel's deepest contact (N) and its others (N2)
+    total = d["N_left_N"] + d["N2_left_N"] + d["N_right_N"] + d["N2_right_N"]
+    assert np.mean(total) == pytest.approx(weight, rel=0.02)
 
 
 def test_sweep_case_and_any_executor():

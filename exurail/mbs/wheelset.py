@@ -57,6 +57,7 @@ from ..methods.constrained import N_GEOMETRY, ContactMethod, geometry_kernel
 from ..methods.registry import spec_of
 from ..methods.reference import (EXTRA_KEYS, MAX_PENETRATION, reference_forces, reference_kernel,
                                  reference_search)
+from ..methods.reference import MAX_CONTACTS as _REF_MAX_CONTACTS, N_COL as _REF_N_COL
 
 HALF_PI = 0.5 * math.pi
 #: a contact angle above this is called a flange contact in messages [rad]
@@ -1324,7 +1325,7 @@ def _ref_jacobian(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx, ial
     if st != 0 and st != 5 and st != 9:
         return st
     # the contacts at q (the velocity columns reuse them: the search depends on positions only)
-    found = np.zeros((2, 2, 11))
+    found = np.zeros((2, _REF_MAX_CONTACTS, _REF_N_COL))
     ncont = np.zeros(2, dtype=np.int64)
     _s, al, ga, _dal, _dga, _v = _track_state(ix0, idx, ial, iga, q, q_t)
     vl, rl, _vvl, _vrl = _rails(ix0, idx, ivl, icl, q, _v)

@@ -4,10 +4,17 @@ At every evaluation the contact points are searched **online** on the real profi
 wheelset's current lateral position, height and roll (yaw is neglected in the geometry, as in the
 offline search): on each side the vertical gap between the rolled wheel profile and the rail is
 sampled every 0.1 mm, and every local gap minimum with penetration is a contact — so a wheel can
-touch at its tread and its flange at once. Each contact is elastic:
+touch at its tread and its flange at once. A penetrated region with several minima is shared
+between them continuously (:func:`side_contacts`): a region separated from the others by a gap
+is its own patch with its full penetration; inside one penetrated region, where sub-patches join
+at a penetrated barrier, each keeps a share of the part below the barrier in proportion to its
+prominence above it (so a minimum emerging inside a patch starts at zero force, and where two
+minima of one patch exchange being the deepest, as new S1002's two tread minima on 60E1 1/40 do,
+the load moves between them continuously instead of stepping by half the wheel load). Each
+contact is elastic:
 
 * normal force Hertzian in the penetration along the normal, with Hunt-Crossley damping,
-  ``N = K_H d^(3/2) (1 + 3/2 alpha d_dot)``, ``K_H`` from the local curvatures
+  ``N = K_H d^(3/2) (1 + 3/2 alpha d_dot)`` (summed over the contact's shares), ``K_H`` from the local curvatures
   (:func:`exurail.mechanics.hertz.stiffness_kernel`); ``d = -gap cos(delta)``;
 * creepages from the rigid-body kinematics at the contact point, the Hertz ellipse from ``N``,
   Kalker's coefficients and Polach's forces, exactly as for the constraint methods.
@@ -36,8 +43,17 @@ ONLINE_STEP = 1e-4
 #: Hunt-Crossley damping coefficient [s/m] (light damping: about 1 % of critical for the
 #: vertical wheelset mode on Hertzian springs).
 HUNT_CROSSLEY_ALPHA = 0.5
-#: Minimum lateral separation of two contact points on one wheel [m].
+#: Minimum lateral separation of two contact points on one wheel [m] (the search before the
+#: shared penetration; kept for reference, no longer used by the search).
 SEPARATION = 1.5e-3
+#: Contact points per side the search reports (the deepest and the largest others).
+MAX_CONTACTS = 4
+#: Shares of the penetrated region a contact point keeps (further shares join the last).
+N_TERMS = 3
+#: Columns of a contact row of :func:`side_contacts`.
+N_COL = 11 + 3 * N_TERMS
+#: Local gap minima per side the search follows.
+MAX_MINIMA = 64
 #: Penetration beyond which the wheel is taken as falling through the rail [m].
 MAX_PENETRATION = 1.0e-3
 #: Extra per-side outputs of the reference model: second contact point.
@@ -170,13 +186,68 @@ def _rail_at(rail, k, nr, q0, dq, q):
 
 
 @njit(cache=True)
+def _find(parent, c):
+    """Root of component c (union-find with path halving)."""
+    while parent[c] != c:
+        parent[c] = parent[parent[c]]
+        c = parent[c]
+    return c
+
+
+@njit(cache=True)
+def _edge_left(s_w, pen, lo, level, hs):
+    """Wheel coordinate where the penetration falls to ``level`` left of sample lo (linear)."""
+    if lo > 0 and pen[lo - 1] > -1e29 and pen[lo] > pen[lo - 1]:
+        f = (pen[lo] - level) / (pen[lo] - pen[lo - 1])
+        return s_w[lo] - hs * min(max(f, 0.0), 1.0)
+    return s_w[lo]
+
+
+@njit(cache=True)
+def _edge_right(s_w, pen, hi, level, hs, nw):
+    """Wheel coordinate where the penetration falls to ``level`` right of sample hi (linear)."""
+    if hi < nw - 1 and pen[hi + 1] > -1e29 and pen[hi] > pen[hi + 1]:
+        f = (pen[hi] - level) / (pen[hi] - pen[hi + 1])
+        return s_w[hi] + hs * min(max(f, 0.0), 1.0)
+    return s_w[hi]
+
+
+@njit(cache=True)
+def _add_term(terms, nt, m, w, level, width):
+    """Append a share (weight, level, width) to minimum m's terms (the last slot absorbs any
+    beyond N_TERMS)."""
+    if w <= 0.0:
+        return
+    t = nt[m]
+    if t < N_TERMS:
+        terms[m, t, 0] = w
+        terms[m, t, 1] = level
+        terms[m, t, 2] = width
+        nt[m] = t + 1
+    else:
+        terms[m, N_TERMS - 1, 0] += w
+
+
+@njit(cache=True)
 def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
-    """Up to two contacts of one side by the online gap search (compiled kernel).
+    """The contacts of one side by the online gap search (compiled kernel).
+
+    Every local minimum of the sampled vertical gap with penetration is a contact point. The
+    penetrated region around a minimum is shared continuously (see the module docstring): the
+    gap is flooded from its deepest point up; where two penetrated sub-patches join at a
+    barrier of penetration ``l`` (their prominences above it ``a`` and ``b``), each one's
+    minima carry on with the share ``a/(a+b)`` (resp. ``b/(a+b)``) and stop, with the rest,
+    at the penetration counted from the barrier. A minimum's normal force is then the sum of
+    its shares' Hertz forces, ``sum_t w_t K_H(ky_t) d_t^1.5`` with ``d_t`` its penetration
+    above the share's level. That is the elder (persistence) rule made continuous: a minimum
+    that emerges inside a penetrated patch starts at zero force; two minima of equal depth in
+    one patch carry equal shares; a patch that separates into two at a zero barrier gives each
+    its full depth.
 
     ``res[j] = (found, penetration_vertical, S, q, slope, curv_wheel, curv_rail, r, eta, zeta,
-    curv_interpenetration)`` for the deepest (j = 0) and the second (j = 1) gap minimum with
-    penetration; the second's penetration is its prominence (counted from the barrier between the
-    two where that penetrates: continuous where a second point emerges inside a penetrated patch).
+    curv_interpenetration, then per share t < N_TERMS: weight, vertical penetration above the
+    share's level, the share's curvature sum of the interpenetration)``; row 0 is the deepest
+    minimum, the others follow by their weight.
 
     Parameters
     ----------
@@ -199,27 +270,21 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
     phi : float
         the side's roll [rad] (``-roll`` on the right)
     res : ndarray
-        output, (2, 11) [SI units, as above]
+        output, (MAX_CONTACTS, N_COL) [SI units, as above]
 
     Returns
     -------
     int
-        the number of contacts (0, 1, 2), or -1 if the wheel is off the rail
+        the number of contacts (0 ... MAX_CONTACTS), or -1 if the wheel is off the rail
     """
     b, r0, q0, dq = sp[k, 0], sp[k, 1], sp[k, 2], sp[k, 3]
     nw = nwheel[k]
     nr = nrail[k]
     c, s = math.cos(phi), math.sin(phi)
-    best_i = -1
-    best_g = 1e30
-    # first pass: global minimum of the gap
-    gprev2 = 1e30
-    gprev = 1e30
-    cand_i = np.empty(64, dtype=np.int64)
-    cand_g = np.empty(64)
     g_all = np.empty(nw)
-    ncand = 0
     any_on = False
+    best_g = 1e30
+    npen = 0
     for i in range(nw):
         eta = b + wheel[k, 0, i]
         zeta = -(r0 + wheel[k, 1, i])
@@ -231,62 +296,125 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         else:
             g = 1e30
         g_all[i] = g
-        # local minimum at i-1
-        if i >= 2 and gprev < gprev2 and gprev <= g and gprev < 0.0 and ncand < 64:
-            cand_i[ncand] = i - 1
-            cand_g[ncand] = gprev
-            ncand += 1
         if g < best_g:
             best_g = g
-            best_i = i
-        gprev2 = gprev
-        gprev = g
-    for j in range(2):
-        res[j, 0] = 0.0
+        if g < 0.0:
+            npen += 1
+    for j in range(res.shape[0]):
+        for m in range(res.shape[1]):
+            res[j, m] = 0.0
     if not any_on:
         return -1
     if best_g >= 0.0:
         return 0
-    # the deepest minimum is the main contact; the second is the other local minimum of the
-    # largest prominence: its penetration counted from the barrier (the highest gap between it
-    # and the main contact) where that barrier penetrates too, so that a second point that
-    # emerges inside one penetrated patch starts with zero force instead of jumping in
-    picks = np.full(2, -1, dtype=np.int64)
-    picks[0] = best_i
-    second = 0.0
-    barrier2 = 0.0
-    for m in range(ncand):
-        im = cand_i[m]
-        if (abs(wheel[k, 0, im] - wheel[k, 0, best_i]) <= SEPARATION
-                or -cand_g[m] <= second):
-            continue
-        lo_i, hi_i = (im, best_i) if im < best_i else (best_i, im)
-        gmax = -1e30
-        for ii in range(lo_i, hi_i + 1):
-            if g_all[ii] > gmax:
-                gmax = g_all[ii]
-        bar = -gmax if gmax < 0.0 else 0.0          # penetration of the barrier (>= 0)
-        prom = -cand_g[m] - bar
-        if prom > second:
-            second = prom
-            barrier2 = bar
-            picks[1] = im
+    hs = wheel[k, 0, 1] - wheel[k, 0, 0]
+    s_w = wheel[k, 0, :nw]
+    pen = -g_all
+    # flood the penetrated samples from the deepest up
+    idx = np.empty(npen, dtype=np.int64)
+    m = 0
+    for i in range(nw):
+        if g_all[i] < 0.0:
+            idx[m] = i
+            m += 1
+    order = idx[np.argsort(g_all[idx], kind="mergesort")]
+    comp = np.full(nw, -1, dtype=np.int64)
+    parent = np.arange(nw)
+    c_lo = np.empty(nw, dtype=np.int64)
+    c_hi = np.empty(nw, dtype=np.int64)
+    c_p = np.empty(nw)
+    ncomp = 0
+    m_i = np.empty(MAX_MINIMA, dtype=np.int64)
+    m_c = np.empty(MAX_MINIMA, dtype=np.int64)
+    m_s = np.empty(MAX_MINIMA)
+    nt = np.zeros(MAX_MINIMA, dtype=np.int64)
+    terms = np.zeros((MAX_MINIMA, N_TERMS, 3))
+    nm = 0
+    for i in order:
+        lc = _find(parent, comp[i - 1]) if i > 0 and comp[i - 1] >= 0 else -1
+        rc = _find(parent, comp[i + 1]) if i < nw - 1 and comp[i + 1] >= 0 else -1
+        if lc < 0 and rc < 0:                     # a new minimum
+            cn = ncomp
+            ncomp += 1
+            c_lo[cn] = i
+            c_hi[cn] = i
+            c_p[cn] = pen[i]
+            comp[i] = cn
+            if nm < MAX_MINIMA:
+                m_i[nm] = i
+                m_c[nm] = cn
+                m_s[nm] = 1.0
+                nm += 1
+        elif lc >= 0 and rc >= 0:                 # a barrier: two sub-patches join
+            level = pen[i]
+            a = c_p[lc] - level
+            bb = c_p[rc] - level
+            lam = a / (a + bb) if a + bb > 0.0 else 0.5
+            wl = s_w[i] - _edge_left(s_w, pen, c_lo[lc], level, hs)
+            wr = _edge_right(s_w, pen, c_hi[rc], level, hs, nw) - s_w[i]
+            for mm in range(nm):
+                rt = _find(parent, m_c[mm])
+                if rt == lc:
+                    _add_term(terms, nt, mm, m_s[mm] * (1.0 - lam), level, wl)
+                    m_s[mm] *= lam
+                elif rt == rc:
+                    _add_term(terms, nt, mm, m_s[mm] * lam, level, wr)
+                    m_s[mm] *= 1.0 - lam
+            parent[rc] = lc
+            c_hi[lc] = c_hi[rc]
+            c_p[lc] = max(c_p[lc], c_p[rc])
+            comp[i] = lc
+        else:                                     # the patch grows
+            cc = lc if lc >= 0 else rc
+            c_lo[cc] = min(c_lo[cc], i)
+            c_hi[cc] = max(c_hi[cc], i)
+            comp[i] = cc
+    # the rest of each minimum's share reaches the patch's edge (level 0)
+    size = np.zeros(nm)
+    for mm in range(nm):
+        rt = _find(parent, m_c[mm])
+        w0 = (_edge_right(s_w, pen, c_hi[rt], 0.0, hs, nw)
+              - _edge_left(s_w, pen, c_lo[rt], 0.0, hs))
+        _add_term(terms, nt, mm, m_s[mm], 0.0, w0)
+        for t in range(nt[mm]):
+            dd = pen[m_i[mm]] - terms[mm, t, 1]
+            if dd > 0.0:
+                size[mm] += terms[mm, t, 0] * dd ** 1.5
+    # the contacts: the deepest minimum first, then the others by their size
+    picks = np.full(MAX_CONTACTS, -1, dtype=np.int64)
+    deepest = 0
+    for mm in range(nm):
+        if pen[m_i[mm]] > pen[m_i[deepest]]:
+            deepest = mm
+    picks[0] = deepest
+    used = np.zeros(nm, dtype=np.bool_)
+    used[deepest] = True
+    for j in range(1, MAX_CONTACTS):
+        bst = -1
+        for mm in range(nm):
+            if not used[mm] and size[mm] > 0.0 and (bst < 0 or size[mm] > size[bst]):
+                bst = mm
+        if bst < 0:
+            break
+        picks[j] = bst
+        used[bst] = True
     n = 0
-    for j in range(2):
-        i = picks[j]
-        if i < 0:
+    for j in range(MAX_CONTACTS):
+        mm = picks[j]
+        if mm < 0:
             continue
+        i = m_i[mm]
         # parabolic refinement on (i-1, i, i+1)
         sw = wheel[k, 0, i]
         f0, f1, f2 = wheel[k, 1, i], wheel[k, 2, i], wheel[k, 3, i]
         if 0 < i < nw - 1:
             gs = np.empty(3)
-            for m in range(3):
-                eta = b + wheel[k, 0, i - 1 + m]
-                zeta = -(r0 + wheel[k, 1, i - 1 + m])
+            for mq in range(3):
+                eta = b + wheel[k, 0, i - 1 + mq]
+                zeta = -(r0 + wheel[k, 1, i - 1 + mq])
                 q = o + eta * c - zeta * s
                 zr, _a, _b, ok = _rail_at(rail, k, nr, q0, dq, q)
-                gs[m] = z + eta * s + zeta * c - zr if ok else 1e30
+                gs[mq] = z + eta * s + zeta * c - zr if ok else 1e30
             den = gs[0] - 2.0 * gs[1] + gs[2]
             if den > 0.0 and gs[0] < 1e29 and gs[2] < 1e29:
                 t = 0.5 * (gs[0] - gs[2]) / den
@@ -294,7 +422,7 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
                     t = 1.0
                 if t < -1.0:
                     t = -1.0
-                h = wheel[k, 0, 1] - wheel[k, 0, 0]
+                h = hs
                 sw = sw + t * h
                 # z'' linear between the sample and its neighbour towards the refined point
                 # (not the sample's own value): the Hertz stiffness is then continuous where the
@@ -312,8 +440,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         if not ok:
             continue
         g = z + eta * s + zeta * c - zr
-        if j == 1:
-            g = g + barrier2
         if g >= 0.0:
             continue
         res[n, 0] = 1.0
@@ -326,31 +452,74 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         res[n, 7] = r0 + f0
         res[n, 8] = eta
         res[n, 9] = zeta
-        # curvature sum of the interpenetration: the width of the penetrated patch around the
-        # minimum (zero crossings of the sampled gap at the contact's own level, interpolated)
-        # fitted by a parabola in the contact plane, ky_i = 8 d_n / w^2. It equals the local
-        # curvature sum of a Hertzian contact and stays finite in a conformal one (the S1002
-        # throat arc R13 on the 60E1 gauge corner R13, where the local sum is zero).
-        level = -barrier2 if j == 1 else 0.0
-        depth = -g
-        il = i
-        while il > 0 and g_all[il - 1] < level:
-            il -= 1
-        ir = i
-        while ir < nw - 1 and g_all[ir + 1] < level:
-            ir += 1
-        hs = wheel[k, 0, 1] - wheel[k, 0, 0]
-        s_l = wheel[k, 0, il]
-        if il > 0 and g_all[il] < level:
-            s_l -= hs * (level - g_all[il]) / (g_all[il - 1] - g_all[il])
-        s_r = wheel[k, 0, ir]
-        if ir < nw - 1 and g_all[ir] < level:
-            s_r += hs * (level - g_all[ir]) / (g_all[ir + 1] - g_all[ir])
-        width = (s_r - s_l) * math.sqrt(1.0 + f1 * f1)
+        # curvature sum of the interpenetration of each share: the width of its penetrated
+        # patch at the share's level (interpolated zero crossings of the sampled gap) fitted by
+        # a parabola in the contact plane, ky_i = 8 d_n / w^2. It equals the local curvature sum
+        # of a Hertzian contact and stays finite in a conformal one (the S1002 throat arc R13 on
+        # the 60E1 gauge corner R13, where the local sum is zero).
         cosd = 1.0 / math.sqrt(1.0 + r1 * r1)
-        res[n, 10] = 8.0 * depth * cosd / (width * width) if width > 0.0 else 0.0
+        stretch = math.sqrt(1.0 + f1 * f1)
+        for t in range(nt[mm]):
+            depth = -g - terms[mm, t, 1]
+            if depth <= 0.0:
+                continue
+            width = terms[mm, t, 2] * stretch
+            res[n, 11 + 3 * t] = terms[mm, t, 0]
+            res[n, 12 + 3 * t] = depth
+            res[n, 13 + 3 * t] = 8.0 * depth * cosd / (width * width) if width > 0.0 else 0.0
+            if terms[mm, t, 1] == 0.0:
+                res[n, 10] = res[n, 13 + 3 * t]
         n += 1
     return n
+
+
+@njit(cache=True)
+def contact_normal(r, cx, young, nu):
+    """Elastic normal force and energy of one contact of :func:`side_contacts` (compiled).
+
+    The sum over the contact's shares of ``w_t K_H(cx, ky_t) d_t^1.5`` (force) and ``w_t 2/5
+    K_H d_t^2.5`` (energy), ``d_t`` along the normal and ``ky_t`` the larger of the local
+    curvature sum and the share's curvature of the interpenetration (never clamped).
+
+    Parameters
+    ----------
+    r : ndarray
+        one row of ``res`` of :func:`side_contacts` [SI units]
+    cx : float
+        longitudinal curvature sum [1/m]
+    young, nu : float
+        Young's modulus [Pa] and Poisson's ratio [-]
+
+    Returns
+    -------
+    tuple
+        ``(N [N], energy [J], ky [1/m]: the force-weighted curvature sum, ok)``; ``ok`` False for
+        a non-Hertzian share (a curvature sum <= 0 or an ellipse beyond the Hertz table)
+    """
+    cd = 1.0 / math.sqrt(1.0 + r[4] * r[4])
+    local = r[5] + r[6]
+    nf = 0.0
+    en = 0.0
+    kyw = 0.0
+    ok = True
+    for t in range(N_TERMS):
+        w = r[11 + 3 * t]
+        if w <= 0.0:
+            continue
+        d = r[12 + 3 * t] * cd
+        ky = max(local, r[13 + 3 * t])
+        if not (ky > 0.0 and cx > 0.0):
+            ok = False
+            continue
+        kh, _mx, _my, hertz_ok = stiffness_kernel(cx, ky, young, nu)
+        if not hertz_ok:
+            ok = False
+            continue
+        f = w * kh * d ** 1.5
+        nf += f
+        en += 0.4 * w * kh * d ** 2.5
+        kyw += f * ky
+    return nf, en, (kyw / nf if nf > 0.0 else max(local, r[10])), ok
 
 
 @njit(cache=True)
@@ -420,7 +589,7 @@ def reference_kernel(wheel, nwheel, rail, nrail, sp, alpha, material, y_rel, ga,
     K.H. Hunt & F.R.E. Crossley, J. Appl. Mech. 42 (1975) 440-445 (damping); Hertz, Kalker and
     Polach as in :mod:`exurail.mechanics`.
     """
-    found = np.zeros((2, 2, 11))
+    found = np.zeros((2, MAX_CONTACTS, N_COL))
     ncont = np.zeros(2, dtype=np.int64)
     if reference_search(wheel, nwheel, rail, nrail, sp, y_rel, ga, z, roll, found, ncont) != 0:
         return 8
@@ -453,7 +622,8 @@ def reference_search(wheel, nwheel, rail, nrail, sp, y_rel, ga, z, roll, found, 
     roll : float
         roll [rad]
     found : ndarray
-        output per side, as ``res`` of :func:`side_contacts` [SI units]
+        output per side, as ``res`` of :func:`side_contacts`, (2, MAX_CONTACTS, N_COL) [SI
+        units]
     ncont : ndarray of int
         output: the number of contacts per side
 
@@ -562,16 +732,14 @@ def reference_forces(found, ncont, alpha, material, z, roll, vy, vz, roll_rate, 
             px, py, pz = -sgn * lat * sps, sgn * lat * cps, ver
             nx, ny, nz = 0.0, -sgn * sd, cd
             r = res[j, 7]
-            # lateral curvature sum: the local one, or that of the interpenetration where it is
-            # larger (conformal contact); never clamped
-            ky = max(res[j, 5] + res[j, 6], res[j, 10])
             cx = cd / r
-            if not (ky > 0.0 and cx > 0.0):
-                nonhertz = True               # non-Hertzian: as the constraint kernel
-                continue
-            kh, _mx, _my, hertz_ok = stiffness_kernel(cx, ky, young, nu)
+            # the elastic force summed over the point's shares of its penetrated region, each
+            # with the larger of the local curvature sum and that of its interpenetration
+            # (conformal contact), never clamped; ky the force-weighted curvature sum
+            n_el, _en, ky, hertz_ok = contact_normal(res[j], cx, young, nu)
             if not hertz_ok:
-                nonhertz = True               # ellipse beyond the Hertz table: non-Hertzian
+                nonhertz = True               # non-Hertzian: as the constraint kernel
+            if not n_el > 0.0:
                 continue
             # approach rate: the rate of the penetration of this (yaw-free) geometry, from the
             # lateral, vertical and roll motion only; the spin's components of a yawed wheel
@@ -579,7 +747,7 @@ def reference_forces(found, ncont, alpha, material, z, roll, vy, vz, roll_rate, 
             vpy = vy - roll_rate * pz
             vpz = vz + roll_rate * py
             d_dot = -(vpy * ny + vpz * nz)
-            nf = kh * d ** 1.5 * (1.0 + 1.5 * alpha * d_dot)
+            nf = n_el * (1.0 + 1.5 * alpha * d_dot)
             if nf <= 0.0:
                 continue
             (fx, fy, xi_x, xi_y, phi, a, b, fvx, fvy, fvz, fr_y,

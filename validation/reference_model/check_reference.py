@@ -74,18 +74,24 @@ def test_static_load_sharing(ref, track):
 
 
 def _contacts(ref, y, z, roll):
-    """The reference's own search at (y, z, roll): per contact (side, d_normal, cx, ky)."""
-    from exurail.methods.reference import side_contacts
+    """The reference's own search at (y, z, roll): per share of a contact's penetrated region
+    (side, d_normal, cx, ky, weight); a contact's normal force is the weighted sum of its shares'
+    Hertz forces."""
+    from exurail.methods.reference import MAX_CONTACTS, N_COL, N_TERMS, side_contacts
     wheel, nwheel, rail, nrail, sp, _a = ref.kernel_args()
     found = []
     for side in (0, 1):
         sgn = 1.0 if side == 0 else -1.0
-        res = np.zeros((2, 11))
+        res = np.zeros((MAX_CONTACTS, N_COL))
         n = side_contacts(wheel, nwheel, rail, nrail, sp, side, sgn * y, z, sgn * roll, res)
         for j in range(n):
             delta = math.atan(res[j, 4])
-            found.append((side, res[j, 1] * math.cos(delta), math.cos(delta) / res[j, 7],
-                          max(res[j, 5] + res[j, 6], res[j, 10])))
+            for t in range(N_TERMS):
+                w = res[j, 11 + 3 * t]
+                if w > 0.0:
+                    found.append((side, res[j, 12 + 3 * t] * math.cos(delta),
+                                  math.cos(delta) / res[j, 7],
+                                  max(res[j, 5] + res[j, 6], res[j, 13 + 3 * t]), w))
     return found
 
 
@@ -116,9 +122,9 @@ def test_normal_law_is_hertz_by_johnsons_formula(ref, track, y):
     z0, roll, _rig = static_state(ref, y, track)
     out, _extra = forces(ref, y, z0, roll)
     expect = [0.0, 0.0]
-    for side, d, cx, ky in _contacts(ref, y, z0, roll):
+    for side, d, cx, ky, w in _contacts(ref, y, z0, roll):
         # invert delta(N) = d: delta grows as N^(2/3)
-        expect[side] += 1e4 * (d / hertz_johnson(1e4, cx, ky)) ** 1.5
+        expect[side] += w * 1e4 * (d / hertz_johnson(1e4, cx, ky)) ** 1.5
     assert out[10] == pytest.approx(expect[0], rel=2e-3)
     assert out[24] == pytest.approx(expect[1], rel=2e-3)
     assert min(expect) > 1000.0
@@ -135,8 +141,8 @@ def test_contact_forces_are_the_gradient_of_the_hertz_energy(ref, track, y):
     from flange_rigid import hertz_constant_johnson
 
     def energy_at(yy, zz, rr):
-        return sum(0.4 * hertz_constant_johnson(cx, ky) * d ** 2.5
-                   for _s, d, cx, ky in _contacts(ref, yy, zz, rr))
+        return sum(w * 0.4 * hertz_constant_johnson(cx, ky) * d ** 2.5
+                   for _s, d, cx, ky, w in _contacts(ref, yy, zz, rr))
     z0, roll, _rig = static_state(ref, y, track)
     out, _extra = forces(ref, y, z0, roll)
     h = 1e-8

@@ -195,7 +195,7 @@ def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gra
     by the reference's geometric search at the recorded (y, z, roll) and ``K`` from
     :func:`hertz_constant_johnson` (not from the reference's force law).
     Returns (kinetic, potential, elastic) arrays."""
-    from exurail.methods.reference import side_contacts
+    from exurail.methods.reference import MAX_CONTACTS, N_COL, N_TERMS, side_contacts
     ref, c = run["ref"], run["contact"]
     wheel, nwheel, rail, nrail, sp, _alpha = ref.kernel_args()
     q, v = run["q"], run["v"]
@@ -203,7 +203,7 @@ def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gra
         raise ValueError("energy(): the rotation formula assumes I_roll = I_yaw")
     n = q.shape[0]
     kin, pot, el = np.zeros(n), np.zeros(n), np.zeros(n)
-    res = np.zeros((2, 11))
+    res = np.zeros((MAX_CONTACTS, N_COL))
     cache = {}
     for i in range(n):
         a = math.pi / 2 + q[i, 3]
@@ -223,12 +223,17 @@ def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gra
                                sgn * q[i, 3], res)
             for j in range(max(nc, 0)):
                 delta = math.atan(res[j, 4])
-                d = res[j, 1] * math.cos(delta)
-                cx, ky = math.cos(delta) / res[j, 7], max(res[j, 5] + res[j, 6], res[j, 10])
-                key = (round(cx, 5), round(ky, 3))
-                if key not in cache:
-                    cache[key] = hertz_constant_johnson(cx, ky, young, poisson)
-                el[i] += 0.4 * cache[key] * d ** 2.5
+                for t in range(N_TERMS):          # the shares of the contact's region
+                    wt = res[j, 11 + 3 * t]
+                    if wt <= 0.0:
+                        continue
+                    d = res[j, 12 + 3 * t] * math.cos(delta)
+                    cx = math.cos(delta) / res[j, 7]
+                    ky = max(res[j, 5] + res[j, 6], res[j, 13 + 3 * t])
+                    key = (round(cx, 5), round(ky, 3))
+                    if key not in cache:
+                        cache[key] = hertz_constant_johnson(cx, ky, young, poisson)
+                    el[i] += wt * 0.4 * cache[key] * d ** 2.5
     return kin, pot, el
 
 

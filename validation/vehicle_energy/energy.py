@@ -39,8 +39,7 @@ from exurail.mbs.contact import pre_step_hooks
 from exurail.mbs.simulate import _warm_up
 from exurail.mbs.vehicle import create_vehicle, vehicle_start
 from exurail.mbs.wheelset import simulation_settings, state_time
-from exurail.mechanics.hertz import stiffness_kernel
-from exurail.methods.reference import reference_search
+from exurail.methods.reference import MAX_CONTACTS, N_COL, contact_normal, reference_search
 from exurail.methods.registry import spec_of
 from exurail.modelfile import load_model
 from exurail.scenarios.run import build_method, build_track
@@ -121,7 +120,7 @@ class VehicleEnergy:
                 raise ValueError(f"connector {o}: {d['objectType']} not accounted for")
         self.bump = veh.vehicle.secondary.bump_stop
         self.reference = veh.contact is None
-        self._found = np.zeros((2, 2, 11))
+        self._found = np.zeros((2, MAX_CONTACTS, N_COL))
         self._ncont = np.zeros(2, dtype=np.int64)
 
     def terms(self):
@@ -164,14 +163,9 @@ class VehicleEnergy:
                 for j in range(int(self._ncont[side])):
                     r = self._found[side, j]
                     cd = math.cos(math.atan(r[4]))
-                    d = r[1] * cd
-                    if d <= 0.0:
-                        continue
-                    ky = max(r[5] + r[6], r[10])
-                    cx = cd / r[7]
-                    kh, _a, _b, ok = stiffness_kernel(cx, ky, young, nu)
-                    if ky > 0.0 and cx > 0.0 and ok:
-                        e += 0.4 * kh * d ** 2.5
+                    # the shares of the contact's penetrated region: sum w_t 2/5 K_H d_t^(5/2)
+                    _n, en, _ky, _ok = contact_normal(r, cd / r[7], young, nu)
+                    e += en
         return e
 
     def potential(self):
