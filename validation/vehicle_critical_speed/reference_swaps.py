@@ -6,7 +6,9 @@ the two tread minima of new S1002's centre (a jump of the contact angle by more 
 from one solver step to the next) and the normal force's step at a swap against the other
 steps. Writes ``figures/reference_swaps.json``.
 
-    .venv/bin/python validation/vehicle_critical_speed/reference_swaps.py [SPEED DURATION]
+    .venv/bin/python validation/vehicle_critical_speed/reference_swaps.py [SPEED DURATION [OUT]]
+
+(OUT: the JSON file's name in ``figures/``, default ``reference_swaps.json``.)
 """
 
 import json
@@ -32,6 +34,7 @@ SWAP_RAD = 0.015
 
 def main(argv):
     speed, dur = (float(argv[0]), float(argv[1])) if argv else (46.25, 12.0)
+    name = argv[2] if len(argv) > 2 else "reference_swaps.json"
     K = {k: i for i, k in enumerate(OUT_KEYS)}
     model = load_model(MODEL)
     track = build_track(model, "new")
@@ -71,6 +74,8 @@ def main(argv):
         for side, name in enumerate("LR"):
             n, dl = a[:, 1 + side], a[:, 3 + side]
             dn = np.abs(np.diff(n))
+            nt = n + a[:, 5 + side]
+            dt = np.abs(np.diff(nt))
             sw = np.abs(np.diff(dl)) > SWAP_RAD
             doc["wheels"].append({
                 "wheel": f"{k + 1}{name}", "steps": int(n.size), "swaps": int(sw.sum()),
@@ -79,8 +84,13 @@ def main(argv):
                 "dN_other_steps_mean_N": float(dn[~sw].mean()),
                 "N_min_N": float(n.min()), "N_max_N": float(n.max()),
                 "delta_min_rad": float(dl.min()), "delta_max_rad": float(dl.max()),
-                "N2_max_N": float(a[:, 5 + side].max())})
-    out = HERE / "figures" / "reference_swaps.json"
+                "N2_max_N": float(a[:, 5 + side].max()),
+                # the wheel's total normal force (its main contact and the others)
+                "dNtot_at_swaps_max_N": (float(dt[sw].max()) if sw.any() else None),
+                "dNtot_steps_max_N": float(dt.max()),
+                "dNtot_other_steps_mean_N": float(dt[~sw].mean()),
+                "Ntot_min_N": float(nt.min()), "Ntot_max_N": float(nt.max())})
+    out = HERE / "figures" / name
     out.write_text(json.dumps(doc, indent=1))
     print(json.dumps({k: v for k, v in doc.items() if k != "wheels"}, indent=1))
     for w in doc["wheels"]:
