@@ -34,7 +34,7 @@ SWAP_RAD = 0.015
 
 def main(argv):
     speed, dur = (float(argv[0]), float(argv[1])) if argv else (46.25, 12.0)
-    name = argv[2] if len(argv) > 2 else "reference_swaps.json"
+    out_name = argv[2] if len(argv) > 2 else "reference_swaps.json"
     K = {k: i for i, k in enumerate(OUT_KEYS)}
     model = load_model(MODEL)
     track = build_track(model, "new")
@@ -90,7 +90,7 @@ def main(argv):
                 "dNtot_steps_max_N": float(dt.max()),
                 "dNtot_other_steps_mean_N": float(dt[~sw].mean()),
                 "Ntot_min_N": float(nt.min()), "Ntot_max_N": float(nt.max())})
-    out = HERE / "figures" / name
+    out = HERE / "figures" / out_name
     out.write_text(json.dumps(doc, indent=1))
     print(json.dumps({k: v for k, v in doc.items() if k != "wheels"}, indent=1))
     for w in doc["wheels"]:
