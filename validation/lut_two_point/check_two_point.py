@@ -92,8 +92,8 @@ def ref_static(ref, y, z0, roll0):
 @pytest.mark.xfail(strict=False, reason="after the reference's second-contact fix (barrier: a "
                    "second point counts its penetration from the barrier between it and the main "
                    "point) its load sharing in new S1002's bands no longer matches the table's "
-                   "quasi-elastic shares (measured 4.8 kN off, tolerance 89 N); which one is "
-                   "right is open")
+                   "quasi-elastic shares (measured 4.8 kN off, tolerance 89 N; 4.1 kN with the "
+                   "reference's shared penetration, worn 10 N: in); which one is right is open")
 def test_shares_against_the_reference(case):
     name, track, tab = case
     ref = ReferenceModel(track, alpha=0.0)

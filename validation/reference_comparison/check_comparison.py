@@ -175,7 +175,19 @@ def reference_peaks(seed, track):
     return _PEAKS[seed]
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+#: with the reference's shared penetration (refswap13) its peaks at new S1002's tread-minimum
+#: swap (the rigid contact jump at y' = 0.225 mm) are gone: they were its discrete main point's
+#: ~30 kN steps ringing the 188 Hz Hertz mode (validation/vehicle_reference/README.md)
+PEAKS_GONE = ("the reference's normal-force peaks at the contact jumps were its discrete main "
+              "point's steps at new S1002's tread-minimum swap, fixed (shared penetration): "
+              "seeds 1 / 2 / 3: 3 / 5 / 4 of 10 peaks near a jump, null rates 0.177 / 0.133 / "
+              "0.125, P = 0.26 / 0.0059 / 0.027; the tenth-highest peak 1.015 / 1.019 / 1.016 x "
+              "the median")
+
+
+@pytest.mark.parametrize("seed", [
+    pytest.param(1, marks=pytest.mark.xfail(strict=True, reason=PEAKS_GONE)), 2,
+    pytest.param(3, marks=pytest.mark.xfail(strict=True, reason=PEAKS_GONE))])
 def test_reference_normal_force_peaks_at_contact_jumps_beyond_the_null_rate(seed, track):
     """The reference's ten highest normal-force peaks on the left wheel lie where the rigid
     contact point jumps more often than chance would put them there, given how much of the run
@@ -185,7 +197,8 @@ def test_reference_normal_force_peaks_at_contact_jumps_beyond_the_null_rate(seed
     assert k / pk.size > p0 and p < P_VALUE, (u[pk], jumps)
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("seed", [pytest.param(k, marks=pytest.mark.xfail(
+    strict=True, reason=PEAKS_GONE)) for k in (1, 2, 3)])
 def test_reference_normal_force_peaks_exceed_1_3_times_the_median(seed, track):
     """The height clause, separately: the ten highest peaks (every solver step) exceed 1.3 times
     the median normal load (output samples). (On the 10 ms output samples alone they were 1.26,

@@ -83,15 +83,14 @@ def verdict(profile, method):
 
 CASES = [(p, m, k) for p in ("new", "worn") for m in ("lut", "expfit", "conicity")
          for k in ("y", "Y", "Q")]
-#: the cases outside their band, with their numbers (measured 2026-12-16, README); the bands
-#: were fixed before (README) and not changed
+#: the cases outside their band, with their numbers (measured 2026-12-16, README; remeasured
+#: with the reference's shared penetration, refswap13); the bands were fixed before (README)
+#: and not changed
 XFAIL = {
-    ("new", "lut", "y"): "y_1 leaves its band (0.49 mm) after D_y = 9.1 m < 20 m",
-    ("new", "lut", "Y"): "Y_1L NRMS 0.83, correlation 0.65; Y_1R NRMS 0.62 (0.78) in 20 m",
-    ("new", "expfit", "y"): "y_1 leaves its band (0.49 mm) after D_y = 1.6 m < 20 m",
-    ("new", "expfit", "Y"): "Y_1L NRMS 0.95, correlation 0.37; Y_1R 1.17, 0.18 in 20 m",
-    ("new", "conicity", "y"): "y_1 leaves its band (0.49 mm) after D_y = 4.9 m < 20 m",
-    ("new", "conicity", "Y"): "Y_1L NRMS 1.09, correlation 0.48; Y_1R 1.01, 0.48 in 20 m",
+    ("new", "expfit", "y"): "y_1 leaves its band (0.49 mm) after D_y = 1.7 m < 20 m",
+    ("new", "expfit", "Y"): "Y_1L NRMS 0.91, correlation 0.54; Y_1R 1.20, 0.32 in 20 m",
+    ("new", "conicity", "y"): "y_1 leaves its band (0.49 mm) after D_y = 5.0 m < 20 m",
+    ("new", "conicity", "Y"): "Y_1L NRMS 0.98, correlation 0.70; Y_1R 0.90, 0.65 in 20 m",
     ("worn", "expfit", "Y"): "Y_1L NRMS 1.49, Y_1R 1.63 (correlations 0.95, 0.93) in 49 m",
 }
 
