@@ -70,8 +70,9 @@ def test_the_check_sees_the_primary_dampers():
 
 @pytest.mark.xfail(strict=True, reason=(
     "the reference on new wheels is not conservative (README): frictionless and undamped its "
-    "energy grows by +41 J in 1 s, +182 J in 4 s (h = 0.5 ms; +342 J at 0.25 ms), +725 J in "
-    "10 s, against E_move 65 J; the worn reference keeps it to 0.24 % over 10 s"))
+    "energy changes by 1.90 J in 1 s and at most 3.22 J (4.9 %) over 10 s against E_move 65 J "
+    "(before the shared penetration: +41 J in 1 s, +725 J in 10 s); the worn reference keeps "
+    "it to 0.22 % over 10 s"))
 def test_the_reference_keeps_its_energy_new():
     r = E.energy_run("reference", "new", speed=SPEED, duration=1.0)
     assert r["status"] == "complete", r["status"]
