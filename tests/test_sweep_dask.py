@@ -71,22 +71,36 @@ def test_sweep_command_on_a_local_dask_cluster(process_sweep, tmp_path):
     assert (tmp_path / "sweep.png").is_file()
 
 
-def test_the_dask_executor_on_an_existing_cluster():
+@pytest.fixture(scope="module")
+def cluster_on_an_empty_numba_cache(tmp_path_factory):
+    """A ``LocalCluster(processes=True, n_workers=2)`` (one thread each) whose worker processes
+    (and any a nanny restarts) run with ``NUMBA_CACHE_DIR`` on an empty folder (the nannies'
+    ``env``; this process's environment is left alone); yields the cluster and that folder. One
+    cluster for the two tests below: each cluster start spawns two worker processes that import
+    Dask (review 2026-12-16)."""
+    distributed = pytest.importorskip("distributed", reason=NO_DASK)
+    cache = tmp_path_factory.mktemp("numba_cache")
+    with distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1,
+                                  dashboard_address=":0",
+                                  env={"NUMBA_CACHE_DIR": str(cache)}) as cluster:
+        yield cluster, cache
+
+
+def test_the_dask_executor_on_an_existing_cluster(cluster_on_an_empty_numba_cache):
     """``--scheduler ADDRESS``: the cases run on that cluster's worker processes, a case's
     error comes back as itself, and the executor leaves the cluster running when it is done."""
-    distributed = pytest.importorskip("distributed", reason=NO_DASK)
+    import distributed
     import os
-    with distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1,
-                                  dashboard_address=":0") as cluster:
-        with make_executor("dask", scheduler=cluster.scheduler_address) as ex:
-            assert ex.cluster is None and ex.address == cluster.scheduler_address
-            pids = {f.result() for f in [ex.submit(os.getpid) for _ in range(4)]}
-            with pytest.raises(ValueError, match="invalid literal"):   # a case's own error
-                ex.submit(int, "x").result()
-        assert os.getpid() not in pids and 1 <= len(pids) <= 2
-        with distributed.Client(cluster) as client:        # still up after the executor
-            assert len(client.scheduler_info()["workers"]) == 2
-            assert client.submit(os.getpid, pure=False).result() in pids
+    cluster, _ = cluster_on_an_empty_numba_cache
+    with make_executor("dask", scheduler=cluster.scheduler_address) as ex:
+        assert ex.cluster is None and ex.address == cluster.scheduler_address
+        pids = {f.result() for f in [ex.submit(os.getpid) for _ in range(4)]}
+        with pytest.raises(ValueError, match="invalid literal"):   # a case's own error
+            ex.submit(int, "x").result()
+    assert os.getpid() not in pids and 1 <= len(pids) <= 2
+    with distributed.Client(cluster) as client:        # still up after the executor
+        assert len(client.scheduler_info()["workers"]) == 2
+        assert client.submit(os.getpid, pure=False).result() in pids
 
 
 def _compile_at_once(sync_dir, me, n):
@@ -113,21 +127,22 @@ def _compile_at_once(sync_dir, me, n):
             "path": st.cache_path}
 
 
-def test_two_dask_workers_compiling_into_one_empty_numba_cache(tmp_path, monkeypatch):
-    """The workers of a local cluster start together and compile the same kernel into the same
-    empty numba cache at the same instant (numba writes each file to a temporary name and
-    renames it): both get the right result; restarted workers load it from that cache."""
-    distributed = pytest.importorskip("distributed", reason=NO_DASK)
+def test_two_dask_workers_compiling_into_one_empty_numba_cache(cluster_on_an_empty_numba_cache,
+                                                              tmp_path):
+    """The workers of a local cluster compile the same kernel into the same empty numba cache
+    at the same instant (numba writes each file to a temporary name and renames it): both get
+    the right result; a restarted worker (a new process) loads it from that cache. (One worker
+    is restarted, not the cluster: ``client.restart()`` took 13 s on the loaded machine, one
+    worker 6 s; review 2026-12-16.)"""
+    import distributed
     import cloudpickle
+    cluster, cache = cluster_on_an_empty_numba_cache
+    assert not list(cache.iterdir())                    # nothing compiled into it yet
     cloudpickle.register_pickle_by_value(sys.modules[__name__])   # the task travels by value
-    cache = tmp_path / "numba"
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(cache))   # the workers inherit it (and keep it)
     sync = tmp_path / "sync"
     sync.mkdir()
     try:
-        with distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1,
-                                      dashboard_address=":0") as cluster, \
-                distributed.Client(cluster) as client:
+        with distributed.Client(cluster) as client:
             workers = sorted(client.scheduler_info()["workers"])
             assert len(workers) == 2
             res = client.gather([client.submit(_compile_at_once, str(sync), i, 2, workers=[w],
@@ -135,8 +150,11 @@ def test_two_dask_workers_compiling_into_one_empty_numba_cache(tmp_path, monkeyp
             assert [r["r"] for r in res] == [res[0]["r"]] * 2
             assert res[0]["r"] == pytest.approx([0.0005, -0.0011], abs=1e-15)
             assert all(r["path"].startswith(str(cache)) for r in res)
-            client.restart()                             # new worker processes
-            later = client.submit(_compile_at_once, str(sync), "late", 0, pure=False).result()
+            client.restart_workers([workers[0]])         # a new worker process
+            new = sorted(set(client.scheduler_info()["workers"]) - set(workers))
+            assert len(new) == 1
+            later = client.submit(_compile_at_once, str(sync), "late", 0, workers=new,
+                                  pure=False).result()
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     assert later["hits"] >= 1 and later["misses"] == 0 and later["r"] == res[0]["r"]
