@@ -6,7 +6,17 @@ when Dask is missing; which option wins.
 
 The cases are chosen so that both kinds of result are compared: at 20 m/s every method
 completes (errors against the reference), at 50 m/s x2 the LUT, conicity and reference runs stop
-(flange climb, range left, lift-off) at their own positions."""
+(flange climb, range left, lift-off) at their own positions.
+
+Time (measured 2026-12-16 in a fresh clone and venv, 2 cores; with empty caches, that is
+``XDG_CACHE_HOME`` on an empty folder): near-idle machine (load ~2), the file alone 48.6 s cold
+(37 s of it the process-executor fixture: each of its two workers compiles the four methods'
+numba kernels, ~37 s CPU per process, both at once) and 16-18 s warm (before this file shared
+one cluster and restarted one worker: 52.5 s and 17.9 s). Inside the whole suite (``.ci/run``'s
+command) the kernels and the LUT table are cached by the earlier tests, so the file runs warm:
+20.6 + 37.4 + 27.7 s for fixture, Dask sweep and compile test on a machine loaded 7-10 by other
+jobs (before: 20.2 + 34.6 + 47.0 s); the cold file alone under that load took 229-399 s. Only
+the compile itself is not cut here: a cold file cannot go below it."""
 
 import argparse
 import json
