@@ -160,6 +160,8 @@ def test_two_dask_workers_compiling_into_one_empty_numba_cache(cluster_on_an_emp
             assert [r["r"] for r in res] == [res[0]["r"]] * 2
             assert res[0]["r"] == pytest.approx([0.0005, -0.0011], abs=1e-15)
             assert all(r["path"].startswith(str(cache)) for r in res)
+            # both compiled (neither loaded the other's file): the race really happened
+            assert all(r["misses"] >= 1 and r["hits"] == 0 for r in res), res
             client.restart_workers([workers[0]])         # a new worker process
             new = sorted(set(client.scheduler_info()["workers"]) - set(workers))
             assert len(new) == 1
