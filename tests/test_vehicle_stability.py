@@ -604,3 +604,21 @@ def test_a_slowly_growing_settled_run_is_not_confirmed(monkeypatch, model):
     assert not c["agrees"]                          # 1.5 mm is not within 10 % of 2 mm
     c = vs.confirm_vehicle_limit_cycle(model, None, None, doc["nonlinear_mps"], 12.0)
     assert c["agrees"] and c["reference_amplitude_m"] == pytest.approx(1.5e-3, rel=1e-3)
+
+
+def test_an_envelope_decaying_as_t_to_the_minus_half_is_not_confirmed(monkeypatch, model):
+    """Review of 2026-12-16 (worn_reference: 2.29 / 1.63 / 1.16 / 0.825 / 0.576 mm at 3-48 s,
+    A ~ t^-1/2 at a Hopf point, which forgets its start): above 71.3 m/s the amplitude is
+    5 mm sqrt(1 s / t) from any disturbance (0.72 mm at 48 s). The two runs agree, and the 48 s run is inside the
+    settled band (-1 %/s), but the envelope loses 29 % a doubling: the limit-cycle test's
+    level-off condition (CONFIRM_LEVEL_OFF) says not confirmed (red without it)."""
+    monkeypatch.setattr(vs, "run_vehicle_constant_speed", _runs_from(
+        5.5, lambda t, v, y0: 5e-3 * np.sqrt(1.0 / np.maximum(t, 1.0)) if v >= 71.3
+        else y0 * np.exp(-1.0 * t)))
+    doc = vs.vehicle_nonlinear_critical_speed(model, None, SimpleNamespace(name="fake"), 80.0,
+                                              progress=False, linear_frequency=5.5,
+                                              max_run_s=48.0)
+    c = doc["nonlinear_confirmation"]
+    assert c["half_amplitude_m"] is not None and not c["levels_off"] and not c["agrees"]
+    assert abs(c["amplitude_m"] - c["reference_amplitude_m"]) <= 0.1 * c["reference_amplitude_m"]
+    assert doc["nonlinear_mps"] is None and doc["nonlinear_null_reason"] == "not_confirmed"

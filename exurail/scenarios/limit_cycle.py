@@ -171,6 +171,11 @@ def rate_windows(n: int) -> int:
 #: the limit-cycle test: the run from half the disturbance ends within this fraction of the
 #: boundary run's amplitude (review of 2026-12-16; the lead's choice, stated before any run)
 CONFIRM_AGREEMENT = 0.10
+#: the limit-cycle test's second condition (review of 2026-12-16, after worn_reference's
+#: boundary run decayed as t^-1/2 from both disturbances): the boundary run's amplitude is at
+#: least this fraction of the same speed's run of half its length from the same disturbance (the
+#: envelope levels off; A ~ t^-1/2 loses 29 % a doubling)
+CONFIRM_LEVEL_OFF = 0.90
 
 
 def boundary_search(run, lo: float, hi: float, *, tolerance: float, max_runs: int, y_d: float,
@@ -263,7 +268,28 @@ def boundary_search(run, lo: float, hi: float, *, tolerance: float, max_runs: in
             "hi_run": hi_run}
 
 
-def confirmation_of(ref: dict, rec: dict, y0: float) -> dict:
+def half_length_run(runs, ref: dict):
+    """The run at ``ref``'s speed of half its length (the repeat before it), or None.
+
+    Parameters
+    ----------
+    runs : list of dict
+        the search's run records
+    ref : dict
+        the boundary run's record (``speed_mps``, ``duration_s``)
+
+    Returns
+    -------
+    dict or None
+        the last such record with an amplitude
+    """
+    half = [r for r in runs if r.get("speed_mps") == ref.get("speed_mps")
+            and r.get("amplitude_m") is not None
+            and abs(r.get("duration_s", -1.0) - 0.5 * ref.get("duration_s", 0.0)) < 1e-9]
+    return half[-1] if half else None
+
+
+def confirmation_of(ref: dict, rec: dict, y0: float, half=None) -> dict:
     """The limit-cycle test's verdict: the run from the other disturbance ends on the same amplitude?
 
     Review of 2026-12-16: both runs must converge to one attractor.
@@ -276,24 +302,31 @@ def confirmation_of(ref: dict, rec: dict, y0: float) -> dict:
         the run from the other disturbance ``y0`` (same speed, as long as the boundary run)
     y0 : float
         that disturbance [m]
+    half : dict or None
+        the boundary speed's run of half the boundary run's length from the boundary run's
+        disturbance (:func:`half_length_run`); None: none was run (a 3 s boundary run)
 
     Returns
     -------
     dict
         ``y_d_m``, ``duration_s``, ``amplitude_m`` (its last window [m], or None),
+        ``half_amplitude_m`` and ``levels_off`` (the boundary run's amplitude at least
+        ``CONFIRM_LEVEL_OFF`` of the half-length run's, or no such run),
         ``reference_amplitude_m``, ``speed_mps``, ``outcome``, ``growth_rate_per_s``,
         ``message`` and ``agrees``: the run reached its end and its last window's amplitude
         lies within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's (both converge to one
         attractor)
     """
     a, a_ref = rec.get("amplitude_m"), ref.get("amplitude_m")
+    a_half = None if half is None else half.get("amplitude_m")
+    levels_off = bool(a_half is None or (a_ref is not None and a_ref >= CONFIRM_LEVEL_OFF * a_half))
     agrees = bool(rec["outcome"] != "left range" and a is not None and a_ref
-                  and abs(a - a_ref) <= CONFIRM_AGREEMENT * a_ref)
+                  and abs(a - a_ref) <= CONFIRM_AGREEMENT * a_ref and levels_off)
     return {"y_d_m": float(y0), "duration_s": float(rec["duration_s"]),
             "amplitude_m": a, "reference_amplitude_m": a_ref,
             "speed_mps": float(rec["speed_mps"]), "outcome": rec["outcome"],
             "growth_rate_per_s": rec.get("growth_rate_per_s"), "message": rec.get("message", ""),
-            "agrees": agrees}
+            "half_amplitude_m": a_half, "levels_off": levels_off, "agrees": agrees}
 
 
 def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) -> str:

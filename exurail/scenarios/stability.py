@@ -319,6 +319,7 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
         for ``y_d``, ``duration`` or ``v_range`` out of range
     """
     from .limit_cycle import (CONFIRM_REPEATS, boundary_search, confirmation_of,
+                              half_length_run,
                               not_confirmed_note, not_settled_note)
 
     if not (0.0 < y_d <= 0.01):
@@ -365,7 +366,7 @@ def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = D
     rng = f" ({rng()})" if callable(rng) else ""
     if hi_run["outcome"] == "persists" and hi_run["bounded"]:
         conf = confirmation_of(hi_run, run(hi, hi_run["duration_s"], 0.5 * y_d, False),
-                               0.5 * y_d)
+                               0.5 * y_d, half_length_run(runs, hi_run))
         prog(1.0)
         if conf["agrees"]:
             return NonlinearResult(boundary, (

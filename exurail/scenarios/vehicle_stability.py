@@ -111,6 +111,7 @@ from ..outputs.progress import Progress
 from .limit_cycle import (CONFIRM_AGREEMENT, CONFIRM_REPEATS, DECAY_RATE,  # noqa: F401
                           PERSIST_FRACTION, RATE_WINDOWS, SETTLED_RATE, SLOW_DECAY_RATE, BOUNDED,
                           _finite, _run_failed, boundary_search, classify, confirmation_of,
+                          half_length_run,
                           envelope, growth_rate, not_confirmed_note, not_settled_note,
                           rate_windows, window_amplitudes)
 
@@ -404,7 +405,8 @@ def vehicle_run_record(model: Model, track, method, speed: float, duration: floa
 
 def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, duration: float,
                                 amplitude=None, *, y_d: float = VEHICLE_DISTURBANCE_M,
-                                window: float = VEHICLE_WINDOW_S) -> dict:
+                                window: float = VEHICLE_WINDOW_S,
+                                half_amplitude=None) -> dict:
     """The limit-cycle test of a vehicle result (review of 2026-12-16), also of an older one.
 
     For rows computed before the test: ``study.py --confirm``.
@@ -430,19 +432,23 @@ def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, durat
         the search's disturbance [m]
     window : float
         amplitude window [s]
+    half_amplitude : float or None
+        the amplitude of the boundary speed's run of half ``duration`` from ``y_d`` [m] (the
+        envelope must level off: ``CONFIRM_LEVEL_OFF``); None: not checked
 
     Returns
     -------
     dict
         :func:`confirmation_of`'s record (``y_d_m``, ``duration_s``, ``amplitude_m``,
-        ``agrees``, ...)
+        ``levels_off``, ``agrees``, ...)
     """
     if amplitude is None:
         ref, _d = vehicle_run_record(model, track, method, speed, duration, y_d, window)
     else:
         ref = {"amplitude_m": float(amplitude)}
     rec, _d = vehicle_run_record(model, track, method, speed, duration, 0.5 * y_d, window, y_d)
-    return confirmation_of(ref, rec, 0.5 * y_d)
+    half = None if half_amplitude is None else {"amplitude_m": float(half_amplitude)}
+    return confirmation_of(ref, rec, 0.5 * y_d, half)
 
 
 def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
@@ -722,7 +728,8 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
             prog(1.0, f"limit-cycle test: {hi:.3f} m/s from {0.5 * y_d * 1e3:g} mm, "
                  f"{hi_run['duration_s']:g} s")
         conf = confirmation_of(hi_run, run(hi, hi_run["duration_s"], y0=0.5 * y_d,
-                                           record=False), 0.5 * y_d)
+                                           record=False), 0.5 * y_d,
+                               half_length_run(runs, hi_run))
         doc["nonlinear_confirmation"] = conf
         if conf["agrees"]:
             doc["nonlinear_mps"] = hi

@@ -187,6 +187,7 @@ def linear_all(out):
 
 def confirm_cases(out, names=None):
     """``--confirm``: the limit-cycle test of every case with a V_c (module docstring)."""
+    from exurail.scenarios.limit_cycle import half_length_run
     from exurail.scenarios.vehicle_stability import confirm_vehicle_limit_cycle
     path = out / "study.json"
     res = json.loads(path.read_text())
@@ -210,11 +211,15 @@ def confirm_cases(out, names=None):
         sys.stderr.write(f"=== [{k}/{len(names)}] confirm {name}: {v:.3f} m/s, "
                          f"{ref['duration_s']:g} s, A = {ref['amplitude_m'] * 1e3:.3f} mm\n")
         t0 = time.perf_counter()
+        half = half_length_run(at, ref)
         c = confirm_vehicle_limit_cycle(model, track, method, v, ref["duration_s"],
-                                        ref["amplitude_m"], y_d=kw.get("y_d", 0.005))
+                                        ref["amplitude_m"], y_d=kw.get("y_d", 0.005),
+                                        half_amplitude=None if half is None
+                                        else half["amplitude_m"])
         c["wall_s"] = time.perf_counter() - t0
         c["confirmed_afterwards"] = True
         doc["nonlinear_confirmation"] = c
+        apply_confirmation(doc)
         a = c["amplitude_m"]
         sys.stderr.write(f"=== {name}: from {c['y_d_m'] * 1e3:g} mm "
                          + (f"{a * 1e3:.3f} mm" if a is not None else c["outcome"])
@@ -222,7 +227,56 @@ def confirm_cases(out, names=None):
         path.write_text(json.dumps(res, indent=1, default=float))
 
 
+def apply_confirmation(doc):
+    """A row whose limit-cycle test disagrees is null, ``not_confirmed`` (as the live search)."""
+    c = doc["nonlinear_confirmation"]
+    if not c["agrees"] and doc.get("nonlinear_mps") is not None:
+        v = doc["nonlinear_mps"]
+        doc["nonlinear_boundary_mps"] = v
+        doc["nonlinear_mps"] = None
+        doc["nonlinear_null_reason"] = "not_confirmed"
+        doc["nonlinear_note"] = (
+            f"no confirmed limit cycle: the oscillation persists from {v:.3f} m/s, but the "
+            f"limit-cycle test fails (from {c['y_d_m'] * 1e3:g} mm: "
+            + ("none" if c["amplitude_m"] is None else f"{c['amplitude_m'] * 1e3:.3f} mm")
+            + f" against {c['reference_amplitude_m'] * 1e3:.3f} mm after {c['duration_s']:g} s"
+            + ("" if c.get("levels_off", True) else
+               f"; the envelope does not level off: {c['reference_amplitude_m'] * 1e3:.3f} mm "
+               f"against {c['half_amplitude_m'] * 1e3:.3f} mm at half the length")
+            + "; study.py --confirm)")
+
+
+def rejudge_cases(out):
+    """``--rejudge``: re-apply the limit-cycle test's verdict to existing confirmations with
+    the level-off condition (``CONFIRM_LEVEL_OFF``, added after the review of 2026-12-16), from
+    the runs already in ``OUT/study.json`` (no new run)."""
+    from exurail.scenarios.limit_cycle import CONFIRM_AGREEMENT, CONFIRM_LEVEL_OFF, half_length_run
+    path = out / "study.json"
+    res = json.loads(path.read_text())
+    for name, doc in res.items():
+        c = doc.get("nonlinear_confirmation")
+        if not c:
+            continue
+        v = c["speed_mps"]
+        at = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == v
+              and r.get("amplitude_m") is not None]
+        ref = max(at, key=lambda r: r["duration_s"])
+        half = half_length_run(at, ref)
+        a, a_ref = c["amplitude_m"], c["reference_amplitude_m"]
+        c["half_amplitude_m"] = None if half is None else half["amplitude_m"]
+        c["levels_off"] = bool(half is None or a_ref >= CONFIRM_LEVEL_OFF * half["amplitude_m"])
+        c["agrees"] = bool(c["outcome"] != "left range" and a is not None and a_ref
+                           and abs(a - a_ref) <= CONFIRM_AGREEMENT * a_ref and c["levels_off"])
+        apply_confirmation(doc)
+        sys.stderr.write(f"{name}: agrees {c['agrees']}, levels off {c['levels_off']} "
+                         f"({a_ref} against half {c['half_amplitude_m']}), V_c "
+                         f"{doc['nonlinear_mps']}\n")
+    path.write_text(json.dumps(res, indent=1, default=float))
+
+
 def main(argv):
+    if argv and argv[0] == "--rejudge":
+        return rejudge_cases(Path(argv[1]) if len(argv) > 1 else HERE / "figures")
     if argv and argv[0] == "--confirm":
         if len(argv) < 2:
             sys.exit("usage: study.py --confirm OUT [CASE ...]")

@@ -797,6 +797,15 @@ def _reported_sums(m, d):
 #: Newton failure (a residual of 14 kN at any step size: R 1200 m at t = 1.90 s, wheelset 3
 #: between tread and flange; R 300 m at t = 3.13 s); with the continuous kernel they complete
 SWAP_STEP = not hasattr(__import__("exurail.methods.reference", fromlist=["x"]), "MAX_CONTACTS")
+#: measured with refswap13's continuous reference kernel and the Cartesian springs (README): LUT
+#: Y_1R 23.8 kN against the reference's 30.0 kN (-6.2 kN, band 4.0 kN), expfit 21.7 kN; then:
+#: merged after the numbers above: the reference vehicle run in R 300 m with the co-rotating
+#: suspension of the curve runs (branch cant12; the numbers above were measured with the
+#: Cartesian springs) diverges (integ, 2026-12-16): every R 300 m check on the reference fails
+_REF_R300 = pytest.mark.xfail(strict=True, reason=(
+    "the reference's vehicle run in R 300 m diverges at t = 14.04 s (x 255.9 m, y -2.65 m: "
+    "'the forward speed is not positive') since the curve runs' co-rotating suspension was "
+    "merged; not investigated (README)"))
 _SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
     "the reference kernel's normal-force step where two penetrated minima swap stops the "
     "reference's vehicle run (Newton: a 14 kN residual at any step size); fixed on branch "
@@ -849,14 +858,6 @@ def _outside(reason):
     return pytest.mark.xfail(strict=True, reason=reason)
 
 
-#: measured with refswap13's continuous reference kernel and the Cartesian springs (README): LUT
-#: Y_1R 23.8 kN against the reference's 30.0 kN (-6.2 kN, band 4.0 kN), expfit 21.7 kN; then:
-#: merged after the numbers above: the reference vehicle run in R 300 m with the co-rotating
-#: suspension of the curve runs (branch cant12; the numbers above were measured with the
-#: Cartesian springs) diverges (integ, 2026-12-16): every R 300 m check on the reference fails
-_REF_R300 = _outside("the reference's vehicle run in R 300 m diverges at t = 14.04 s (x 255.9 m, "
-                     "y -2.65 m: 'the forward speed is not positive') since the curve runs' "
-                     "co-rotating suspension was merged; not investigated (README)")
 _CONICITY = _outside("the conicity method has no flange: its vehicle run leaves the method's "
                      "range (y' -15 mm) in both curves before the arc window")
 
