@@ -356,8 +356,13 @@ def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) ->
             f"from {conf['y_d_m'] * 1e3:g} mm ends at "
             + ("(stopped early: " + (conf["message"] or "") + ")" if a is None or
                conf["outcome"] == "left range" else f"{a * 1e3:.3f} mm")
-            + f", not within {CONFIRM_AGREEMENT:.0%} of it: the two runs do not converge to one "
-            "attractor (a slowly growing or shrinking oscillation, not a limit cycle)")
+            + (f", not within {CONFIRM_AGREEMENT:.0%} of it: the two runs do not converge to one "
+               "attractor (a slowly growing or shrinking oscillation, not a limit cycle)"
+               if conf.get("levels_off", True) else
+               f"; the envelope does not level off: {(hi_run['amplitude_m'] or 0) * 1e3:.3f} mm "
+               f"against {(conf.get('half_amplitude_m') or 0) * 1e3:.3f} mm after half the "
+               f"length (less than {CONFIRM_LEVEL_OFF:.0%} of it: a slow decay that forgets its "
+               "start, not a limit cycle)"))
 
 
 def not_settled_note(hi: float, tolerance: float, hi_run: dict) -> str:

@@ -30,8 +30,9 @@ bisection it shares since the review of 2026-12-16: :func:`~exurail.scenarios.li
 * a **limit cycle** exists at ``V_hi`` if its (longest) run persists and is settled
   (``|r| <= ln 1.02`` per second) **and** the limit-cycle test agrees: a second run at ``V_hi``
   from half the disturbance, ``y_d / 2``, as long as the boundary run, ends with its last window
-  within 10 % of the boundary run's amplitude (both converge to one attractor;
-  ``nonlinear_confirmation``). Then ``nonlinear_mps = V_hi`` (the speed at which the cycle
+  within 10 % of the boundary run's amplitude (both converge to one attractor), and the boundary
+  run's amplitude is at least 90 % of its half-length run's (the envelope levels off; a 3 s
+  boundary run has none: not checked; ``nonlinear_confirmation``). Then ``nonlinear_mps = V_hi`` (the speed at which the cycle
   was shown, not a speed below it: before the review the test ran 2 % above the boundary, and
   "bounded" was the last window within 5 % of the one at half the run, which let a run growing
   by up to ~1.2 %/s over 8 s pass). Otherwise ``nonlinear_mps`` is None, ``nonlinear_note``
@@ -237,11 +238,13 @@ def run_record(model: Model, method, speed: float, duration: float, y0: float,
 
 
 def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amplitude=None, *,
-                        y_d: float = DISTURBANCE_M, window: float = WINDOW_S) -> dict:
+                        y_d: float = DISTURBANCE_M, window: float = WINDOW_S,
+                        half_amplitude=None) -> dict:
     """The limit-cycle test of a wheelset result (module docstring), also for an existing one.
 
     A run at ``speed`` from ``y_d / 2``, ``duration`` seconds, must end within 10 % of the
-    boundary run's last-window amplitude.
+    boundary run's last-window amplitude, and (with ``half_amplitude``) the boundary run's
+    amplitude must be at least 90 % of its half-length run's (the envelope levels off).
 
     Parameters
     ----------
@@ -259,6 +262,9 @@ def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amp
         the search's disturbance [m]
     window : float
         amplitude window [s]
+    half_amplitude : float or None
+        the amplitude of the boundary speed's run of half ``duration`` from ``y_d`` [m] (the
+        envelope must level off); None: not checked
 
     Returns
     -------
@@ -269,7 +275,8 @@ def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amp
     ref = (run_record(model, method, speed, duration, y_d, window) if amplitude is None
            else {"amplitude_m": float(amplitude)})
     rec = run_record(model, method, speed, duration, 0.5 * y_d, window, y_d)
-    return confirmation_of(ref, rec, 0.5 * y_d)
+    half = None if half_amplitude is None else {"amplitude_m": float(half_amplitude)}
+    return confirmation_of(ref, rec, 0.5 * y_d, half)
 
 
 def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = DISTURBANCE_M,

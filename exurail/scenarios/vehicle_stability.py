@@ -62,7 +62,10 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   limit cycle only if a second run at the same speed from a different disturbance, half of it
   (``y_d / 2``, every wheelset), as long as the boundary run's longest, ends with its last
   window within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's amplitude: both converge to
-  one attractor. Otherwise ``nonlinear_mps`` is None with ``"not_confirmed"``. The run is
+  one attractor; and the boundary run's amplitude is at least ``CONFIRM_LEVEL_OFF`` (90 %) of
+  the same speed's run of half its length from ``y_d`` (the envelope levels off: an envelope
+  decaying as t^-1/2 forgets its start, so the two runs agree without a cycle; added after the
+  final review of 2026-12-16; a 3 s boundary run has no such run: not checked). Otherwise ``nonlinear_mps`` is None with ``"not_confirmed"``. The run is
   recorded in ``nonlinear_confirmation`` (``y_d_m``, ``duration_s``, ``amplitude_m``,
   ``agrees``, ...), not among ``nonlinear_runs``; :func:`confirm_vehicle_limit_cycle` runs the
   test on an existing result (``validation/vehicle_critical_speed/study.py --confirm``). Both

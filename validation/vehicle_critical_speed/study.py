@@ -243,7 +243,7 @@ def apply_confirmation(doc):
             + ("" if c.get("levels_off", True) else
                f"; the envelope does not level off: {c['reference_amplitude_m'] * 1e3:.3f} mm "
                f"against {c['half_amplitude_m'] * 1e3:.3f} mm at half the length")
-            + "; study.py --confirm)")
+            + "; study.py --confirm / --rejudge)")
 
 
 def rejudge_cases(out):
@@ -260,7 +260,7 @@ def rejudge_cases(out):
         v = c["speed_mps"]
         at = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == v
               and r.get("amplitude_m") is not None]
-        ref = max(at, key=lambda r: r["duration_s"])
+        ref = [r for r in at if abs(r["duration_s"] - c["duration_s"]) < 1e-9][-1]
         half = half_length_run(at, ref)
         a, a_ref = c["amplitude_m"], c["reference_amplitude_m"]
         c["half_amplitude_m"] = None if half is None else half["amplitude_m"]
