@@ -250,23 +250,20 @@ def rejudge_cases(out):
     """``--rejudge``: re-apply the limit-cycle test's verdict to existing confirmations with
     the level-off condition (``CONFIRM_LEVEL_OFF``, added after the review of 2026-12-16), from
     the runs already in ``OUT/study.json`` (no new run)."""
-    from exurail.scenarios.limit_cycle import CONFIRM_AGREEMENT, CONFIRM_LEVEL_OFF, half_length_run
+    from exurail.scenarios.limit_cycle import confirmation_of, half_length_run
     path = out / "study.json"
     res = json.loads(path.read_text())
     for name, doc in res.items():
         c = doc.get("nonlinear_confirmation")
         if not c:
             continue
-        v = c["speed_mps"]
-        at = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == v
+        at = [r for r in doc["nonlinear_runs"] if r["speed_mps"] == c["speed_mps"]
               and r.get("amplitude_m") is not None]
         ref = [r for r in at if abs(r["duration_s"] - c["duration_s"]) < 1e-9][-1]
-        half = half_length_run(at, ref)
-        a, a_ref = c["amplitude_m"], c["reference_amplitude_m"]
-        c["half_amplitude_m"] = None if half is None else half["amplitude_m"]
-        c["levels_off"] = bool(half is None or a_ref >= CONFIRM_LEVEL_OFF * half["amplitude_m"])
-        c["agrees"] = bool(c["outcome"] != "left range" and a is not None and a_ref
-                           and abs(a - a_ref) <= CONFIRM_AGREEMENT * a_ref and c["levels_off"])
+        # the stored confirming run judged again by the search's own verdict
+        c.update(confirmation_of({"amplitude_m": c["reference_amplitude_m"]}, c, c["y_d_m"],
+                                 half_length_run(at, ref)))
+        a_ref = c["reference_amplitude_m"]
         apply_confirmation(doc)
         sys.stderr.write(f"{name}: agrees {c['agrees']}, levels off {c['levels_off']} "
                          f"({a_ref} against half {c['half_amplitude_m']}), V_c "
