@@ -737,6 +737,67 @@ def test_twist_between_the_bogies_follows_the_roll_stiffness_chain():
     assert abs(r["between"] / r["hand_between"] - 1) < TWIST_TOL
 
 
+def _twist_cubic_run():
+    """The issue's layout (README): the cubic blend, 120 mm over 50 m, up to 3.6 mm/m; the
+    leading outer wheel's twist part and the full hand where the front bogie's centre is within
+    2.5 m of the transition's middle."""
+    settings = [f"speed_mps={TWIST_V!r}", f"curve_radius_m={TWIST_R}", f"cant_m={TWIST_H}",
+                f"tangent_m={TWIST_T}", f"transition_m={TWIST_L}", "arc_m=100",
+                "distance_m=130", "irregularities=none", "transition_shape=cubic"]
+    m, meth, r = _vehicle_run(settings, "lut", applied=True)
+    d = r.data
+    xb = m.vehicle.bogie_x_m[0]
+    mid = TWIST_T + TWIST_L / 2
+    win = np.abs(d["x_m"] + xb - mid) <= 2.5
+    assert win.sum() > 10
+    delta = np.array([(d[f"Q_{i}R_N"] - d[f"Q_{i}L_N"]) / 2 for i in range(1, 5)])
+    x_cb = float(d["x_m"][win].mean())
+    y_i = [float(d[f"y_{i}_m"][win].mean()) for i in range(1, 5)]
+    hand = twist_hand(m, meth, x_cb, y_i, shape="cubic")
+    q0 = m.vehicle.static_wheel_load_N()
+    lead = delta[0] - delta.mean(axis=0)
+    within = (delta[0] - delta[1]) / 2
+    between = (delta[0] + delta[1] - delta[2] - delta[3]) / 4
+    Y = [d[f"applied_Y_{i}_N"] for i in (1, 2)]
+    dF_run = float((Y[0] - Y[1])[win].mean())
+    diag = hand["total"] + hand["curving_per_N"] * (dF_run - hand["dF"])
+    h = twist_layout(x_cb + np.asarray(m.vehicle.wheelset_x_m), "cubic")[0]
+    print(f"twist, cubic blend, R {TWIST_R:g} m, {TWIST_H * 1e3:g} mm over {TWIST_L:g} m: "
+          f"{int(win.sum())} samples, car body at {x_cb:.2f} m; y_i "
+          + " / ".join(f"{y * 1e3:.3f}" for y in y_i) + f" mm; cant over the bogie base "
+          f"{(h[0] - h[1]) * 1e3:.2f} mm, between the bogie centres "
+          f"{hand['twist_body_m'] * 1e3:.2f} mm")
+    print(f"  leading outer wheel, twist part: {lead[win].mean():.0f} N "
+          f"({lead[win].mean() / q0:+.2%} of Q0, std {lead[win].std():.0f} N) against the hand "
+          f"{hand['total']:.0f} N ({hand['total'] / q0:+.2%}): "
+          f"{lead[win].mean() / hand['total'] - 1:+.2%}; terms: bogie {hand['bogie']:.0f}, car "
+          f"body {hand['body']:.0f}, load tilt {hand['tilt']:.0f}, yaw inertia "
+          f"{hand['yaw']:.0f} (springs {hand['total_springs']:.0f}: "
+          f"{lead[win].mean() / hand['total_springs'] - 1:+.2%}), levers {hand['lever']:.0f}, "
+          f"gyroscopic {hand['gyro']:.0f}, curving {hand['curving']:.0f}; its whole "
+          f"(Q_1R - Q0) / Q0 {float(((d['Q_1R_N'] - q0) / q0)[win].mean()):+.2%}")
+    print(f"  between the bogies {between[win].mean():.0f} N against {hand['between']:.0f} N "
+          f"({between[win].mean() / hand['between'] - 1:+.2%}); within the front bogie "
+          f"{within[win].mean():.0f} N against {hand['within']:.0f} N; dF {hand['dF']:.0f} N by "
+          f"hand, the run's {dF_run:.0f} N; with the run's dF in place of the hand's "
+          f"(diagnostic) {diag:.0f} N ({lead[win].mean() / diag - 1:+.2%})")
+    return {"lead": float(lead[win].mean()), "hand": hand, "q0": q0}
+
+
+@pytest.mark.xfail(strict=True, reason="measured 13131 N (24.1 % of Q0) against the full hand's "
+                   "12035 N (+9.1 %): its curving forces from Kalker's linear creep moments "
+                   "(F_1 - F_2 -13.1 kN against the run's -5.7 kN); with the run's F_1 - F_2 in "
+                   "their place -0.3 % (a diagnostic, README)")
+def test_twist_cubic_blend_wheel_load_change_of_the_leading_outer_wheel():
+    """The issue's layout: the cubic blend, 120 mm over 50 m (up to 3.6 mm/m, 9.2 mm over the
+    bogie base where the front bogie's centre passes the transition's middle), R 1200 m,
+    balanced speed, LUT: the leading outer wheel's twist part there against the full hand
+    (:func:`twist_hand` with the cubic blend), within 5 % (written down before the run; README)."""
+    r = _twist_cubic_run()
+    assert r["hand"]["total"] > 0.1 * r["q0"]
+    assert abs(r["lead"] / r["hand"]["total"] - 1) < TWIST_TOL
+
+
 def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb, full=False):
     """The linear steady-curving solution of one two-axle bogie (built here, MODEL.md §19's
     model with the car body's secondary yaw restraint ``ks``): wheelsets at ``+-a`` (leading
