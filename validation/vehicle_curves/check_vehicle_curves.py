@@ -594,7 +594,8 @@ def twist_hand(m, meth, x_cb, y_i, shape="clothoid"):
             "between_gyro": between(gyro_i), "dF": dF,
             # the curving term per newton of dF (linear in dF): for the diagnostic with the
             # run's lateral forces in place of the hand's dF (printed, not asserted)
-            "curving_per_N": curving / dF, "within_curving_per_N": within(curving_i) / dF, "C": C, "M_s": M_s,
+            "curving_per_N": curving / dF, "within_curving_per_N": within(curving_i) / dF,
+            "C": C, "M_s": M_s,
             "gyro_yaw": gyro_yaw, "inertia": inertia, "f11": f11,
             "twist_bogie_m": (h[0] - h[1]), "twist_body_m": 0.5 * (h[0] + h[1] - h[2] - h[3])}
 
@@ -656,7 +657,8 @@ def _twist_run():
           f"mm, between the bogie centres {hand['twist_body_m'] * 1e3:.2f} mm")
     print(f"  leading outer wheel, twist part: {lead[win].mean():.0f} N "
           f"({lead[win].mean() / q0:+.2%} of Q0, std {lead[win].std():.0f} N) against the hand "
-          f"{hand['total']:.0f} N ({hand['total'] / q0:+.2%}): {lead[win].mean() / hand['total'] - 1:+.2%}"
+          f"{hand['total']:.0f} N ({hand['total'] / q0:+.2%}): "
+          f"{lead[win].mean() / hand['total'] - 1:+.2%}"
           f"; terms: bogie {hand['bogie']:.0f}, car body {hand['body']:.0f}, load tilt "
           f"{hand['tilt']:.0f}, yaw inertia {hand['yaw']:.0f} (springs {hand['total_springs']:.0f}"
           f": {lead[win].mean() / hand['total_springs'] - 1:+.2%}), levers {hand['lever']:.0f}, "
