@@ -1043,7 +1043,12 @@ class FrameLoads:
 # in the rail frames in the element's pre-step.
 
 #: kernel statuses a Newton iterate may have (judged at the converged state in the pre-step):
-#: 5 non-Hertzian contact, 9 penetration beyond the limit (as the tangent-track element)
+#: 5 non-Hertzian contact, 9 penetration beyond the limit (as the tangent-track element). Every
+#: other status of an iterate (7 non-finite, 8 a wheel off the rail, 10 beyond the irregularity
+#: data, 11 a forward speed <= 0: a diverging Newton iterate's, not a state of the system) is
+#: not raised in the force and Jacobian calls either: that wheelset's contact forces (and
+#: Jacobian block) are zero at the iterate, so Exudyn's Newton goes on or rejects the step and
+#: halves it; only the converged state is judged, in :meth:`CurvedReferenceContact.pre_step`
 _SOFT = (0, 5, 9)
 
 
@@ -1070,8 +1075,12 @@ def _ref_curve_forces(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx,
                               iga, ivl, icl, z_ref[k], qa, vc[o:o + 6], out[k], extra[k],
                               res_c[o:o + 6])
         status[k] = st
-        if st != 0 and st != 5 and st != 9 and first == 0:
-            first = st
+        if st != 0 and st != 5 and st != 9:
+            if first == 0:
+                first = st
+            # an iterate the kernel cannot evaluate (_SOFT): no contact forces there
+            for i in range(6):
+                res_c[o + i] = 0.0
     forces_to_frame(res_c, res, rot, q, q_t, inertia, fict)
     return first
 
@@ -1101,8 +1110,13 @@ def _ref_curve_jacobian(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, id
                            ivl, icl, z_ref[k], qa, vc[o:o + 6], out[k], extra[k], f_q, f_qt,
                            block)
         status[k] = st
-        if st != 0 and st != 5 and st != 9 and first == 0:
-            first = st
+        if st != 0 and st != 5 and st != 9:
+            if first == 0:
+                first = st
+            # an iterate the kernel cannot evaluate (_SOFT): no contact stiffness there
+            for i in range(6):
+                for j in range(6):
+                    block[i, j] = 0.0
         for i in range(6):
             for j in range(6):
                 jac_c[o + i, o + j] = block[i, j]
@@ -1167,6 +1181,8 @@ class CurvedReferenceContact(RailFrames):
         self._res_w = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
+        #: force and Jacobian calls at Newton iterates the kernel could not evaluate (_SOFT)
+        self.failed_iterates = 0
         import exudyn as exu
         from exudyn.itemInterface import ObjectGenericODE2
         self.nodes = [c.node for c in self.wheelsets]
@@ -1184,14 +1200,6 @@ class CurvedReferenceContact(RailFrames):
 
     def _args(self):
         return (*self._kargs, self.material, *self._irr, *self._vert, self.x_ref, self.z_ref)
-
-    def _fail(self, t):
-        for k, c in enumerate(self.wheelsets):
-            st = int(self.status[k])
-            if st not in _SOFT:
-                qa = np.array(self._qc[6 * k:6 * k + 6], dtype=float)
-                qa[0] += c.x_ref
-                c.fail(st, t, qa)
 
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the elastic contacts and F's fictitious loads (one call).
@@ -1224,7 +1232,9 @@ class CurvedReferenceContact(RailFrames):
                                self._res_c, self._qa, self.status, *self._track, self._inertia,
                                self._qc, self._vc, self._rot, self.fictitious, *self._frame)
         if st != 0:
-            self._fail(t)
+            # a Newton iterate the kernel cannot evaluate (_SOFT): counted, not raised; the
+            # converged state is judged in the pre-step
+            self.failed_iterates += 1
         return self._res
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
@@ -1260,7 +1270,7 @@ class CurvedReferenceContact(RailFrames):
                                  self.status, *self._track, self._inertia, self._qc, self._vc,
                                  self._rot, *self._frame)
         if st != 0:
-            self._fail(t)
+            self.failed_iterates += 1           # as in force: judged at the converged state
         return self._jac
 
     def pre_step(self, mbs, t):
