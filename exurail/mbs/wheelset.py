@@ -1378,12 +1378,17 @@ class ReferenceContact(WheelsetContact):
         the same at the last converged state
     initial : dict
         what the solve for a consistent initial state found (``error`` if there is none)
+    failed_iterates : int
+        force and Jacobian calls at Newton iterates the kernel could not evaluate (status 7, 8,
+        10, 11: zero contact forces there, judged at the converged state in the pre-step)
     """
 
     z_ref: float = 0.0
     extra: np.ndarray = field(default_factory=lambda: np.zeros(len(EXTRA_KEYS)))
     last_extra: np.ndarray = field(default_factory=lambda: np.zeros(len(EXTRA_KEYS)))
     initial: dict = field(default_factory=dict)
+    #: force and Jacobian calls at Newton iterates the kernel could not evaluate (not raised)
+    failed_iterates: int = 0
 
     def __post_init__(self):
         self._kargs = self.method.kernel_args()
@@ -1419,7 +1424,10 @@ class ReferenceContact(WheelsetContact):
         st = _ref_generalized(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
                               qa, np.asarray(q_t), self._out, self.extra, self._res)
         if st not in (0, 5, 9):     # 5 and 9 at a Newton iterate: judged at the converged state
-            self.fail(st, t, qa)
+            # so is every other status of an iterate (a diverging one's: 7, 8, 10, 11), with no
+            # contact forces there; Exudyn goes on or halves the step (exurail.mbs.curve._SOFT)
+            self._res[:] = 0.0
+            self.failed_iterates += 1
         return self._res
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
@@ -1453,7 +1461,8 @@ class ReferenceContact(WheelsetContact):
                            np.asarray(q_t), self._out, self.extra, float(f_q), float(f_qt),
                            self._jac)
         if st not in (0, 5, 9):
-            self.fail(st, t, qa)
+            self._jac[:] = 0.0              # as in force: judged at the converged state
+            self.failed_iterates += 1
         return self._jac
 
     def pre_step(self, mbs, t):

@@ -797,15 +797,14 @@ def _reported_sums(m, d):
 #: Newton failure (a residual of 14 kN at any step size: R 1200 m at t = 1.90 s, wheelset 3
 #: between tread and flange; R 300 m at t = 3.13 s); with the continuous kernel they complete
 SWAP_STEP = not hasattr(__import__("exurail.methods.reference", fromlist=["x"]), "MAX_CONTACTS")
-#: measured with refswap13's continuous reference kernel and the Cartesian springs (README): LUT
-#: Y_1R 23.8 kN against the reference's 30.0 kN (-6.2 kN, band 4.0 kN), expfit 21.7 kN; then:
-#: merged after the numbers above: the reference vehicle run in R 300 m with the co-rotating
-#: suspension of the curve runs (branch cant12; the numbers above were measured with the
-#: Cartesian springs) diverges (integ, 2026-12-16): every R 300 m check on the reference fails
-_REF_R300 = pytest.mark.xfail(strict=True, reason=(
-    "the reference's vehicle run in R 300 m diverges at t = 14.04 s (x 255.9 m, y -2.65 m: "
-    "'the forward speed is not positive') since the curve runs' co-rotating suspension was "
-    "merged; not investigated (README)"))
+#: the R 300 m reference run's stop at t = 14.04 s with the co-rotating suspension (a diverging
+#: Newton iterate the reference element raised on, README) is gone since the element judges only
+#: converged states; measured then (co-rotating suspension, reported Y = applied): expfit's
+#: Y_1R outside the band, the method's flange geometry (y_1 -7.03 against -6.19 mm)
+_EXPFIT_R300 = pytest.mark.xfail(strict=True, reason=(
+    "measured: expfit's Y_1R 21 719 N against the reference's 29 998 N (-8279 N, band 4000 N): "
+    "its fitted flange geometry puts the leading wheelset at y_1 -7.03 mm (reference -6.19 mm), "
+    "contact angle 0.538 against 0.589 rad (README)"))
 _SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
     "the reference kernel's normal-force step where two penetrated minima swap stops the "
     "reference's vehicle run (Newton: a 14 kN residual at any step size); fixed on branch "
@@ -815,7 +814,7 @@ _SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
 @pytest.mark.skipif(not SLOW, reason="the reference's vehicle runs take 1 to 4 min of solve: "
                     "EXURAIL_SLOW=1")
 @pytest.mark.parametrize("name", [pytest.param("R1200", marks=_SWAP_XFAIL),
-                                  pytest.param("R300", marks=_SWAP_XFAIL if SWAP_STEP else _REF_R300)])
+                                  pytest.param("R300", marks=_SWAP_XFAIL)])
 def test_reference_wheel_loads_and_lateral_forces_sum_to_the_quasi_static_loads(name):
     """The reference on the vehicle in the issue's sharp curves: in the arc the wheels' Q sum to
     M (g cos phi + V^2 kappa sin phi) within 0.5 % and their Y (the run CSV's, the elastic
@@ -866,9 +865,9 @@ _CONICITY = _outside("the conicity method has no flange: its vehicle run leaves 
                     "EXURAIL_SLOW=1")
 @pytest.mark.parametrize("method, name", [
     pytest.param("lut", "R1200", marks=_SWAP_XFAIL),
-    pytest.param("lut", "R300", marks=_SWAP_XFAIL if SWAP_STEP else _REF_R300),
+    pytest.param("lut", "R300", marks=_SWAP_XFAIL),
     pytest.param("expfit", "R1200", marks=_SWAP_XFAIL),
-    pytest.param("expfit", "R300", marks=_SWAP_XFAIL if SWAP_STEP else _REF_R300),
+    pytest.param("expfit", "R300", marks=_SWAP_XFAIL if SWAP_STEP else _EXPFIT_R300),
     pytest.param("conicity", "R1200", marks=_CONICITY),
     pytest.param("conicity", "R300", marks=_CONICITY)])
 def test_leading_outer_wheel_lateral_force_against_the_reference(method, name):
