@@ -391,7 +391,12 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
 REFERENCE_RHO = 0.8
 
 
-def vehicle_columns(n_wheelsets: int = 4) -> list:
+#: the curve's columns of a vehicle run on a curved layout (issue 12; the single wheelset's
+#: names and units, :func:`exurail.mbs.simulate._curve_columns`), at the car body's station
+CURVE_COLUMNS = ("uncompensated_acc_mps2", "curvature_1pm", "cant_angle_rad")
+
+
+def vehicle_columns(n_wheelsets: int = 4, curve: bool = False) -> list:
     """The run CSV's columns (issue 11's contract, then exurail's additions).
 
     ``t_s, x_m`` (the car body's station) and per wheelset i (1 the front) ``y_i_m`` (lateral
@@ -405,12 +410,19 @@ def vehicle_columns(n_wheelsets: int = 4) -> list:
     the wheel's steepest loaded contact angle and the friction), ``dQQ0_iL, dQQ0_iR`` (wheel
     unloading ΔQ/Q0 against the static wheel load); then the car body's lateral and vertical
     acceleration at its centre of mass ``acc_y_cb_mps2, acc_z_cb_mps2`` [m/s^2] and its
-    lateral and vertical displacement from the design position ``y_cb_m, z_cb_m`` [m].
+    lateral and vertical displacement from the design position ``y_cb_m, z_cb_m`` [m]. On a
+    curved layout (``curve``) then :data:`CURVE_COLUMNS` at the car body's station ``x_m``:
+    ``uncompensated_acc_mps2`` (``V^2 kappa cos phi_t + g sin phi_t`` in the track plane,
+    positive to the left, :meth:`exurail.track.design.TrackDesign.uncompensated_acceleration`)
+    [m/s^2], ``curvature_1pm`` (positive to the left) [1/m], ``cant_angle_rad`` (the track's
+    roll about +X) [rad].
 
     Parameters
     ----------
     n_wheelsets : int
         number of wheelsets
+    curve : bool
+        append the curve's columns
 
     Returns
     -------
@@ -422,7 +434,8 @@ def vehicle_columns(n_wheelsets: int = 4) -> list:
         cols += [f"y_{i}_m", f"aoa_{i}_rad", f"Q_{i}L_N", f"Q_{i}R_N", f"Y_{i}L_N", f"Y_{i}R_N",
                  f"YQ_{i}L", f"YQ_{i}R", f"SumY_{i}_N", f"Tgamma_{i}L_N", f"Tgamma_{i}R_N",
                  f"nadal_{i}L", f"nadal_{i}R", f"dQQ0_{i}L", f"dQQ0_{i}R"]
-    return cols + ["acc_y_cb_mps2", "acc_z_cb_mps2", "y_cb_m", "z_cb_m"]
+    cols += ["acc_y_cb_mps2", "acc_z_cb_mps2", "y_cb_m", "z_cb_m"]
+    return cols + list(CURVE_COLUMNS) if curve else cols
 
 
 #: per wheel quantities recorded by :func:`simulate_vehicle` beyond the CSV's kinematics and
@@ -460,33 +473,60 @@ def recorded_columns(n_wheelsets: int = 4) -> list:
     return cols + ["acc_y_cb_mps2", "acc_z_cb_mps2", "y_cb_m", "z_cb_m"]
 
 
+def on_curve(model) -> bool:
+    """Whether the model's layout is curved (``curve_radius_m`` finite; ``inf``: tangent).
+
+    Parameters
+    ----------
+    model : Model
+        the model (its ``curve_radius_m``)
+
+    Returns
+    -------
+    bool
+        True on a curved layout
+    """
+    import math
+    return math.isfinite(float(model["curve_radius_m"]))
+
+
 def vehicle_start(model, irr) -> float:
     """The car body's start station.
 
     Parameters
     ----------
     model : Model
-        a vehicle model (its ``x0_m`` and ``model.vehicle``)
+        a vehicle model (its ``x0_m``, ``curve_radius_m`` and ``model.vehicle``)
     irr : Irregularities
         the track irregularities of the run
 
     Returns
     -------
     float
-        ``x0_m`` [m]; with ``x0_m = "auto"`` the station at which the rearmost wheelset (the
-        largest ``|wheelset_x_m|`` behind the car body's centre) starts at the first x of the
-        irregularity data, ``irr.x0 + max |wheelset_x_m|``
+        ``x0_m`` [m]; with ``x0_m = "auto"`` on tangent track the station at which the rearmost
+        wheelset (the largest ``|wheelset_x_m|`` behind the car body's centre) starts at the
+        first x of the irregularity data, ``irr.x0 + max |wheelset_x_m|``; on a curved layout
+        (issue 12) station 0, the layout's start: the car body's ``x_m`` is the station along
+        the centre line from there, the rear wheelsets start on the tangent's extension behind
+        it (negative stations) and the leading one ``max(wheelset_x_m)`` (10.78 m for the
+        Manchester vehicle) into the tangent before the curve
     """
     from ..modelfile import AUTO
+    if model["x0_m"] != AUTO:
+        return float(model["x0_m"])
+    if on_curve(model):
+        return 0.0
     span = max(abs(x) for x in model.vehicle.wheelset_x_m)
-    return irr.x0 + span if model["x0_m"] == AUTO else float(model["x0_m"])
+    return irr.x0 + span
 
 
 def vehicle_design(model, x0: float):
     """The vehicle model's curved layout, or None for tangent track (``curve_radius_m = inf``).
 
-    :func:`exurail.track.design.design_from_model`, checked with the front wheelset's start
-    (every wheelset must start on the tangent before the curve) and the run's distance.
+    :func:`exurail.track.design.design_from_model`, checked with the car body's start and the
+    run's distance, then with the leading wheelset's start: every wheelset must start on
+    tangent track, so the leading one's station ``x0 + max(wheelset_x_m)`` must not lie beyond
+    ``tangent_m`` (the others start behind it, on the tangent, which extends behind station 0).
 
     Parameters
     ----------
@@ -499,13 +539,27 @@ def vehicle_design(model, x0: float):
     -------
     TrackDesign or None
         the layout
+
+    Raises
+    ------
+    InputError
+        naming ``x0_m`` and ``tangent_m`` when the leading wheelset starts beyond the tangent;
+        the refusals of :func:`exurail.track.design.design_from_model`
     """
-    import math
     from ..track.design import design_from_model
-    if not math.isfinite(float(model["curve_radius_m"])):
+    if not on_curve(model):
         return None
-    front = x0 + max(model.vehicle.wheelset_x_m)
-    return design_from_model(model, distance=model["distance_m"] - (front - x0), start=front)
+    d = design_from_model(model, distance=model["distance_m"], start=x0)
+    lead = max(model.vehicle.wheelset_x_m)
+    tangent = float(model["tangent_m"])
+    if x0 + lead > tangent + 1e-9:
+        raise InputError(f"{d.source}: the leading wheelset starts at station {x0 + lead:g} m "
+                         f"(x0_m = {x0:g} m, the car body's station, + {lead:g} m), beyond "
+                         f"tangent_m = {tangent:g} m: every wheelset must start on tangent track "
+                         "(curvature and cant start from tangent track); lower x0_m (the rear "
+                         "wheelsets may start at negative stations: the tangent extends behind "
+                         "the start) or lengthen tangent_m")
+    return d
 
 
 def simulate_vehicle(model, track, method, irr, profile: str = "", progress: bool = True):
@@ -657,6 +711,12 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     cols = recorded_columns(len(ws))
     arr = np.array(rows) if rows else np.zeros((0, len(cols)))
     data = {c: arr[:, j] for j, c in enumerate(cols)}
+    if design is not None:
+        # the curve's columns at the car body's station (the single wheelset's names)
+        xb, grav = data["x_m"], model.vehicle.wheelset.gravity
+        data["uncompensated_acc_mps2"] = design.uncompensated_acceleration(xb, speed, grav)
+        data["curvature_1pm"] = design.curvature(xb)
+        data["cant_angle_rad"] = design.cant_angle(xb)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     res = RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
     res.vehicle = veh

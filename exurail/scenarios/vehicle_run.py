@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ExurailError, InputError
 from ..geometry.readers import atomic_write_text
-from ..mbs.vehicle import simulate_vehicle, vehicle_columns, vehicle_start
+from ..mbs.vehicle import on_curve, simulate_vehicle, vehicle_columns, vehicle_start
 from ..modelfile import AUTO, Model, speeds_of
 from ..outputs.assessment import (count_unloaded, delta_q_over_q0, en14363_sliding_mean,
                                   nadal_limit, prudhomme_limit_N, sum_y, t_gamma, y_over_q)
@@ -40,7 +40,10 @@ def vehicle_irregularities(model: Model) -> Irregularities:
 
     ``none`` / ``default`` are generated over that stretch (from the rear wheelset's start to
     the front wheelset's end; level and cross level as ``vertical_irregularities`` says); a
-    CSV as it is.
+    CSV as it is. On a curved layout ``x0_m = auto`` puts the car body at station 0
+    (:func:`exurail.mbs.vehicle.vehicle_start`): the data then start at the rear wheelset's
+    negative station, ``-max |wheelset_x_m|``; a CSV must cover it (refused otherwise: the data
+    are never extrapolated).
 
     Parameters
     ----------
@@ -53,7 +56,11 @@ def vehicle_irregularities(model: Model) -> Irregularities:
         alignment, gauge, level and cross level over x [m]
     """
     span = max(abs(x) for x in model.vehicle.wheelset_x_m)
-    x_start = 0.0 if model["x0_m"] == AUTO else float(model["x0_m"]) - span
+    if model["x0_m"] != AUTO:
+        x_start = float(model["x0_m"]) - span
+    else:
+        # tangent: the rear wheelset at 0; a curve: the car body at station 0 (vehicle_start)
+        x_start = -span if on_curve(model) else 0.0
     irr = from_spec(model["irregularities"], model["distance_m"] + 2 * span + 1.0,
                     seed=model["irregularity_seed"], x_start=x_start,
                     vertical=model["vertical_irregularities"])
@@ -66,7 +73,9 @@ def vehicle_irregularities(model: Model) -> Irregularities:
     if lo < irr.x0 - 1e-9 or hi > end + 1e-9:
         raise InputError(f"the vehicle runs from x = {lo:g} m (rear wheelset) to {hi:g} m (front "
                          f"wheelset), beyond the irregularity data ({irr.source}: {irr.x0:g} ... "
-                         f"{end:.3f} m)")
+                         f"{end:.3f} m)" + (" (on a curve x0_m = auto puts the car body at "
+                                             "station 0)" if on_curve(model) and
+                                             model["x0_m"] == AUTO else ""))
     return irr
 
 
@@ -133,7 +142,7 @@ def write_vehicle_csv(result, out_dir: Path, suffix: str = "") -> Path:
     """
     name = f"{result.profile}_{result.method}{suffix}"
     path = out_dir / (f"{name}.csv" if result.status == "complete" else f"{name}.incomplete.csv")
-    cols = vehicle_columns()
+    cols = vehicle_columns(curve="curvature_1pm" in result.data)
     buf = io.StringIO()
     buf.write(",".join(cols) + "\n")
     if result.data["t_s"].size:
@@ -162,7 +171,7 @@ def vehicle_stats(result) -> dict:
         column -> statistics (the column's units)
     """
     out = {}
-    for k in vehicle_columns()[2:]:
+    for k in vehicle_columns(curve="curvature_1pm" in result.data)[2:]:
         v = result.data.get(k)
         if v is None or v.size == 0 or not np.any(np.isfinite(v)):
             continue
