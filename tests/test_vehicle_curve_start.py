@@ -113,16 +113,17 @@ def test_curve_columns_at_the_car_body_station(issue_run):
         x = d["x_m"]
         k, phi = _hand_layout(x)
         a_nc = V ** 2 * k * np.cos(np.abs(phi)) - G * np.sin(np.abs(phi))
-        assert np.max(np.abs(d["curvature_1pm"] - k)) < 1e-12
-        assert np.max(np.abs(d["cant_angle_rad"] - phi)) < 1e-12
-        assert np.max(np.abs(d["uncompensated_acc_mps2"] - a_nc)) < 1e-9
+        # the CSV's 9 significant digits (of x_m: 1 um, 2e-11 1/m in the clothoid)
+        assert np.max(np.abs(d["curvature_1pm"] - k)) < 1e-10
+        assert np.max(np.abs(d["cant_angle_rad"] - phi)) < 1e-10
+        assert np.max(np.abs(d["uncompensated_acc_mps2"] - a_nc)) < 1e-11
         arc = (x > T + L) & (x < T + L + A)
         hand = V ** 2 / R * math.cos(math.asin(H / 1.5)) - G * H / 1.5
         assert hand == pytest.approx(-2.1002e-5, rel=1e-4)
         assert np.allclose(d["uncompensated_acc_mps2"][arc], hand, rtol=0, atol=1e-12)
         # the entry clothoid is in the records: the station is the car body's
         mid = np.argmin(np.abs(x - (T + 0.5 * L)))
-        assert abs(d["curvature_1pm"][mid] - (x[mid] - T) / L / R) < 1e-12
+        assert abs(d["curvature_1pm"][mid] - (x[mid] - T) / L / R) < 1e-10
 
 
 def test_leading_wheelset_beyond_the_tangent_refused():

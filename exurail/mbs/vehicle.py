@@ -546,6 +546,7 @@ def vehicle_design(model, x0: float):
         naming ``x0_m`` and ``tangent_m`` when the leading wheelset starts beyond the tangent;
         the refusals of :func:`exurail.track.design.design_from_model`
     """
+    from ..modelfile import AUTO
     from ..track.design import design_from_model
     if not on_curve(model):
         return None
@@ -554,7 +555,8 @@ def vehicle_design(model, x0: float):
     tangent = float(model["tangent_m"])
     if x0 + lead > tangent + 1e-9:
         raise InputError(f"{d.source}: the leading wheelset starts at station {x0 + lead:g} m "
-                         f"(x0_m = {x0:g} m, the car body's station, + {lead:g} m), beyond "
+                         f"(x0_m = {x0:g} m{' (auto)' if model['x0_m'] == AUTO else ''}, "
+                         f"the car body's station, + {lead:g} m), beyond "
                          f"tangent_m = {tangent:g} m: every wheelset must start on tangent track "
                          "(curvature and cant start from tangent track); lower x0_m (the rear "
                          "wheelsets may start at negative stations: the tangent extends behind "
