@@ -178,28 +178,81 @@ def semi_axes(normal_force, curvature_x, curvature_y, young, poisson):
     ----------
     K.L. Johnson, *Contact Mechanics* (1985), ch. 4.
     """
+    coef_a, coef_b, r, s, ok = ellipse_shape(curvature_x, curvature_y)
+    c = ellipse_scale(normal_force, s, young, poisson)
+    a = coef_a * c
+    b = coef_b * c
+    e_star = young / (2.0 * (1.0 - poisson * poisson))
+    approach = r * ((3.0 * normal_force / (4.0 * e_star)) ** 2 * s) ** (1.0 / 3.0)
+    stiffness = (4.0 * e_star / 3.0) / (r ** 1.5 * math.sqrt(s))
+    return a, b, approach, stiffness, ok
+
+
+@njit(cache=True)
+def ellipse_shape(curvature_x, curvature_y):
+    """The part of :func:`semi_axes` that does not depend on the normal force (compiled kernel).
+
+    The semi-axes are ``a = coef_a c``, ``b = coef_b c`` with the scale ``c`` of
+    :func:`ellipse_scale`: a contact whose curvatures stay fixed while its normal force is
+    iterated computes this once (the same values as :func:`semi_axes`, bit for bit).
+
+    Parameters
+    ----------
+    curvature_x : float
+        curvature sum in the rolling direction [1/m], convex positive
+    curvature_y : float
+        lateral curvature sum [1/m], convex positive
+
+    Returns
+    -------
+    coef_a, coef_b : float
+        semi-axis coefficients along x and y [-]
+    r : float
+        approach coefficient [-]
+    s : float
+        ``A + B`` = half the sum of the curvature sums [1/m]
+    ok : bool
+        False when the curvature ratio lies beyond the table
+
+    References
+    ----------
+    K.L. Johnson, *Contact Mechanics* (1985), ch. 4.
+    """
     a_c = 0.5 * curvature_x
     b_c = 0.5 * curvature_y
     s = a_c + b_c
     if a_c <= b_c:
-        rho = b_c / a_c
-        g, m, n, r, ok = shape_from_ratio(rho)
-        major_is_x = True
-    else:
-        rho = a_c / b_c
-        g, m, n, r, ok = shape_from_ratio(rho)
-        major_is_x = False
-    e_star = young / (2.0 * (1.0 - poisson * poisson))
-    c = (3.0 * normal_force * (1.0 - poisson * poisson) / (2.0 * young * s)) ** (1.0 / 3.0)
-    if major_is_x:
-        a = m * c
-        b = n * c
-    else:
-        a = n * c
-        b = m * c
-    approach = r * ((3.0 * normal_force / (4.0 * e_star)) ** 2 * s) ** (1.0 / 3.0)
-    stiffness = (4.0 * e_star / 3.0) / (r ** 1.5 * math.sqrt(s))
-    return a, b, approach, stiffness, ok
+        g, m, n, r, ok = shape_from_ratio(b_c / a_c)
+        return m, n, r, s, ok
+    g, m, n, r, ok = shape_from_ratio(a_c / b_c)
+    return n, m, r, s, ok
+
+
+@njit(cache=True)
+def ellipse_scale(normal_force, s, young, poisson):
+    """The scale ``c = (3 N (1 - nu^2) / (2 E (A + B)))^(1/3)`` of the semi-axes (compiled kernel).
+
+    Parameters
+    ----------
+    normal_force : float
+        normal force N [N], > 0
+    s : float
+        ``A + B`` of :func:`ellipse_shape` [1/m]
+    young : float
+        Young's modulus [Pa]
+    poisson : float
+        Poisson's ratio [-]
+
+    Returns
+    -------
+    float
+        c [m]
+
+    References
+    ----------
+    K.L. Johnson, *Contact Mechanics* (1985), ch. 4.
+    """
+    return (3.0 * normal_force * (1.0 - poisson * poisson) / (2.0 * young * s)) ** (1.0 / 3.0)
 
 
 @njit(cache=True)

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from ..mechanics.creepage import contact_frame, creepage_kernel
-from ..mechanics.hertz import semi_axes
+from ..mechanics.hertz import ellipse_scale, ellipse_shape
 from ..errors import InputError
 from ..mechanics.kalker import creep_coefficients, kalker_linear_kernel
 from .constrained import I_SECOND, N_GEOMETRY, geometry_kernel, longitudinal_curvature
@@ -217,9 +217,71 @@ def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, m
     Hertz: Johnson, *Contact Mechanics* (1985), ch. 4; Kalker (1990), Table E.3; Polach, VSD 33
     (suppl.) 1999, 728-739 and Wear 258 (2005) 992-1000.
     """
-    young, nu, shear = material[0], material[1], material[2]
+    return creep_force_prepared(nf, creep_prepare(cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx,
+                                                  wy, wz, speed), speed, material)
+
+
+@njit(cache=True)
+def creep_prepare(cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed):
+    """The part of :func:`creep_force` that does not depend on the normal force (compiled).
+
+    A contact whose geometry and velocities stay fixed while its normal force is iterated (the
+    joint normal/creep iterations of :func:`contact_kernel_geo` and :func:`two_point_kernel`)
+    computes this once and :func:`creep_force_prepared` per iterate: the same values as
+    :func:`creep_force`, bit for bit.
+
+    Parameters
+    ----------
+    cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed : float
+        as :func:`creep_force` [1/m, 1/m, m, m, m, -, -, -, m/s, m/s, rad/s, rad/s, rad/s, m/s]
+
+    Returns
+    -------
+    tuple of float
+        creepages ``xi_x, xi_y`` [-], ``phi`` [1/m]; the ellipse's semi-axis coefficients
+        ``coef_a, coef_b`` [-] and ``A + B`` [1/m] (:func:`~exurail.mechanics.hertz.ellipse_shape`);
+        the normal ``nx, ny, nz`` [-]; the contact frame's ``t_x``, ``t_y`` [-]
+
+    References
+    ----------
+    Johnson, *Contact Mechanics* (1985), ch. 4 (Hertz); Kalker (1990) (creepages).
+    """
     xi_x, xi_y, phi = creepage_kernel(speed, vy, vz, wx, wy, wz, px, py, pz, nx, ny, nz, speed)
-    a, b, _d, _k, _ok = semi_axes(nf, cx, ky, young, nu)
+    coef_a, coef_b, _r, s, _ok = ellipse_shape(cx, ky)
+    tx0, tx1, tx2, ty0, ty1, ty2 = contact_frame(nx, ny, nz)
+    return (xi_x, xi_y, phi, coef_a, coef_b, s, nx, ny, nz, tx0, tx1, tx2, ty0, ty1, ty2)
+
+
+@njit(cache=True)
+def creep_force_prepared(nf, pre, speed, material):
+    """:func:`creep_force` at the normal force ``nf`` from :func:`creep_prepare`'s ``pre`` (compiled).
+
+    Parameters
+    ----------
+    nf : float
+        normal force [N], > 0
+    pre : tuple of float
+        :func:`creep_prepare` of the contact [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units, :func:`material_vector`]
+
+    Returns
+    -------
+    tuple of float
+        as :func:`creep_force` [N, -, 1/m, m]
+
+    References
+    ----------
+    Hertz: Johnson, *Contact Mechanics* (1985), ch. 4; Kalker (1990), Table E.3; Polach, VSD 33
+    (suppl.) 1999, 728-739 and Wear 258 (2005) 992-1000.
+    """
+    (xi_x, xi_y, phi, coef_a, coef_b, s, nx, ny, nz, tx0, tx1, tx2, ty0, ty1, ty2) = pre
+    young, nu, shear = material[0], material[1], material[2]
+    c = ellipse_scale(nf, s, young, nu)
+    a = coef_a * c
+    b = coef_b * c
     c11, c22, c23 = creep_coefficients(a, b, nu)
     if material.size > 8 and material[8] == KALKER_LINEAR:
         # Kalker's linear theory, unsaturated (friction 0: no creep force, as with Polach)
@@ -231,10 +293,34 @@ def creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vy, vz, wx, wy, wz, speed, m
         fx, fy, _mu = polach_kernel(xi_x, xi_y, phi, nf, a, b, material[3], material[4],
                                     material[5], speed, shear, c11, c22, c23, material[6],
                                     material[7])
-    tx0, tx1, tx2, ty0, ty1, ty2 = contact_frame(nx, ny, nz)
     return (fx, fy, xi_x, xi_y, phi, a, b, nf * nx + fx * tx0 + fy * ty0,
             nf * ny + fx * tx1 + fy * ty1, nf * nz + fx * tx2 + fy * ty2,
             fx * tx1 + fy * ty1, fx * tx2 + fy * ty2)
+
+
+@njit(cache=True)
+def side_force_prepared(nf, pre, speed, material):
+    """:func:`creep_force_prepared` for a loaded contact, zeros for ``nf <= 0`` (compiled).
+
+    Parameters
+    ----------
+    nf : float
+        normal force [N]
+    pre : tuple of float
+        :func:`creep_prepare` of the contact [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units, :func:`material_vector`]
+
+    Returns
+    -------
+    tuple of float
+        as :func:`creep_force` [N, -, 1/m, m]
+    """
+    if nf <= 0.0:
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return creep_force_prepared(nf, pre, speed, material)
 
 
 @njit(cache=True)
@@ -394,17 +480,10 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
     J. Piotrowski & H. Chollet, Vehicle System Dynamics 43 (2005) 455-483 (multi-point contact).
     """
     young, nu = material[0], material[1]
-    K = np.zeros(4)
-    nzs = np.zeros(4)
-    lev = np.zeros(4)
-    gap = np.zeros(4)
-    px = np.zeros(4)
-    py = np.zeros(4)
-    pz = np.zeros(4)
-    ny = np.zeros(4)
-    dl = np.zeros(4)
-    rr = np.zeros(4)
-    ky = np.zeros(4)
+    # the per-point arrays in one allocation (rows of w; nf the points' normal forces)
+    w = np.zeros((12, 4))
+    K, nzs, lev, gap, px, py, pz, ny = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+    dl, rr, ky, nf = w[8], w[9], w[10], w[11]
     sd = np.zeros(4, dtype=np.int64)
     npt = 0
     for side in range(2):
@@ -438,7 +517,14 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
             ky[npt] = kyy
             sd[npt] = side
             npt += 1
-    nf = np.zeros(4)
+    # per point the creepages, the ellipse's shape and the contact frame (they do not change
+    # with the normal force; creep_prepare)
+    pre = np.zeros((4, 15))
+    for i in range(npt):
+        pi = creep_prepare(math.cos(dl[i]) / rr[i], ky[i], px[i], py[i], pz[i], 0.0, ny[i],
+                           nzs[i], vy, z_rate, wx, wy, wz, speed)
+        for j in range(15):
+            pre[i, j] = pi[j]
     fzf = 0.0
     mxf = 0.0
     if mode == MULTIPLIER and prev.size >= 6:
@@ -468,8 +554,10 @@ def two_point_kernel(mode, geo, material, vy, z_rate, wx, wy, wz, cps, sps, spee
         nfz = 0.0
         nmx = 0.0
         for i in range(npt):
-            rs = side_force(nf[i], math.cos(dl[i]) / rr[i], ky[i], px[i], py[i], pz[i], 0.0,
-                            ny[i], nzs[i], vy, z_rate, wx, wy, wz, speed, material)
+            p_ = pre[i]
+            rs = side_force_prepared(nf[i], (p_[0], p_[1], p_[2], p_[3], p_[4], p_[5], p_[6],
+                                             p_[7], p_[8], p_[9], p_[10], p_[11], p_[12], p_[13],
+                                             p_[14]), speed, material)
             for j in range(12):
                 res[i, j] = rs[j]
             nfz += rs[11]
@@ -862,6 +950,11 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
         res_l = side_force(0.0, 1.0, 1.0, ulx, uly, ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz,
                            speed, material)
         res_r = res_l
+        # the creepages, the ellipse's shape and the contact frames do not change with N
+        pre_l = creep_prepare(longitudinal_curvature(kind, params, dl, geo[6], 0), kyl, ulx, uly,
+                              ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz, speed)
+        pre_r = creep_prepare(longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury,
+                              urz, 0.0, nry, nrz, vy, z_rate, wx, wy, wz, speed)
         for it in range(30):
             a11 = nlz + plz
             a12 = nrz + prz
@@ -870,10 +963,8 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
             n_l, n_r, ok = solve_2x2(a11, a12, a21, a22, load_z, load_mx)
             if not ok:
                 return 6
-            res_l = side_force(n_l, longitudinal_curvature(kind, params, dl, geo[6], 0), kyl, ulx, uly, ulz, 0.0, nly, nlz, vy,
-                               z_rate, wx, wy, wz, speed, material)
-            res_r = side_force(n_r, longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury, urz, 0.0, nry, nrz, vy,
-                               z_rate, wx, wy, wz, speed, material)
+            res_l = side_force_prepared(n_l, pre_l, speed, material)
+            res_r = side_force_prepared(n_r, pre_r, speed, material)
             done = abs(n_l - f_l) + abs(n_r - f_r) < tol
             f_l, f_r = n_l, n_r
             if done:
