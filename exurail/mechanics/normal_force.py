@@ -198,7 +198,8 @@ def share_load(fz, mx, K, nz, m, g, n_points, out_N):
     ``fz dz + mx dphi + sum_i 0.4 K_i <p_i>^2.5``, which has a minimiser exactly when
     ``(fz, mx)`` lies strictly inside the cone of the vectors ``(n_iz, m_i)`` (all forces
     compressive). Damped Newton iteration from the purely vertical offset that carries fz
-    (a monotone one-dimensional root), with a line search on the potential.
+    (a monotone one-dimensional root, by Newton's method from above), with a line search on
+    the potential.
 
     Parameters
     ----------
@@ -239,26 +240,33 @@ def share_load(fz, mx, K, nz, m, g, n_points, out_N):
     st, lev = _share_check(fz, mx, K, nz, m, g, n, out_N)
     if st != SHARE_OK:
         return st, 0.0, 0.0
-    # start: vertical offset carrying fz with dphi = 0 (h(t) increasing in t = -dz)
+    # start: vertical offset carrying fz with dphi = 0, the root of the increasing convex
+    # h(t) = sum_i K_i nz_i <nz_i t - g_i>^1.5 - fz in t = -dz on [t_lo, t_hi] (h(t_hi) >= 0:
+    # one point alone carries fz there); Newton's method from t_hi, which on a convex
+    # increasing function converges monotonically from above (a few iterations instead of the
+    # ~20 of a bisection), to 1e-6 of t; the Newton iteration below then meets SHARE_TOL
     t_lo = 1e30
     t_hi = 1e30
     for i in range(n):
         t_lo = min(t_lo, g[i] / nz[i])
         t_hi = min(t_hi, (g[i] + (fz / (K[i] * nz[i])) ** (2.0 / 3.0)) / nz[i])
-    for _ in range(200):
-        t = 0.5 * (t_lo + t_hi)
+    t = t_hi
+    for _ in range(100):
         h = -fz
+        dh = 0.0
         for i in range(n):
             p = nz[i] * t - g[i]
             if p > 0.0:
-                h += K[i] * p ** 1.5 * nz[i]
-        if h > 0.0:
-            t_hi = t
-        else:
-            t_lo = t
-        if t_hi - t_lo <= 1e-6 * t_hi:
+                sp = math.sqrt(p)
+                h += K[i] * p * sp * nz[i]
+                dh += 1.5 * K[i] * sp * nz[i] * nz[i]
+        if not (h > 0.0 and dh > 0.0):
             break
-    x0 = -0.5 * (t_lo + t_hi)
+        dt = h / dh
+        t = max(t - dt, t_lo)
+        if dt <= 1e-6 * t:
+            break
+    x0 = -t
     x1 = 0.0
     return _share_newton(fz, mx, K, nz, m, g, n, out_N, x0, x1, t_hi, lev)
 
