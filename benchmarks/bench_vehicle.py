@@ -24,9 +24,10 @@ slows all of them alike and the ratios hold):
   force and Jacobian calls of the contact element, constraint calls, Newton iterations and
   system Jacobians, and the time inside each user function [us per step];
 * ``baseline_*``: the vehicle LUT and the engine floor with the solver settings before the
-  vspeed2 branch (Exudyn's own dense solver instead of Eigen's dense LU, no geometric
-  stiffness of the z/roll constraint in the contact Jacobian), alternating in the same rounds,
-  so before and after come from one run;
+  perf11 branch (the Jacobian renewed every step; :func:`baseline_settings`), alternating in
+  the same rounds, so before and after come from one run (the contact kernel's own speed-ups
+  of that branch are not switched: compare ``contact_us_per_wheelset_evaluation`` with a run
+  of the older code);
 * with ``--floor-variants``: the engine floor stripped step by step (:data:`FLOOR_VARIANTS`),
   process CPU and wall time per step, Newton iterations and Jacobians per step, best of the
   rounds; the variants that remove or replace a part of the model are for timing only (their
@@ -70,6 +71,22 @@ def vehicle_model(distance, step=None):
 
 @contextlib.contextmanager
 def baseline_settings(on=True):
+    """The solver settings before the perf11 branch: the Jacobian renewed at the start of every
+    step, modified Newton allowed to go on contracting by 0.95 per iteration
+    (:data:`exurail.mbs.vehicle.JACOBIAN_EVERY_STEP`, ``NEWTON_CONTRACTIVITY``). The contact
+    kernel's own speed-ups of that branch cannot be switched off: compare its
+    ``contact_us_per_wheelset_evaluation`` with a run of the older code."""
+    saved = V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY
+    if on:
+        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = True, 0.95
+    try:
+        yield
+    finally:
+        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = saved
+
+
+@contextlib.contextmanager
+def vspeed2_baseline_settings(on=True):
     """The solver settings before the vspeed2 branch: Exudyn's own dense linear solver, no
     geometric stiffness of the z/roll constraint in the contact element's Jacobian."""
     saved = W.LINEAR_SOLVER, C.WheelRailContact.geometric_stiffness
@@ -86,7 +103,8 @@ def baseline_settings(on=True):
 #: the floor
 FLOOR_VARIANTS = {
     "floor": {},
-    "floor, settings before vspeed2": {"baseline": True},
+    "floor, settings before perf11 (Jacobian every step)": {"baseline": True},
+    "floor, settings before vspeed2": {"vspeed2": True},
     "+ the z/roll constraint's geometric stiffness in the Jacobian": {"contact": "stiffness"},
     "+ a Python pre-step (empty)": {"prestep": True},
     "EigenSparse": {"solver": exu.LinearSolverType.EigenSparse},
@@ -136,7 +154,8 @@ def floor_run(model, track, method, irr, variant=None):
     (:data:`FLOOR_VARIANTS`); returns the solver RTF, or with ``variant`` a dict of per-step
     figures."""
     v = {} if variant is None else variant
-    with baseline_settings(v.get("baseline", False)):
+    with baseline_settings(v.get("baseline", False)), \
+            vspeed2_baseline_settings(v.get("vspeed2", False)):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
         veh = V.create_vehicle(mbs, model.vehicle, method, irr, model["speed_mps"],
@@ -178,7 +197,8 @@ def floor_run(model, track, method, irr, variant=None):
                 mbs.SetObjectParameter(b.x_constraint, "activeConnector", False)
         mbs.Assemble()
         end = model["distance_m"] / model["speed_mps"]
-        ss = simulation_settings(end, model["step_s"])
+        ss = simulation_settings(end, model["step_s"], jacobian_every_step=V.JACOBIAN_EVERY_STEP,
+                                 contractivity=V.NEWTON_CONTRACTIVITY)
     ti = ss.timeIntegration
     if "solver" in v:
         ss.linearSolver.solverType = v["solver"]
@@ -404,12 +424,12 @@ def main(argv=None):
     print("  counted run (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in counts.items() if k != "status"))
     print(f"  vehicle LUT solve, process CPU {out['vehicle_lut_cpu_us_per_step']:.0f} us/step; "
-          f"before vspeed2 {out['baseline_vehicle_lut_cpu_us_per_step']:.0f} us/step")
-    print(f"  before vspeed2 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
+          f"before perf11 {out['baseline_vehicle_lut_cpu_us_per_step']:.0f} us/step")
+    print(f"  before perf11 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
           f"({h / out['baseline_vehicle_lut_rtf'] * 1e6:.0f} us/step), engine floor "
           f"{out['baseline_engine_floor_rtf']:.2f} "
           f"({h / out['baseline_engine_floor_rtf'] * 1e6:.0f} us/step)")
-    print("  counted run before vspeed2 (per step): " + ", ".join(
+    print("  counted run before perf11 (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in base_counts.items() if k != "status"))
     if variants:
         print(f"  engine floor variants (best of {args.repeats} by CPU time; us per step):")

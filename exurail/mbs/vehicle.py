@@ -389,6 +389,12 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
 # -------------------------------------------------------------------------------------------
 #: generalized-alpha spectral radius of the reference model (as the single wheelset's)
 REFERENCE_RHO = 0.8
+#: the constraint methods' Newton policy (perf11): the Jacobian kept across steps and renewed
+#: where a modified Newton iteration reduces the residual by less than
+#: :data:`NEWTON_CONTRACTIVITY` (with the z/roll constraint's geometric stiffness a fresh
+#: Jacobian contracts by about 0.01 per iteration); README "The vehicle's speed"
+JACOBIAN_EVERY_STEP = False
+NEWTON_CONTRACTIVITY = 0.1
 
 
 def vehicle_columns(n_wheelsets: int = 4) -> list:
@@ -625,7 +631,9 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     pre_step_hooks(mbs).hooks.append(record)
     mbs.Assemble()
     if constrained:
-        ss = simulation_settings(end_time, model["step_s"])
+        ss = simulation_settings(end_time, model["step_s"],
+                                 jacobian_every_step=JACOBIAN_EVERY_STEP,
+                                 contractivity=NEWTON_CONTRACTIVITY)
         _warm_up(mbs, veh.contact, constrained=True)
     else:
         ss = simulation_settings(end_time, model["reference_step_s"],

@@ -1217,7 +1217,8 @@ LINEAR_SOLVER = exu.LinearSolverType.EigenDense
 
 def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float = 1e-6,
                         initial_accelerations: bool = True,
-                        spectral_radius: float = 0.0, verbose: int = 0):
+                        spectral_radius: float = 0.0, verbose: int = 0,
+                        jacobian_every_step: bool = True, contractivity: float = 0.95):
     """Generalized-alpha settings suited to constraint-based contact.
 
     Fixed step (3 ms resolves the 1.8 s kinematic period at 5 m/s by 600 steps; the implicit
@@ -1239,6 +1240,12 @@ def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float =
         generalized-alpha spectral radius at infinity [-]
     verbose : int
         Exudyn's verbosity
+    jacobian_every_step : bool
+        renew the Jacobian at the start of every step (False: keep it across steps, renewed
+        only when modified Newton contracts too slowly)
+    contractivity : float
+        modified Newton renews the Jacobian where an iteration reduces the residual by less
+        than this factor [-]
 
     Returns
     -------
@@ -1251,12 +1258,13 @@ def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float =
     ti.numberOfSteps = max(1, int(round(end_time / step)))
     ti.verboseMode = verbose
     ti.newton.useModifiedNewton = True
-    ti.newton.modifiedNewtonJacUpdatePerStep = True   # 3.8 instead of 6.6 iterations per step
+    ti.newton.modifiedNewtonJacUpdatePerStep = jacobian_every_step   # single wheelset: 3.8
+    # instead of 6.6 iterations per step with the Jacobian renewed every step
     ti.newton.relativeTolerance = newton_tol
     # Newton needs two or three iterations per step on smooth stretches (the multipliers that
     # load the contacts are those of the last step); the steps of an impact at a contact jump
     # converge more slowly, so modified Newton is allowed to go on contracting there
-    ti.newton.modifiedNewtonContractivity = 0.95
+    ti.newton.modifiedNewtonContractivity = contractivity
     ti.newton.maxModifiedNewtonIterations = 40
     ti.newton.absoluteTolerance = 1e-8
     ti.generalizedAlpha.spectralRadius = spectral_radius
