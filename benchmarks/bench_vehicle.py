@@ -24,10 +24,11 @@ slows all of them alike and the ratios hold):
   force and Jacobian calls of the contact element, constraint calls, Newton iterations and
   system Jacobians, and the time inside each user function [us per step];
 * ``baseline_*``: the vehicle LUT and the engine floor with the solver settings before the
-  perf11 branch (the Jacobian renewed every step; :func:`baseline_settings`), alternating in
-  the same rounds, so before and after come from one run (the contact kernel's own speed-ups
-  of that branch are not switched: compare ``contact_us_per_wheelset_evaluation`` with a run
-  of the older code);
+  vspeed2 branch (Exudyn's own dense solver instead of Eigen's dense LU, no geometric
+  stiffness of the z/roll constraint in the contact Jacobian), alternating in the same rounds,
+  so before and after come from one run;
+* ``kept_jacobian_*``: the vehicle LUT with the Jacobian kept across steps
+  (:func:`kept_jacobian_settings`; measured, not adopted), in the same rounds;
 * with ``--floor-variants``: the engine floor stripped step by step (:data:`FLOOR_VARIANTS`),
   process CPU and wall time per step, Newton iterations and Jacobians per step, best of the
   rounds; the variants that remove or replace a part of the model are for timing only (their
@@ -71,22 +72,6 @@ def vehicle_model(distance, step=None):
 
 @contextlib.contextmanager
 def baseline_settings(on=True):
-    """The solver settings before the perf11 branch: the Jacobian renewed at the start of every
-    step, modified Newton allowed to go on contracting by 0.95 per iteration
-    (:data:`exurail.mbs.vehicle.JACOBIAN_EVERY_STEP`, ``NEWTON_CONTRACTIVITY``). The contact
-    kernel's own speed-ups of that branch cannot be switched off: compare its
-    ``contact_us_per_wheelset_evaluation`` with a run of the older code."""
-    saved = V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY
-    if on:
-        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = True, 0.95
-    try:
-        yield
-    finally:
-        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = saved
-
-
-@contextlib.contextmanager
-def vspeed2_baseline_settings(on=True):
     """The solver settings before the vspeed2 branch: Exudyn's own dense linear solver, no
     geometric stiffness of the z/roll constraint in the contact element's Jacobian."""
     saved = W.LINEAR_SOLVER, C.WheelRailContact.geometric_stiffness
@@ -99,12 +84,25 @@ def vspeed2_baseline_settings(on=True):
         W.LINEAR_SOLVER, C.WheelRailContact.geometric_stiffness = saved
 
 
+@contextlib.contextmanager
+def kept_jacobian_settings(on=True):
+    """The Newton policy measured and not adopted in perf11: the Jacobian kept across steps
+    and renewed where modified Newton contracts by less than 0.1 per iteration
+    (:data:`exurail.mbs.vehicle.JACOBIAN_EVERY_STEP`, ``NEWTON_CONTRACTIVITY``)."""
+    saved = V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY
+    if on:
+        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = False, 0.1
+    try:
+        yield
+    finally:
+        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = saved
+
+
 #: the engine floor stripped step by step (``--floor-variants``): name, what differs from
 #: the floor
 FLOOR_VARIANTS = {
     "floor": {},
-    "floor, settings before perf11 (Jacobian every step)": {"baseline": True},
-    "floor, settings before vspeed2": {"vspeed2": True},
+    "floor, settings before vspeed2": {"baseline": True},
     "+ the z/roll constraint's geometric stiffness in the Jacobian": {"contact": "stiffness"},
     "+ a Python pre-step (empty)": {"prestep": True},
     "EigenSparse": {"solver": exu.LinearSolverType.EigenSparse},
@@ -154,8 +152,7 @@ def floor_run(model, track, method, irr, variant=None):
     (:data:`FLOOR_VARIANTS`); returns the solver RTF, or with ``variant`` a dict of per-step
     figures."""
     v = {} if variant is None else variant
-    with baseline_settings(v.get("baseline", False)), \
-            vspeed2_baseline_settings(v.get("vspeed2", False)):
+    with baseline_settings(v.get("baseline", False)):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
         veh = V.create_vehicle(mbs, model.vehicle, method, irr, model["speed_mps"],
@@ -360,8 +357,8 @@ def main(argv=None):
         V.simulate_vehicle(short, track, lut, vehicle_irregularities(short), "new",
                            progress=False)
     res = {k: [] for k in ("lut", "reference", "floor", "wheelset", "baseline_lut",
-                           "baseline_floor")}
-    cpu = {"lut": [], "baseline_lut": []}
+                           "baseline_floor", "kept_lut")}
+    cpu = {"lut": [], "baseline_lut": [], "kept_lut": []}
     status = {}
     for _ in range(args.repeats):
         r, c = lut_run(model, track, lut, irr)
@@ -375,6 +372,11 @@ def main(argv=None):
             cpu["baseline_lut"].append(c)
             status["baseline_lut"] = r.status
             res["baseline_floor"].append(floor_run(model, track, lut, irr))
+        with kept_jacobian_settings():
+            r, c = lut_run(model, track, lut, irr)
+            res["kept_lut"].append(r.rtf)
+            cpu["kept_lut"].append(c)
+            status["kept_lut"] = r.status
         r = simulate(wmodel, wtrack, wlut, wirr, "new", progress=False)
         res["wheelset"].append(r.rtf)
         status["wheelset"] = r.status
@@ -384,6 +386,8 @@ def main(argv=None):
     counts, snaps = counted_run(model, track, lut, irr)
     with baseline_settings():
         base_counts, _snaps = counted_run(model, track, lut, irr)
+    with kept_jacobian_settings():
+        kept_counts, _snaps = counted_run(model, track, lut, irr)
     us_eval, two = kernel_cost(snaps)
     variants = floor_variants(model, track, lut, irr, args.repeats) if args.floor_variants \
         else None
@@ -400,6 +404,9 @@ def main(argv=None):
            "vehicle_lut_cpu_us_per_step": min(cpu["lut"]) / steps * 1e6,
            "baseline_vehicle_lut_cpu_us_per_step": min(cpu["baseline_lut"]) / steps * 1e6,
            "baseline_vehicle_lut_rtf": max(res["baseline_lut"]),
+           "kept_jacobian_vehicle_lut_rtf": max(res["kept_lut"]),
+           "kept_jacobian_vehicle_lut_cpu_us_per_step": min(cpu["kept_lut"]) / steps * 1e6,
+           "kept_jacobian_counted_run": kept_counts,
            "baseline_engine_floor_rtf": max(res["baseline_floor"]),
            "step_s": h, "reference_step_s": ref_model["reference_step_s"],
            "status": status, "counted_run": counts, "baseline_counted_run": base_counts,
@@ -424,13 +431,18 @@ def main(argv=None):
     print("  counted run (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in counts.items() if k != "status"))
     print(f"  vehicle LUT solve, process CPU {out['vehicle_lut_cpu_us_per_step']:.0f} us/step; "
-          f"before perf11 {out['baseline_vehicle_lut_cpu_us_per_step']:.0f} us/step")
-    print(f"  before perf11 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
+          f"before vspeed2 {out['baseline_vehicle_lut_cpu_us_per_step']:.0f} us/step")
+    print(f"  before vspeed2 (same rounds): vehicle LUT {out['baseline_vehicle_lut_rtf']:.2f} "
           f"({h / out['baseline_vehicle_lut_rtf'] * 1e6:.0f} us/step), engine floor "
           f"{out['baseline_engine_floor_rtf']:.2f} "
           f"({h / out['baseline_engine_floor_rtf'] * 1e6:.0f} us/step)")
-    print("  counted run before perf11 (per step): " + ", ".join(
+    print("  counted run before vspeed2 (per step): " + ", ".join(
         f"{k} {v:.2f}" for k, v in base_counts.items() if k != "status"))
+    print(f"  Jacobian kept across steps (not adopted; same rounds): vehicle LUT "
+          f"{out['kept_jacobian_vehicle_lut_rtf']:.2f}, process CPU "
+          f"{out['kept_jacobian_vehicle_lut_cpu_us_per_step']:.0f} us/step")
+    print("  counted run, Jacobian kept (per step): " + ", ".join(
+        f"{k} {v:.2f}" for k, v in kept_counts.items() if k != "status"))
     if variants:
         print(f"  engine floor variants (best of {args.repeats} by CPU time; us per step):")
         for name, r in variants.items():

@@ -75,10 +75,7 @@ def test_term_is_the_derivative_of_the_reactions(lut, y0):
 def test_vehicle_newton_needs_fewer_iterations():
     """The Manchester vehicle, LUT, default irregularities, 6 m at 30 m/s: fewer force
     evaluations (Newton iterations) per step with the term than without, the same end state
-    to the Newton tolerance. With the Jacobian renewed every step (the vehicle's Newton policy
-    before perf11), where the term sets modified Newton's contraction; with the Jacobian kept
-    across steps (the vehicle's policy since, :data:`exurail.mbs.vehicle.JACOBIAN_EVERY_STEP`)
-    it saves about 1 % of the force evaluations (README "The vehicle's speed")."""
+    to the Newton tolerance."""
     model = load_model(Path(__file__).resolve().parents[1] / "models" / "manchester_vehicle").set(
         ["speed_mps=30.0", "distance_m=6.0"])
     track = build_track(model, "new")
@@ -86,15 +83,12 @@ def test_vehicle_newton_needs_fewer_iterations():
     method = build_method("lut", track, model)
     calls, ends = {}, {}
     for on in (False, True):
-        saved = C.WheelRailContact.geometric_stiffness, V.JACOBIAN_EVERY_STEP, \
-            V.NEWTON_CONTRACTIVITY
+        saved = C.WheelRailContact.geometric_stiffness
         C.WheelRailContact.geometric_stiffness = on
-        V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY = True, 0.95
         try:
             r = V.simulate_vehicle(model, track, method, irr, "new", progress=False)
         finally:
-            (C.WheelRailContact.geometric_stiffness, V.JACOBIAN_EVERY_STEP,
-             V.NEWTON_CONTRACTIVITY) = saved
+            C.WheelRailContact.geometric_stiffness = saved
         assert r.status == "complete", r.message
         calls[on] = r.vehicle.contact.calls
         ends[on] = np.array([r.data[f"y_{i}_m"][-1] for i in range(1, 5)])

@@ -389,12 +389,13 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
 # -------------------------------------------------------------------------------------------
 #: generalized-alpha spectral radius of the reference model (as the single wheelset's)
 REFERENCE_RHO = 0.8
-#: the constraint methods' Newton policy (perf11): the Jacobian kept across steps and renewed
-#: where a modified Newton iteration reduces the residual by less than
-#: :data:`NEWTON_CONTRACTIVITY` (with the z/roll constraint's geometric stiffness a fresh
-#: Jacobian contracts by about 0.01 per iteration); README "The vehicle's speed"
-JACOBIAN_EVERY_STEP = False
-NEWTON_CONTRACTIVITY = 0.1
+#: the constraint methods' Newton policy: the Jacobian renewed at the start of every step,
+#: modified Newton allowed to go on contracting by 0.95 per iteration (as the single
+#: wheelset's). Kept across steps and renewed below a contraction of 0.1 (False, 0.1) it costs
+#: about 20 % less CPU but moved the 60 m comparison beyond its stated tolerance (so did a
+#: tighter Newton tolerance with these settings): not adopted; README "The vehicle's speed"
+JACOBIAN_EVERY_STEP = True
+NEWTON_CONTRACTIVITY = 0.95
 
 
 def vehicle_columns(n_wheelsets: int = 4) -> list:
