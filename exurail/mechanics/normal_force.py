@@ -487,12 +487,14 @@ def _share_check(fz, mx, K, nz, m, g, n, out_N):
         lev = max(lev, abs(m[i]))
     if fz <= 0.0:
         return SHARE_NO_LOAD, 0.0
-    # admissibility: (fz, mx) strictly inside the cone of the (n_iz, m_i)
-    ang = math.atan2(mx, fz)
-    amin = 10.0
-    amax = -10.0
+    # admissibility: (fz, mx) strictly inside the cone of the (n_iz, m_i); with fz > 0 and
+    # every n_iz > 0 all these vectors lie in the right half-plane, where their angle grows
+    # with the slope m / n_z (compared as slopes: no atan2)
+    ang = mx / fz
+    amin = 1e300
+    amax = -1e300
     for i in range(n):
-        a = math.atan2(m[i], nz[i])
+        a = m[i] / nz[i]
         amin = min(amin, a)
         amax = max(amax, a)
     if not (amin < ang < amax):
