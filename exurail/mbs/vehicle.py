@@ -389,6 +389,13 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
 # -------------------------------------------------------------------------------------------
 #: generalized-alpha spectral radius of the reference model (as the single wheelset's)
 REFERENCE_RHO = 0.8
+#: the constraint methods' Newton policy: the Jacobian renewed at the start of every step,
+#: modified Newton allowed to go on contracting by 0.95 per iteration (as the single
+#: wheelset's). Kept across steps and renewed below a contraction of 0.1 (False, 0.1) it costs
+#: about 20 % less CPU but moved the 60 m comparison beyond its stated tolerance (so did a
+#: tighter Newton tolerance with these settings): not adopted; README "The vehicle's speed"
+JACOBIAN_EVERY_STEP = True
+NEWTON_CONTRACTIVITY = 0.95
 
 
 #: the curve's columns of a vehicle run on a curved layout (issue 12; the single wheelset's
@@ -681,7 +688,9 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     pre_step_hooks(mbs).hooks.append(record)
     mbs.Assemble()
     if constrained:
-        ss = simulation_settings(end_time, model["step_s"])
+        ss = simulation_settings(end_time, model["step_s"],
+                                 jacobian_every_step=JACOBIAN_EVERY_STEP,
+                                 contractivity=NEWTON_CONTRACTIVITY)
         _warm_up(mbs, veh.contact, constrained=True)
     else:
         ss = simulation_settings(end_time, model["reference_step_s"],
