@@ -25,6 +25,9 @@ SPLITS = {
                                 "exurail.geometry.two_point"),
     "exurail.track.irregularities": ("exurail.track.spectra", "exurail.track.generator",
                                      "exurail.track.irregularity_data"),
+    "exurail.methods.stability": ("exurail.methods.eigen_analysis",
+                                  "exurail.methods.linear_wheelset",
+                                  "exurail.methods.quasi_linear", "exurail.methods.rigid_bogie"),
 }
 
 

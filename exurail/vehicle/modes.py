@@ -60,6 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..methods.eigen_analysis import SecondOrderSystem
 from .description import Vehicle
 
 #: the fixed vocabulary of mode descriptions (before a "front"/"rear" prefix)
@@ -116,8 +117,12 @@ def _skew(p) -> np.ndarray:
 
 
 @dataclass
-class LinearVehicle:
+class LinearVehicle(SecondOrderSystem):
     """The linear vehicle (module docstring).
+
+    Its state matrix and eigenvalues (over :meth:`matrices`) are those of
+    :class:`~exurail.methods.eigen_analysis.SecondOrderSystem`; the modes, their descriptions
+    and the followed eigenvalues are its own.
 
     Parameters
     ----------
@@ -187,40 +192,6 @@ class LinearVehicle:
             D[ix] += Dw
             K[ix] += Kw
         return M, D, K
-
-    def state_matrix(self, speed: float) -> np.ndarray:
-        """The first-order matrix of the state ``(q, q_t)``.
-
-        Parameters
-        ----------
-        speed : float
-            running speed [m/s]
-
-        Returns
-        -------
-        numpy.ndarray
-            ``[[0, I], [-M^-1 K, -M^-1 D]]`` [1/s, 1/s^2]
-        """
-        M, D, K = self.matrices(speed)
-        n = self.n
-        Mi = np.linalg.inv(M)
-        return np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ K, -Mi @ D]])
-
-    def eigenvalues(self, speed: float) -> np.ndarray:
-        """The eigenvalues, sorted by decreasing real part.
-
-        Parameters
-        ----------
-        speed : float
-            running speed [m/s]
-
-        Returns
-        -------
-        numpy.ndarray
-            complex eigenvalues [1/s]
-        """
-        ev = np.linalg.eigvals(self.state_matrix(speed))
-        return ev[np.argsort(-ev.real)]
 
     def kinematic_eigenvalue(self, speed: float) -> complex:
         """The least damped hunting candidate's eigenvalue.

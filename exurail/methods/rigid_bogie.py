@@ -1,0 +1,154 @@
+"""The rigid bogie: two conical wheelsets in a rigid frame on lateral and yaw springs to ground
+(MODEL.md §19), its matrices and the large-creep closed form of its critical speed.
+
+Linear creep, no spin, no gravitational stiffness; its eigen-analysis is
+:class:`~exurail.methods.eigen_analysis.SecondOrderSystem`'s, which ``validation/critical_speed``
+checks against the closed form :func:`rigid_bogie_large_creep_speed`. Pure (numpy).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .eigen_analysis import SecondOrderSystem
+
+
+@dataclass(frozen=True)
+class RigidBogie(SecondOrderSystem):
+    """Two conical wheelsets in a rigid frame on lateral and yaw springs to ground (MODEL.md §19).
+
+    Semi-wheelbase ``a``, linear creep, no spin, no gravitational stiffness; with the wheelsets at
+    ``y_i = y + x_i psi``, ``x_i = +-a``::
+
+        M y_tt + 4 f22 (y_t / V - psi) + k_y y = 0
+        J psi_tt + 4 (f11 b0^2 + f22 a^2) psi_t / V + 4 f11 b0 lambda y / r0 + k_psi psi = 0
+
+    Parameters
+    ----------
+    mass : float
+        M = m_frame + 2 m_ws [kg]
+    inertia_yaw : float
+        J = I_frame + 2 I_ws + 2 m_ws a^2 [kg m^2]
+    f11 : float
+        longitudinal creep coefficient per wheel [N]
+    f22 : float
+        lateral creep coefficient per wheel [N]
+    conicity : float
+        conicity lambda [-]
+    r0 : float
+        nominal rolling radius [m]
+    b0 : float
+        lateral semi-spacing of the contact points [m]
+    a : float
+        semi-wheelbase [m]
+    ky : float
+        lateral stiffness of the bogie to ground [N/m]
+    kpsi : float
+        yaw stiffness of the bogie to ground [N m/rad]
+
+    References
+    ----------
+    A.H. Wickens, The dynamic stability of railway vehicle wheelsets and bogies having profiled
+    wheels, *International Journal of Solids and Structures* 1 (1965) 319-341.
+
+    A.H. Wickens, *Fundamentals of Rail Vehicle Dynamics: Guidance and Stability*, Swets &
+    Zeitlinger, Lisse, 2003 (the linear wheelset on lateral and yaw restraints).
+    """
+
+    mass: float
+    inertia_yaw: float
+    f11: float
+    f22: float
+    conicity: float
+    r0: float
+    b0: float
+    a: float
+    ky: float = 0.0
+    kpsi: float = 0.0
+
+    def matrices(self, speed: float):
+        """The matrices ``(M, D, K)`` of ``M q_tt + D q_t + K q = 0``, ``q = (y, psi)``, at a speed.
+
+        Parameters
+        ----------
+        speed : float
+            forward speed V [m/s], > 0
+
+        Returns
+        -------
+        M : ndarray
+            mass matrix, 2 x 2 [kg, kg m^2]
+        D : ndarray
+            damping matrix (creep damping over V), 2 x 2 [N s/m, N m s/rad]
+        K : ndarray
+            stiffness matrix, 2 x 2 [N/m, N, N m/rad]
+
+        Raises
+        ------
+        InputError
+            if ``speed`` is not a positive number
+        """
+        v = float(speed)
+        if not (math.isfinite(v) and v > 0):
+            raise InputError(f"speed = {speed!r} m/s must be positive")
+        M = np.diag([self.mass, self.inertia_yaw])
+        D = np.diag([4.0 * self.f22 / v, 4.0 * (self.f11 * self.b0 ** 2
+                                                + self.f22 * self.a ** 2) / v])
+        K = np.array([[self.ky, -4.0 * self.f22],
+                      [4.0 * self.f11 * self.b0 * self.conicity / self.r0, self.kpsi]])
+        return M, D, K
+
+
+def rigid_bogie_large_creep_speed(mass, inertia_yaw, ky, kpsi, conicity, r0, b0, a,
+                                  gamma) -> float:
+    """Critical speed of the rigid bogie on lateral and yaw springs, in the large-creep limit.
+
+    ``V_c^2 = (r0 s / (b0 lambda)) (gamma k_psi + s k_y) / (gamma J + s M)``,
+    ``s = gamma a^2 + b0^2`` (the :class:`RigidBogie` as the creep coefficients grow without bound
+    at a fixed ratio gamma).
+
+    Parameters
+    ----------
+    mass : float
+        M = m_frame + 2 m_ws [kg]
+    inertia_yaw : float
+        J = I_frame + 2 I_ws + 2 m_ws a^2 [kg m^2]
+    ky : float
+        lateral stiffness to ground [N/m]
+    kpsi : float
+        yaw stiffness to ground [N m/rad]
+    conicity : float
+        conicity lambda [-], > 0
+    r0 : float
+        nominal rolling radius [m]
+    b0 : float
+        lateral semi-spacing of the contact points [m]
+    a : float
+        semi-wheelbase [m]
+    gamma : float
+        creep coefficient ratio ``f22 / f11`` [-]
+
+    Returns
+    -------
+    float
+        the critical speed V_c [m/s]
+
+    References
+    ----------
+    The closed form as derived in MODEL.md §19 for the rigid-bogie model of A.H. Wickens, The
+    dynamic stability of railway vehicle wheelsets and bogies having profiled wheels,
+    *International Journal of Solids and Structures* 1 (1965) 319-341; see also
+    A.H. Wickens, *Fundamentals of Rail Vehicle Dynamics: Guidance and Stability*, Swets &
+    Zeitlinger, Lisse, 2003 (the linear wheelset on lateral and yaw restraints).
+    """
+    if not (conicity > 0 and r0 > 0 and b0 > 0):
+        raise InputError(f"conicity = {conicity!r}, r0 = {r0!r} m, b0 = {b0!r} m: the closed "
+                         "form needs all three positive (a conicity of 0 has no kinematic "
+                         "oscillation)")
+    s = gamma * a * a + b0 * b0
+    return math.sqrt(r0 * s / (b0 * conicity) * (gamma * kpsi + s * ky)
+                     / (gamma * inertia_yaw + s * mass))
