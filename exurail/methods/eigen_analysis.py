@@ -37,7 +37,7 @@ class SecondOrderSystem:
         Parameters
         ----------
         speed : float
-            forward speed V [m/s]
+            forward speed V at which M, D and K are taken [m/s]
 
         Returns
         -------
@@ -55,7 +55,7 @@ class SecondOrderSystem:
         Parameters
         ----------
         speed : float
-            forward speed V [m/s]
+            forward speed V of the state matrix [m/s]
 
         Returns
         -------
@@ -73,7 +73,7 @@ class SecondOrderSystem:
         Parameters
         ----------
         speed : float
-            forward speed V [m/s]
+            forward speed V at which the oscillatory eigenvalues are compared [m/s]
 
         Returns
         -------
@@ -90,7 +90,7 @@ class SecondOrderSystem:
         Parameters
         ----------
         speed : float
-            forward speed V [m/s]
+            forward speed V of the kinematic eigenvalue [m/s]
 
         Returns
         -------

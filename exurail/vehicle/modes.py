@@ -202,7 +202,7 @@ class LinearVehicle(SecondOrderSystem):
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V at which the hunting candidates are compared [m/s]
 
         Returns
         -------
@@ -233,7 +233,7 @@ class LinearVehicle(SecondOrderSystem):
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V at which K(V) and D(V) are taken [m/s]
 
         Returns
         -------
@@ -265,12 +265,12 @@ class LinearVehicle(SecondOrderSystem):
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            V [m/s]; the modes are compared at this speed
 
         Returns
         -------
         complex
-            the eigenvalue [1/s] (imaginary part >= 0)
+            the least damped eigenvalue of all, Im >= 0 [1/s]
         """
         ev = self.eigenvalues(speed)
         nz = self.zero_eigenvalue_count(speed)
@@ -285,7 +285,7 @@ class LinearVehicle(SecondOrderSystem):
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V of the mode [m/s]
 
         Returns
         -------
@@ -302,7 +302,7 @@ class LinearVehicle(SecondOrderSystem):
         Parameters
         ----------
         speed : float
-            running speed [m/s], positive
+            the running speed V > 0 whose modes are listed [m/s]
 
         Returns
         -------
