@@ -85,6 +85,99 @@ POLACH_PRESETS = {
 
 
 @njit(cache=True)
+def polach_creep_force(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11, c22,
+                       ka, ks):
+    """Polach's force of the creepages ``sx, sy`` for one contact, before its spin term.
+
+    The first part of :func:`polach_kernel` (module docstring): ``s_yC``, ``s_C``, the friction
+    at the slip velocity ``s_C V``, ``c_jj``, ``eps`` and ``F (s_x, s_y) / s_C``; the spin term
+    is :func:`polach_spin_force`.
+
+    Parameters
+    ----------
+    sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11, c22, ka, ks : float
+        as in :func:`polach_kernel`: creepages [-], spin [1/m], wheel load [N], semi-axes [m],
+        friction and its decay (mu0 [-], A [-], B [s/m]), speed [m/s], shear modulus [Pa],
+        Kalker's c11, c22 [-] and the reduction factors [-]
+
+    Returns
+    -------
+    fx, fy : float
+        ``F s_x / s_C`` and ``F s_y / s_C`` [N], along the creepage (the force on the wheel is
+        their negative); 0 where ``s_C = 0`` or ``mu0 = 0``
+    mu : float
+        the friction coefficient used [-] (``mu0`` where ``s_C = 0`` or ``mu0 = 0``)
+    syc : float
+        the lateral creepage with spin, s_yC [-]
+    sc : float
+        the combined creepage s_C [-]
+
+    References
+    ----------
+    O. Polach, Vehicle System Dynamics 33 (suppl.) 1999, 728-739; O. Polach, Wear 258 (2005)
+    992-1000 (k_A, k_S, falling friction).
+    """
+    syc = sy + spin * a
+    if abs(syc) <= abs(sy):
+        syc = sy
+    sc = math.sqrt(sx * sx + syc * syc)
+    if sc == 0.0 or mu0 == 0.0:
+        # no creepage, or frictionless contact (mu0 = 0: the creep forces are skipped)
+        return 0.0, 0.0, mu0, syc, sc
+    mu = mu0 * ((1.0 - ratio_a) * math.exp(-decay_b * speed * sc) + ratio_a)
+    s = math.sqrt(sx * sx + sy * sy)
+    if s > 0.0:
+        cjj = math.sqrt((c11 * sx / s) ** 2 + (c22 * sy / s) ** 2)
+    else:
+        cjj = c22
+    eps = 0.25 * shear * math.pi * a * b * cjj * sc / (q * mu)
+    kae = ka * eps
+    f = 2.0 * q * mu / math.pi * (kae / (1.0 + kae * kae) + math.atan(ks * eps))
+    return f * sx / sc, f * sy / sc, mu, syc, sc
+
+
+@njit(cache=True)
+def polach_spin_force(spin, q, a, b, mu, syc, shear, c23, s_ref):
+    """Polach's lateral spin term ``F_yS = -(9/16) a Q mu K_M K_S phi / s_ref`` (module docstring).
+
+    Parameters
+    ----------
+    spin : float
+        spin creepage phi [1/m]
+    q : float
+        wheel load Q [N], > 0
+    a, b : float
+        contact semi-axes [m], ``a`` in the rolling direction
+    mu : float
+        the friction coefficient at the slip velocity [-], > 0
+    syc : float
+        the lateral creepage with spin, s_yC [-] (:func:`polach_creep_force`)
+    shear : float
+        shear modulus G [Pa]
+    c23 : float
+        Kalker's spin coefficient [-]
+    s_ref : float
+        the creepage the term is divided by [-]: Polach's ``s_C`` (:func:`polach_kernel`),
+        nonzero
+
+    Returns
+    -------
+    float
+        F_yS [N], along the lateral creepage (the force on the wheel is ``-(F s_y / s_C +
+        F_yS)``)
+
+    References
+    ----------
+    O. Polach, Vehicle System Dynamics 33 (suppl.) 1999, 728-739.
+    """
+    kspin = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
+    em = 8.0 / 3.0 * shear * b * math.sqrt(a * b) * c23 * abs(syc) / (q * mu * kspin)
+    d = (em * em - 1.0) / (em * em + 1.0)
+    km = abs(em) * (d ** 3 / 3.0 - d * d / 2.0 + 1.0 / 6.0) - math.sqrt((1.0 - d * d) ** 3) / 3.0
+    return -9.0 / 16.0 * a * q * mu * km * kspin * spin / s_ref
+
+
+@njit(cache=True)
 def polach_kernel(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11, c22, c23,
                   ka, ks):
     """Polach force on the wheel for one contact (compiled scalar kernel).
@@ -121,35 +214,23 @@ def polach_kernel(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c1
     mu : float
         the friction coefficient used [-]
 
+    Notes
+    -----
+    :func:`polach_creep_force` and then, with spin, :func:`polach_spin_force` with
+    ``s_ref = s_C``.
+
     References
     ----------
     O. Polach, Vehicle System Dynamics 33 (suppl.) 1999, 728-739; O. Polach, Wear 258 (2005)
     992-1000 (k_A, k_S, falling friction).
     """
-    syc = sy + spin * a
-    if abs(syc) <= abs(sy):
-        syc = sy
-    sc = math.sqrt(sx * sx + syc * syc)
+    fx, fy, mu, syc, sc = polach_creep_force(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b,
+                                             speed, shear, c11, c22, ka, ks)
     if sc == 0.0 or mu0 == 0.0:
         # no creepage, or frictionless contact (mu0 = 0: the creep forces are skipped)
         return 0.0, 0.0, mu0
-    mu = mu0 * ((1.0 - ratio_a) * math.exp(-decay_b * speed * sc) + ratio_a)
-    s = math.sqrt(sx * sx + sy * sy)
-    if s > 0.0:
-        cjj = math.sqrt((c11 * sx / s) ** 2 + (c22 * sy / s) ** 2)
-    else:
-        cjj = c22
-    eps = 0.25 * shear * math.pi * a * b * cjj * sc / (q * mu)
-    kae = ka * eps
-    f = 2.0 * q * mu / math.pi * (kae / (1.0 + kae * kae) + math.atan(ks * eps))
-    fx = f * sx / sc
-    fy = f * sy / sc
     if spin != 0.0:
-        kspin = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
-        em = 8.0 / 3.0 * shear * b * math.sqrt(a * b) * c23 * abs(syc) / (q * mu * kspin)
-        d = (em * em - 1.0) / (em * em + 1.0)
-        km = abs(em) * (d ** 3 / 3.0 - d * d / 2.0 + 1.0 / 6.0) - math.sqrt((1.0 - d * d) ** 3) / 3.0
-        fy += -9.0 / 16.0 * a * q * mu * km * kspin * spin / sc
+        fy += polach_spin_force(spin, q, a, b, mu, syc, shear, c23, sc)
     return -fx, -fy, mu
 
 

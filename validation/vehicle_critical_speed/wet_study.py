@@ -21,7 +21,6 @@ non-linearity of the kernel that the linearisation at ``sx = 0`` cannot see.
 """
 
 import json
-import math
 import os
 import sys
 import time
@@ -33,40 +32,28 @@ OUT = HERE / "figures" / "wet_study"
 
 
 def patch_spin_sx_free():
-    """Replace the Polach kernel (this process only) by the diagnostic variant (docstring)."""
+    """Replace the Polach kernel (this process only) by the diagnostic variant (docstring).
+
+    The variant is the product's own two parts, :func:`exurail.mechanics.polach.polach_creep_force`
+    and :func:`exurail.mechanics.polach.polach_spin_force`, with the spin term divided by
+    ``|syC|`` instead of ``s_C`` (and skipped where ``syC = 0``, where it would divide by 0).
+    """
     os.environ["NUMBA_CACHE_DIR"] = str(Path("/tmp") / f"exurail_numba_spin_sx_free_{os.getuid()}")
     import numba
 
     import exurail.mechanics.polach as P
     assert "exurail.methods.contact_forces" not in sys.modules
+    creep_force, spin_force = P.polach_creep_force, P.polach_spin_force
 
     @numba.njit(cache=True)
     def polach_kernel_sx_free(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11,
                               c22, c23, ka, ks):
-        syc = sy + spin * a
-        if abs(syc) <= abs(sy):
-            syc = sy
-        sc = math.sqrt(sx * sx + syc * syc)
+        fx, fy, mu, syc, sc = creep_force(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed,
+                                          shear, c11, c22, ka, ks)
         if sc == 0.0 or mu0 == 0.0:
             return 0.0, 0.0, mu0
-        mu = mu0 * ((1.0 - ratio_a) * math.exp(-decay_b * speed * sc) + ratio_a)
-        s = math.sqrt(sx * sx + sy * sy)
-        if s > 0.0:
-            cjj = math.sqrt((c11 * sx / s) ** 2 + (c22 * sy / s) ** 2)
-        else:
-            cjj = c22
-        eps = 0.25 * shear * math.pi * a * b * cjj * sc / (q * mu)
-        kae = ka * eps
-        f = 2.0 * q * mu / math.pi * (kae / (1.0 + kae * kae) + math.atan(ks * eps))
-        fx = f * sx / sc
-        fy = f * sy / sc
         if spin != 0.0 and syc != 0.0:
-            kspin = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
-            em = 8.0 / 3.0 * shear * b * math.sqrt(a * b) * c23 * abs(syc) / (q * mu * kspin)
-            d = (em * em - 1.0) / (em * em + 1.0)
-            km = (abs(em) * (d ** 3 / 3.0 - d * d / 2.0 + 1.0 / 6.0)
-                  - math.sqrt((1.0 - d * d) ** 3) / 3.0)
-            fy += -9.0 / 16.0 * a * q * mu * km * kspin * spin / abs(syc)   # was / sc
+            fy += spin_force(spin, q, a, b, mu, syc, shear, c23, abs(syc))   # P.: / s_C
         return -fx, -fy, mu
 
     P.polach_kernel = polach_kernel_sx_free
