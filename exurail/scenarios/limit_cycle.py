@@ -329,6 +329,42 @@ def confirmation_of(ref: dict, rec: dict, y0: float, half=None) -> dict:
             "half_amplitude_m": a_half, "levels_off": levels_off, "agrees": agrees}
 
 
+def limit_cycle_test(run, y_d: float, amplitude=None, half_amplitude=None) -> dict:
+    """The limit-cycle test at a boundary speed, also of a result computed before it existed.
+
+    Shared by the wheelset's and the vehicle's searches (review of 2026-12-16): a run from half
+    the disturbance, ``y_d / 2``, as long as the boundary run's longest, must end within
+    ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's last-window amplitude (both converge to
+    one attractor) and, where the half-length run is known, the boundary run's amplitude must be
+    at least ``CONFIRM_LEVEL_OFF`` (90 %) of it (the envelope levels off):
+    :func:`confirmation_of`.
+
+    Parameters
+    ----------
+    run : callable
+        ``run(y0, y_d)`` -> the record of a run at the boundary speed, as long as the boundary
+        run, from the initial offset ``y0`` [m] (``y_d``: the disturbance of the persisting
+        threshold, None: ``y0``)
+    y_d : float
+        the search's disturbance [m]
+    amplitude : float or None
+        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
+    half_amplitude : float or None
+        the amplitude of the boundary speed's run of half the length from ``y_d`` [m]; None: the
+        level-off condition is not checked
+
+    Returns
+    -------
+    dict
+        :func:`confirmation_of`'s record (``y_d_m``, ``duration_s``, ``amplitude_m``,
+        ``levels_off``, ``agrees``, ...)
+    """
+    ref = run(y_d, None) if amplitude is None else {"amplitude_m": float(amplitude)}
+    rec = run(0.5 * y_d, y_d)
+    half = None if half_amplitude is None else {"amplitude_m": float(half_amplitude)}
+    return confirmation_of(ref, rec, 0.5 * y_d, half)
+
+
 def not_confirmed_note(hi: float, tolerance: float, hi_run: dict, conf: dict) -> str:
     """The ``nonlinear_note`` of a settled boundary run whose limit-cycle test disagrees.
 

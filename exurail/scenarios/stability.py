@@ -205,10 +205,8 @@ def run_record(model: Model, method, speed: float, duration: float, y0: float,
         the contact method
     speed : float
         the speed [m/s]
-    duration : float
-        simulated time [s]
-    y0 : float
-        initial lateral offset [m]
+    duration, y0 : float
+        the simulated time [s] and the initial lateral offset [m]
     window : float
         amplitude window [s]
     y_d : float or None
@@ -242,41 +240,33 @@ def confirm_limit_cycle(model: Model, method, speed: float, duration: float, amp
                         half_amplitude=None) -> dict:
     """The limit-cycle test of a wheelset result (module docstring), also for an existing one.
 
-    A run at ``speed`` from ``y_d / 2``, ``duration`` seconds, must end within 10 % of the
-    boundary run's last-window amplitude, and (with ``half_amplitude``) the boundary run's
-    amplitude must be at least 90 % of its half-length run's (the envelope levels off).
+    :func:`~exurail.scenarios.limit_cycle.limit_cycle_test` over the restrained wheelset's
+    constant-speed runs (:func:`run_record`) at ``speed``, each ``duration`` seconds.
 
     Parameters
     ----------
     model : Model
         the restrained wheelset model
     method : ContactMethod
-        the contact method
-    speed : float
-        the boundary speed [m/s]
-    duration : float
-        the boundary run's (longest) length [s]
+        the contact method of the runs
+    speed, duration : float
+        the boundary speed [m/s] and the boundary run's (longest) length [s]
     amplitude : float or None
-        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
-    y_d : float
-        the search's disturbance [m]
-    window : float
-        amplitude window [s]
+        the boundary run's amplitude [m] (None: run from ``y_d`` here too)
+    y_d, window : float
+        the search's disturbance [m] and the amplitude window [s]
     half_amplitude : float or None
-        the amplitude of the boundary speed's run of half ``duration`` from ``y_d`` [m] (the
-        envelope must level off); None: not checked
+        the amplitude [m] after half ``duration`` from ``y_d`` (None: not checked)
 
     Returns
     -------
     dict
         :func:`~exurail.scenarios.limit_cycle.confirmation_of`'s record
     """
-    from .limit_cycle import confirmation_of
-    ref = (run_record(model, method, speed, duration, y_d, window) if amplitude is None
-           else {"amplitude_m": float(amplitude)})
-    rec = run_record(model, method, speed, duration, 0.5 * y_d, window, y_d)
-    half = None if half_amplitude is None else {"amplitude_m": float(half_amplitude)}
-    return confirmation_of(ref, rec, 0.5 * y_d, half)
+    from .limit_cycle import limit_cycle_test
+    return limit_cycle_test(
+        lambda y0, thr: run_record(model, method, speed, duration, y0, window, thr), y_d,
+        amplitude, half_amplitude)
 
 
 def nonlinear_critical_speed(model: Model, method, linear_mps, *, y_d: float = DISTURBANCE_M,

@@ -114,7 +114,7 @@ from ..outputs.progress import Progress
 from .limit_cycle import (CONFIRM_AGREEMENT, CONFIRM_REPEATS, DECAY_RATE,  # noqa: F401
                           PERSIST_FRACTION, RATE_WINDOWS, SETTLED_RATE, SLOW_DECAY_RATE, BOUNDED,
                           _finite, _run_failed, boundary_search, classify, confirmation_of,
-                          half_length_run,
+                          half_length_run, limit_cycle_test,
                           envelope, growth_rate, not_confirmed_note, not_settled_note,
                           rate_windows, window_amplitudes)
 
@@ -413,9 +413,9 @@ def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, durat
     """The limit-cycle test of a vehicle result (review of 2026-12-16), also of an older one.
 
     For rows computed before the test: ``study.py --confirm``.
-    A run at ``speed`` from half the disturbance, ``y_d / 2``, ``duration`` seconds (the
-    boundary run's longest) must end within ``CONFIRM_AGREEMENT`` (10 %) of the boundary run's
-    last-window amplitude: both converge to one attractor.
+    :func:`~exurail.scenarios.limit_cycle.limit_cycle_test` over the vehicle's constant-speed
+    runs (:func:`vehicle_run_record`) at ``speed``, ``duration`` seconds long (the boundary
+    run's longest).
 
     Parameters
     ----------
@@ -429,15 +429,13 @@ def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, durat
         the non-linear critical speed found (the boundary run's speed) [m/s]
     duration : float
         the boundary run's (longest) length [s]
-    amplitude : float or None
-        the boundary run's last-window amplitude [m]; None: run it here too (from ``y_d``)
+    amplitude, half_amplitude : float or None
+        the boundary run's last-window amplitude and that of the boundary speed's run of half
+        ``duration`` from ``y_d`` [m] (as in ``limit_cycle_test``)
     y_d : float
         the search's disturbance [m]
     window : float
         amplitude window [s]
-    half_amplitude : float or None
-        the amplitude of the boundary speed's run of half ``duration`` from ``y_d`` [m] (the
-        envelope must level off: ``CONFIRM_LEVEL_OFF``); None: not checked
 
     Returns
     -------
@@ -445,13 +443,9 @@ def confirm_vehicle_limit_cycle(model: Model, track, method, speed: float, durat
         :func:`confirmation_of`'s record (``y_d_m``, ``duration_s``, ``amplitude_m``,
         ``levels_off``, ``agrees``, ...)
     """
-    if amplitude is None:
-        ref, _d = vehicle_run_record(model, track, method, speed, duration, y_d, window)
-    else:
-        ref = {"amplitude_m": float(amplitude)}
-    rec, _d = vehicle_run_record(model, track, method, speed, duration, 0.5 * y_d, window, y_d)
-    half = None if half_amplitude is None else {"amplitude_m": float(half_amplitude)}
-    return confirmation_of(ref, rec, 0.5 * y_d, half)
+    return limit_cycle_test(
+        lambda y0, thr: vehicle_run_record(model, track, method, speed, duration, y0, window,
+                                           thr)[0], y_d, amplitude, half_amplitude)
 
 
 def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
