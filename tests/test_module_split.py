@@ -28,6 +28,8 @@ SPLITS = {
     "exurail.methods.stability": ("exurail.methods.eigen_analysis",
                                   "exurail.methods.linear_wheelset",
                                   "exurail.methods.quasi_linear", "exurail.methods.rigid_bogie"),
+    "exurail.scenarios.vehicle_stability": ("exurail.scenarios.vehicle_linear",
+                                            "exurail.scenarios.vehicle_en14363"),
 }
 
 

@@ -72,26 +72,9 @@ constant-speed Exudyn runs of the whole vehicle (:func:`exurail.mbs.vehicle.simu
   searches, the wheelset's (:mod:`exurail.scenarios.stability`) and this one, share
   :func:`classify`, :func:`boundary_search` and :func:`confirmation_of`.
 
-**EN 14363 instability criterion** on every run
-(:func:`exurail.outputs.assessment.en14363_instability`): per wheelset ΣY = Y_L - Y_R,
-band-passed ``f0 ± 2 Hz`` (f0: the peak of the leading wheelset's lateral-displacement spectrum
-over the evaluated part, 2.5 ... 20 Hz, for a run that did not decay or whose last window
-still has the persisting amplitude, ``PERSIST_FRACTION * y_d``: such a run still oscillates at
-its own frequency (review of 2026-12-16: runs judged "decays" at 1.4-2.3 mm, ~2.8 Hz, had got
-Kalker's ~5.4 or ~8.5 Hz); otherwise the linear critical frequency, with a Polach 2005 set the
-2005 law's, ``linear_polach2005_frequency_Hz``), sliding r.m.s. over 100 m (a shorter evaluated part
-is not evaluated, reason ``"section < 100 m"``, listed in ``en14363_not_evaluated``; review of
-2026-12-16: before it such a part got one r.m.s. over all of it and a verdict) against half Prud'homme's limit for the static axle load (23.2 kN
-for the Manchester vehicle). Evaluated from the end of the first window to the end of the run
-(the start is the disturbance's transient). Each run reports the largest r.m.s. over the
-wheelsets and ``unstable`` (larger than the limit). With ``en14363_tolerance``, a second
-bisection over the same kind of runs, between the fastest run judged stable below the slowest
-one judged unstable, gives the speed from which EN 14363 calls the vehicle unstable
-(``en14363_unstable_from_mps``; without it, that is the slowest run judged unstable, an upper
-bound). With ``en14363_duration`` that second bisection runs its own runs of that length
-(``--en14363-duration``; e.g. 10 s: >= 5 independent 100 m windows after the transient above
-67 m/s), each run reporting the r.m.s. of its independent 100 m windows
-(``sumY_rms_windows_N``).
+**EN 14363 instability criterion** on every run: :mod:`exurail.scenarios.vehicle_en14363`
+(``en14363`` of each run, ``en14363_unstable_from_mps``, ``--en14363-tolerance``,
+``--en14363-duration``).
 
 The friction and the Polach law are the model's (``friction``; ``polach`` = 1999, dry or wet:
 the 2005 sets replace the friction by their mu0, :mod:`exurail.mechanics.polach`).
@@ -103,12 +86,8 @@ import math
 import sys
 import time
 
-import numpy as np
-
 from ..errors import ExurailError, InputError
-from ..mechanics.polach import POLACH_PRESETS
 from ..modelfile import Model
-from ..outputs.assessment import en14363_instability, prudhomme_limit_N, sum_y
 from ..outputs.progress import Progress
 # the shared limit-cycle judgement (re-exported: the names were defined here before)
 from .limit_cycle import (CONFIRM_AGREEMENT, CONFIRM_REPEATS, DECAY_RATE,  # noqa: F401
@@ -117,6 +96,23 @@ from .limit_cycle import (CONFIRM_AGREEMENT, CONFIRM_REPEATS, DECAY_RATE,  # noq
                           half_length_run, limit_cycle_test,
                           envelope, growth_rate, not_confirmed_note, not_settled_note,
                           rate_windows, window_amplitudes)
+# the linear part and the EN 14363 criterion of each run (re-exported likewise)
+from .vehicle_linear import (add_amplitude_curve, polach_creep_scales,  # noqa: F401
+                             polach_creep_slope, vehicle_linear_document)
+from .vehicle_en14363 import (F0_BAND_HZ, en14363_verdict, hunting_frequency,  # noqa: F401
+                              instability_of_run, spectral_f0, spectral_peak)
+
+__all__ = ["BIFURCATION_LABEL", "BOUNDED", "BRACKET", "CONFIRM_AGREEMENT", "CONFIRM_REPEATS",
+           "DECAY_RATE", "F0_BAND_HZ", "PERSIST_FRACTION", "RATE_WINDOWS", "SETTLED_RATE",
+           "SLOW_DECAY_RATE", "VEHICLE_DISTURBANCE_M", "VEHICLE_DURATION_S",
+           "VEHICLE_TOLERANCE_MPS", "VEHICLE_WINDOW_S", "add_amplitude_curve", "bifurcation_title",
+           "boundary_search", "classify", "confirm_vehicle_limit_cycle", "confirmation_of",
+           "default_bracket", "en14363_verdict", "envelope", "growth_rate", "half_length_run",
+           "hunting_frequency", "instability_of_run", "limit_cycle_test", "not_confirmed_note",
+           "not_settled_note", "polach_creep_scales", "polach_creep_slope", "print_runs",
+           "rate_windows", "run_vehicle_constant_speed", "spectral_f0", "spectral_peak",
+           "vehicle_critical_speed", "vehicle_linear_document", "vehicle_nonlinear_critical_speed",
+           "vehicle_run_record", "window_amplitudes"]
 
 #: defaults of the vehicle's non-linear search (module docstring)
 VEHICLE_DISTURBANCE_M = 0.005
@@ -125,207 +121,6 @@ VEHICLE_WINDOW_S = 1.0
 VEHICLE_TOLERANCE_MPS = 0.5
 #: the bracket as factors of the linear critical speed
 BRACKET = (0.5, 1.1)
-#: the spectral band in which the hunting frequency f0 is looked for [Hz]
-F0_BAND_HZ = (2.5, 20.0)
-
-
-def hunting_frequency(t, y, band=F0_BAND_HZ):
-    """The peak of the amplitude spectrum of ``y`` (mean removed, Hann window) inside ``band``.
-
-    Parameters
-    ----------
-    t : array
-        uniform sample times [s]
-    y : array
-        the signal
-    band : tuple of float
-        the frequency band searched [Hz]
-
-    Returns
-    -------
-    float or None
-        the frequency [Hz]; None when the band holds no spectral line
-    """
-    return spectral_peak(t, y, band)[0]
-
-
-def spectral_peak(t, y, band=F0_BAND_HZ):
-    """:func:`hunting_frequency` and whether the peak lies at the band's floor.
-
-    A peak within one (zero-padded) frequency line of ``band[0]``, or a strongest line (from
-    1 / duration up) below ``band[0]``, is clipped by the search: the hunting line may lie
-    below the band (review of 2026-12-16).
-
-    Parameters
-    ----------
-    t : array
-        uniform sample times [s]
-    y : array
-        the signal
-    band : tuple of float
-        the frequency band searched [Hz]
-
-    Returns
-    -------
-    tuple
-        the frequency [Hz] or None, and ``at_floor`` (bool)
-    """
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
-    if y.size < 8:
-        return None, False
-    dt = float(np.mean(np.diff(t)))
-    n = 8 * y.size                                     # zero-padded: finer frequency lines
-    spec = np.abs(np.fft.rfft((y - y.mean()) * np.hanning(y.size), n))
-    f = np.fft.rfftfreq(n, dt)
-    sel = (f >= band[0]) & (f <= band[1])
-    if not np.any(sel):
-        return None, False
-    fp = float(f[sel][np.argmax(spec[sel])])
-    # the strongest line from the first resolved frequency (1 / duration) up to the band's top
-    wide = (f >= 1.0 / (y.size * dt)) & (f <= band[1])
-    f_wide = float(f[wide][np.argmax(spec[wide])]) if np.any(wide) else fp
-    return fp, bool(fp - band[0] <= 1.0 / (n * dt) + 1e-12 or f_wide < band[0])
-
-
-def spectral_f0(outcome: str, a_last, y_d: float) -> bool:
-    """Whether a run's EN 14363 f0 comes from its spectrum (module docstring).
-
-    Parameters
-    ----------
-    outcome : str
-        the run's outcome (:func:`classify`)
-    a_last : float
-        its last window's amplitude [m]
-    y_d : float
-        the disturbance [m]
-
-    Returns
-    -------
-    bool
-        True unless the run decays and its last window is below ``PERSIST_FRACTION * y_d``
-        (review of 2026-12-16: a run judged "decays" that still oscillates at the persisting
-        amplitude has its own hunting line, not the linear model's frequency)
-    """
-    return outcome != "decays" or bool(a_last is not None and math.isfinite(a_last)
-                                       and a_last >= PERSIST_FRACTION * y_d)
-
-
-def instability_of_run(data: dict, vehicle, window: float, f0_fallback=None,
-                       spectral: bool = True) -> dict:
-    """The EN 14363 instability criterion of one vehicle run (module docstring).
-
-    Parameters
-    ----------
-    data : dict
-        the recorded columns (:func:`exurail.mbs.vehicle.recorded_columns`)
-    vehicle : Vehicle
-        the vehicle (wheelset stations, static wheel load)
-    window : float
-        the evaluation starts at the end of the first window [s]
-    f0_fallback : float or None
-        f0 [Hz] when the spectrum gives none or is not asked for (the linear model's frequency)
-    spectral : bool
-        take f0 from the spectrum (a run that did not decay); False: ``f0_fallback`` (a decayed
-        run has no hunting line, only noise)
-
-    Returns
-    -------
-    dict
-        ``f0_Hz``, ``sumY_rms_max_N`` (the largest sliding r.m.s. over the wheelsets),
-        ``sumY_rms_max_wheelset``, ``limit_N`` (half Prud'homme), ``unstable``,
-        ``sumY_rms_windows_N`` (that wheelset's r.m.s. over consecutive non-overlapping 100 m
-        windows from the start of the evaluated part: is it stationary), ``note``; or
-        ``not_evaluated`` with the reason
-    """
-    t = data["t_s"]
-    # a row may repeat the time of the one before (the last state's row at the end time):
-    # keep the first of each time
-    _u, first = np.unique(t, return_index=True)
-    sel = np.zeros(t.size, dtype=bool)
-    sel[first] = True
-    sel &= t >= window
-    if np.count_nonzero(sel) < 16:
-        return {"not_evaluated": f"fewer than 16 samples after t = {window:g} s"}
-    f0, at_floor = spectral_peak(t[sel], data["y_1_m"][sel]) if spectral else (None, False)
-    if at_floor:
-        return {"not_evaluated": (f"the spectral peak of y_1 lies at the search band's floor "
-                                  f"({f0:.2f} Hz, band {F0_BAND_HZ[0]:g}-{F0_BAND_HZ[1]:g} Hz): "
-                                  "the hunting frequency may lie lower (the strongest line lies "
-                                  "at or below the floor), and the f0 ± 2 Hz band needs f0 > 2 "
-                                  "Hz"), "f0_Hz": f0}
-    f0 = f0 or f0_fallback
-    if f0 is None:
-        return {"not_evaluated": "no hunting frequency"}
-    p0 = 2.0 * vehicle.static_wheel_load_N()
-    best, note = None, ""
-    for i, xw in enumerate(vehicle.wheelset_x_m, start=1):
-        sy = sum_y(data[f"Y_{i}L_N"][sel], data[f"Y_{i}R_N"][sel])
-        try:
-            r = en14363_instability(data["x_m"][sel] + xw, sy, f0, None, p0, t_s=t[sel])
-        except InputError as exc:
-            return {"not_evaluated": str(exc), "f0_Hz": f0}
-        if not r.evaluated:                 # EN 14363 needs the 100 m window
-            return {"not_evaluated": (f"section < 100 m ({r.window_m:.1f} m evaluated after "
-                                      f"t = {window:g} s)"),
-                    "f0_Hz": float(f0), "section_m": float(r.window_m),
-                    "sumY_rms_section_N": float(r.max_rms_N)}
-        if best is None or r.max_rms_N > best[1].max_rms_N:
-            best = (i, r)
-        note = r.note
-    i, r = best
-    # the r.m.s. of independent (non-overlapping) 100 m windows of the worst wheelset, counted
-    # from the start of the evaluated part: whether the r.m.s. is stationary over the run
-    c, rms = np.asarray(r.x_m, dtype=float), np.asarray(r.rms_N, dtype=float)
-    n_ind = int(math.floor((c[-1] - c[0]) / r.window_m + 1e-9)) + 1
-    ind = np.interp(c[0] + r.window_m * np.arange(n_ind), c, rms)
-    return {"f0_Hz": float(f0), "sumY_rms_max_N": float(r.max_rms_N),
-            "sumY_rms_max_wheelset": i, "limit_N": float(r.limit_N),
-            "unstable": bool(not r.passed),
-            "sumY_rms_windows_N": [float(q) for q in ind],
-            "note": f"from t = {window:g} s to the end; {note}"}
-
-
-def polach_creep_slope(model: Model) -> float:
-    """The small-creepage slope of the model's Polach law relative to Kalker's linear one.
-
-    Polach (2005) at small ``ε``: ``F -> (2 Q mu / pi) (k_A + k_S) ε``, the 1999 law (``k_A =
-    k_S = 1``) gives Kalker's ``G a b C ξ``: the ratio is ``(k_A + k_S) / 2`` (dry 0.7, wet 0.2).
-
-    Parameters
-    ----------
-    model : Model
-        the model (its ``polach`` key)
-
-    Returns
-    -------
-    float
-        the factor on the creep coefficients f11, f22 [-] (1 for ``polach = 1999``); not on
-        the spin coefficient f23: the kernel's small-spin force ``G (ab)^1.5 c23 phi`` has no
-        k_A / k_S factor (corrected after the 2026-12-16 review, which found f23 scaled too)
-    """
-    if model["polach"] == "1999" or model["creep_law"] == "kalker_linear":
-        return 1.0          # (kalker_linear: Kalker's coefficients themselves, no k_A / k_S)
-    p = POLACH_PRESETS[model["polach"]]
-    return 0.5 * (p.ka + p.ks)
-
-
-def polach_creep_scales(model: Model) -> dict:
-    """The factors of the linear creep coefficients for the model's Polach law.
-
-    Parameters
-    ----------
-    model : Model
-        the model (its ``polach`` key)
-
-    Returns
-    -------
-    dict
-        ``{"f11": k, "f22": k, "f23": 1.0}`` with ``k`` = :func:`polach_creep_slope` (the spin
-        coefficient unscaled: the kernel's small-spin force has no k_A / k_S factor)
-    """
-    k = polach_creep_slope(model)
-    return {"f11": k, "f22": k, "f23": 1.0}
 
 
 def run_vehicle_constant_speed(model: Model, track, method, speed: float, duration: float,
@@ -602,92 +397,11 @@ def vehicle_nonlinear_critical_speed(model: Model, track, method, linear_mps, *,
                  f"{rec['wall_s']:.1f} s")
         return rec
 
-    def en_bisection():
-        def judged(flag):
-            return [r["speed_mps"] for r in runs if r["en14363"].get("unstable") is flag]
-        n = 0
-        while True:
-            uns = judged(True)
-            if not uns:
-                return
-            u = min(uns)
-            st = [v for v in judged(False) if v < u]
-            if not st or u - max(st) <= en14363_tolerance or n >= max_runs:
-                doc["en14363_bracket_mps"] = [max(st) if st else None, u]
-                return
-            r = run(0.5 * (max(st) + u))
-            n += 1
-            if r["en14363"].get("unstable") is None:
-                # not evaluated (stopped early, f0 at the floor): the bracket stands; running
-                # the same midpoint again gives the same run (regeneration of 2026-12-16:
-                # worn S1002, LUT, 85.48 m/s run 30 times)
-                doc["en14363_bracket_mps"] = [max(st), u]
-                return
-
-    def en_long_bisection():
-        """the EN 14363 bisection on runs en14363_duration long (docstring)"""
-        dur = en14363_duration
-
-        def at(v):
-            for q in runs:
-                if q["speed_mps"] == v and abs(q["duration_s"] - dur) < 1e-9:
-                    return q["en14363"].get("unstable")
-            return run(v, dur)["en14363"].get("unstable")
-        uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
-        if not uns:
-            return None
-        speeds = sorted({r["speed_mps"] for r in runs})
-        u = next((v for v in speeds if v >= min(uns) and at(v) is True), None)
-        if u is None:
-            return None
-        s = next((v for v in reversed(speeds) if v < u and at(v) is False), None)
-        n = 0
-        while s is not None and u - s > en14363_tolerance and n < max_runs:
-            m = 0.5 * (s + u)
-            f = at(m)
-            n += 1
-            if f is True:
-                u = m
-            elif f is False:
-                s = m
-            else:                              # not evaluated: stop, the bracket stands
-                break
-        doc["en14363_bracket_mps"] = [s, u]
-        return u
-
     def finish(note, null_reason=None):
         doc["nonlinear_note"] = note
         doc["nonlinear_null_reason"] = null_reason
-        if en14363_tolerance:
-            en_bisection()
-        uns = [r["speed_mps"] for r in runs if r["en14363"].get("unstable")]
-        doc["en14363_unstable_from_mps"] = min(uns) if uns else None
-        doc["en14363_note"] = (
-            "no run judged unstable by EN 14363" if not uns else
-            f"the slowest run judged unstable by EN 14363 (ΣY r.m.s. > half Prud'homme)"
-            + (f", bisection to {en14363_tolerance:g} m/s" if en14363_tolerance else
-               " (an upper bound: no EN 14363 bisection)"))
-        if en14363_duration is not None:
-            doc["en14363_short_unstable_from_mps"] = doc["en14363_unstable_from_mps"]
-            doc["en14363_short_bracket_mps"] = doc.pop("en14363_bracket_mps", None)
-            doc["en14363_duration_s"] = float(en14363_duration)
-            u = en_long_bisection()
-            doc["en14363_unstable_from_mps"] = u
-            doc.setdefault("en14363_bracket_mps", None)
-            doc["en14363_note"] = (
-                f"EN 14363 bisection on {en14363_duration:g} s runs: " + (
-                    "no such run judged unstable" if u is None else
-                    f"the slowest {en14363_duration:g} s run judged unstable (ΣY r.m.s. > half "
-                    f"Prud'homme), bisection to {en14363_tolerance:g} m/s")
-                + f"; on the {duration:g} s runs: " + doc["en14363_note"])
-        # runs EN 14363 could not judge (stopped early, f0 at the search's floor): named, so
-        # that "none" is never read as "stable" (review 2026-12-16)
-        ne = sorted({(r["speed_mps"], r["en14363"]["not_evaluated"]) for r in runs
-                     if "not_evaluated" in r["en14363"]})
-        doc["en14363_not_evaluated"] = [{"speed_mps": v, "reason": why} for v, why in ne]
-        if ne:
-            doc["en14363_note"] += ("; not evaluated at " + ", ".join(
-                f"{v:.3f} m/s ({why})" for v, why in ne))
+        en14363_verdict(doc, runs, run, tolerance=en14363_tolerance, duration=en14363_duration,
+                        run_duration=duration, max_runs=max_runs)
         doc["nonlinear_wall_s"] = time.perf_counter() - t_all
         if progress:
             prog(1.0, "done")
@@ -818,40 +532,7 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     dict
         ``linear_mps``, ``frequency_Hz``, ``nonlinear_mps``, ``nonlinear_note`` and the details
     """
-    from dataclasses import replace
-
-    from ..vehicle.modes import linear_vehicle
-    from .modes import (linear_mode_keys, vehicle_contact_model, vehicle_critical_speed_document,
-                        vehicle_critical_speed_of, vehicle_hunting_critical_speed)
-
-    lin = method if linear_method is None else linear_method
-    doc = vehicle_critical_speed_document(model, lin, amplitude)
-    if lin is not method:
-        doc["linear_note"] += (f" (the linear part from the '{lin.name}' method's geometry on the "
-                               f"same profiles; the non-linear runs use '{method.name}')")
-        doc["linear_method"] = lin.name
-    doc["method"] = method.name
-    doc["friction"] = float(model["friction"])
-    doc["polach"] = model["polach"]
-    lm = vehicle_contact_model(model, lin, amplitude)
-    add_amplitude_curve(doc, model, lin)
-    k = polach_creep_slope(model)
-    if k != 1.0:
-        sc = polach_creep_scales(model)
-        lm2 = replace(lm, **{c: getattr(lm, c) * f for c, f in sc.items()})
-        lv2 = linear_vehicle(model.vehicle, lm2)
-        cs = vehicle_critical_speed_of(lv2)
-        hunt = vehicle_hunting_critical_speed(lv2)
-        doc["linear_polach2005_mps"] = cs.speed
-        doc["linear_polach2005_frequency_Hz"] = cs.frequency
-        doc.update(linear_mode_keys(lv2, cs, hunt, "linear_polach2005"))
-        doc["linear_note"] += (f"; with Polach 2005 '{model['polach']}' the small-creepage "
-                               f"slope is (k_A + k_S)/2 = {k:g} of Kalker's "
-                               f"(f11, f22; the spin's f23 unscaled): linear V_c "
-                               f"{cs.speed if cs.speed is None else round(cs.speed, 3)} m/s "
-                               f"('{doc['linear_polach2005_mode']}', linear_polach2005_mps; "
-                               f"the hunting candidates alone: "
-                               f"{hunt.speed if hunt.speed is None else round(hunt.speed, 3)} m/s)")
+    doc, lm = vehicle_linear_document(model, method, amplitude, linear_method)
     if linear_only:
         doc["nonlinear_note"] = "not searched (--linear-only)"
     else:
@@ -866,6 +547,7 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
         from pathlib import Path
 
         from ..outputs.stability_plots import plot_bifurcation, plot_vehicle_root_locus
+        from ..vehicle.modes import linear_vehicle
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         lv = linear_vehicle(model.vehicle, lm)
@@ -879,51 +561,6 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
                 amplitude_label=BIFURCATION_LABEL,
                 title=bifurcation_title(method.name,
                                         nonlinear.get("y_d", VEHICLE_DISTURBANCE_M)))))
-    return doc
-
-
-def add_amplitude_curve(doc: dict, model: Model, method, amplitudes=None) -> dict:
-    """Add the wheelset document's keys to a vehicle document (review of 2026-12-16).
-
-    ``conicity_curve``: per amplitude A (default the wheelset's, 1 ... 5 mm) the equivalent
-    conicity λe(A) and the linear vehicle's critical speed and frequency with it (or ``error``);
-    ``eigenvalues_over_speed``: the entries of ``modes_over_speed`` (kept, the former name: an
-    alias) each with ``eigenvalues_1ps``, the ``[real, imag]`` pairs [1/s] of its (oscillatory)
-    modes, as the wheelset's.
-
-    Parameters
-    ----------
-    doc : dict
-        the document of :func:`exurail.scenarios.modes.vehicle_critical_speed_document`
-    model : Model
-        the vehicle model
-    method : ContactMethod
-        the constrained method of the linear part
-    amplitudes : sequence of float or None
-        the amplitudes [m]; None: :data:`exurail.methods.stability.CURVE_AMPLITUDES`
-
-    Returns
-    -------
-    dict
-        ``doc``, changed
-    """
-    from ..methods.stability import CURVE_AMPLITUDES, critical_speed
-    from ..vehicle.modes import linear_vehicle
-    from .modes import vehicle_contact_model
-    curve = []
-    for a in (CURVE_AMPLITUDES if amplitudes is None else amplitudes):
-        try:
-            lm = vehicle_contact_model(model, method, a)
-            c = critical_speed(linear_vehicle(model.vehicle, lm))
-            curve.append({"amplitude_m": float(a), "conicity": float(lm.conicity),
-                          "linear_mps": c.speed, "frequency_Hz": c.frequency})
-        except InputError as exc:            # e.g. no oscillation of that amplitude
-            curve.append({"amplitude_m": float(a), "error": str(exc)})
-    doc["conicity_curve"] = curve
-    over = doc.get("modes_over_speed") or []
-    doc["eigenvalues_over_speed"] = [
-        dict(e, eigenvalues_1ps=[[float(m["real_1ps"]), float(m["imag_1ps"])]
-                                 for m in e["modes"]]) for e in over]
     return doc
 
 
