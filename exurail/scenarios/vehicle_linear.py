@@ -113,15 +113,15 @@ def vehicle_linear_document(model: Model, method, amplitude: float, linear_metho
     Parameters
     ----------
     model : Model
-        the vehicle model
+        the vehicle model (its ``polach`` and ``friction``)
     method : ContactMethod
-        the contact method of the non-linear runs (and of the linear part, unless
-        ``linear_method`` is given)
+        the method named in the document (``method``); the linear part's too unless
+        ``linear_method``
     amplitude : float
-        amplitude of the quasi-linearisation [m]
+        the amplitude A of the quasi-linearisation [m]
     linear_method : ContactMethod or None
-        a constrained method for the linear part when ``method`` is not one (stated in
-        ``linear_note``)
+        the constrained method whose geometry is linearised instead (stated in
+        ``linear_note``), or None
 
     Returns
     -------
