@@ -30,6 +30,8 @@ SPLITS = {
                                   "exurail.methods.quasi_linear", "exurail.methods.rigid_bogie"),
     "exurail.scenarios.vehicle_stability": ("exurail.scenarios.vehicle_linear",
                                             "exurail.scenarios.vehicle_en14363"),
+    "exurail.outputs.assessment": ("exurail.outputs.running_safety", "exurail.outputs.butterworth",
+                                   "exurail.outputs.en14363"),
 }
 
 
