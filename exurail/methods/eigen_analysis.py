@@ -23,6 +23,30 @@ from scipy.optimize import brentq
 from ..errors import InputError
 
 
+def forward_speed(speed) -> float:
+    """A model's forward speed as a float, refused unless a positive finite number.
+
+    Parameters
+    ----------
+    speed : float
+        forward speed V [m/s]
+
+    Returns
+    -------
+    float
+        ``V`` [m/s]
+
+    Raises
+    ------
+    InputError
+        if ``speed`` is not a positive number
+    """
+    v = float(speed)
+    if not (math.isfinite(v) and v > 0):
+        raise InputError(f"speed = {speed!r} m/s must be positive")
+    return v
+
+
 class SecondOrderSystem:
     """Eigen-analysis of ``M q_tt + D q_t + K q = 0``, the model giving ``matrices(V)``.
 

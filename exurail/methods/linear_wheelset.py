@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import InputError
-from .eigen_analysis import SecondOrderSystem
+from .eigen_analysis import SecondOrderSystem, forward_speed
 
 
 @dataclass(frozen=True)
@@ -152,9 +152,7 @@ class LinearWheelset(SecondOrderSystem):
         InputError
             if ``speed`` is not a positive number
         """
-        v = float(speed)
-        if not (math.isfinite(v) and v > 0):
-            raise InputError(f"speed = {speed!r} m/s must be positive")
+        v = forward_speed(speed)
         rho = self.roll_slope
         M = np.diag([self.mass + self.inertia_roll * rho * rho, self.inertia_yaw])
         roll_term = 1.0 + (self.r0 * rho if self.roll_rate else 0.0)

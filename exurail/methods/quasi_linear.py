@@ -156,12 +156,10 @@ def creep_coefficients_at_centre(method, weight: float, young: float, poisson: f
     Parameters
     ----------
     method : ContactMethod
-        a constrained contact method with ``geometry``
-    weight : float
-        the vertical load both wheels carry together, W [N]
-    young : float
-        Young's modulus E [Pa]
-    poisson : float
+        the constrained method whose centred contact points are taken
+        (:func:`centre_contact_points`)
+    weight, young, poisson : float
+        as in :func:`centre_contact_points`: the load W [N], Young's modulus E [Pa],
         Poisson's ratio nu [-]
 
     Returns

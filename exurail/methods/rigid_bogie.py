@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .eigen_analysis import SecondOrderSystem
+from .eigen_analysis import SecondOrderSystem, forward_speed
 
 
 @dataclass(frozen=True)
@@ -80,21 +80,17 @@ class RigidBogie(SecondOrderSystem):
 
         Returns
         -------
-        M : ndarray
-            mass matrix, 2 x 2 [kg, kg m^2]
-        D : ndarray
-            damping matrix (creep damping over V), 2 x 2 [N s/m, N m s/rad]
-        K : ndarray
-            stiffness matrix, 2 x 2 [N/m, N, N m/rad]
+        M, D, K : ndarray
+            the 2 x 2 mass [kg, kg m^2], damping (creep damping over V, diagonal) [N s/m,
+            N m s/rad] and stiffness [N/m, N, N m/rad] matrices
 
         Raises
         ------
         InputError
             if ``speed`` is not a positive number
+            (:func:`~exurail.methods.eigen_analysis.forward_speed`)
         """
-        v = float(speed)
-        if not (math.isfinite(v) and v > 0):
-            raise InputError(f"speed = {speed!r} m/s must be positive")
+        v = forward_speed(speed)
         M = np.diag([self.mass, self.inertia_yaw])
         D = np.diag([4.0 * self.f22 / v, 4.0 * (self.f11 * self.b0 ** 2
                                                 + self.f22 * self.a ** 2) / v])
@@ -113,22 +109,17 @@ def rigid_bogie_large_creep_speed(mass, inertia_yaw, ky, kpsi, conicity, r0, b0,
 
     Parameters
     ----------
-    mass : float
-        M = m_frame + 2 m_ws [kg]
-    inertia_yaw : float
-        J = I_frame + 2 I_ws + 2 m_ws a^2 [kg m^2]
+    mass, inertia_yaw : float
+        the bogie's mass M [kg] and yaw inertia J [kg m^2], as in :class:`RigidBogie`
     ky : float
         lateral stiffness to ground [N/m]
     kpsi : float
         yaw stiffness to ground [N m/rad]
     conicity : float
         conicity lambda [-], > 0
-    r0 : float
-        nominal rolling radius [m]
-    b0 : float
-        lateral semi-spacing of the contact points [m]
-    a : float
-        semi-wheelbase [m]
+    r0, b0, a : float
+        the rolling radius, the contact points' lateral semi-spacing and the semi-wheelbase
+        [m], as in :class:`RigidBogie`
     gamma : float
         creep coefficient ratio ``f22 / f11`` [-]
 

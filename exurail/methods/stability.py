@@ -80,7 +80,8 @@ scipy).
 
 from __future__ import annotations
 
-from .eigen_analysis import CriticalSpeed, SecondOrderSystem, critical_speed, root_locus
+from .eigen_analysis import (CriticalSpeed, SecondOrderSystem, critical_speed, forward_speed,
+                             root_locus)
 from .linear_wheelset import LinearWheelset, large_creep_critical_speed, with_conicity
 from .quasi_linear import (CURVE_AMPLITUDES, DEFAULT_AMPLITUDE, centre_contact_points,
                            creep_coefficients_at_centre, describing_slope,
@@ -89,6 +90,6 @@ from .rigid_bogie import RigidBogie, rigid_bogie_large_creep_speed
 
 __all__ = ["CURVE_AMPLITUDES", "DEFAULT_AMPLITUDE", "CriticalSpeed", "LinearWheelset",
            "RigidBogie", "SecondOrderSystem", "centre_contact_points",
-           "creep_coefficients_at_centre", "critical_speed", "describing_slope",
+           "creep_coefficients_at_centre", "critical_speed", "describing_slope", "forward_speed",
            "large_creep_critical_speed", "linear_model_of_method", "rigid_bogie_large_creep_speed",
            "root_locus", "with_conicity"]

@@ -69,10 +69,8 @@ def spectral_peak(t, y, band=F0_BAND_HZ):
 
     Parameters
     ----------
-    t : array
-        uniform sample times [s]
-    y : array
-        the signal
+    t, y : array
+        uniform sample times [s] and the signal sampled at them
     band : tuple of float
         the frequency band searched [Hz]
 

@@ -44,7 +44,7 @@ def polach_creep_scales(model: Model) -> dict:
     Parameters
     ----------
     model : Model
-        the model (its ``polach`` key)
+        the model: its ``polach`` and ``creep_law`` keys choose the factor
 
     Returns
     -------
