@@ -25,6 +25,13 @@ SPLITS = {
                                 "exurail.geometry.two_point"),
     "exurail.track.irregularities": ("exurail.track.spectra", "exurail.track.generator",
                                      "exurail.track.irregularity_data"),
+    "exurail.methods.stability": ("exurail.methods.eigen_analysis",
+                                  "exurail.methods.linear_wheelset",
+                                  "exurail.methods.quasi_linear", "exurail.methods.rigid_bogie"),
+    "exurail.scenarios.vehicle_stability": ("exurail.scenarios.vehicle_linear",
+                                            "exurail.scenarios.vehicle_en14363"),
+    "exurail.outputs.assessment": ("exurail.outputs.running_safety", "exurail.outputs.butterworth",
+                                   "exurail.outputs.en14363"),
 }
 
 

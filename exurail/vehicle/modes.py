@@ -60,6 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..methods.eigen_analysis import SecondOrderSystem
 from .description import Vehicle
 
 #: the fixed vocabulary of mode descriptions (before a "front"/"rear" prefix)
@@ -116,8 +117,12 @@ def _skew(p) -> np.ndarray:
 
 
 @dataclass
-class LinearVehicle:
+class LinearVehicle(SecondOrderSystem):
     """The linear vehicle (module docstring).
+
+    Its state matrix and eigenvalues (over :meth:`matrices`) are those of
+    :class:`~exurail.methods.eigen_analysis.SecondOrderSystem`; the modes, their descriptions
+    and the followed eigenvalues are its own.
 
     Parameters
     ----------
@@ -188,40 +193,6 @@ class LinearVehicle:
             K[ix] += Kw
         return M, D, K
 
-    def state_matrix(self, speed: float) -> np.ndarray:
-        """The first-order matrix of the state ``(q, q_t)``.
-
-        Parameters
-        ----------
-        speed : float
-            running speed [m/s]
-
-        Returns
-        -------
-        numpy.ndarray
-            ``[[0, I], [-M^-1 K, -M^-1 D]]`` [1/s, 1/s^2]
-        """
-        M, D, K = self.matrices(speed)
-        n = self.n
-        Mi = np.linalg.inv(M)
-        return np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ K, -Mi @ D]])
-
-    def eigenvalues(self, speed: float) -> np.ndarray:
-        """The eigenvalues, sorted by decreasing real part.
-
-        Parameters
-        ----------
-        speed : float
-            running speed [m/s]
-
-        Returns
-        -------
-        numpy.ndarray
-            complex eigenvalues [1/s]
-        """
-        ev = np.linalg.eigvals(self.state_matrix(speed))
-        return ev[np.argsort(-ev.real)]
-
     def kinematic_eigenvalue(self, speed: float) -> complex:
         """The least damped hunting candidate's eigenvalue.
 
@@ -231,7 +202,7 @@ class LinearVehicle:
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V at which the hunting candidates are compared [m/s]
 
         Returns
         -------
@@ -262,7 +233,7 @@ class LinearVehicle:
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V at which K(V) and D(V) are taken [m/s]
 
         Returns
         -------
@@ -294,12 +265,12 @@ class LinearVehicle:
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            V [m/s]; the modes are compared at this speed
 
         Returns
         -------
         complex
-            the eigenvalue [1/s] (imaginary part >= 0)
+            the least damped eigenvalue of all, Im >= 0 [1/s]
         """
         ev = self.eigenvalues(speed)
         nz = self.zero_eigenvalue_count(speed)
@@ -314,7 +285,7 @@ class LinearVehicle:
         Parameters
         ----------
         speed : float
-            running speed [m/s]
+            the running speed V of the mode [m/s]
 
         Returns
         -------
@@ -331,7 +302,7 @@ class LinearVehicle:
         Parameters
         ----------
         speed : float
-            running speed [m/s], positive
+            the running speed V > 0 whose modes are listed [m/s]
 
         Returns
         -------
