@@ -32,6 +32,11 @@ _RUNS: dict = {}
 #: rolled by the cant: Omega^2 Sum m_i z_i sin(phi) = 10 N, 0.025 % in R 1200 m) and of the
 #: local frames' headings (dtheta 9 mrad) on the wheelsets' longitudinal forces (< 10 N)
 INERTIA_TOL = {"R1200": 0.001}
+#: the curve runs' distance (the car body's station at the end; it starts at station 0, the rear
+#: wheelsets on the tangent behind the start): 287 m keeps the arc window ``_arc`` (131.78 m to
+#: the run's end, at most 288.22 m) as long as it was designed when the rear wheelset started at
+#: station 0 and the runs ended with the car body at 286.78 m (distance 276 m)
+CURVE_DISTANCE = "distance_m=287"
 
 
 def _vehicle_run(settings, method="lut", applied=False):
@@ -149,7 +154,7 @@ def _sharp(name, method="lut"):
     # the applied forces' hook reads the z/roll constraint (none for the reference: its
     # reported forces are the elastic contacts' own, the applied ones)
     return _vehicle_run([f"speed_mps={v}", f"curve_radius_m={R}", f"cant_m={h}", "tangent_m=50",
-                         "transition_m=50", "arc_m=200", "distance_m=276",
+                         "transition_m=50", "arc_m=200", CURVE_DISTANCE,
                          "irregularities=none"], method, applied=method != "reference")
 
 
@@ -419,7 +424,7 @@ def test_car_body_offset_in_the_canted_arc_follows_the_secondary_lateral_stiffne
     name = "R300"
     R, h, V = SHARP[name]
     settings = [f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h}", "tangent_m=50",
-                "transition_m=50", "arc_m=200", "distance_m=276", "irregularities=none"]
+                "transition_m=50", "arc_m=200", CURVE_DISTANCE, "irregularities=none"]
     m, d, rec = offsets_run(settings, None)
     arc = _arc(d)
     u = 0.5 * (rec["u_front_m"] + rec["u_rear_m"])[arc].mean()
@@ -624,11 +629,22 @@ def _steady_dF(m, meth, kappa, y_front):
     return F[0] - F[1], lam
 
 
-def _twist_run():
+#: the twist runs' distance: the car body at 141 m at the end keeps the arc part (printed beside
+#: the window, car body from 111.78 m) as long as before the car body started at station 0
+#: (then distance 130 m, the car body from 10.78 to 140.78 m); the clothoid window (61.78-88.22
+#: m) and the cubic one do not depend on it
+TWIST_DISTANCE = "distance_m=141"
+
+
+def _twist_run(extra=()):
+    """The clothoid twist run (LUT; ``extra`` settings added, e.g. the creep law) and its means
+    over the window: the measured parts, the full hand and the diagnostic with the run's own
+    ``F_1 - F_2`` in the hand's place."""
     settings = [f"speed_mps={TWIST_V!r}", f"curve_radius_m={TWIST_R}", f"cant_m={TWIST_H}",
                 f"tangent_m={TWIST_T}", f"transition_m={TWIST_L}", "arc_m=100",
-                "distance_m=130", "irregularities=none"]
+                TWIST_DISTANCE, "irregularities=none"] + list(extra)
     m, meth, r = _vehicle_run(settings, "lut", applied=True)
+    print(f"twist run {' '.join(extra) or '(creep law: the default, Polach)'}")
     d = r.data
     span = max(abs(x) for x in m.vehicle.wheelset_x_m)
     win = (d["x_m"] >= TWIST_T + span) & (d["x_m"] <= TWIST_T + TWIST_L - span)
@@ -701,7 +717,9 @@ def _twist_run():
           f"{diag_w:.0f} N ({within[win].mean() / diag_w - 1:+.2%}); in the arc within "
           f"{diag_arc:.0f} N ({within[arc].mean() / diag_arc - 1:+.2%})")
     return {"lead": float(lead[win].mean()), "between": float(between[win].mean()),
-            "hand": hand, "hand_between": hand["between"], "q0": q0}
+            "hand": hand, "hand_between": hand["between"], "q0": q0, "diag": diag,
+            "within": float(within[win].mean()), "diag_within": diag_w,
+            "dF_run": dF_run}
 
 
 @pytest.mark.xfail(strict=True, reason="measured 9005 N against the full hand's 7632 N (+18.0 %): "
@@ -739,13 +757,36 @@ def test_twist_between_the_bogies_follows_the_roll_stiffness_chain():
     assert abs(r["between"] / r["hand_between"] - 1) < TWIST_TOL
 
 
+#: the twist case on its full hand's premise (README, written down and committed before the
+#: run): the same clothoid run with the creep law the hand's curving forces assume
+KALKER = ("creep_law=kalker_linear",)
+
+
+def test_twist_kalker_linear_leading_outer_wheel_follows_the_full_hand():
+    """The clothoid twist case with ``creep_law = kalker_linear`` (Kalker's linear theory, the
+    law :func:`twist_hand` uses for the front bogie's creep moments; the bogie steady-curving
+    check does the same): the leading outer wheel's twist part within 5 % of the full hand at
+    this run's own mean ``y_i`` (criterion written down before the run; README)."""
+    r = _twist_run(KALKER)
+    assert r["hand"]["total"] > 0.1 * r["q0"]
+    assert abs(r["lead"] / r["hand"]["total"] - 1) < TWIST_TOL
+
+
+def test_twist_kalker_linear_between_the_bogies_follows_the_full_hand():
+    """The same ``kalker_linear`` run: the part antisymmetric between the bogies within 5 % of
+    the full hand's between-bogie parts (criterion written down before the run; README)."""
+    r = _twist_run(KALKER)
+    assert r["hand_between"] > 0.1 * r["q0"]
+    assert abs(r["between"] / r["hand_between"] - 1) < TWIST_TOL
+
+
 def _twist_cubic_run():
     """The issue's layout (README): the cubic blend, 120 mm over 50 m, up to 3.6 mm/m; the
     leading outer wheel's twist part and the full hand where the front bogie's centre is within
     2.5 m of the transition's middle."""
     settings = [f"speed_mps={TWIST_V!r}", f"curve_radius_m={TWIST_R}", f"cant_m={TWIST_H}",
                 f"tangent_m={TWIST_T}", f"transition_m={TWIST_L}", "arc_m=100",
-                "distance_m=130", "irregularities=none", "transition_shape=cubic"]
+                TWIST_DISTANCE, "irregularities=none", "transition_shape=cubic"]
     m, meth, r = _vehicle_run(settings, "lut", applied=True)
     d = r.data
     xb = m.vehicle.bogie_x_m[0]
@@ -783,7 +824,8 @@ def _twist_cubic_run():
           f"{within[win].mean():.0f} N against {hand['within']:.0f} N; dF {hand['dF']:.0f} N by "
           f"hand, the run's {dF_run:.0f} N; with the run's dF in place of the hand's "
           f"(diagnostic) {diag:.0f} N ({lead[win].mean() / diag - 1:+.2%})")
-    return {"lead": float(lead[win].mean()), "hand": hand, "q0": q0}
+    return {"lead": float(lead[win].mean()), "hand": hand, "q0": q0, "diag": diag,
+            "dF_run": dF_run}
 
 
 @pytest.mark.xfail(strict=True, reason="measured 13131 N (24.1 % of Q0) against the full hand's "
@@ -798,6 +840,20 @@ def test_twist_cubic_blend_wheel_load_change_of_the_leading_outer_wheel():
     r = _twist_cubic_run()
     assert r["hand"]["total"] > 0.1 * r["q0"]
     assert abs(r["lead"] / r["hand"]["total"] - 1) < TWIST_TOL
+
+
+@pytest.mark.parametrize("shape", ["clothoid", "cubic"])
+def test_twist_roll_balance_given_the_runs_lateral_forces(shape):
+    """Examined **after** the twist checks above failed (README): the full hand's vertical and
+    roll load transfer (the primary's vertical springs, the roll stiffness chain, the car body's
+    load tilt and yaw inertia, the contact points' levers, the gyroscopic roll) with the run's
+    own lateral forces within the front bogie (``F_1 - F_2``, the applied Y of the default
+    Polach run) in place of the hand's from Kalker's linear creep moments: the leading outer
+    wheel's twist part within 5 %. It checks the load transfer **given** the lateral forces
+    (the issue's hand calculation with the primary vertical stiffness), not a prediction of the
+    lateral forces."""
+    r = _twist_run() if shape == "clothoid" else _twist_cubic_run()
+    assert abs(r["lead"] / r["diag"] - 1) < TWIST_TOL
 
 
 def bogie_steady_curving(a, R, b0, r0, lam, f11, f22, ky, kpsi, ks, xb, full=False):
@@ -902,7 +958,7 @@ def _bogie_r3000(extra):
     h = 1.5 * math.sin(math.atan(V * V / (9.81 * R)))          # balanced: V^2 kappa = g tan phi
     m, meth, r = _vehicle_run([f"speed_mps={V}", f"curve_radius_m={R}", f"cant_m={h!r}",
                                "tangent_m=50", "transition_m=50", "arc_m=200",
-                               "distance_m=276", "irregularities=none",
+                               CURVE_DISTANCE, "irregularities=none",
                                "conicity_contact_angles=constant"] + list(extra), "conicity")
     veh = m.vehicle
     r0, b0, lam = meth.track.r0_left, meth.track.b0, float(meth.params[2])
