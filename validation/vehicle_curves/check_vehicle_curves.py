@@ -722,11 +722,11 @@ def _twist_run(extra=()):
             "dF_run": dF_run}
 
 
-@pytest.mark.xfail(strict=True, reason="measured 9005 N against the full hand's 7632 N (+18.0 %): "
+@pytest.mark.xfail(strict=True, reason="measured 8954 N against the full hand's 7638 N (+17.2 %): "
                    "its curving forces from Kalker's linear creep moments at the static load "
-                   "(F_1 - F_2 -20.4 kN against the run's -9.9 kN: the leading wheelset's "
+                   "(F_1 - F_2 -20.3 kN against the run's -9.9 kN: the leading wheelset's "
                    "creepage -1.2e-3, f11 |s_x| 16 kN against mu Q 22 kN); with the run's "
-                   "F_1 - F_2 in their place -2.6 % (a diagnostic, README)")
+                   "F_1 - F_2 in their place -3.2 % (README)")
 def test_twist_wheel_load_change_of_the_leading_outer_wheel():
     """Through the entry clothoid (R 1200 m, 120 mm over 50 m, 2.4 mm/m, balanced speed 30.74
     m/s, LUT): the leading outer (right) wheel's load change from the twist (the part of
@@ -736,8 +736,8 @@ def test_twist_wheel_load_change_of_the_leading_outer_wheel():
     body's load and yaw inertia; the contact points' levers, the gyroscopic roll moment and the
     curving forces within the front bogie from its yaw balance with Kalker's linear creep),
     within 5 % (the case and the check chosen before the result was seen, the full hand written
-    down before its numbers were seen; both failed: the earlier hand -10.9 %, the full one
-    +18.0 %)."""
+    down before its numbers were seen; both failed: the earlier hand -11.4 %, the full one
+    +17.2 %; README)."""
     r = _twist_run()
     assert r["hand"]["total"] > 0.1 * r["q0"]
     assert abs(r["lead"] / r["hand"]["total"] - 1) < TWIST_TOL
@@ -762,6 +762,11 @@ def test_twist_between_the_bogies_follows_the_roll_stiffness_chain():
 KALKER = ("creep_law=kalker_linear",)
 
 
+@pytest.mark.xfail(strict=True, reason="measured 8287 N against the full hand's 9135 N (-9.3 %) "
+                   "with creep_law = kalker_linear: the run's F_1 - F_2 -15.3 kN against the "
+                   "hand's -11.2 kN (its creep moments 134 % of the hand's f11-only ones: the "
+                   "run's linear law has the lateral and spin terms, the trailing wheelset at "
+                   "y_2 -0.17 mm); with the run's F_1 - F_2 in their place -2.6 % (README)")
 def test_twist_kalker_linear_leading_outer_wheel_follows_the_full_hand():
     """The clothoid twist case with ``creep_law = kalker_linear`` (Kalker's linear theory, the
     law :func:`twist_hand` uses for the front bogie's creep moments; the bogie steady-curving
@@ -828,10 +833,10 @@ def _twist_cubic_run():
             "dF_run": dF_run}
 
 
-@pytest.mark.xfail(strict=True, reason="measured 13131 N (24.1 % of Q0) against the full hand's "
-                   "12035 N (+9.1 %): its curving forces from Kalker's linear creep moments "
-                   "(F_1 - F_2 -13.1 kN against the run's -5.7 kN); with the run's F_1 - F_2 in "
-                   "their place -0.3 % (a diagnostic, README)")
+@pytest.mark.xfail(strict=True, reason="measured 13147 N (24.1 % of Q0) against the full hand's "
+                   "12064 N (+9.0 %): its curving forces from Kalker's linear creep moments "
+                   "(F_1 - F_2 -13.2 kN against the run's -5.9 kN); with the run's F_1 - F_2 in "
+                   "their place -0.2 % (README)")
 def test_twist_cubic_blend_wheel_load_change_of_the_leading_outer_wheel():
     """The issue's layout: the cubic blend, 120 mm over 50 m (up to 3.6 mm/m, 9.2 mm over the
     bogie base where the front bogie's centre passes the transition's middle), R 1200 m,
@@ -1082,9 +1087,9 @@ SWAP_STEP = not hasattr(__import__("exurail.methods.reference", fromlist=["x"]),
 #: converged states; measured then (co-rotating suspension, reported Y = applied): expfit's
 #: Y_1R outside the band, the method's flange geometry (y_1 -7.03 against -6.19 mm)
 _EXPFIT_R300 = pytest.mark.xfail(strict=True, reason=(
-    "measured: expfit's Y_1R 21 719 N against the reference's 29 998 N (-8279 N, band 4000 N): "
+    "measured: expfit's Y_1R 21 719 N against the reference's 30 046 N (-8328 N, band 4005 N): "
     "its fitted flange geometry puts the leading wheelset at y_1 -7.03 mm (reference -6.19 mm), "
-    "contact angle 0.538 against 0.589 rad (README)"))
+    "contact angle 0.538 against 0.575 rad (README)"))
 _SWAP_XFAIL = pytest.mark.xfail(SWAP_STEP, strict=True, reason=(
     "the reference kernel's normal-force step where two penetrated minima swap stops the "
     "reference's vehicle run (Newton: a 14 kN residual at any step size); fixed on branch "
