@@ -38,18 +38,21 @@ from .ensemble_figures import (COLOURS, plot_against_reference, plot_ensemble_di
 from .ensemble_report import plain, report_markdown
 from .ensemble_stats import summarise_profile
 from .findings import (CAPTURE_CORR, CAPTURE_NRMS, CRITERIA_TEXT, LEVEL_TOLERANCE, LITTLE_STD,
-                       MIN_COMPLETED_FRACTION, PEAKS_NONE, PEAKS_SOME, RANGE_HI, RANGE_LO,
-                       evaluate_findings, observations)
+                       JUMP_P_VALUE, MIN_COMPLETED_FRACTION, PEAK_HEIGHT, PEAKS_NONE,
+                       PEAKS_SOME, RANGE_HI, RANGE_LO, evaluate_findings, observations)
 from .sweep import plot_sweep, run_sweep, sweep_case
 
 __all__ = ["CAPTURE_CORR", "CAPTURE_NRMS", "COLOURS", "CRITERIA_TEXT", "DEFAULT_SEEDS",
-           "LEVEL_TOLERANCE", "LITTLE_STD", "METHODS", "MIN_COMPLETED_FRACTION", "PEAKS_NONE",
-           "PEAKS_SOME", "QUANTITIES", "QUASI_STATIC_S", "RANGE_HI", "RANGE_LO",
-           "SENSITIVITY_DAMPING_SPM", "SENSITIVITY_STEPS_S", "SERIES_KEYS", "SIMPLIFIED",
-           "compare", "ensemble_case", "errors_against", "evaluate_findings", "observations",
-           "peak_and_impulse", "plain", "plot_against_reference", "plot_ensemble_distributions",
+           "JUMP_P_VALUE", "LEVEL_TOLERANCE", "LITTLE_STD", "METHODS",
+           "MIN_COMPLETED_FRACTION", "PEAKS_NONE", "PEAKS_SOME", "PEAK_HEIGHT",
+           "QUANTITIES", "QUASI_STATIC_S", "RANGE_HI", "RANGE_LO",
+           "SENSITIVITY_DAMPING_SPM", "SENSITIVITY_STEPS_S", "SERIES_KEYS",
+           "SIMPLIFIED", "compare", "contact_jumps", "ensemble_case", "errors_against",
+           "evaluate_findings", "observations", "peak_and_impulse", "plain",
+           "plot_against_reference", "plot_ensemble_distributions",
            "plot_ensemble_errors", "plot_ensemble_psd", "plot_sweep", "report_markdown",
-           "run_cases", "run_sweep", "sensitivity_case", "summarise_profile", "sweep_case"]
+           "run_cases", "run_sweep", "sensitivity_case", "summarise_profile",
+           "sweep_case"]
 
 
 def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, executor=None,
@@ -111,7 +114,7 @@ def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, e
                "profiles": {}, "findings": [], "observations": []}
     for prof in profiles:
         pc = [c for c in res if c["profile"] == prof]
-        p = summarise_profile(pc, dx, model["distance_m"])
+        p = summarise_profile(pc, dx, model["distance_m"], contact_jumps(model, prof))
         summary["profiles"][prof] = p
         summary["findings"] += evaluate_findings(prof, p)
         summary["observations"] += observations(prof, p)
@@ -130,6 +133,40 @@ def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, e
     atomic_write_text(out / "comparison.json", json.dumps(summary, indent=1, allow_nan=False))
     atomic_write_text(out / "report.md", report_markdown(summary, model))
     return summary
+
+
+#: the rigid contact jumps are searched on this grid of y' [m] (the reference's runs stay within
+#: it on tangent track; a jump is a step of the left contact point across the wheel of more
+#: than JUMP_STEP_M between neighbouring grid points)
+JUMP_GRID_M = (-0.008, 0.008, 3201)
+JUMP_STEP_M = 1e-3
+
+
+def contact_jumps(model: Model, profile: str):
+    """The relative positions y' [m] where the left wheel's rigid contact point jumps.
+
+    From the rigid contact search on the profile's track (zero roll offset): the grid point
+    before each step of the contact point's lateral position on the wheel larger than
+    :data:`JUMP_STEP_M`.
+
+    Parameters
+    ----------
+    model : Model
+        the model (profiles, rail, inclination, gauge)
+    profile : str
+        ``new`` or ``worn``
+
+    Returns
+    -------
+    ndarray
+        the jumps' y' [m]
+    """
+    import numpy as np
+    from ..geometry.contact_search import contact_search
+    from .run import build_track
+    y = np.linspace(*JUMP_GRID_M)
+    c = contact_search(build_track(model, profile), y, 0.0)
+    return y[:-1][np.abs(np.diff(c["ywheel_left_m"])) > JUMP_STEP_M]
 
 
 def _irregularity_text(cases, seeds) -> str:

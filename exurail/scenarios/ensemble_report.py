@@ -171,6 +171,7 @@ def report_markdown(summary: dict, model: Model) -> str:
                           for m in SIMPLIFIED)
               + f"; reference peak excess max N_L (over every solver step) − median "
                 f"{_an(M['reference']['N_peak_excess_N'], 1e-3, '.2f', 'kN')}.", "",
+              *_reference_peaks_lines(M["reference"].get("peaks_at_jumps")),
               f"![errors]({prof}_ensemble_errors.png)", "",
               f"![psd]({prof}_ensemble_psd.png)", "",
               f"![distributions]({prof}_ensemble_distributions.png)", "",
@@ -208,3 +209,23 @@ def report_markdown(summary: dict, model: Model) -> str:
               "0.25 / 0.5 / 1 ms × damping 0.25 / 0.5 / 1 s/m on the first seed and profile).",
               ""]
     return "\n".join(L)
+
+
+def _reference_peaks_lines(rp) -> list:
+    """The reference's highest normal-load peaks per seed and how many lie near a contact jump
+    (finding 4's premise, :func:`exurail.scenarios.ensemble_stats.peaks_at_jumps`)."""
+    if not rp or not rp.get("per_seed"):
+        return []
+    jumps = ", ".join(f"{v * 1e3:.3f}" for v in rp["jumps_m"] or [])
+    L = [f"The reference's {rp['count']} highest distinct peaks of N_L (every solver step, at "
+         f"least {rp['separation_m']:g} m apart) against the left wheel's rigid contact jumps "
+         f"(y′ = {jumps} mm; near: within {rp['near_jump_m'] * 1e3:g} mm): median over the "
+         f"seeds {_an(rp['near'], 1, '.1f')} near a jump, null rate "
+         f"{_an(rp['null_rate'], 1, '.3f')}, P {_an(rp['p_value'], 1, '.2g')}, lowest peak / "
+         f"median N_L {_an(rp['tenth_peak_over_median'], 1, '.3f')}.", "",
+         "| seed | peaks near a jump | null rate | P(K ≥ k) | lowest peak / median N_L |",
+         "|---|---|---|---|---|"]
+    for r in rp["per_seed"]:
+        L.append(f"| {r['seed']} | {r['near']} of {r['peaks']} | {_f(r['null_rate'], '.3f')} | "
+                 f"{_f(r['p_value'], '.2g')} | {_f(r['tenth_peak_over_median'], '.3f')} |")
+    return L + [""]

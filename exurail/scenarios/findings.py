@@ -9,6 +9,7 @@ import math
 
 from ..outputs import stats
 from .ensemble import SIMPLIFIED
+from .ensemble_stats import NEAR_JUMP_M, PEAK_COUNT, PEAK_SEPARATION_M
 
 
 #: a finding about a method is evaluated on phase-free statistics only if at least this share
@@ -21,6 +22,13 @@ CAPTURE_NRMS, CAPTURE_CORR = 0.5, 0.7
 RANGE_LO, RANGE_HI = 0.75, 1.0 / 0.75
 LITTLE_STD = 0.25
 PEAKS_NONE, PEAKS_SOME = 0.5, 0.1
+#: finding 4's premise, that the reference has high-frequency normal-force peaks at the contact
+#: jumps (MODEL.md §13): its tenth-highest distinct peak above PEAK_HEIGHT x the median load, and
+#: more of its ten highest peaks near a rigid contact jump than chance would put there (one-sided
+#: binomial P below JUMP_P_VALUE); both fixed 2026-12-16 with the earlier check of the old
+#: reference's peaks, before the shared-penetration reference's numbers
+PEAK_HEIGHT = 1.3
+JUMP_P_VALUE = 0.01
 CRITERIA_TEXT = f"""\
 ### Definitions (fixed before the runs)
 
@@ -75,7 +83,15 @@ with ρ = (max N_L − median N_L) of a method / the same of the reference (per 
 maximum over every solver step, from the runs' `N_left_max_N` column — the reference's peaks \
 last 1-1.5 ms, far shorter than the output step —, the median over the output samples), \
 confirmed if (a) every method's median ρ < {PEAKS_NONE}, (b) LUT's median \
-ρ ≥ {PEAKS_SOME} and (c) expfit's and conicity's median ρ < {PEAKS_SOME}.
+ρ ≥ {PEAKS_SOME} and (c) expfit's and conicity's median ρ < {PEAKS_SOME}; and the finding's \
+premise, that the reference has such peaks, at the contact jumps (MODEL.md §13), holds: of the \
+reference's {PEAK_COUNT} highest distinct peaks of N_L (every solver step, at least \
+{PEAK_SEPARATION_M:g} m apart) per seed, (d) the lowest exceeds {PEAK_HEIGHT} × the median N_L \
+(median over the seeds) and (e) more lie near a rigid contact-point jump (the left wheel's y′ \
+within {NEAR_JUMP_M * 1e3:g} mm of one) than chance would put there: median over the seeds of \
+the one-sided binomial P(K ≥ k | {PEAK_COUNT}, p0) < {JUMP_P_VALUE}, p0 the fraction of the run \
+spent that near a jump. A premise that fails makes the finding *not confirmed*: the reference \
+shows no such peaks for the methods to miss.
 5. *All three get the overall normal-force level* is **not a finding but a consistency check**: \
 the constraint methods' normal forces come from the vertical and roll balance and the \
 reference's mean vertical contact force must carry the weight (no mean vertical acceleration \
@@ -186,6 +202,15 @@ def evaluate_findings(profile: str, p: dict) -> list:
                      nz(rho["lut"], -math.inf) >= PEAKS_SOME)]
     checks += [_crit(f"(c) {m}: median ρ < {PEAKS_SOME}", rho[m], nz(rho[m]) < PEAKS_SOME)
                for m in ("expfit", "conicity")]
+    rp = M["reference"].get("peaks_at_jumps") or {}
+    height = (rp.get("tenth_peak_over_median") or {}).get("median")
+    pval = (rp.get("p_value") or {}).get("median")
+    checks += [_crit(f"(d) reference: median over the seeds of its {PEAK_COUNT}th-highest peak "
+                     f"of N_L / median N_L > {PEAK_HEIGHT}", height,
+                     nz(height, -math.inf) > PEAK_HEIGHT),
+               _crit(f"(e) reference: median over the seeds of P(at least the peaks found "
+                     f"within {NEAR_JUMP_M * 1e3:g} mm of a contact jump | null rate) < "
+                     f"{JUMP_P_VALUE}", pval, nz(pval) < JUMP_P_VALUE)]
     bad = _evaluable(p, SIMPLIFIED, n)
     out.append({"profile": profile, "id": 4,
                 "finding": "none gets the high-frequency normal-force peaks of the reference; "
