@@ -197,7 +197,9 @@ def _case(seed, runs):
 
 def _synthetic(kind, seeds=(1, 2, 3)):
     """Result sets with known verdicts. ``kind`` 'study': each method behaves as the source
-    study says; 'contrary': the opposite; 'stopped': LUT stops early on most seeds."""
+    study says; 'contrary': the opposite; 'stopped': LUT stops early on most seeds; 'away' and
+    'low': as 'study', but the reference's peaks fall at random places (not at the jumps) or
+    are a tenth as high (600 N over 8.9 kN)."""
     cases = []
     for seed in seeds:
         rng = np.random.default_rng(seed)
@@ -206,11 +208,12 @@ def _synthetic(kind, seeds=(1, 2, 3)):
         fy = 300.0 * np.sin(2 * np.pi * X / 14.0 + ph + 0.3) + 30 * rng.standard_normal(X.size)
         n = 8900.0 + 50 * np.sin(2 * np.pi * X / 7.0)
         spikes = np.zeros(X.size)
-        spikes[rng.choice(X.size, 12, replace=False)] = 6000.0
+        spikes[_at_jumps(y, rng) if kind != "away" else
+               rng.choice(X.size, 12, replace=False)] = 600.0 if kind == "low" else 6000.0
         ref = _series(y, fy, n + spikes)
         late = X > 30.0                           # expfit and conicity drift off after 30 m
         y_drift = y + np.where(late, 2e-3 * np.sin(2 * np.pi * X / 9.0), 0.0)
-        if kind in ("study", "stopped"):
+        if kind in ("study", "stopped", "away", "low"):
             lut = _series(y + 1e-5, fy + 20 * rng.standard_normal(X.size), n + 0.25 * spikes)
             fy_shift = 300.0 * np.sin(2 * np.pi * X / 14.0 + ph + 1.8)   # same range, no phase
             exp = _series(y_drift, np.where(late, 2.0, 1.0) * fy_shift, n)
@@ -224,8 +227,24 @@ def _synthetic(kind, seeds=(1, 2, 3)):
         if kind == "stopped" and seed != seeds[0]:
             runs["lut"] = ("incomplete", {k: v[X <= 25.0] for k, v in lut.items()})
         cases.append(_case(seed, runs))
-    p = summarise_profile(cases, 0.05, 60.0)
+    p = summarise_profile(cases, 0.05, 60.0, JUMPS_M)
     return p, {f["id"]: f for f in evaluate_findings("new", p)}
+
+
+#: the synthetic profile's rigid contact jumps, in y' [m]
+JUMPS_M = (-2.5e-3, 2.5e-3)
+
+
+def _at_jumps(y, rng, count=12):
+    """``count`` sample indices where y passes within 0.1 mm of a jump, at least 0.6 m apart
+    (one per passage, the reference's peaks of finding 4's premise)."""
+    near = np.min(np.abs(y[:, None] - np.array(JUMPS_M)[None, :]), axis=1) < 0.1e-3
+    idx = []
+    for i in np.nonzero(near)[0]:
+        if not idx or X[i] - X[idx[-1]] > 0.6:
+            idx.append(i)
+    assert len(idx) >= 10, len(idx)
+    return rng.choice(idx, min(count, len(idx)), replace=False)
 
 
 def test_findings_confirmed_when_the_data_say_so():
@@ -242,6 +261,20 @@ def test_findings_not_confirmed_when_the_data_say_otherwise():
         ["not confirmed", "not confirmed", "not confirmed", "not confirmed", "fails"], \
         {i: f[i]["checks"] for i in f}
     assert not any(f[i]["confirmed"] for i in f)
+
+
+@pytest.mark.parametrize("kind, clause", [("away", "(e)"), ("low", "(d)")])
+def test_peaks_finding_not_confirmed_without_the_references_peaks_at_the_jumps(kind, clause):
+    """Finding 4's premise: the same study-like methods, but the reference's peaks fall at
+    random places ('away': (e) fails, the peaks are as high) or are a tenth as high ('low': (d)
+    fails, still at the jumps): the finding is not confirmed, by that clause alone."""
+    p, f = _synthetic(kind)
+    failed = [c["check"][:3] for c in f[4]["checks"] if not c["holds"]]
+    assert f[4]["verdict"] == "not confirmed" and failed == [clause], f[4]["checks"]
+    rp = p["methods"]["reference"]["peaks_at_jumps"]
+    assert [r["seed"] for r in rp["per_seed"]] == [1, 2, 3] and rp["p_value"]["n"] == 3
+    _, study = _synthetic("study")
+    assert study[4]["verdict"] == "confirmed"
 
 
 def test_findings_not_evaluable_when_most_runs_stopped():

@@ -66,6 +66,9 @@ CAPTURE_NRMS, CAPTURE_CORR = 0.5, 0.7
 RANGE_LO, RANGE_HI = 0.75, 1.0 / 0.75
 LITTLE_STD = 0.25
 PEAKS_NONE, PEAKS_SOME = 0.5, 0.1
+#: finding 4's premise: the reference's tenth-highest peak above this x the median load (d),
+#: and its ten highest peaks near a contact jump with P < P_VALUE (e)
+PEAK_HEIGHT = 1.3
 LEVEL_TOLERANCE = 0.02
 MIN_COMPLETED_FRACTION = 0.5
 
@@ -110,14 +113,26 @@ def recomputed_verdicts(p: dict) -> dict:
     out[3] = verdict([lt(med("conicity", "std_ratio", "Fy_left_N"), LITTLE_STD)],
                      evaluable("conicity"))
     rho = {m: med(m, "N_peak_excess_ratio") for m in simplified}
+    height, pval = premise(p)
     out[4] = verdict([lt(rho[m], PEAKS_NONE) for m in simplified]
                      + [rho["lut"] is not None and rho["lut"] >= PEAKS_SOME]
-                     + [lt(rho[m], PEAKS_SOME) for m in ("expfit", "conicity")],
+                     + [lt(rho[m], PEAKS_SOME) for m in ("expfit", "conicity")]
+                     + [height is not None and height > PEAK_HEIGHT, lt(pval, P_VALUE)],
                      evaluable(*simplified))
     dev = [M[m]["N_left_mean_deviation"] for m in simplified]
     out[5] = ("not evaluable" if any(d["n"] == 0 for d in dev) else
               "passes" if all(lt(d["max_abs"], LEVEL_TOLERANCE) for d in dev) else "fails")
     return out
+
+
+def premise(p: dict):
+    """Finding 4's premise from the reference's per-seed peaks in comparison.json: the medians
+    over the seeds of the lowest of its ten highest peaks / median load and of the binomial P
+    (recomputed here from the per-seed values: None where no seed has one)."""
+    per = p["methods"]["reference"]["peaks_at_jumps"]["per_seed"]
+    h = [r["tenth_peak_over_median"] for r in per if r["peaks"]]
+    pv = [r["p_value"] for r in per if r["peaks"]]
+    return (float(np.median(h)) if h else None), (float(np.median(pv)) if pv else None)
 
 
 def _verdicts(findings, profile):
@@ -135,6 +150,19 @@ def test_committed_verdicts_recomputed_from_the_committed_numbers():
         assert _verdicts(data["findings"], prof) == want, prof
         code = json.loads(json.dumps(evaluate_findings(prof, p), default=float))
         assert _verdicts(code, prof) == want, prof
+        _premise_clauses_agree(data["findings"], prof, p)
+
+
+def _premise_clauses_agree(findings, prof, p):
+    """Finding 4's clauses (d) and (e) as stored: their values the medians recomputed here and
+    their 'holds' the thresholds typed here (a threshold changed in the code that does not flip
+    the verdict is red here too)."""
+    f4 = next(f for f in findings if f["profile"] == prof and f["id"] == 4)
+    d, e = (next(c for c in f4["checks"] if c["check"].startswith(k)) for k in ("(d)", "(e)"))
+    height, pval = premise(p)
+    assert d["value"] == pytest.approx(height, rel=1e-12) and e["value"] == pytest.approx(
+        pval, rel=1e-12, abs=1e-300), (prof, d, e, height, pval)
+    assert d["holds"] == (height > PEAK_HEIGHT) and e["holds"] == (pval < P_VALUE), (d, e)
 
 
 def test_regenerated_verdicts_recomputed_from_their_numbers(ensemble_3_seeds):
@@ -144,6 +172,7 @@ def test_regenerated_verdicts_recomputed_from_their_numbers(ensemble_3_seeds):
     assert proc.returncode == 0, proc.stderr
     data = json.loads((out / "comparison.json").read_text())
     assert _verdicts(data["findings"], "new") == recomputed_verdicts(data["profiles"]["new"])
+    _premise_clauses_agree(data["findings"], "new", data["profiles"]["new"])
 
 
 _PEAKS: dict = {}
@@ -175,36 +204,28 @@ def reference_peaks(seed, track):
     return _PEAKS[seed]
 
 
-#: with the reference's shared penetration (refswap13) its peaks at new S1002's tread-minimum
-#: swap (the rigid contact jump at y' = 0.225 mm) are gone: they were its discrete main point's
-#: ~30 kN steps ringing the 188 Hz Hertz mode (validation/vehicle_reference/README.md)
-PEAKS_GONE = ("the reference's normal-force peaks at the contact jumps were its discrete main "
-              "point's steps at new S1002's tread-minimum swap, fixed (shared penetration): "
-              "seeds 1 / 2 / 3: 3 / 5 / 4 of 10 peaks near a jump, null rates 0.177 / 0.133 / "
-              "0.125, P = 0.26 / 0.0059 / 0.027; the tenth-highest peak 1.015 / 1.019 / 1.016 x "
-              "the median")
-
-
-@pytest.mark.parametrize("seed", [
-    pytest.param(1, marks=pytest.mark.xfail(strict=True, reason=PEAKS_GONE)), 2,
-    pytest.param(3, marks=pytest.mark.xfail(strict=True, reason=PEAKS_GONE))])
-def test_reference_normal_force_peaks_at_contact_jumps_beyond_the_null_rate(seed, track):
-    """The reference's ten highest normal-force peaks on the left wheel lie where the rigid
-    contact point jumps more often than chance would put them there, given how much of the run
-    is spent near a jump (null rate); the ensemble's first three seeds, 60 m each."""
-    n, pk, k, p0, p, u, jumps, _ = reference_peaks(seed, track)
-    assert pk.size == 10
-    assert k / pk.size > p0 and p < P_VALUE, (u[pk], jumps)
-
-
-@pytest.mark.parametrize("seed", [pytest.param(k, marks=pytest.mark.xfail(
-    strict=True, reason=PEAKS_GONE)) for k in (1, 2, 3)])
-def test_reference_normal_force_peaks_exceed_1_3_times_the_median(seed, track):
-    """The height clause, separately: the ten highest peaks (every solver step) exceed 1.3 times
-    the median normal load (output samples). (On the 10 ms output samples alone they were 1.26,
-    1.27, 1.21 x the median: the sampling missed the peaks.)"""
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_reference_peaks_at_jumps_as_the_compare_code_counts_them(seed, track,
+                                                                  ensemble_3_seeds):
+    """Finding 4's premise as exurail.compare evaluates it (the reference's ten highest distinct
+    left normal-load peaks, every solver step: how many lie near a rigid contact jump, the null
+    rate, the binomial P and the lowest peak over the median load) is what this file's own count
+    gives on the same reference run (seeds 1-3 of the regenerated three-seed ensemble, 60 m, new
+    S1002; the jumps from the rigid search here). The verdict these numbers give is recomputed
+    by test_regenerated_verdicts_recomputed_from_their_numbers; with the shared-penetration
+    reference (refswap13) clause (d) fails on every seed (README)."""
+    out, proc = ensemble_3_seeds
+    assert proc.returncode == 0, proc.stderr
     n, pk, k, p0, p, u, jumps, n_sampled = reference_peaks(seed, track)
-    assert pk.size == 10 and n[pk].min() > 1.3 * np.median(n_sampled)
+    rp = json.loads((out / "comparison.json").read_text())["profiles"]["new"]["methods"][
+        "reference"]["peaks_at_jumps"]
+    assert rp["jumps_m"] == pytest.approx(list(jumps), abs=1e-12)
+    got = next(r for r in rp["per_seed"] if r["seed"] == seed)
+    assert (got["peaks"], got["near"]) == (pk.size, k), (got, pk.size, k)
+    assert got["null_rate"] == pytest.approx(p0, rel=1e-12)
+    assert got["p_value"] == pytest.approx(p, rel=1e-9)
+    assert got["tenth_peak_over_median"] == pytest.approx(
+        n[pk].min() / np.median(n_sampled), rel=1e-12)
 
 
 def test_readme_findings_table_is_the_committed_verdicts():
