@@ -36,7 +36,8 @@ from .ensemble import (DEFAULT_SEEDS, METHODS, QUANTITIES, QUASI_STATIC_S, SENSI
 from .ensemble_figures import (COLOURS, plot_against_reference, plot_ensemble_distributions,
                                plot_ensemble_errors, plot_ensemble_psd)
 from .ensemble_report import plain, report_markdown
-from .ensemble_stats import summarise_profile
+from .ensemble_stats import (NEAR_JUMP_M, PEAK_COUNT, PEAK_SEPARATION_M, peaks_at_jumps,
+                             summarise_profile)
 from .findings import (CAPTURE_CORR, CAPTURE_NRMS, CRITERIA_TEXT, LEVEL_TOLERANCE, LITTLE_STD,
                        JUMP_P_VALUE, MIN_COMPLETED_FRACTION, PEAK_HEIGHT, PEAKS_NONE,
                        PEAKS_SOME, RANGE_HI, RANGE_LO, evaluate_findings, observations)
@@ -44,11 +45,12 @@ from .sweep import plot_sweep, run_sweep, sweep_case
 
 __all__ = ["CAPTURE_CORR", "CAPTURE_NRMS", "COLOURS", "CRITERIA_TEXT", "DEFAULT_SEEDS",
            "JUMP_P_VALUE", "LEVEL_TOLERANCE", "LITTLE_STD", "METHODS",
-           "MIN_COMPLETED_FRACTION", "PEAKS_NONE", "PEAKS_SOME", "PEAK_HEIGHT",
+           "MIN_COMPLETED_FRACTION", "NEAR_JUMP_M", "PEAKS_NONE", "PEAKS_SOME", "PEAK_COUNT",
+           "PEAK_HEIGHT", "PEAK_SEPARATION_M",
            "QUANTITIES", "QUASI_STATIC_S", "RANGE_HI", "RANGE_LO",
            "SENSITIVITY_DAMPING_SPM", "SENSITIVITY_STEPS_S", "SERIES_KEYS",
            "SIMPLIFIED", "compare", "contact_jumps", "ensemble_case", "errors_against",
-           "evaluate_findings", "observations", "peak_and_impulse", "plain",
+           "evaluate_findings", "observations", "peak_and_impulse", "peaks_at_jumps", "plain",
            "plot_against_reference", "plot_ensemble_distributions",
            "plot_ensemble_errors", "plot_ensemble_psd", "plot_sweep", "report_markdown",
            "run_cases", "run_sweep", "sensitivity_case", "summarise_profile",

@@ -151,6 +151,7 @@ def test_committed_verdicts_recomputed_from_the_committed_numbers():
         code = json.loads(json.dumps(evaluate_findings(prof, p), default=float))
         assert _verdicts(code, prof) == want, prof
         _premise_clauses_agree(data["findings"], prof, p)
+        _premise_clauses_agree(code, prof, p)
 
 
 def _premise_clauses_agree(findings, prof, p):
