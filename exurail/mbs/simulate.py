@@ -186,6 +186,15 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     exu.config.printToConsole = False   # Exudyn's own chatter; errors are reported below
     try:
         mbs.SolveDynamic(ss)
+        # the last state (the pre-step of the final step is not called after it), judged like
+        # every step's: a bad final state ends the run incomplete with the rows recorded
+        (element if design is not None else c).pre_step(mbs, end_time)
+        if end_time > state["t_prev"]:
+            add_impulses(end_time - state["t_prev"])
+        q = mbs.GetNodeOutput(c.node, coords)
+        v = mbs.GetNodeOutput(c.node, rates)
+        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
+                     *state["nimp"]))
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
         cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
         status = "incomplete"
@@ -196,14 +205,6 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0
     if status == "complete":
-        # the last state (the pre-step of the final step is not called after it)
-        (element if design is not None else c).pre_step(mbs, end_time)
-        if end_time > state["t_prev"]:
-            add_impulses(end_time - state["t_prev"])
-        q = mbs.GetNodeOutput(c.node, coords)
-        v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
-                     *state["nimp"]))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")

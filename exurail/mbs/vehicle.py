@@ -703,6 +703,11 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     exu.config.printToConsole = False
     try:
         mbs.SolveDynamic(ss)
+        # the last state's outputs and checks, judged like every step's (a bad final state
+        # ends the run incomplete with the rows recorded, as a stop during the solve)
+        for c in (ws if veh.contact is None else [veh.contact]):
+            c.pre_step(mbs, end_time)
+        rows.append(row(mbs, end_time))
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
         cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
         status = "incomplete"
@@ -713,9 +718,6 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0
     if status == "complete":
-        for c in (ws if veh.contact is None else [veh.contact]):
-            c.pre_step(mbs, end_time)          # the last state's outputs
-        rows.append(row(mbs, end_time))
         prog(1.0)
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
