@@ -55,6 +55,7 @@ def test_vehicle_bad_final_state_is_incomplete_with_rows(tmp_path, bad_final_sta
                  "--out", str(out), "--quiet"]) != 0   # the CLI reports the stop
     run = json.loads((out / "summary.json").read_text())["runs"][0]
     assert run["status"] == "incomplete" and run["message"] == MSG
+    assert run["failed_iterates"] == 0              # the constraint methods count none
     assert not (out / "new_lut.csv").exists()
     a = np.loadtxt(out / "new_lut.incomplete.csv", delimiter=",", skiprows=1, ndmin=2)
     assert len(a) >= 3 and a[-1, 0] < 0.1           # the rows before the final state
@@ -70,3 +71,21 @@ def test_wheelset_bad_final_state_is_incomplete_with_rows(tmp_path, bad_final_st
     assert run["status"] == "incomplete" and run["message"] == MSG
     a = np.loadtxt(out / "new_lut.incomplete.csv", delimiter=",", skiprows=1, ndmin=2)
     assert len(a) >= 3 and a[-1, 0] < 0.1
+
+
+def test_failed_iterates_reach_summary_json(tmp_path, monkeypatch):
+    """The elements' ``failed_iterates`` summed into the run result and summary.json (key
+    ``failed_iterates``): a reference element that counts 3 such iterates per pre-step."""
+    orig = wheelset_mod.ReferenceContact.pre_step
+
+    def pre_step(self, mbs, t):
+        self.failed_iterates += 3
+        return orig(self, mbs, t)
+    monkeypatch.setattr(wheelset_mod.ReferenceContact, "pre_step", pre_step)
+    out = tmp_path / "f"
+    assert main(["run", str(ROOT / "models" / "single_wheelset"), "--method", "reference",
+                 "--profile", "new", "--set", "speed_mps=30", "--set", "distance_m=0.3",
+                 "--set", "irregularities=none", "--out", str(out), "--quiet"]) == 0
+    runs = {r["method"]: r for r in json.loads((out / "summary.json").read_text())["runs"]}
+    n = runs["reference"]["failed_iterates"]
+    assert n >= 3 and n % 3 == 0, n

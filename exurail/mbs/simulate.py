@@ -214,7 +214,10 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if design is not None and arr.size:
         _curve_columns(data, arr, design, element.z_ref[0], speed, model["gravity_mps2"])
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
-    return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s)
+    elements = {id(e): e for e in (element, c)}.values()      # the curve: one element
+    failed = sum(int(getattr(e, "failed_iterates", 0)) for e in elements)
+    return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
+                     failed_iterates=failed)
 
 
 def curve_design(model: Model, irr: Irregularities):

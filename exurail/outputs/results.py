@@ -160,6 +160,10 @@ class RunResult:
         Wall time of building the model and warming up the kernels [s].
     files : list
         Paths of the files written for the run (the CSV first).
+    failed_iterates : int
+        Force and Jacobian calls of the reference elements at Newton iterates their kernel
+        could not evaluate (zero contact there, the converged state judged in the pre-step),
+        summed over the run's elements; 0 for the other methods.
     """
 
     profile: str
@@ -171,6 +175,7 @@ class RunResult:
     simulated_s: float = 0.0
     setup_s: float = 0.0
     files: list = field(default_factory=list)
+    failed_iterates: int = 0         # reference: Newton iterates given zero contact
 
     @property
     def rtf(self) -> float:

@@ -341,7 +341,8 @@ def run_vehicle(model: Model, methods, profiles, out_dir, progress: bool = True,
                          "distance_m": model["distance_m"], "status": r.status,
                          "message": r.message, "solve_wall_s": r.wall_s,
                          "setup_wall_s": r.setup_s, "simulated_s": r.simulated_s,
-                         "real_time_factor": r.rtf, "stats": vehicle_stats(r),
+                         "real_time_factor": r.rtf, "failed_iterates": r.failed_iterates,
+                         "stats": vehicle_stats(r),
                          "en14363": vehicle_en14363(r, model.vehicle),
                          "csv": str(r.files[0].name)} for r in results]}
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))
