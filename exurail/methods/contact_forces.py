@@ -965,11 +965,11 @@ def contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_r
                 return 6
             res_l = side_force_prepared(n_l, pre_l, speed, material)
             res_r = side_force_prepared(n_r, pre_r, speed, material)
-            done = abs(n_l - f_l) + abs(n_r - f_r) < tol
+            change = abs(n_l - f_l) + abs(n_r - f_r)     # before f takes the new values
             f_l, f_r = n_l, n_r
-            if done:
+            if change < tol:
                 break
-            if it == 29 and abs(n_l - f_l) + abs(n_r - f_r) > 1e-6 * (abs(load_z) + 1.0):
+            if it == 29 and change > 1e-6 * (abs(load_z) + 1.0):
                 return 14
             # a wheel the constraint pulls onto its rail (n <= 0) has no creep force
             # (side_force): its normal force alone carries its share, so that the forces
