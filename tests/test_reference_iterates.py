@@ -11,7 +11,7 @@ import pytest
 import exudyn as exu
 
 from exurail.errors import SimulationError
-from exurail.mbs.curve import create_curved_contact
+from exurail.mbs.curve import create_curved_contact, jacobian_to_frame
 from exurail.mbs.wheelset import simulation_settings
 from exurail.modelfile import load_model
 from exurail.scenarios.run import build_method, build_track, irregularities_for
@@ -71,9 +71,18 @@ def test_curved_iterate_with_negative_forward_speed_goes_on(curved):
     try:
         el.fictitious = False
         f0 = np.array(el.force(mbs, 0.01, 0, q, v)).copy()
+        jac0 = np.array(el.jacobian(mbs, 0.01, 0, q, v, 1.0, 0.01)).copy()
     finally:
         el.fictitious = fict
     assert np.all(f0 == 0.0), f0
+    # the Jacobian's contact block is zero as in the tangent test: the rail-frame block the
+    # kernel maps to F, and the Jacobian itself is F's fictitious loads' part alone
+    # (jacobian_to_frame of a zero contact block at the same state)
+    assert int(el.status[0]) == 11
+    assert np.all(el._jac_c == 0.0), el._jac_c
+    want = np.zeros_like(jac0)
+    jacobian_to_frame(np.zeros_like(el._jac_c), want, el._rot, q, v, el._inertia, 1.0, 0.01)
+    np.testing.assert_array_equal(jac0, want)
     # at an ordinary iterate the contact forces carry the wheelset (about its weight in z)
     q1, v1 = el.coordinates(mbs)
     f1 = np.array(el.force(mbs, 0.01, 0, q1, v1)).copy()
