@@ -268,6 +268,9 @@ def share_load(fz, mx, K, nz, m, g, n_points, out_N):
             break
     x0 = -t
     x1 = 0.0
+    # the step cap's length scale is the loose upper bound t_hi (one point alone carrying fz),
+    # not the converged t: kept as before the Newton start (the bisection's upper end), since
+    # the converged t would tighten the cap and so change the iteration's path
     return _share_newton(fz, mx, K, nz, m, g, n, out_N, x0, x1, t_hi, lev)
 
 
