@@ -182,3 +182,27 @@ def test_irregularities_behind_the_start_on_a_curve(tmp_path):
     with pytest.raises(InputError, match=r"from x = -10.78 m \(rear wheelset\).*car body at "
                                          "station 0"):
         vehicle_irregularities(m2)
+
+
+@pytest.mark.parametrize("method", ["lut", "expfit"])
+def test_issue_command_with_the_table_methods(tmp_path, method):
+    """The issue's command with ``--method lut`` and ``--method expfit`` (profile new, 70 m to
+    keep the test cheap: the tangent, the transition and 10 m of arc; a distance ending within
+    the transition is refused by the layout): exit 0, the run complete with the curve's
+    wheelset columns ``y_1_m``, ``aoa_1_rad``."""
+    from exurail.cli import main
+    args = list(ISSUE)
+    args[args.index("--method") + 1] = method
+    args[args.index("distance_m=260")] = "distance_m=70"
+    out = tmp_path / method
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        rc = main(args[:-1] + ["--profile", "new", "--out", str(out), "--quiet"])
+    finally:
+        os.chdir(cwd)
+    assert rc == 0
+    a = np.genfromtxt(out / f"new_{method}.csv", delimiter=",", names=True)
+    assert {"y_1_m", "aoa_1_rad"} <= set(a.dtype.names)
+    assert abs(a["x_m"][-1] - 70.0) < 1e-9
+    assert np.all(np.isfinite(a["y_1_m"])) and np.all(np.isfinite(a["aoa_1_rad"]))
