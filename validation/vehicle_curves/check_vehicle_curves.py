@@ -854,9 +854,11 @@ def test_twist_roll_balance_given_the_runs_lateral_forces(shape):
     load tilt and yaw inertia, the contact points' levers, the gyroscopic roll) with the run's
     own lateral forces within the front bogie (``F_1 - F_2``, the applied Y of the default
     Polach run) in place of the hand's from Kalker's linear creep moments: the leading outer
-    wheel's twist part within 5 %. It checks the load transfer **given** the lateral forces
-    (the issue's hand calculation with the primary vertical stiffness), not a prediction of the
-    lateral forces."""
+    wheel's twist part within 5 %. A consistency check conditioned on the run's lateral
+    forces, chosen after every predictive hand had failed (springs-only -11.4 % Polach /
+    -17.9 % kalker_linear; full hand +17.2 / +9.0 / -9.3 %); not a prediction of the lateral
+    forces and not the issue's hand calculation: issue 12 item 3's predictive comparison
+    remains a strict xfail (the tests above)."""
     r = _twist_run() if shape == "clothoid" else _twist_cubic_run()
     assert abs(r["lead"] / r["diag"] - 1) < TWIST_TOL
 
