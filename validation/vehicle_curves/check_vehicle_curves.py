@@ -722,7 +722,7 @@ def _twist_run(extra=()):
             "dF_run": dF_run}
 
 
-@pytest.mark.xfail(strict=True, reason="measured 8954 N against the full hand's 7638 N (+17.2 %): "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="measured 8954 N against the full hand's 7638 N (+17.2 %): "
                    "its curving forces from Kalker's linear creep moments at the static load "
                    "(F_1 - F_2 -20.3 kN against the run's -9.9 kN: the leading wheelset's "
                    "creepage -1.2e-3, f11 |s_x| 16 kN against mu Q 22 kN); with the run's "
@@ -762,7 +762,7 @@ def test_twist_between_the_bogies_follows_the_roll_stiffness_chain():
 KALKER = ("creep_law=kalker_linear",)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 8287 N against the full hand's 9135 N (-9.3 %) "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="measured 8287 N against the full hand's 9135 N (-9.3 %) "
                    "with creep_law = kalker_linear: the run's F_1 - F_2 -15.3 kN against the "
                    "hand's -11.2 kN (its creep moments 134 % of the hand's f11-only ones: the "
                    "run's linear law has the lateral and spin terms, the trailing wheelset at "
@@ -833,7 +833,7 @@ def _twist_cubic_run():
             "dF_run": dF_run}
 
 
-@pytest.mark.xfail(strict=True, reason="measured 13147 N (24.1 % of Q0) against the full hand's "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="measured 13147 N (24.1 % of Q0) against the full hand's "
                    "12064 N (+9.0 %): its curving forces from Kalker's linear creep moments "
                    "(F_1 - F_2 -13.2 kN against the run's -5.9 kN); with the run's F_1 - F_2 in "
                    "their place -0.2 % (README)")
