@@ -25,8 +25,11 @@ PEAKS_NONE, PEAKS_SOME = 0.5, 0.1
 #: finding 4's premise, that the reference has high-frequency normal-force peaks at the contact
 #: jumps (MODEL.md §13): its tenth-highest distinct peak above PEAK_HEIGHT x the median load, and
 #: more of its ten highest peaks near a rigid contact jump than chance would put there (one-sided
-#: binomial P below JUMP_P_VALUE); both fixed 2026-12-16 with the earlier check of the old
-#: reference's peaks, before the shared-penetration reference's numbers
+#: binomial P below JUMP_P_VALUE); the thresholds are the earlier check's of the old
+#: reference's peaks; the clauses (d), (e) were added 2026-12-16 after seeds 1-3 were seen with
+#: the new (shared-penetration) reference, and their aggregation changed from per seed to the
+#: median over the seeds; (e) is MODEL.md §13's requirement on the reference model, not the
+#: source study's finding
 PEAK_HEIGHT = 1.3
 JUMP_P_VALUE = 0.01
 CRITERIA_TEXT = f"""\
@@ -65,7 +68,8 @@ seeds). A seed whose reference run stopped is left out of the comparisons (its s
 under the reference). All criteria use the median over the seeds; the quartiles are reported \
 beside it.
 
-### The source study's findings as criteria (fixed before the runs, evaluated by code)
+### The source study's findings as criteria (fixed before the runs, evaluated by code; \
+finding 4's clauses (d) and (e) excepted, below)
 
 1. *LUT captures the lateral friction force variation best* — confirmed if (a) LUT captures \
 it: median normalised RMS error of Fy_L in the window < {CAPTURE_NRMS} **and** median \
@@ -84,8 +88,10 @@ maximum over every solver step, from the runs' `N_left_max_N` column — the ref
 last 1-1.5 ms, far shorter than the output step —, the median over the output samples), \
 confirmed if (a) every method's median ρ < {PEAKS_NONE}, (b) LUT's median \
 ρ ≥ {PEAKS_SOME} and (c) expfit's and conicity's median ρ < {PEAKS_SOME}; and the finding's \
-premise, that the reference has such peaks, at the contact jumps (MODEL.md §13), holds: of the \
-reference's {PEAK_COUNT} highest distinct peaks of N_L (every solver step, at least \
+premise, that the reference has such peaks, at the contact jumps, holds (clauses (d) and (e), \
+added 2026-12-16 after seeds 1-3 were seen with the new reference; aggregation changed from \
+per seed to the median over seeds; (e) is MODEL.md §13's requirement on the reference model, \
+not the source study's finding): of the reference's {PEAK_COUNT} highest distinct peaks of N_L (every solver step, at least \
 {PEAK_SEPARATION_M:g} m apart) per seed, (d) the lowest exceeds {PEAK_HEIGHT} × the median N_L \
 (median over the seeds) and (e) more lie near a rigid contact-point jump (the left wheel's y′ \
 within {NEAR_JUMP_M * 1e3:g} mm of one) than chance would put there: median over the seeds of \
