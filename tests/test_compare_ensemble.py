@@ -305,3 +305,46 @@ def test_peaks_finding_uses_the_every_step_maxima_when_present():
     assert with_max["N_peak_excess_N"] == pytest.approx(hidden.max() - np.median(n))
     assert without["N_peak_excess_N"] < 60.0 and with_max["N_peak_excess_N"] > 6400.0
     assert with_max["N_peak_every_step"] and not without["N_peak_every_step"]
+
+
+def test_tenth_peak_ratio_is_nan_with_fewer_than_ten_peaks():
+    """Finding 4's clause (d) reads the lowest of the reference's ten highest peaks: a run with
+    fewer than ten distinct peaks has no tenth, so the ratio is NaN (and the clause cannot
+    hold), not the lowest of the few."""
+    from exurail.scenarios.ensemble_stats import PEAK_COUNT, peaks_at_jumps
+    n = np.full(X.size, 8900.0)
+    idx = np.searchsorted(X, [10.0, 20.0, 30.0])       # three peaks, 10 m apart
+    n[idx] += 6000.0
+    ser = {"x_m": X, "N_left_N": n, "y_rel_m": 3e-3 * np.sin(2 * np.pi * X / 14.0),
+           "ga_m": 0 * X}
+    r = peaks_at_jumps(ser, JUMPS_M)
+    assert r["peaks"] == 3 < PEAK_COUNT
+    assert math.isnan(r["tenth_peak_over_median"])
+    n2 = 8900.0 + 50 * np.sin(2 * np.pi * X / 4.0)      # a peak per 4 m: more than ten
+    r2 = peaks_at_jumps(dict(ser, N_left_N=n2), JUMPS_M)
+    assert r2["peaks"] == PEAK_COUNT
+    assert r2["tenth_peak_over_median"] == pytest.approx(8950.0 / np.median(n2), rel=1e-3)
+
+
+def test_peaks_finding_not_evaluable_when_most_reference_runs_stopped():
+    """Finding 4's premise is the reference's own peaks: with most reference runs stopped the
+    finding is not evaluable (not a verdict on the surviving seeds)."""
+    cases = []
+    for seed in (1, 2, 3):
+        rng = np.random.default_rng(seed)
+        y = 3e-3 * np.sin(2 * np.pi * X / 14.0 + seed) * np.clip(X / 10, 0, 1)
+        n = 8900.0 + 50 * np.sin(2 * np.pi * X / 7.0)
+        spikes = np.zeros(X.size)
+        spikes[_at_jumps(y, rng)] = 6000.0
+        ref = _series(y, 300.0 * np.sin(2 * np.pi * X / 14.0), n + spikes)
+        st = "complete" if seed == 1 else "incomplete"
+        runs = {m: ("complete", _series(y + 1e-5, 300.0 * np.sin(2 * np.pi * X / 14.0), n))
+                for m in SIMPLIFIED}
+        runs["reference"] = (st, ref if st == "complete" else
+                             {k: v[X <= 25.0] for k, v in ref.items()})
+        cases.append(_case(seed, runs))
+    p = summarise_profile(cases, 0.05, 60.0, JUMPS_M)
+    f = {x["id"]: x for x in evaluate_findings("new", p)}
+    assert p["methods"]["reference"]["completed"] == 1
+    assert f[4]["verdict"] == "not evaluable", f[4]
+    assert "reference completed 1 of 3" in f[4]["not_evaluable_because"]

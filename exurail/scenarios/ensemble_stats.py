@@ -46,7 +46,8 @@ def peaks_at_jumps(series: dict, jumps_m) -> dict:
     dict
         ``peaks`` (how many found), ``near`` (how many near a jump), ``null_rate``,
         ``p_value`` (P(K >= near) under the null rate), ``tenth_peak_over_median`` (the lowest
-        of the peaks / the median load; named for the default count) and ``peak_x_m``
+        of the peaks / the median load; named for the default count; NaN when fewer than
+        ``PEAK_COUNT`` peaks were found: the lowest of fewer is not the tenth) and ``peak_x_m``
     """
     from scipy.signal import find_peaks
     from scipy.stats import binom
@@ -68,7 +69,8 @@ def peaks_at_jumps(series: dict, jumps_m) -> dict:
     k = int(np.sum(near[pk]))
     return {"peaks": int(pk.size), "near": k, "null_rate": p0,
             "p_value": float(binom.sf(k - 1, pk.size, p0)) if pk.size else nan,
-            "tenth_peak_over_median": float(top[pk].min() / np.median(n)) if pk.size else nan,
+            "tenth_peak_over_median": float(top[pk].min() / np.median(n))
+            if pk.size >= PEAK_COUNT else nan,
             "peak_x_m": [float(v) for v in x[np.sort(pk)]]}
 
 

@@ -217,7 +217,7 @@ def evaluate_findings(profile: str, p: dict) -> list:
                _crit(f"(e) reference: median over the seeds of P(at least the peaks found "
                      f"within {NEAR_JUMP_M * 1e3:g} mm of a contact jump | null rate) < "
                      f"{JUMP_P_VALUE}", pval, nz(pval) < JUMP_P_VALUE)]
-    bad = _evaluable(p, SIMPLIFIED, n)
+    bad = _evaluable(p, SIMPLIFIED + ("reference",), n)   # the premise needs completed references
     out.append({"profile": profile, "id": 4,
                 "finding": "none gets the high-frequency normal-force peaks of the reference; "
                            "only LUT shows some peaks",
