@@ -760,6 +760,81 @@ class CurvedWheelRailContact(RailFrames, WheelRailContact):
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
 
+
+def _balance_refused(normal_forces):
+    """The refusal of a constraint method's ``normal_forces`` other than the multipliers."""
+    # eq. 9's right-hand side would be -m g in the canted frame: gravity not rolled by the
+    # cant, no centrifugal component, no gyroscopic moment (MODEL.md §17): wrong loads
+    return (f"create_curved_contact: normal_forces = {normal_forces!r} on curved "
+            "track: expected 'multiplier' (the quasi-static 'balance' of eq. 9 "
+            "is not built for curves: it leaves out the cant's rotation of "
+            "gravity, the centrifugal force and the gyroscopic moment)")
+
+
+def _reference_normal_forces_refused(normal_forces):
+    """The refusal of ``normal_forces`` other than the default for the reference method."""
+    return (f"normal_forces = {normal_forces!r} with the reference method on curved "
+            "track: the key does not apply (the reference's normal forces are "
+            "elastic, from the penetrations); expected 'multiplier' (the default)")
+
+
+def _curve_arguments(who, x0, design, kw, refusal):
+    """The curved contact builders' shared keyword arguments, checked (consumes ``kw``).
+
+    Parameters
+    ----------
+    who : str
+        the builder's name, for the messages
+    x0 : float or sequence of float
+        the wheelsets' start stations [m]
+    design : TrackDesign
+        the layout (every wheelset must start on tangent track)
+    kw : dict
+        the builder's remaining keyword arguments; emptied, unknown ones refused
+    refusal : callable
+        ``refusal(normal_forces)``: the message for ``normal_forces`` other than "multiplier"
+
+    Returns
+    -------
+    tuple
+        ``(xs, ys, yaws, spins, loads, liftoff, offsets, friction, young, poisson, polach)``:
+        per-wheelset lists of the start station [m], lateral offset [m], yaw [rad], spin rate
+        [rad/s] and static load [N], then the lift-off window [s], the frame offsets [m],
+        the friction coefficient [-], Young's modulus [Pa], Poisson's ratio [-] and the Polach
+        parameters
+
+    Raises
+    ------
+    InputError
+        for per-wheelset lists of the wrong length, ``normal_forces`` other than
+        "multiplier", unknown arguments or a wheelset starting inside the curve
+    """
+    xs = [float(v) for v in np.atleast_1d(x0)]
+    n = len(xs)
+
+    def per(name, v):
+        a = [v] * n if np.ndim(v) == 0 else list(v)
+        if len(a) != n:
+            raise InputError(f"{who}: {name} has {len(a)} entries, x0 {n}")
+        return a
+    ys, yaws = per("y0", kw.pop("y0", 0.0)), per("yaw0", kw.pop("yaw0", 0.0))
+    spins = per("spin_rate0", kw.pop("spin_rate0", None))
+    loads = per("static_load", kw.pop("static_load", 0.0))
+    normal_forces = kw.pop("normal_forces", "multiplier")
+    if normal_forces != "multiplier":
+        raise InputError(refusal(normal_forces))
+    liftoff = kw.pop("liftoff_window", 0.03)
+    offsets = kw.pop("frame_offsets", None)
+    friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
+    poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
+    if kw:
+        raise InputError(f"{who}: unknown argument(s) {sorted(kw)}")
+    for k, s in enumerate(xs):
+        if design.curvature([s])[0] != 0.0 or design.cant([s])[0] != 0.0:
+            raise InputError(f"{who}: wheelset {k} starts at station {s:g} m "
+                             "inside the curve; it must start on tangent track")
+    return xs, ys, yaws, spins, loads, liftoff, offsets, friction, young, poisson, polach
+
 def create_curved_contact(mbs, method, irregularities, speed, design, params, x0, distance,
                           fictitious=True, **kw) -> CurvedWheelRailContact:
     """Add N wheelsets on the curved track ``design`` with one contact element (module docstring).
@@ -806,41 +881,15 @@ def create_curved_contact(mbs, method, irregularities, speed, design, params, x0
         # z and roll free (the reference): its own element around the same frame hook
         return create_curved_reference(mbs, method, irregularities, speed, design, params, x0,
                                        distance, fictitious=fictitious, **kw)
-    xs = [float(v) for v in np.atleast_1d(x0)]
+    xs, ys, yaws, spins, loads, liftoff, offsets, friction, young, poisson, polach = \
+        _curve_arguments("create_curved_contact", x0, design, kw, _balance_refused)
     n = len(xs)
-
-    def per(name, v):
-        a = [v] * n if np.ndim(v) == 0 else list(v)
-        if len(a) != n:
-            raise InputError(f"create_curved_contact: {name} has {len(a)} entries, x0 {n}")
-        return a
-    ys, yaws = per("y0", kw.pop("y0", 0.0)), per("yaw0", kw.pop("yaw0", 0.0))
-    spins = per("spin_rate0", kw.pop("spin_rate0", None))
-    loads = per("static_load", kw.pop("static_load", 0.0))
-    normal_forces = kw.pop("normal_forces", "multiplier")
-    if normal_forces != "multiplier":
-        # eq. 9's right-hand side would be -m g in the canted frame: gravity not rolled by the
-        # cant, no centrifugal component, no gyroscopic moment (MODEL.md §17): wrong loads
-        raise InputError(f"create_curved_contact: normal_forces = {normal_forces!r} on curved "
-                         "track: expected 'multiplier' (the quasi-static 'balance' of eq. 9 "
-                         "is not built for curves: it leaves out the cant's rotation of "
-                         "gravity, the centrifugal force and the gyroscopic moment)")
-    liftoff = kw.pop("liftoff_window", 0.03)
-    offsets = kw.pop("frame_offsets", None)
-    friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
-    poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
-    if kw:
-        raise InputError(f"create_curved_contact: unknown argument(s) {sorted(kw)}")
-    for k, s in enumerate(xs):
-        if design.curvature([s])[0] != 0.0 or design.cant([s])[0] != 0.0:
-            raise InputError(f"create_curved_contact: wheelset {k} starts at station {s:g} m "
-                             "inside the curve; it must start on tangent track")
     wheelsets, grounds, z_ref = [], [], []
     g0 = method.geometry(0.0, 0.0)
     for k in range(n):
         c, g = _create_wheelset(mbs, method, irregularities, speed, params, float(ys[k]),
                                 float(yaws[k]), spins[k], friction, young, poisson, polach,
-                                None, None, normal_forces, liftoff, xs[k],
+                                None, None, "multiplier", liftoff, xs[k],
                                 x_constraint="velocity", static_load=float(loads[k]))
         wheelsets.append(c)
         grounds.append(g)
@@ -1358,32 +1407,10 @@ def create_curved_reference(mbs, ref, irregularities, speed, design, params, x0,
         for ``normal_forces`` other than ``"multiplier"``, a wheelset starting inside the
         curve, per-wheelset lists of the wrong length or unknown arguments
     """
-    xs = [float(v) for v in np.atleast_1d(x0)]
+    xs, ys, yaws, spins, loads, liftoff, offsets, friction, young, poisson, polach = \
+        _curve_arguments("create_curved_reference", x0, design, kw,
+                         _reference_normal_forces_refused)
     n = len(xs)
-
-    def per(name, v):
-        a = [v] * n if np.ndim(v) == 0 else list(v)
-        if len(a) != n:
-            raise InputError(f"create_curved_reference: {name} has {len(a)} entries, x0 {n}")
-        return a
-    ys, yaws = per("y0", kw.pop("y0", 0.0)), per("yaw0", kw.pop("yaw0", 0.0))
-    spins = per("spin_rate0", kw.pop("spin_rate0", None))
-    loads = per("static_load", kw.pop("static_load", 0.0))
-    normal_forces = kw.pop("normal_forces", "multiplier")
-    if normal_forces != "multiplier":
-        raise InputError(f"normal_forces = {normal_forces!r} with the reference method on curved "
-                         "track: the key does not apply (the reference's normal forces are "
-                         "elastic, from the penetrations); expected 'multiplier' (the default)")
-    liftoff = kw.pop("liftoff_window", 0.03)
-    offsets = kw.pop("frame_offsets", None)
-    friction, young = kw.pop("friction", 0.4), kw.pop("young", 2.1e11)
-    poisson, polach = kw.pop("poisson", 0.3), kw.pop("polach", None)
-    if kw:
-        raise InputError(f"create_curved_reference: unknown argument(s) {sorted(kw)}")
-    for k, s in enumerate(xs):
-        if design.curvature([s])[0] != 0.0 or design.cant([s])[0] != 0.0:
-            raise InputError(f"create_curved_reference: wheelset {k} starts at station {s:g} m "
-                             "inside the curve; it must start on tangent track")
     wheelsets = [add_reference_wheelset(mbs, ref, irregularities, speed, params, y0=float(ys[k]),
                                         yaw0=float(yaws[k]), spin_rate0=spins[k],
                                         friction=friction, young=young, poisson=poisson,
