@@ -101,9 +101,15 @@ SCHEMA = {
                         "spring-dampers; exurail.methods.reference.MovingMassTrack)"),
     "output_step_s": ("scenario", float, 0.01, (1e-4, 1.0), "output interval"),
     "liftoff_window_s": ("scenario", float, 0.03, (1e-3, 1e9),
-                         "lift-off: a wheel's normal force not positive on a mean over this "
-                         "time stops the run (every method; a value longer than the run turns "
-                         "the stop off, for studies of the reference's own flights)"),
+                         "lift-off of the constraint methods: a wheel's normal force from the "
+                         "full balance negative on a mean over this time stops the run (a "
+                         "value longer than the run turns the stop off); not used by the "
+                         "reference, which flies and lands: reference_max_flight_s"),
+    "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
+                               "the reference model's opt-in stop on a flight: a wheel without "
+                               "any contact for this long stops the run; 0 (default): off, "
+                               "flights are simulated and reported (summary.json 'flights'); "
+                               "the reference stops only on derailment"),
     # the track layout (issue 12, exurail.track.design): tangent, transition, arc, transition
     # back, tangent to the end; track files under models/tracks/ hold these keys
     "curve_radius_m": ("curve", str, "inf", None,

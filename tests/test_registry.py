@@ -71,7 +71,8 @@ def test_model_options_as_run_py_used_them(default_track):
     """The keys that the runner had hard-coded: reference_damping_spm -> alpha; conicity,
     contact_angle_rad, conicity_contact_angles -> the conicity method's options; and the
     reference's reference_track -> rails (opt-in moving-mass track, validation/reference_track)."""
-    assert method_spec("reference").model_keys == ("reference_damping_spm", "reference_track")
+    assert method_spec("reference").model_keys == ("reference_damping_spm", "reference_track",
+                                                   "reference_max_flight_s")
     assert method_spec("conicity").model_keys == ("conicity", "contact_angle_rad",
                                                   "conicity_contact_angles", "conicity_flange",
                                                   "conicity_flange_stiffness_Npm")

@@ -1342,6 +1342,7 @@ class CurvedReferenceContact(RailFrames):
         """
         q, v = self.coordinates(mbs)
         qc, vc = self.rail_state(q, v)
+        t_state = self.wheelsets[0].judged_time(mbs, t)
         for k, c in enumerate(self.wheelsets):
             o = 6 * k
             qa = qc[o:o + 6].copy()
@@ -1356,7 +1357,7 @@ class CurvedReferenceContact(RailFrames):
                 raise SimulationError(c.initial["error"])
             c.last[:] = c._out
             c.last_extra[:] = c.extra
-            c._flight(t, qa)
+            c._flight(t_state, qa)
             c._check_state(t, qa, va)
         return True
 

@@ -216,8 +216,37 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     elements = {id(e): e for e in (element, c)}.values()      # the curve: one element
     failed = sum(int(getattr(e, "failed_iterates", 0)) for e in elements)
+    flights = c.flight_report() if hasattr(c, "flight_report") else None
+    if flights is not None and progress:
+        prog.stream.write(f"{prog.label}: {flight_line(flights)}\n")
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                     failed_iterates=failed)
+                     failed_iterates=failed, flights=flights)
+
+
+def flight_line(flights) -> str:
+    """One log line of the reference's flights (:meth:`~exurail.mbs.wheelset.ReferenceContact.flight_report`).
+
+    Parameters
+    ----------
+    flights : dict
+        per side ``flights``, ``longest_s``, ``airborne_s``, ``max_lift_m``
+
+    Returns
+    -------
+    str
+        e.g. ``flights: left 3 (longest 52.0 ms, 80.5 ms without contact, lift up to 0.45 mm),
+        right none``
+    """
+    parts = []
+    for side in ("left", "right"):
+        f = flights[side]
+        if not f["flights"]:
+            parts.append(f"{side} none")
+            continue
+        parts.append(f"{side} {f['flights']} (longest {f['longest_s'] * 1e3:.1f} ms, "
+                     f"{f['airborne_s'] * 1e3:.1f} ms without contact, lift up to "
+                     f"{f['max_lift_m'] * 1e3:.2f} mm)")
+    return "flights: " + ", ".join(parts)
 
 
 def curve_design(model: Model, irr: Irregularities):

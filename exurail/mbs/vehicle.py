@@ -734,6 +734,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     elements = {id(e): e for e in [*ws, veh.contact] if e is not None}.values()
     res = RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
                     failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements))
+    if all(hasattr(c, "flight_report") for c in ws):     # the reference: per wheelset
+        res.flights = [c.flight_report() for c in ws]
     res.vehicle = veh
     res.friction = float(friction)          # the friction of the Nadal limits
     res.speed_mps = float(speed)

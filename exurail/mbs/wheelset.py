@@ -61,6 +61,7 @@ from ..methods.reference import (EXTRA_KEYS, MAX_PENETRATION, reference_forces, 
                                  reference_search)
 from ..methods.reference import MAX_CONTACTS as _REF_MAX_CONTACTS, N_COL as _REF_N_COL
 from ..methods.reference import reference_forces_rails, reference_search_rails
+from ..methods.reference import side_gap
 
 HALF_PI = 0.5 * math.pi
 #: a contact angle above this is called a flange contact in messages [rad]
@@ -870,14 +871,21 @@ class WheelsetContact:
         vy_rel = float(q_t[1]) - dal * float(q_t[0])
         for side, base, tail, sgn in ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0)):
             name = "left" if side == 0 else "right"
+            # a wheel in the air (the reference's flights) has no contact to judge: the climb
+            # is judged when it lands, its Nadal distance held (neither run nor reset: Y/Q
+            # is not defined without contact)
+            touching = self._side_in_contact(side)
             # flange climb by lift beyond the steepest flange angle
             ys, lift0 = self._steep[side]
             lift = float(o[7]) + sgn * self.method.track.b0 * float(o[6]) - lift0
-            if sgn * y_rel > sgn * ys and sgn * vy_rel > 0.0 and lift > CLIMB_LIFT:
+            if (touching and sgn * y_rel > sgn * ys and sgn * vy_rel > 0.0
+                    and lift > CLIMB_LIFT):
                 self._stop(t, q, f"flange climb: the {name} wheel's contact is beyond the "
                                  f"flange's steepest angle (y' = {ys * 1e3:.2f} mm), y' still "
                                  f"increasing, and the wheel is lifted by {lift * 1e3:.2f} mm > "
                                  f"{CLIMB_LIFT * 1e3:.0f} mm")
+            if not touching:
+                continue
             # Y/Q against Nadal's limit for the actual contact angle
             qv = o[tail + 1]
             yv = -sgn * o[tail]
@@ -897,6 +905,10 @@ class WheelsetContact:
                                          f"{NADAL_DISTANCE:.0f} m")
                     continue
             self.nadal_m[side] = 0.0
+
+    def _side_in_contact(self, side):
+        """Whether a wheel touches its rail (the constraint methods' wheels always do)."""
+        return True
 
     def _stop(self, t, q, cause):
         self.status = 20
@@ -1431,6 +1443,23 @@ class ReferenceContact(WheelsetContact):
             self.method._steepest_flange = steep
         self._steep, self._steep_angle = steep
         self._air = [0.0, 0.0]
+        # the flights (a wheel without any contact): per side count, longest, total, lift
+        self._flying = [False, False]
+        self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
+                               "max_lift_m": 0.0} for side in ("left", "right")}
+        self._t_call = None
+        # per side the flange tip (the lowest point of the wheel profile, its largest radius)
+        # in the wheel's side frame (eta lateral, zeta vertical from the axle) and the rail's
+        # crown (its highest point, side-frame lateral q): the landing criterion of _flight
+        m = self.method
+        self._tip = []
+        for k in range(2):
+            n = int(m.nwheel[k])
+            i = int(np.argmax(m.wheel[k, 1, :n]))
+            b, r0, q0, dq = (float(v) for v in m.side_params[k])
+            j = int(np.argmax(m.rail[k, 0, :int(m.nrail[k])]))
+            self._tip.append((b + float(m.wheel[k, 0, i]), -(r0 + float(m.wheel[k, 1, i])),
+                              q0 + dq * j))
 
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the elastic contact forces on the wheelset.
@@ -1525,32 +1554,127 @@ class ReferenceContact(WheelsetContact):
             raise SimulationError(self.initial["error"])
         self.last[:] = self._out
         self.last_extra[:] = self.extra
-        self._flight(t, q)
+        self._flight(self.judged_time(mbs, t), q)
         self._check_state(t, q, q_t)
         return True
 
+    def judged_time(self, mbs, t):
+        """The time of the state a pre-step judges.
+
+        Exudyn passes the pre-step the end time of the coming step and a repeated step an
+        earlier one; the state is that of the step's start (:func:`state_time`). The call
+        after the solve (:func:`exurail.mbs.simulate.simulate`'s judgement of the final state:
+        the same ``t`` and step start as the last step's call) judges the end state, at ``t``.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            the time the pre-step was called with [s]
+
+        Returns
+        -------
+        float
+            time of the judged state [s]
+        """
+        ts = state_time(mbs)
+        prev, self._t_call = self._t_call, (float(t), ts)
+        if prev is not None and abs(prev[0] - t) < 1e-9 and prev[1] == ts:
+            return float(t)
+        return ts
+
+    def _side_in_contact(self, side):
+        """Whether the wheel touches its rail: any elastic normal force on it."""
+        return self._out[I_TAIL + side * N_TAIL + 4] > 0.0
+
+    def _rails_now(self):
+        """The rails' displacements ``(u_L, w_L, u_R, w_R)`` [m] at the judged state (rigid: 0)."""
+        return (0.0, 0.0, 0.0, 0.0)
+
     def _flight(self, t, q):
-        """Lift-off of the elastic model by the constraint methods' criterion
-        (:meth:`WheelsetContact._unloading`: a wheel's normal force not positive on a mean over
-        ``liftoff_window`` seconds). The elastic normal force cannot be negative, so this is a
-        wheel without any contact for that long: a flight. Shorter losses of contact (the
-        bounce of an impact) are part of the elastic model's answer and do not stop it. The
-        derailment criteria of :meth:`WheelsetContact._check_state` apply as to the
-        constraint methods."""
+        """Flights of the elastic model and the failures of a wheel in the air.
+
+        A wheel without any contact force is in flight: the elastic normal force cannot be
+        negative, and a bare wheelset on Hertz springs flies after a flange loss or a tread
+        impact (validation/reference_model/README.md, 'Flights at the flange start'); the
+        model simulates the flight and its landing, and records it (:attr:`flights`: per side
+        their number, the longest, the total time without contact and the largest lift, the
+        smallest vertical gap between wheel and rail during a flight). It stops only on a
+        failure:
+
+        * a wheel that cannot land back on its rail (every state, in contact or not): its
+          flange tip (the wheel profile's lowest point: s = -55 mm, 28 mm below the nominal
+          rolling circle on new S1002) laterally at or beyond the rail's crown (the rail
+          head's highest point in the side frame: 43 mm from the gauge point on 60E1 at
+          1/40, reached at y' = 65.5 mm on level rails). There the rail falls away under the
+          tip towards the field side, so the landing pushes the wheel outward, off its rail:
+          a derailment (status 8). From the profiles alone, stated before any run. Between
+          the gauge corner and the crown a landing wheel meets its rail on the flange beyond
+          the steepest angle and the flange-climb criterion judges it as it lands;
+        * the derailment criteria of :meth:`WheelsetContact._check_state` (flange climb on
+          landing, Nadal), as for the constraint methods;
+        * opt-in: a flight longer than the model's ``max_flight`` (model key
+          ``reference_max_flight_s``, default 0: off).
+
+        ``liftoff_window`` (the constraint methods' lift-off mean) is not used here."""
         dt = t - self._t_unl if self._t_unl is not None else 0.0
+        dt = max(dt, 0.0)
         self._t_unl = t
-        o = self._out
+        al, ga, _dal, _dga, _ok = lookup_kernel(*self._irr, float(q[0]))
+        vl, rl, _vvl, _vrl = _rails(self._irr[0], self._irr[1], *self._vert,
+                                    np.asarray(q, dtype=float), self.speed)
+        rails = self._rails_now()
+        m = self.method
+        max_flight = float(getattr(m, "max_flight", 0.0))
         for side in range(2):
-            if o[I_TAIL + side * N_TAIL + 4] > 0.0:
+            sgn = 1.0 if side == 0 else -1.0
+            name = "left" if side == 0 else "right"
+            o_side = sgn * (float(q[1]) - al - rails[2 * side]) - 0.5 * ga
+            z_side = self.z_ref + float(q[2]) - vl - rails[2 * side + 1]
+            phi = sgn * (float(q[3]) - rl)
+            gap, _s_min = side_gap(m.wheel, m.nwheel, m.rail, m.nrail, m.side_params, side,
+                                   o_side, z_side, phi)
+            eta, zeta, q_crown = self._tip[side]
+            q_tip = o_side + eta * math.cos(phi) - zeta * math.sin(phi)
+            if q_tip >= q_crown:
+                self.status = 8
+                raise SimulationError(
+                    f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
+                    f"{float(q[1]) * 1e3:.3f} mm (y' = {(float(q[1]) - al) * 1e3:.3f} mm): "
+                    f"derailment: the {name} wheel cannot land back on its rail — its flange "
+                    f"tip is {(q_tip - q_crown) * 1e3:.1f} mm beyond the rail's crown (the "
+                    f"rail head's highest point) towards the field side")
+            rec = self.flights[name]
+            if self._side_in_contact(side):
                 self._air[side] = 0.0
+                self._flying[side] = False
                 continue
+            if not self._flying[side]:
+                self._flying[side] = True
+                rec["flights"] += 1
             self._air[side] += dt
-            if self._air[side] >= self.liftoff_window - 1e-12:
-                name = "left" if side == 0 else "right"
+            rec["airborne_s"] += dt
+            rec["longest_s"] = max(rec["longest_s"], self._air[side])
+            if gap < 1e29:
+                rec["max_lift_m"] = max(rec["max_lift_m"], float(gap))
+            if max_flight > 0.0 and self._air[side] >= max_flight - 1e-12:
                 self.status = 3 + side
                 self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
-                                 f"{self._air[side]:.3f} s (a flight; the criterion: no normal "
-                                 f"force on a mean over {self.liftoff_window:.3f} s)")
+                                 f"{self._air[side]:.3f} s (a flight; the opt-in stop "
+                                 f"reference_max_flight_s = {max_flight:g} s)")
+
+    def flight_report(self):
+        """The flights recorded so far, per side (:meth:`_flight`).
+
+        Returns
+        -------
+        dict
+            ``{"left": {...}, "right": {...}}`` with ``flights`` (number), ``longest_s``,
+            ``airborne_s`` (total time without contact) [s] and ``max_lift_m`` (largest
+            vertical gap between wheel and rail in a flight) [m]
+        """
+        return {k: dict(v) for k, v in self.flights.items()}
 
     def fail(self, status, t, q):
         """Stop the run with a :class:`~exurail.errors.SimulationError` (off the rail, falling through).
@@ -1787,6 +1911,11 @@ class ReferenceTrackContact(ReferenceContact):
             self.failed_iterates += 1
         return self._jac
 
+    def _rails_now(self):
+        """The rails' displacements ``(u_L, w_L, u_R, w_R)`` [m] at the judged state."""
+        ts = self.track_state
+        return (float(ts[0]), float(ts[1]), float(ts[3]), float(ts[4]))
+
     def state(self, mbs):
         """The 12 coordinates (absolute x) and their rates at the current state.
 
@@ -1833,7 +1962,7 @@ class ReferenceTrackContact(ReferenceContact):
         self.last[:] = self._out
         self.last_extra[:] = self.extra
         self.track_state[:] = q[6:]
-        self._flight(t, q[:6])
+        self._flight(self.judged_time(mbs, t), q[:6])
         self._check_state(t, q[:6], q_t[:6])
         return True
 

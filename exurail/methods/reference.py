@@ -255,6 +255,10 @@ class ReferenceModel:
     rails : str
         the track: ``rigid`` (rails fixed) or ``moving_mass`` (:class:`MovingMassTrack`;
         model key ``reference_track``)
+    max_flight : float
+        opt-in stop on a flight [s] (model key ``reference_max_flight_s``): a wheel without
+        any contact for this long stops the run; 0 (the default): no stop, the model flies
+        and lands (only derailment stops it, :class:`exurail.mbs.wheelset.ReferenceContact`)
 
     References
     ----------
@@ -265,7 +269,7 @@ class ReferenceModel:
     name = "reference"
 
     def __init__(self, track: WheelsetTrack, alpha: float = HUNT_CROSSLEY_ALPHA,
-                 rails: str = "rigid"):
+                 rails: str = "rigid", max_flight: float = 0.0):
         if not (math.isfinite(alpha) and alpha >= 0):
             raise InputError(f"reference: damping alpha = {alpha!r} s/m must be >= 0")
         if rails not in TRACK_MODELS:
@@ -273,6 +277,10 @@ class ReferenceModel:
                              f"{', '.join(TRACK_MODELS)}")
         self.track = track
         self.alpha = float(alpha)
+        if not (math.isfinite(max_flight) and max_flight >= 0):
+            raise InputError(f"reference: max_flight = {max_flight!r} s must be >= 0 (0: off)")
+        #: opt-in stop on a flight longer than this [s]; 0: off (flights are simulated)
+        self.max_flight = float(max_flight)
         #: ``rigid`` (rails fixed) or ``moving_mass`` (:class:`MovingMassTrack`)
         self.rails = rails
         self.moving_track = MovingMassTrack() if rails == "moving_mass" else None
@@ -420,6 +428,50 @@ def _add_term(terms, nt, m, w, level, width):
         nt[m] = t + 1
     else:
         terms[m, N_TERMS - 1, 0] += w
+
+
+@njit(cache=True)
+def side_gap(wheel, nwheel, rail, nrail, sp, k, o, z, phi):
+    """The smallest vertical gap of one side's wheel over its rail and where it is (compiled).
+
+    The gap sampling of :func:`side_contacts` (same arguments, no contact forces): the point of
+    the wheel that would touch the rail first if the wheel dropped vertically from where it is.
+    Negative: the wheel penetrates there (in contact).
+
+    Parameters
+    ----------
+    wheel, nwheel, rail, nrail, sp : ndarray
+        as :func:`side_contacts` [SI units]
+    k : int
+        side, 0 left, 1 right
+    o : float
+        the side's lateral offset ``+-y - ga/2`` [m]
+    z : float
+        axle height [m]
+    phi : float
+        the side's roll [rad]
+
+    Returns
+    -------
+    tuple
+        ``(gap, s)``: the smallest vertical gap [m] and the wheel profile coordinate s of its
+        sample [m]; ``(1e30, nan)`` if no wheel sample is over the rail
+    """
+    b, r0, q0, dq = sp[k, 0], sp[k, 1], sp[k, 2], sp[k, 3]
+    c, s = math.cos(phi), math.sin(phi)
+    best_g = 1e30
+    best_s = np.nan
+    for i in range(nwheel[k]):
+        eta = b + wheel[k, 0, i]
+        zeta = -(r0 + wheel[k, 1, i])
+        q = o + eta * c - zeta * s
+        zr, _s1, _s2, ok = _rail_at(rail, k, nrail[k], q0, dq, q)
+        if ok:
+            g = z + eta * s + zeta * c - zr
+            if g < best_g:
+                best_g = g
+                best_s = wheel[k, 0, i]
+    return best_g, best_s
 
 
 @njit(cache=True)

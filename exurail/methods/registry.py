@@ -154,7 +154,8 @@ _SPECS: dict[str, MethodSpec] = {s.name: s for s in (
                "(k0 14.6 MN/m), dead band from exurail's contact search"),
     MethodSpec("reference", ReferenceModel, False,
                (ModelOption("reference_damping_spm", "alpha"),
-                ModelOption("reference_track", "rails")),
+                ModelOption("reference_track", "rails"),
+                ModelOption("reference_max_flight_s", "max_flight")),
                None, "online contact search over the sampled wheel and rail profiles (no table)",
                "MODEL.md §13 (online elastic model); the stand-in for the source study's "
                "commercial reference"),

@@ -169,6 +169,12 @@ class RunResult:
         Force and Jacobian calls of the reference elements at Newton iterates their kernel
         could not evaluate (zero contact there, the converged state judged in the pre-step),
         summed over the run's elements; 0 for the other methods.
+    flights : dict or None
+        The reference model's flights (a wheel without any contact), per side: ``flights``
+        (number), ``longest_s``, ``airborne_s`` (total time without contact) [s],
+        ``max_lift_m`` (largest vertical gap between wheel and rail in a flight) [m]
+        (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
+        one per wheelset; None for the constraint methods.
     """
 
     profile: str
@@ -181,6 +187,7 @@ class RunResult:
     setup_s: float = 0.0
     files: list = field(default_factory=list)
     failed_iterates: int = 0         # reference: Newton iterates given zero contact
+    flights: dict | list | None = None   # reference: per side its flights (no contact)
 
     @property
     def rtf(self) -> float:

@@ -185,6 +185,7 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
                          "setup_wall_s": r.setup_s, "simulated_s": r.simulated_s,
                          "real_time_factor": r.rtf, "failed_iterates": r.failed_iterates,
                          "stats": r.stats(),
+                         **({"flights": r.flights} if r.flights is not None else {}),
                          "csv": str(r.files[0].name)} for r in results]}
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))
     atomic_write_text(out / "summary.md", summary_markdown(results, model))

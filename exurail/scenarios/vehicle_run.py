@@ -344,6 +344,7 @@ def run_vehicle(model: Model, methods, profiles, out_dir, progress: bool = True,
                          "real_time_factor": r.rtf, "failed_iterates": r.failed_iterates,
                          "stats": vehicle_stats(r),
                          "en14363": vehicle_en14363(r, model.vehicle),
+                         **({"flights": r.flights} if r.flights is not None else {}),
                          "csv": str(r.files[0].name)} for r in results]}
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))
     atomic_write_text(out / "summary.md", vehicle_summary_markdown(results, model))
