@@ -130,11 +130,10 @@ def flange_runs():
             step = "0.0005" if m == "reference" else "0.003"
             out[prof, m] = _run(prof, m, f"y0_m={y0}", "distance_m=30", f"output_step_s={step}",
                                 f"step_s={step}" if m == "reference" else "step_s=0.003")
-        # the flange episode of the reference without its lift-off stop (it bounces off the
-        # tread after leaving the flange: test_reference_started_on_its_flange_stays_in_contact)
-        out[prof, "reference_episode"] = _run(prof, "reference", f"y0_m={y0}", "distance_m=2",
-                                              "output_step_s=0.0005", "step_s=0.0005",
-                                              "liftoff_window_s=1e9")
+        # the reference's flange episode: the start of its 30 m run (until 2026-12-17 a
+        # separate 2 m run without the lift-off stop, which then stopped the 30 m run at its
+        # first long flight; the reference now flies and lands)
+        out[prof, "reference_episode"] = out[prof, "reference"]
     return out
 
 
@@ -152,29 +151,43 @@ def test_a_wheelset_started_on_its_flange_runs_through(flange_runs, profile, y0)
             assert r.data["delta_left_rad"][0] > 0.5, (m, r.data["delta_left_rad"][0])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 8 not met; physical for the reference's model (bare rigid wheelset, rigid track, "
-    "Hertz contact with Hunt-Crossley damping), not an artefact of its step, damping or initial "
-    "state (validation/reference_model/README.md, 'Flights at the flange start', re-measured "
-    "2026-12-17): the initial state carries the creep forces of the start (check_flange.py "
-    "(f), 1 N); on the flange its left wheel loses contact at 44.5 ms new / 42.0 ms worn for "
-    "4.5 / 7.5 ms, where the rigid wheelset along the same trajectory with the same friction "
-    "needs a tensile flange force from 43.0 / 40.0 ms (the rigid path z(y'), roll(y') is convex "
-    "before the flange's steepest angle; check_flange.py (f)); it lands on the tread at 60 / "
-    "57.5 ms with 0.13-0.16 m/s and rebounds with a restitution of 0.87, a left-wheel flight "
-    "of 52 / 57 ms against the 30 ms criterion (steps 0.25 / 0.5 / 1 ms: 52 / 52 / 56 ms). "
-    "The 30 m runs complete with reference_damping_spm = 5 or 10 s/m (a calibration: a "
-    "restitution of 0.47 at 0.13 m/s, which steel on steel does not have, and flange-episode "
-    "peaks up to 11 % / 39 % higher); the physical remedy, a track (rail mass, pad and ballast "
-    "damping), is not in the model. The run stops at 0.0925 s / 0.09 s"))
 @pytest.mark.parametrize("profile,y0", FLANGE_CASES)
-def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
-    """The reference runs the 30 m from its flange start in flange contact (contact angle
-    > 0.5 rad at the first sample) without a flight (its lift-off criterion, which is the
-    constraint methods': no contact on a 30 ms mean)."""
+def test_reference_started_on_its_flange_runs_the_30_m(flange_runs, profile, y0):
+    """The reference runs the 30 m from its flange start (the issue's contract; it flies and
+    lands, stopping only on a derailment: exurail.mbs.wheelset.ReferenceContact._flight) and
+    starts in flange contact (contact angle > 0.5 rad at the first sample). Until 2026-12-17
+    it stopped at its first flight longer than 30 ms (0.0925 s new / 0.09 s worn); seen red
+    once with that stop reinstated (reference_max_flight_s = 0.03)."""
     r = flange_runs[profile, "reference"]
     assert r.status == "complete", r.message
     assert r.data["delta_left_rad"][0] > 0.5, r.data["delta_left_rad"][0]
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 8's 'both wheels stay loaded (no flight)' not met; physical for the reference's "
+    "model (bare rigid wheelset, rigid track, Hertz contact with Hunt-Crossley damping), not "
+    "an artefact of its step, damping or initial state (validation/reference_model/README.md, "
+    "'Flights at the flange start'). Measured on the completed 30 m runs (2026-12-17, the "
+    "reference flies and lands; summary.json 'flights'): new left 22 flights, the longest "
+    "53.0 ms, 267 ms without contact in all, right 22 / 21.5 ms / 188 ms; worn left 11 / "
+    "57.5 ms / 203 ms, right 18 / 23.5 ms / 225 ms. The first: on the flange the left wheel "
+    "loses contact at 44.5 ms new / 42.0 ms worn, where the rigid wheelset along the same "
+    "trajectory with the same friction needs a tensile flange force from 43.0 / 40.0 ms "
+    "(check_flange.py (f)); the long ones: it lands on the tread at 60 / 57.5 ms with "
+    "0.13-0.16 m/s and rebounds with a restitution of 0.87 (steps 0.25 / 0.5 / 1 ms: 52 / 52 / "
+    "56 ms). reference_damping_spm = 5 or 10 s/m would shorten them (a calibration: a "
+    "restitution of 0.47, which steel on steel does not have); the physical remedy, a track "
+    "(rail mass, pad and ballast damping), does not remove them either "
+    "(validation/reference_track)"))
+@pytest.mark.parametrize("profile,y0", FLANGE_CASES)
+def test_reference_started_on_its_flange_stays_in_contact(flange_runs, profile, y0):
+    """The issue's check: both wheels stay loaded over the whole 30 m (no flight: no step
+    without contact on either wheel, RunResult.flights of the completed run)."""
+    r = flange_runs[profile, "reference"]
+    assert r.status == "complete", r.message
+    f = r.flights
+    print(f"{profile}: flights {f}")
+    assert f["left"]["flights"] == 0 and f["right"]["flights"] == 0, f
 
 
 def _flange_episode(r):

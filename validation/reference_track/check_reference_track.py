@@ -315,11 +315,24 @@ def test_flange_leaving_time_on_the_moving_track_against_the_lut(flange_track_ru
 
 
 @pytest.mark.skipif(not SLOW, reason="EXURAIL_SLOW=1: LUT 30 m and two reference runs")
-@pytest.mark.xfail(strict=True, reason=(
-    "measured 2026-12-17: the flight remains on the moving-mass track: after the tread landing "
-    "at 0.19 m/s the left wheel flies 50 / 49 ms (rigid rails 53 / 57.5 ms) and the run stops "
-    "with lift-off at 0.099 / 0.096 s (README)"))
 @pytest.mark.parametrize("profile", ["new", "worn"])
 def test_the_contract_run_on_the_moving_track_completes(flange_track_runs, profile):
+    """Since 2026-12-17 the reference flies and lands (it stops only on a derailment): the
+    contract run completes on the moving-mass track too. Until then a strict xfail: it
+    stopped with lift-off at 0.099 / 0.096 s (the 30 ms flight stop)."""
     r = flange_track_runs[profile, "contract"]
     assert r.status == "complete", r.message
+
+
+@pytest.mark.skipif(not SLOW, reason="EXURAIL_SLOW=1: LUT 30 m and two reference runs")
+@pytest.mark.xfail(strict=True, reason=(
+    "measured 2026-12-17 on the completed 30 m runs: the flights remain on the moving-mass "
+    "track: new left wheel 4 flights, the longest 50.0 ms, 95.5 ms without contact, right 2 / "
+    "6.0 ms; worn left 4 / 49.0 ms / 96 ms, right none (rigid rails: left 22 / 53.0 ms new, "
+    "11 / 57.5 ms worn; README)"))
+@pytest.mark.parametrize("profile", ["new", "worn"])
+def test_the_contract_run_on_the_moving_track_has_no_flight(flange_track_runs, profile):
+    r = flange_track_runs[profile, "contract"]
+    assert r.status == "complete", r.message
+    f = r.flights
+    assert f["left"]["flights"] == 0 and f["right"]["flights"] == 0, f
