@@ -243,10 +243,13 @@ def test_contract_command_completes_with_the_calibrated_damping(tmp_path, profil
     """A record of a calibration, not a validation (README, 'Flights at the flange start',
     option (a)): with reference_damping_spm = 5 s/m (ten times steel's upper value; a
     restitution of 0.47 at 0.13 m/s) the issue's contract command for the reference exits 0,
-    writes DIR/<profile>_reference.csv and starts in flange contact (delta > 0.5 rad). With the
-    default 0.5 s/m it stops by lift-off at 0.0925 / 0.09 s (validation/flange_contact,
-    strict xfail). Measured (2026-12-17): both complete (new 18 s, worn 15 s of solve). Seen
-    red once: with 0.5 s/m in the command both exit 1 (lift-off at 0.0925 / 0.09 s)."""
+    writes DIR/<profile>_reference.csv and starts in flange contact (delta > 0.5 rad). Measured
+    (2026-12-17): both complete (new 18 s, worn 15 s of solve). Seen red once, while the
+    reference still stopped on any flight over 30 ms: with 0.5 s/m in the command both exited 1
+    (lift-off at 0.0925 / 0.09 s). Since 2026-12-17 the reference flies and lands and the
+    contract completes at the default damping as well (tests/test_reference_flights.py), so
+    this record no longer tells the calibration from the default; kept as the record of what
+    the calibration does (the flights it shortens: README)."""
     import subprocess
     import sys
     from pathlib import Path

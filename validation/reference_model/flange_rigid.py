@@ -144,8 +144,9 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     irr = irregularities_for(model)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    # these runs study the elastic model's own flights off the flange and its impacts: the
-    # lift-off stop (a wheel without contact for 30 ms, as for the constraint methods) is off
+    # these runs study the elastic model's own flights off the flange and its impacts (the
+    # reference has not stopped on a flight since 2026-12-17 unless reference_max_flight_s
+    # asks it to; liftoff_window, the constraint methods' stop, was its 30 ms flight stop)
     c = add_reference_wheelset(mbs, ref, irr, speed, WheelsetParameters(), y0=y0,
                                friction=friction, liftoff_window=math.inf)
     if lateral_force:
