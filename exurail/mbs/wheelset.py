@@ -1060,7 +1060,7 @@ def add_wheelset(mbs, method: ContactMethod, irregularities: Irregularities, spe
     differ: its normal forces follow from the elastic penetration, so ``normal_forces`` is not
     used (``"balance"`` is refused) and ``external_force_z`` / ``external_moment_x`` are refused
     (a suspension acts on its free z and roll through ordinary Exudyn connectors);
-    ``liftoff_window`` means no contact for that long.
+    ``liftoff_window`` is not used (the reference flies and lands, :meth:`ReferenceContact._flight`).
 
     Parameters
     ----------
@@ -2139,8 +2139,10 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
     x0 : float or None
         start position along the track, absolute x [m] (as in :func:`add_wheelset`)
     liftoff_window : float
-        the run stops as lift-off when a wheel has had no contact for this long [s]
-        (``math.inf``: never, for studies of the elastic model's own flights)
+        the constraint methods' lift-off window [s]; kept in the signature, not used by the
+        reference since 2026-12-17: it flies and lands and stops only on a derailment; its
+        opt-in flight stop is the model's ``max_flight`` (model key ``reference_max_flight_s``,
+        :meth:`ReferenceContact._flight`)
     static_load : float
         the vertical load the wheelset carries at the start beyond its weight and axle load
         (a preloaded suspension's, :mod:`exurail.mbs.vehicle`) [N]: the initial penetration
