@@ -493,6 +493,8 @@ class WheelsetContact:
         number of force evaluations
     jacobian_calls : int
         number of Jacobian evaluations
+    initial_status : int
+        the status of the t = 0 multiplier solve with friction (:func:`_initial_loads`)
     """
 
     method: ContactMethod
@@ -530,6 +532,7 @@ class WheelsetContact:
     status: int = 0
     calls: int = 0
     jacobian_calls: int = 0
+    initial_status: int = 0           # the t = 0 load solve's (_initial_loads)
 
     # -- data handed to the kernels -------------------------------------------------------
     def __post_init__(self):
@@ -1173,16 +1176,72 @@ def _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0, spin_
                          [0.0, y0, float(gi["z_m"]) - z_ref + vl0,
                           float(gi["roll_rad"]) + cl0 / CROSS_LEVEL_BASE_M, yaw0, 0.0],
                          spin0, vz0, vroll0, x_constraint)
-    # the load the contacts carry at t = 0 (multiplier normal forces): the frictionless rigid
-    # wheelset released at rest, m y_tt (1 + z'^2) + I_x roll'^2 y_tt = -z' W (MODEL.md §12;
-    # on the tread the static load W, 0). (Exudyn's initial-acceleration solve was measured to
-    # return 34 W with irregularities at the start: its constraint lacks the velocity terms.)
-    zp, rp = float(gi["dz_dy"]), float(gi["droll_dy"])
+    # the load the contacts carry at t = 0 (multiplier normal forces): the rigid wheelset
+    # released laterally at rest with the start's creep forces (_initial_loads; MODEL.md §12).
+    # (Exudyn's initial-acceleration solve was measured to return 34 W with irregularities at
+    # the start: its constraint lacks the velocity terms.)
     weight = params.mass * params.gravity + params.axle_load + float(static_load)
-    ytt = -zp * weight / (params.mass * (1.0 + zp * zp) + params.inertia_roll * rp * rp)
-    c._lam[0] = -(weight + params.mass * zp * ytt)
-    c._lam[1] = -(params.inertia_roll * rp * ytt)
+    q_start = np.array([float(x0), float(y0), float(gi["z_m"]) - z_ref + vl0,
+                        float(gi["roll_rad"]) + cl0 / CROSS_LEVEL_BASE_M, float(yaw0), 0.0])
+    v_start = np.array([float(speed), 0.0, vz0, vroll0, 0.0, -float(spin0)])
+    lz, lm, c.initial_status = _initial_loads(c, q_start, v_start, weight,
+                                              float(gi["dz_dy"]), float(gi["droll_dy"]))
+    c._lam[0], c._lam[1] = -lz, -lm
     return c, n_ground
+
+
+def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
+    """The vertical force and roll moment the contacts carry at t = 0 (the z/roll constraint's
+    multipliers, negated) for multiplier normal forces: the consistent initial-acceleration
+    solve with friction. Returns ``(load_z, load_mx, status)``.
+
+    The rigid wheelset at its initial state (``q`` absolute x, node coordinates otherwise;
+    ``q_t`` the initial rates, spin included) on ``z = z(y')``, ``roll = roll(y')`` with
+    ``y'' `` unknown (the velocity terms ``z'' y'_t^2`` left out, as in the steps' lag: at rest
+    laterally they vanish) carries ``load_z = weight + m z' y''``, ``load_mx = I_x roll' y''``,
+    and ``m y'' = Q_y - z' load_z - roll' load_mx``, with ``Q_y`` the element's lateral
+    generalised force (friction forces and their share of the constraint force, conicity
+    flange springs) from the kernel's joint normal/creep solve at that load
+    (:func:`_generalized`, the same call as every step's). Solved for ``y''`` by secant steps
+    from the frictionless release (``Q_y = 0``: ``m y'' (1 + z'^2) + I_x roll'^2 y'' = -z'
+    weight``) to ``tol`` of the weight. Forces on the wheelset other than gravity, axle load
+    and ``weight``'s static load (a suspension's lateral force at t = 0) are not known here and
+    left out, as before.
+
+    ``status``: the kernel's at the solution (0; 3 / 4 a wheel the constraint pulls, 16 / 17
+    the joint iteration cycles, 14 not converged: the pre-step at t = 0 judges it as any
+    step's) or -1 where the secant steps do not converge (then the frictionless release's
+    loads are returned). ``balance`` runs do not read the multipliers: the frictionless
+    release is returned with status 0."""
+    m, ix = c.params.mass, c.params.inertia_roll
+    d0 = m * (1.0 + zp * zp) + ix * rp * rp
+    a_free = -zp * weight / d0
+    if c.mode != MULTIPLIER:
+        return weight + m * zp * a_free, ix * rp * a_free, 0
+    geo, out, res, prev = np.empty(N_GEOMETRY), np.zeros(N_OUT), np.zeros(6), np.zeros(4)
+    st = [0]
+
+    def residual(a):
+        lz, lm = weight + m * zp * a, ix * rp * a
+        st[0] = _generalized(MULTIPLIER, *c._kargs, c.material, *c._irr, q, q_t, lz, lm, prev,
+                             geo, out, res)
+        if _hard(st[0]):
+            return math.nan
+        return m * a - float(res[1]) + zp * lz + rp * lm
+
+    a0, r0 = a_free, residual(a_free)
+    if not math.isfinite(r0):
+        return weight + m * zp * a_free, ix * rp * a_free, int(st[0])
+    a1 = a0 - r0 / d0                    # the frictionless part's derivative to start
+    for _ in range(max_iter):
+        r1 = residual(a1)
+        if not math.isfinite(r1):
+            break
+        if abs(r1) <= tol * weight:
+            return weight + m * zp * a1, ix * rp * a1, int(st[0])
+        den = r1 - r0
+        a0, r0, a1 = a1, r1, (a1 - r1 * (a1 - a0) / den if den != 0.0 else a1 - r1 / d0)
+    return weight + m * zp * a_free, ix * rp * a_free, -1
 
 
 def install_pre_step(mbs, contacts, extra=None):
