@@ -559,8 +559,8 @@ class WheelsetContact:
         """``(load_z, load_mx)`` for the kernel: in ``balance`` mode every non-contact force on
         the wheelset (gravity, axle load, the user's callables); in ``multiplier`` mode the
         vertical force and roll moment the z/roll constraint carried at the last converged
-        state (minus its multipliers, read in the pre-step; at t = 0 from Exudyn's consistent
-        initial-acceleration solve).
+        state (minus its multipliers, read in the pre-step; at t = 0 from the consistent
+        initial-acceleration solve with the start's creep forces, :func:`_initial_loads`).
 
         Why the converged multipliers of the last step and not those of the current Newton
         iterate: the creep forces scale with the normal forces, so with the current iterate's

@@ -18,7 +18,8 @@ first, its 1 ms means reach up to 1.4 kN at h = 0.1 ms (new and worn), and the c
 multipliers, h dN/dt = 0.1 ms x 0.3 kN/ms = 30 N; the gyroscopic moment the rigid balance leaves
 out (no yaw here: about 0); the table's curvature on its 20 um grid, which jumps from cell to cell
 (averaged by the 1 ms means, the wheelset crossing 0.3-1.6 cells per ms after 3 ms). The first
-sample (t = 0) is excluded: its multipliers are the frictionless release's (README)."""
+sample (t = 0) is not in the windows: it is checked on its own by check_t0_multipliers.py (its
+multipliers were the frictionless release's until 2026-12-17, off by about -650 N; README)."""
 
 from __future__ import annotations
 
