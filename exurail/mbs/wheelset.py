@@ -50,6 +50,7 @@ from exudyn.itemInterface import (CoordinateConstraint, Force, MarkerNodeCoordin
 from ..methods.contact_forces import I_FLANGE
 from ..methods.contact_forces import (BALANCE, I_LEFT, I_RIGHT, I_TAIL, N_TAIL, MULTIPLIER, N_OUT,
                                       NORMAL_FORCE_MODES, SOFT_STATUS, STATUS, contact_kernel,
+                                      JAM_STATUS,
                                       contact_kernel_geo,
                                       material_vector)
 from ..errors import InputError, SimulationError
@@ -527,6 +528,10 @@ class WheelsetContact:
     _window_s: float = 0.0
     _n_raw: np.ndarray = field(default_factory=lambda: np.zeros(2))
     nadal_m: list = field(default_factory=lambda: [0.0, 0.0])
+    unloaded_steps: int = 0           # converged steps with status 16/17 (a wheel unloaded by friction)
+    unloaded_x: list = field(default_factory=list)
+    _t_unf: float | None = None
+    _unf_s: float = 0.0
     status: int = 0
     calls: int = 0
     jacobian_calls: int = 0
@@ -614,19 +619,6 @@ class WheelsetContact:
                      + f": the quasi-static balance gives the {'left' if status == 12 else 'right'}"
                        " wheel a normal force <= 0 (normal_forces = 'multiplier' includes the "
                        "constraint reactions and holds through flange contact)")
-        if status in (16, 17):
-            o, mu = self._out, float(self.material[3])
-            dl, dr = float(o[I_LEFT + 8]), float(o[I_RIGHT + 8])
-            cause = (f"the joint normal/creep iteration cycles at {where}, ga = "
-                     f"{float(q[4]):.5f} rad: the {'left' if status == 16 else 'right'} "
-                     "wheel's normal force changes sign between iterates"
-                     + (" (or both wheels' do; the left is named first)" if status == 16
-                        else " (the left wheel's does not)")
-                     + f"; delta_left = {dl:.3f} rad (mu tan(delta) = {mu * np.tan(dl):.3f}), "
-                       f"delta_right = {dr:.3f} rad (mu tan(delta) = {mu * np.tan(dr):.3f}), "
-                       f"mu = {mu}: no admissible normal forces found with friction "
-                       "(Painleve-type; a coupling through the 2x2 vertical/roll balance, and a "
-                       "cycling iteration does not prove that none exist), not a lift-off")
         self.status = status
         raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {x:.3f} m, y = "
                               f"{y * 1e3:.3f} mm ({where}): {cause}"
@@ -805,10 +797,11 @@ class WheelsetContact:
         o = self._out
         self.last[:] = o
         self._n_raw[0], self._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
-        if st != 0 and not (self.mode == MULTIPLIER and st in (3, 4)):
+        if st != 0 and not (self.mode == MULTIPLIER and st in (3, 4) + JAM_STATUS):
             self.fail(st, t, q)
         if self.mode == MULTIPLIER:
             self._unloading(t, q, st)
+            self._unloaded_by_friction(t, q, st)
             for k, base in ((0, I_LEFT), (2, I_RIGHT)):
                 nf = o[base]
                 self.prev[k] = o[base + 10] / nf if nf > 0 else 0.0
@@ -851,6 +844,27 @@ class WheelsetContact:
                 self._stop(t, q, f"lift-off: the {name} wheel's normal force from the full "
                                  "balance (constraint reactions included) averages "
                                  f"{mean:.0f} N over the last {self._window_s:.3f} s")
+
+    def _unloaded_by_friction(self, t, q, st):
+        """Statuses 16/17 at a converged state: the joint normal/creep equations have no
+        admissible solution with the creep forces and the kernel unloads one wheel
+        (:func:`~exurail.methods.contact_forces.joint_solve`). Each such step is counted
+        (``unloaded_steps``, its absolute x in ``unloaded_x``); the run stops as lift-off where
+        the state lasts, step after step, over ``liftoff_window`` (the lift-off criterion's
+        window: the rigid model's loss of contact of that wheel, which it cannot follow)."""
+        dt = t - self._t_unf if self._t_unf is not None else 0.0
+        self._t_unf = t
+        if st not in JAM_STATUS:
+            self._unf_s = 0.0
+            return
+        self.unloaded_steps += 1
+        self.unloaded_x.append(float(q[0]))
+        self._unf_s += dt
+        if self._unf_s >= self.liftoff_window - 1e-12:
+            name = "left" if st == 16 else "right"
+            self._stop(t, q, f"lift-off: the {name} wheel has been unloaded by the creep forces "
+                             "(no admissible normal forces with them: the rigid contact's "
+                             f"Painleve-type case) at every step for {self._unf_s:.3f} s")
 
     def _check_state(self, t, q, q_t):
         """Derailment criteria at a converged state (MODEL.md §18, issue 8):

@@ -83,29 +83,35 @@ STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
           5: "non-Hertzian contact (lateral curvature sum <= 0)",
           6: "singular vertical and roll balance",
           7: "non-finite value in the contact computation",
-          14: "the normal and creep forces did not converge in 30 joint iterations",
           12: "eq. 9 has no admissible solution: the quasi-static vertical and roll balance "
               "gives the left wheel a normal force <= 0",
           13: "eq. 9 has no admissible solution: the quasi-static vertical and roll balance "
               "gives the right wheel a normal force <= 0",
           15: "a Newton iterate outside the contact method's range (y' or ga): evaluated at the "
               "range's edge, judged at the converged state",
-          16: "the joint normal/creep iteration cycles (the left wheel's normal force changes "
-              "sign between iterates, loaded without its creep forces, pulled onto its rail "
-              "with them; also given when both wheels' do): no admissible normal forces found "
-              "with friction (Painleve-type), not a lift-off; a coupling through the 2x2 "
-              "vertical/roll balance, whichever wheel is on its flange, and a cycle of a "
-              "fixed-point iteration does not prove that none exist",
-          17: "the joint normal/creep iteration cycles (the right wheel's normal force changes "
-              "sign between iterates, loaded without its creep forces, pulled onto its rail "
-              "with them; the left wheel's does not): no admissible normal forces found with "
-              "friction (Painleve-type), not a lift-off; a coupling through the 2x2 "
-              "vertical/roll balance, whichever wheel is on its flange, and a cycle of a "
-              "fixed-point iteration does not prove that none exist"}
+          16: "the left wheel is unloaded by the creep forces: the joint normal/creep "
+              "equations have no admissible solution with the full creep forces (their path "
+              "from the frictionless balance, both wheels loaded, unloads this wheel or folds "
+              "before it gets there: the rigid contact's Painleve-type case, where a creep "
+              "force turns the 2x2 vertical/roll balance near singular); the wheel carries "
+              "nothing, the right wheel the vertical force with its creep forces, the z/roll "
+              "constraint the roll moment that no contact force can carry; the run stops as "
+              "lift-off where this lasts over the lift-off window",
+          17: "the right wheel is unloaded by the creep forces: the joint normal/creep "
+              "equations have no admissible solution with the full creep forces (their path "
+              "from the frictionless balance, both wheels loaded, unloads this wheel or folds "
+              "before it gets there: the rigid contact's Painleve-type case, where a creep "
+              "force turns the 2x2 vertical/roll balance near singular); the wheel carries "
+              "nothing, the left wheel the vertical force with its creep forces, the z/roll "
+              "constraint the roll moment that no contact force can carry; the run stops as "
+              "lift-off where this lasts over the lift-off window"}
+#: A wheel unloaded by the creep forces (:func:`joint_solve`): a converged state with them goes
+#: on, counted; the run stops where they last over the lift-off window (:mod:`exurail.mbs.wheelset`).
+JAM_STATUS = (16, 17)
 #: Statuses that a Newton iterate may pass through: the force evaluation carries on (no creep
 #: force on a wheel whose normal force is <= 0), and only the converged state of a step (the
 #: pre-step) is judged.
-SOFT_STATUS = (3, 4, 12, 13, 14, 15, 16, 17)
+SOFT_STATUS = (3, 4, 12, 13, 15, 16, 17)
 #: Relative singularity criterion of the 2x2 normal-force balance (|det| against the product of
 #: the column norms).
 SINGULAR_RTOL = 1e-9
@@ -721,6 +727,249 @@ def solve_2x2(a11, a12, a21, a22, r1, r2):
     return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det, True
 
 
+#: The joint normal/creep continuation (:func:`joint_continuation`): Newton iterations per
+#: friction scale, and the smallest step of the scale before the path's end is accepted.
+JOINT_NEWTON_MAX = 40
+JOINT_DS_MIN = 1.0 / 1024.0
+
+
+@njit(cache=True)
+def _wheel_zm(nf, s, pre, nz, lever, uy, uz, speed, material):
+    """Vertical force [N] and roll moment about the centre of mass [N m] of one wheel's contact
+    at the normal force ``nf`` with its creep forces scaled by ``s`` (none at ``nf <= 0``)."""
+    if nf <= 0.0:
+        return nf * nz, nf * lever
+    r = creep_force_prepared(nf, pre, speed, material)
+    return nf * nz + s * r[11], nf * lever + s * (uy * r[11] - uz * r[10])
+
+
+@njit(cache=True)
+def _joint_residual(s, nl, nr, lz, lmx, b, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r,
+                    speed, material):
+    zl, xl = _wheel_zm(nl, s, pre_l, nlz, ml, uly, ulz, speed, material)
+    zr, xr = _wheel_zm(nr, s, pre_r, nrz, mr, ury, urz, speed, material)
+    return zl + zr - lz, (xl + xr - lmx) / b
+
+
+@njit(cache=True)
+def _joint_column(n, s, pre, nz, lever, uy, uz, speed, material, z0, x0, h, b):
+    """d(vertical force, roll moment / b)/dN of one wheel: exact where it is pulled
+    (``n <= 0``: no creep force), a forward difference on the loaded side otherwise."""
+    if n <= 0.0:
+        return nz, lever / b
+    z1, x1 = _wheel_zm(n + h, s, pre, nz, lever, uy, uz, speed, material)
+    return (z1 - z0) / h, (x1 - x0) / (h * b)
+
+
+@njit(cache=True)
+def joint_newton(s, nl, nr, lz, lmx, b, tol, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l,
+                 pre_r, speed, material):
+    """Safeguarded Newton on the joint normal/creep equations at the friction scale ``s``
+    (compiled kernel).
+
+    The unknowns are the two normal forces; the equations are the vertical force and the roll
+    moment (divided by ``b``) the contacts must carry, each wheel's contact force
+    ``N (n + s phi(N))`` (``phi`` its creep force per unit normal force; no creep force at
+    ``N <= 0``, where the constraint pulls the wheel onto its rail). Each step is damped by
+    backtracking until the residual's norm falls (Armijo, factor 1e-4): the norm never grows,
+    and the iteration stops (False) where no step lowers it, a stationary point of the
+    residual's norm that is not a solution (the fold of a Painleve-type case), or where the
+    Jacobian is singular.
+
+    Returns
+    -------
+    ok : bool
+        True: the residual's norm is below ``tol`` [N]
+    nl, nr : float
+        the normal forces [N] (of the last accepted iterate when not ok)
+    """
+    r0, r1 = _joint_residual(s, nl, nr, lz, lmx, b, nlz, nrz, ml, mr, uly, ulz, ury, urz,
+                             pre_l, pre_r, speed, material)
+    nrm = math.sqrt(r0 * r0 + r1 * r1)
+    scale = abs(lz) + abs(lmx) / b + 1.0
+    for _it in range(JOINT_NEWTON_MAX):
+        if nrm < tol:
+            return True, nl, nr
+        zl, xl = _wheel_zm(nl, s, pre_l, nlz, ml, uly, ulz, speed, material)
+        zr, xr = _wheel_zm(nr, s, pre_r, nrz, mr, ury, urz, speed, material)
+        hl = 1e-7 * (abs(nl) + 1e-3 * scale)
+        hr = 1e-7 * (abs(nr) + 1e-3 * scale)
+        a11, a21 = _joint_column(nl, s, pre_l, nlz, ml, uly, ulz, speed, material, zl, xl, hl, b)
+        a12, a22 = _joint_column(nr, s, pre_r, nrz, mr, ury, urz, speed, material, zr, xr, hr, b)
+        dl, dr, ok = solve_2x2(a11, a12, a21, a22, -r0, -r1)
+        if not ok:
+            return False, nl, nr
+        t = 1.0
+        accepted = False
+        for _k in range(40):
+            tl, tr = nl + t * dl, nr + t * dr
+            q0, q1 = _joint_residual(s, tl, tr, lz, lmx, b, nlz, nrz, ml, mr, uly, ulz, ury,
+                                     urz, pre_l, pre_r, speed, material)
+            tn = math.sqrt(q0 * q0 + q1 * q1)
+            if tn <= (1.0 - 1e-4 * t) * nrm:
+                nl, nr, r0, r1, nrm = tl, tr, q0, q1, tn
+                accepted = True
+                break
+            t *= 0.5
+        if not accepted:
+            return nrm < tol, nl, nr
+    return nrm < tol, nl, nr
+
+
+@njit(cache=True)
+def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed,
+                       material, b):
+    """The joint normal/creep equations by continuation in the friction (compiled kernel).
+
+    The equations ``N_L (n_L + s phi_L(N_L)) + N_R (n_R + s phi_R(N_R)) = (load_z, load_mx)``
+    (vertical force and roll moment; no creep force on a wheel at ``N <= 0``) are followed from
+    the frictionless balance (``s = 0``, linear) to the creep law's forces (``s = 1``), each
+    step of ``s`` by :func:`joint_newton` from the last solution (steps 0.25, halved on a
+    failure down to :data:`JOINT_DS_MIN`, doubled after a success up to 0.5). Where the
+    frictionless balance loads both wheels, the path must keep them loaded. It ends before
+    ``s = 1`` where a wheel unloads on the way (the creep forces unload it) or the path folds
+    (no solution nearby: the rigid contact's Painleve-type inconsistency); :func:`joint_solve`
+    treats that state.
+
+    Parameters
+    ----------
+    lz, lmx : float
+        vertical force [N] and roll moment [N m] the contacts carry
+    nlz, nrz : float
+        vertical components of the normals [-]
+    ml, mr : float
+        roll levers of the normals [m]
+    uly, ulz, ury, urz : float
+        contact points relative to the centre of mass [m]
+    pre_l, pre_r : tuple of float
+        :func:`creep_prepare` of both contacts
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units]
+    b : float
+        length that scales the roll moment in the residual's norm [m]
+
+    Returns
+    -------
+    status : int
+        0: a solution with the full creep forces (the caller judges its signs: 3 / 4); 16 / 17:
+        the path ended at ``s < 1``, the left / right wheel with the smaller normal force there;
+        6: the frictionless balance is singular
+    s : float
+        the friction scale reached [-] (1 unless the path ended before)
+    nl, nr : float
+        the normal forces [N]
+    """
+    nl, nr, ok = solve_2x2(nlz, nrz, ml, mr, lz, lmx)
+    if not ok:
+        return 6, 0.0, 0.0, 0.0
+    tol = 1e-9 * (abs(lz) + abs(lmx) + 1.0)
+    # both wheels loaded without friction: the path must keep them loaded (a wheel that only
+    # the creep forces would pull onto its rail is unloaded by them: joint_solve)
+    admissible = nl > 0.0 and nr > 0.0
+    s = 0.0
+    ds = 0.25
+    while s < 1.0:
+        st = min(1.0, s + ds)
+        ok, tl, tr = joint_newton(st, nl, nr, lz, lmx, b, tol, nlz, nrz, ml, mr, uly, ulz, ury,
+                                  urz, pre_l, pre_r, speed, material)
+        if ok and admissible and not (tl > 0.0 and tr > 0.0):
+            ok = False
+        if ok:
+            s = st
+            nl, nr = tl, tr
+            ds = min(2.0 * ds, 0.5)
+        else:
+            ds *= 0.5
+            if ds < JOINT_DS_MIN:
+                break
+    if s >= 1.0:
+        return 0, 1.0, nl, nr
+    return (16 if nl <= nr else 17), s, nl, nr
+
+
+@njit(cache=True)
+def one_wheel_load(lz, pre, nz, speed, material):
+    """The normal force at which one wheel's contact force, its creep force included, carries
+    the vertical force ``lz`` alone (compiled kernel): ``N n_z + F_z(N) = lz`` by bisection.
+
+    Returns 0 where ``lz <= 0`` or where no normal force up to 1000 ``lz / n_z`` carries it
+    (the creep force's vertical component outweighs the normal's).
+
+    Parameters
+    ----------
+    lz : float
+        vertical force [N]
+    pre : tuple of float
+        :func:`creep_prepare` of the contact
+    nz : float
+        vertical component of the normal [-]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units]
+
+    Returns
+    -------
+    float
+        the normal force [N]
+    """
+    if not (lz > 0.0 and nz > 0.0):
+        return 0.0
+    lo = 0.0
+    hi = lz / nz
+    for _k in range(12):
+        if hi * nz + creep_force_prepared(hi, pre, speed, material)[11] >= lz:
+            break
+        lo = hi
+        hi *= 2.0
+    else:
+        return 0.0
+    for _k in range(100):
+        mid = 0.5 * (lo + hi)
+        if mid * nz + creep_force_prepared(mid, pre, speed, material)[11] >= lz:
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo <= 1e-12 * hi:
+            break
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True)
+def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed, material):
+    """The joint normal/creep equations where the fixed-point iteration does not converge or
+    ends with a wheel that only the creep forces pull onto its rail (compiled kernel).
+
+    :func:`joint_continuation` from the frictionless balance. Its status 0 (a solution with
+    the full creep forces) is returned as it is. Where the path ends before the full creep
+    forces (the normal forces with them are not admissible: a wheel unloads on the way, or the
+    path folds), the wheel with the smaller normal force there is **unloaded by the creep
+    forces**: it carries nothing (no normal or creep force), the other wheel carries the
+    vertical force with its full creep force (:func:`one_wheel_load`), and the roll moment that
+    no contact force can then carry is left to the z/roll constraint, which applies it anyway
+    (its multipliers are the load): the rigid model's lift-off of that wheel, which the
+    constraint cannot follow; the run stops if it lasts over the lift-off window
+    (:mod:`exurail.mbs.wheelset`).
+
+    Returns
+    -------
+    status : int
+        0 (solved), 16 / 17 (the left / right wheel unloaded by the creep forces), 6
+        (singular frictionless balance)
+    nl, nr : float
+        the normal forces [N]
+    """
+    st, _s, nl, nr = joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l,
+                                        pre_r, speed, material, abs(uly) + abs(ury))
+    if st == 0 or st == 6:
+        return st, nl, nr
+    if st == 16:
+        return 16, 0.0, one_wheel_load(lz, pre_r, nrz, speed, material)
+    return 17, one_wheel_load(lz, pre_l, nlz, speed, material), 0.0
+
+
 @njit(cache=True)
 def wheelset_kernel(kind, table, params, material, y_rel, ga, vy_rel, vga, vy, yaw, yaw_rate,
                     spin_rate, speed, fext_z, mext_x, prev_fric, geo, out):
@@ -798,9 +1047,15 @@ def contact_kernel(mode, kind, table, params, material, y_rel, ga, vy_rel, vga, 
         2x2 balance ``sum (N_s (n_s + phi_s))_z = load_z``, ``sum (u_s x N_s (n_s + phi_s))_x =
         load_mx`` is solved for N, the creep forces recomputed at the new N, until N changes by
         less than 1e-9 of the load (``prev`` holds ``phi`` of the last step as the start). No
-        lag, so a saturated flange contact (mu tan(delta) > 1) stays stable. A normal force
-        <= 0 gives status 3 / 4 (no creep force there; the output keeps the signed value, which
-        the pre-step judges as lift-off on a 30 ms mean).
+        lag, so a saturated flange contact (mu tan(delta) > 1) stays stable. Where this
+        fixed-point iteration does not converge in 30 iterations (it contracts slowly, or
+        cycles, where the creep forces make the 2x2 balance near singular) the equations are
+        solved by :func:`joint_solve` (a safeguarded Newton continuation from the frictionless
+        balance). A normal force <= 0 gives status 3 / 4 where the frictionless balance has it
+        too (no creep force there; the output keeps the signed value, which the pre-step judges
+        as lift-off on a 30 ms mean); where only the creep forces would pull a wheel onto its
+        rail, or no solution with them exists, the wheel is unloaded by them (status 16 / 17,
+        :func:`joint_solve`; the run stops where that lasts over the lift-off window).
 
     Parameters
     ----------
@@ -1048,8 +1303,7 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                               ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz, speed)
         pre_r = creep_prepare(longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury,
                               urz, 0.0, nry, nrz, vy, z_rate, wx, wy, wz, speed)
-        flip_l = -1
-        flip_r = -1
+        jam = 0          # 16 / 17: a wheel unloaded by the creep forces (joint_solve)
         for it in range(30):
             a11 = nlz + plz
             a12 = nrz + prz
@@ -1061,27 +1315,20 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
             res_l = side_force_prepared(n_l, pre_l, speed, material)
             res_r = side_force_prepared(n_r, pre_r, speed, material)
             change = abs(n_l - f_l) + abs(n_r - f_r)     # before f takes the new values
-            # the last iterate at which a wheel's normal force changed sign: in a cycle of two
-            # or three iterates, loaded without its creep forces, pulled onto its rail with them
-            # (statuses 16, 17)
-            if (n_l > 0.0) != (f_l > 0.0):
-                flip_l = it
-            if (n_r > 0.0) != (f_r > 0.0):
-                flip_r = it
             f_l, f_r = n_l, n_r
             if change < tol:
                 break
             if it == 29 and change > 1e-6 * (abs(load_z) + 1.0):
-                if flip_l >= 27 or flip_r >= 27:
-                    # for the stop message: the contact angles, and the last iterates' normal
-                    # forces (N_balance, negative: pulled onto the rail)
-                    out[I_LEFT + 8], out[I_RIGHT + 8] = dl, dr
-                    out[I_TAIL + 4], out[I_TAIL + N_TAIL + 4] = n_l, n_r
-                if flip_l >= 27:
-                    return 16
-                if flip_r >= 27:
-                    return 17
-                return 14
+                # the fixed point did not converge (it contracts slowly or cycles where the
+                # creep forces turn the 2x2 balance near singular, or has no fixed point):
+                # the safeguarded Newton continuation in the friction (joint_continuation)
+                jam, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz, ury,
+                                            urz, pre_l, pre_r, speed, material)
+                if jam == 6:
+                    return 6
+                res_l = side_force_prepared(f_l, pre_l, speed, material)
+                res_r = side_force_prepared(f_r, pre_r, speed, material)
+                break
             # a wheel the constraint pulls onto its rail (n <= 0) has no creep force
             # (side_force): its normal force alone carries its share, so that the forces
             # reported (Q, N) add up to what the constraint applied
@@ -1093,10 +1340,21 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                 pry, prz = res_r[10] / f_r, res_r[11] / f_r
             else:
                 pry, prz = 0.0, 0.0
+        if jam == 0 and (f_l <= 0.0 or f_r <= 0.0):
+            # a wheel pulled onto its rail: a lift-off (3 / 4, signed) only if it is so without
+            # friction too; one that only the creep forces pull is unloaded by them (16 / 17)
+            n0l, n0r, ok0 = solve_2x2(nlz, nrz, ml, mr, load_z, load_mx)
+            if ok0 and n0l > 0.0 and n0r > 0.0:
+                jam, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz, ury,
+                                            urz, pre_l, pre_r, speed, material)
+                res_l = side_force_prepared(f_l, pre_l, speed, material)
+                res_r = side_force_prepared(f_r, pre_r, speed, material)
         if f_l <= 0.0:
             status = 3
         elif f_r <= 0.0:
             status = 4
+        if jam != 0:
+            status = jam
     fx_t = 0.0
     fy_t = 0.0
     fz_t = 0.0
