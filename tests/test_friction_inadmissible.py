@@ -1,20 +1,22 @@
-"""Statuses 16/17 of the one-point-per-wheel multiplier solve in ``contact_kernel_geo``: a wheel
-unloaded by the creep forces (issue 8: the sweep's stops at 20 m/s x1 and x2, new S1002).
+"""Statuses 16/17 of the one-point-per-wheel multiplier solve in ``contact_kernel_geo``: a jam,
+no admissible normal forces with the creep law's forces (issue 8: the sweep's stops at 20 m/s
+x1 and x2, new S1002).
 
 At the two stored states (the wheelset rebounding from its flange, tests/joint_states.py) the
 frictionless balance loads both wheels, but with the creep forces no pair of normal forces
 N_L, N_R >= 0 carries the load the z/roll constraint carries: checked here independently of the
 kernel's solver, by minimising the residual of the equations written out from the per-contact
 ``creep_force`` over 0 <= N <= 4 load_z (grid and bounded local search): its smallest norm is
-above 10 % of the vertical load (measured 17.5 % and 18.4 %). The tread wheel's saturated lateral creep
-force (about 0.37 N) moves its line of action onto the flange contact's, so the contacts cannot
-make the roll moment; before, the fixed-point iteration ended the run (status 14 or 16,
-"cycles"), and where it converged it gave the flange wheel -280 kN (pulled onto its rail) and
-the tread wheel 105 kN with a 35 kN creep force. Now the kernel unloads the flange wheel (16 /
-17): it carries nothing, the tread wheel carries the vertical force with its creep force (of the
-creep law at its normal force), and the roll moment no contact force can make is left to the
-z/roll constraint; the pre-step counts these steps and stops the run as lift-off where they last
-over the lift-off window (test_unloaded_by_friction_persistence)."""
+above 10 % of the vertical load (measured 17.5 % and 18.4 %). The tread wheel's saturated
+lateral creep force (about 0.37 N) moves its line of action onto the flange contact's, so the
+contacts cannot make the roll moment; before, the fixed-point iteration ended the run (status 14
+or 16, "cycles"), and where it converged it gave the flange wheel -280 kN (pulled onto its rail)
+and the tread wheel 105 kN with a 35 kN creep force. Now the kernel follows the equations from
+the frictionless balance with the creep forces scaled by s = 0 ... 1 and stops where the flange
+wheel unloads: a jam (16 / 17), the creep forces of both wheels scaled by that s < 1 (each
+contact inside its friction cone), the normal forces carrying the load with them. The pre-step
+counts these steps and stops the run where they last over the lift-off window
+(test_jam_persistence)."""
 
 import math
 
@@ -28,7 +30,7 @@ STATES = load_states()
 
 
 @pytest.mark.parametrize("name, status", [("lut_20mps_x1", 16), ("lut_20mps_x2", 17)])
-def test_a_wheel_the_creep_forces_unload_is_unloaded(name, status):
+def test_no_admissible_normal_forces_is_a_jam(name, status):
     s = STATES[name]
     bal = Balance(s)
     lz = s["load_z"]
@@ -41,20 +43,22 @@ def test_a_wheel_the_creep_forces_unload_is_unloaded(name, status):
     out = np.zeros(cf.N_OUT)
     st = cf.contact_kernel_geo(*kernel_args(s), out)
     assert st == status and status in cf.SOFT_STATUS and status in cf.JAM_STATUS
-    unloaded, loaded = (cf.I_LEFT, cf.I_RIGHT) if status == 16 else (cf.I_RIGHT, cf.I_LEFT)
-    tail_u = cf.I_TAIL + (0 if status == 16 else cf.N_TAIL)
-    tail_l = cf.I_TAIL + (cf.N_TAIL if status == 16 else 0)
-    assert out[unloaded] == 0.0 and out[unloaded + 1] == 0.0 and out[unloaded + 2] == 0.0
-    assert out[tail_u + 4] == 0.0
-    # the loaded wheel carries the vertical force with its creep law's creep force
-    assert out[tail_l + 1] == pytest.approx(lz, rel=1e-9)
-    side = 1 if status == 16 else 0
-    *_, fx, fy = bal.contact(side, out[loaded])
-    assert out[loaded + 2] == pytest.approx(fy, rel=1e-9) and abs(fy) > 0.3 * abs(lz)
+    named, other = (cf.I_LEFT, cf.I_RIGHT) if status == 16 else (cf.I_RIGHT, cf.I_LEFT)
+    # the named wheel is the one the creep forces unload: (nearly) no normal force left
+    assert 0.0 <= out[named] < 0.01 * abs(lz) and out[other] > 0.9 * abs(lz)
+    # the contact forces carry the load (Newton's law on the applied forces) ...
+    scale = abs(lz) + abs(s["load_mx"]) / 0.75
+    assert abs(out[2] - lz) < 1e-6 * scale and abs(out[3] - s["load_mx"]) < 1e-6 * scale
+    # ... with the creep law's creep forces of both wheels scaled by one factor below 1
+    ratios = []
+    for side, base in ((0, cf.I_LEFT), (1, cf.I_RIGHT)):
+        *_, fx, fy = bal.contact(side, out[base])
+        ratios += [out[base + 1] / fx, out[base + 2] / fy]
+    assert 0.0 <= ratios[0] < 1.0 and np.allclose(ratios, ratios[0], rtol=1e-9)
     assert math.isfinite(out[3])
     text = cf.STATUS[status]
-    assert ("left" if status == 16 else "right") + " wheel is unloaded by the creep forces" in text
-    assert "Painleve-type" in text and "lift-off window" in text
+    assert "a jam" in text and "Painleve-type" in text and "lift-off window" in text
+    assert ("left" if status == 16 else "right") + " wheel carrying the smaller" in text
 
 
 def _frictionless(g, yaw):
@@ -66,7 +70,7 @@ def _frictionless(g, yaw):
     return nlz, nrz, ml, mr
 
 
-def test_unloaded_by_friction_persistence():
+def test_jam_persistence():
     """The pre-step's rule: each converged step with status 16/17 is counted with its x; the run
     stops as lift-off once they have followed each other over the lift-off window (30 ms: ten
     steps of 3 ms), and any other status in between starts the count again."""
@@ -77,21 +81,21 @@ def test_unloaded_by_friction_persistence():
 
     def stop(t, q, cause):
         raise SimulationError(cause)
-    c = SimpleNamespace(_t_unf=None, _unf_s=0.0, unloaded_steps=0, unloaded_x=[],
+    c = SimpleNamespace(_t_unf=None, _unf_s=0.0, jam_steps=0, jam_x=[],
                         liftoff_window=0.03, _stop=stop)
-    rule = WheelsetContact._unloaded_by_friction
+    rule = WheelsetContact._jammed
     h = 0.003
     t = 0.0
-    for k in range(9):                      # 0 ... 24 ms of unloaded steps, then a loaded one
+    for k in range(9):                      # 0 ... 27 ms of jams, then a step without
         t += h
         rule(c, t, (10.0 + k, 0.0), 16)
     t += h
     rule(c, t, (19.0, 0.0), 0)
-    assert c.unloaded_steps == 9 and c.unloaded_x[0] == 10.0 and c._unf_s == 0.0
+    assert c.jam_steps == 9 and c.jam_x[0] == 10.0 and c._unf_s == 0.0
     for k in range(9):                      # each step stands for the interval before it
         t += h
         rule(c, t, (20.0 + k, 0.0), 17)
-    with pytest.raises(SimulationError, match="right wheel has been unloaded by the creep"):
+    with pytest.raises(SimulationError, match="right wheel the less loaded"):
         t += h
         rule(c, t, (30.0, 0.0), 17)
-    assert c.unloaded_steps == 19
+    assert c.jam_steps == 19

@@ -216,9 +216,9 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     elements = {id(e): e for e in (element, c)}.values()      # the curve: one element
     failed = sum(int(getattr(e, "failed_iterates", 0)) for e in elements)
-    unloaded = [x for e in elements for x in getattr(e, "unloaded_x", ())]
+    jams = [x for e in elements for x in getattr(e, "jam_x", ())]
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                     failed_iterates=failed, friction_unloaded_x_m=unloaded)
+                     failed_iterates=failed, jam_x_m=jams)
 
 
 def curve_design(model: Model, irr: Irregularities):

@@ -528,8 +528,8 @@ class WheelsetContact:
     _window_s: float = 0.0
     _n_raw: np.ndarray = field(default_factory=lambda: np.zeros(2))
     nadal_m: list = field(default_factory=lambda: [0.0, 0.0])
-    unloaded_steps: int = 0           # converged steps with status 16/17 (a wheel unloaded by friction)
-    unloaded_x: list = field(default_factory=list)
+    jam_steps: int = 0                # converged steps with status 16/17 (a jam)
+    jam_x: list = field(default_factory=list)
     _t_unf: float | None = None
     _unf_s: float = 0.0
     status: int = 0
@@ -801,7 +801,7 @@ class WheelsetContact:
             self.fail(st, t, q)
         if self.mode == MULTIPLIER:
             self._unloading(t, q, st)
-            self._unloaded_by_friction(t, q, st)
+            self._jammed(t, q, st)
             for k, base in ((0, I_LEFT), (2, I_RIGHT)):
                 nf = o[base]
                 self.prev[k] = o[base + 10] / nf if nf > 0 else 0.0
@@ -845,26 +845,27 @@ class WheelsetContact:
                                  "balance (constraint reactions included) averages "
                                  f"{mean:.0f} N over the last {self._window_s:.3f} s")
 
-    def _unloaded_by_friction(self, t, q, st):
+    def _jammed(self, t, q, st):
         """Statuses 16/17 at a converged state: the joint normal/creep equations have no
-        admissible solution with the creep forces and the kernel unloads one wheel
-        (:func:`~exurail.methods.contact_forces.joint_solve`). Each such step is counted
-        (``unloaded_steps``, its absolute x in ``unloaded_x``); the run stops as lift-off where
-        the state lasts, step after step, over ``liftoff_window`` (the lift-off criterion's
-        window: the rigid model's loss of contact of that wheel, which it cannot follow)."""
+        admissible solution with the creep law's forces, and the kernel scales them down until
+        one exists (a jam, :func:`~exurail.methods.contact_forces.joint_solve`). Each such step
+        is counted (``jam_steps``, its absolute x in ``jam_x``); the run stops where the state
+        lasts, step after step, over ``liftoff_window`` (the lift-off criterion's window: the
+        rigid contact model does not hold there)."""
         dt = t - self._t_unf if self._t_unf is not None else 0.0
         self._t_unf = t
         if st not in JAM_STATUS:
             self._unf_s = 0.0
             return
-        self.unloaded_steps += 1
-        self.unloaded_x.append(float(q[0]))
+        self.jam_steps += 1
+        self.jam_x.append(float(q[0]))
         self._unf_s += dt
         if self._unf_s >= self.liftoff_window - 1e-12:
             name = "left" if st == 16 else "right"
-            self._stop(t, q, f"lift-off: the {name} wheel has been unloaded by the creep forces "
-                             "(no admissible normal forces with them: the rigid contact's "
-                             f"Painleve-type case) at every step for {self._unf_s:.3f} s")
+            self._stop(t, q, "no admissible normal forces with the creep law's forces (the rigid "
+                             "contact's Painleve-type case, a jam: the creep forces scaled down, "
+                             f"the {name} wheel the less loaded) at every step for "
+                             f"{self._unf_s:.3f} s, the lift-off window")
 
     def _check_state(self, t, q, q_t):
         """Derailment criteria at a converged state (MODEL.md §18, issue 8):

@@ -89,24 +89,22 @@ STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
               "gives the right wheel a normal force <= 0",
           15: "a Newton iterate outside the contact method's range (y' or ga): evaluated at the "
               "range's edge, judged at the converged state",
-          16: "the left wheel is unloaded by the creep forces: the joint normal/creep "
-              "equations have no admissible solution with the full creep forces (their path "
-              "from the frictionless balance, both wheels loaded, unloads this wheel or folds "
-              "before it gets there: the rigid contact's Painleve-type case, where a creep "
-              "force turns the 2x2 vertical/roll balance near singular); the wheel carries "
-              "nothing, the right wheel the vertical force with its creep forces, the z/roll "
-              "constraint the roll moment that no contact force can carry; the run stops as "
-              "lift-off where this lasts over the lift-off window",
-          17: "the right wheel is unloaded by the creep forces: the joint normal/creep "
-              "equations have no admissible solution with the full creep forces (their path "
-              "from the frictionless balance, both wheels loaded, unloads this wheel or folds "
-              "before it gets there: the rigid contact's Painleve-type case, where a creep "
-              "force turns the 2x2 vertical/roll balance near singular); the wheel carries "
-              "nothing, the left wheel the vertical force with its creep forces, the z/roll "
-              "constraint the roll moment that no contact force can carry; the run stops as "
-              "lift-off where this lasts over the lift-off window"}
-#: A wheel unloaded by the creep forces (:func:`joint_solve`): a converged state with them goes
-#: on, counted; the run stops where they last over the lift-off window (:mod:`exurail.mbs.wheelset`).
+          16: "a jam: the joint normal/creep equations have no admissible solution with the "
+              "creep law's forces (their path from the frictionless balance, both wheels "
+              "loaded, unloads a wheel or folds before it gets there: the rigid contact's "
+              "Painleve-type case, where a creep force turns the 2x2 vertical/roll balance "
+              "near singular); the contacts stick, both creep forces scaled by the largest "
+              "factor that has a solution, the left wheel carrying the smaller normal force; "
+              "the run stops as lift-off where this lasts over the lift-off window",
+          17: "a jam: the joint normal/creep equations have no admissible solution with the "
+              "creep law's forces (their path from the frictionless balance, both wheels "
+              "loaded, unloads a wheel or folds before it gets there: the rigid contact's "
+              "Painleve-type case, where a creep force turns the 2x2 vertical/roll balance "
+              "near singular); the contacts stick, both creep forces scaled by the largest "
+              "factor that has a solution, the right wheel carrying the smaller normal force; "
+              "the run stops as lift-off where this lasts over the lift-off window"}
+#: A jam (:func:`joint_solve`): a converged state with them goes on, counted; the run stops
+#: where they last over the lift-off window (:mod:`exurail.mbs.wheelset`).
 JAM_STATUS = (16, 17)
 #: Statuses that a Newton iterate may pass through: the force evaluation carries on (no creep
 #: force on a wheel whose normal force is <= 0), and only the converged state of a step (the
@@ -734,6 +732,40 @@ JOINT_DS_MIN = 1.0 / 1024.0
 
 
 @njit(cache=True)
+def scaled_side_force(nf, s, pre, speed, material):
+    """:func:`side_force_prepared` with the creep forces scaled by ``s`` (compiled kernel).
+
+    ``s = 1``: the creep forces of the creep law; ``0 <= s < 1``: contacts that stick within
+    their friction cones (:func:`joint_solve`). The normal force's components are not scaled.
+
+    Parameters
+    ----------
+    nf : float
+        normal force [N]
+    s : float
+        scale of the creep forces [-], 0 ... 1
+    pre : tuple of float
+        :func:`creep_prepare` of the contact [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units, :func:`material_vector`]
+
+    Returns
+    -------
+    tuple of float
+        as :func:`creep_force` [N, -, 1/m, m]
+    """
+    r = side_force_prepared(nf, pre, speed, material)
+    if s == 1.0 or nf <= 0.0:
+        return r
+    nx, ny, nz = pre[6], pre[7], pre[8]
+    return (s * r[0], s * r[1], r[2], r[3], r[4], r[5], r[6],
+            nf * nx + s * (r[7] - nf * nx), nf * ny + s * (r[8] - nf * ny),
+            nf * nz + s * (r[9] - nf * nz), s * r[10], s * r[11])
+
+
+@njit(cache=True)
 def _wheel_zm(nf, s, pre, nz, lever, uy, uz, speed, material):
     """Vertical force [N] and roll moment about the centre of mass [N m] of one wheel's contact
     at the normal force ``nf`` with its creep forces scaled by ``s`` (none at ``nf <= 0``)."""
@@ -828,8 +860,8 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
     failure down to :data:`JOINT_DS_MIN`, doubled after a success up to 0.5). Where the
     frictionless balance loads both wheels, the path must keep them loaded. It ends before
     ``s = 1`` where a wheel unloads on the way (the creep forces unload it) or the path folds
-    (no solution nearby: the rigid contact's Painleve-type inconsistency); :func:`joint_solve`
-    treats that state.
+    (no solution nearby: the rigid contact's Painleve-type inconsistency): :func:`joint_solve`
+    takes the state there (a jam).
 
     Parameters
     ----------
@@ -890,54 +922,6 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
 
 
 @njit(cache=True)
-def one_wheel_load(lz, pre, nz, speed, material):
-    """The normal force at which one wheel's contact force, its creep force included, carries
-    the vertical force ``lz`` alone (compiled kernel): ``N n_z + F_z(N) = lz`` by bisection.
-
-    Returns 0 where ``lz <= 0`` or where no normal force up to 1000 ``lz / n_z`` carries it
-    (the creep force's vertical component outweighs the normal's).
-
-    Parameters
-    ----------
-    lz : float
-        vertical force [N]
-    pre : tuple of float
-        :func:`creep_prepare` of the contact
-    nz : float
-        vertical component of the normal [-]
-    speed : float
-        forward speed V [m/s]
-    material : ndarray
-        material and friction vector [SI units]
-
-    Returns
-    -------
-    float
-        the normal force [N]
-    """
-    if not (lz > 0.0 and nz > 0.0):
-        return 0.0
-    lo = 0.0
-    hi = lz / nz
-    for _k in range(12):
-        if hi * nz + creep_force_prepared(hi, pre, speed, material)[11] >= lz:
-            break
-        lo = hi
-        hi *= 2.0
-    else:
-        return 0.0
-    for _k in range(100):
-        mid = 0.5 * (lo + hi)
-        if mid * nz + creep_force_prepared(mid, pre, speed, material)[11] >= lz:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo <= 1e-12 * hi:
-            break
-    return 0.5 * (lo + hi)
-
-
-@njit(cache=True)
 def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed, material):
     """The joint normal/creep equations where the fixed-point iteration does not converge or
     ends with a wheel that only the creep forces pull onto its rail (compiled kernel).
@@ -945,29 +929,26 @@ def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, spe
     :func:`joint_continuation` from the frictionless balance. Its status 0 (a solution with
     the full creep forces) is returned as it is. Where the path ends before the full creep
     forces (the normal forces with them are not admissible: a wheel unloads on the way, or the
-    path folds), the wheel with the smaller normal force there is **unloaded by the creep
-    forces**: it carries nothing (no normal or creep force), the other wheel carries the
-    vertical force with its full creep force (:func:`one_wheel_load`), and the roll moment that
-    no contact force can then carry is left to the z/roll constraint, which applies it anyway
-    (its multipliers are the load): the rigid model's lift-off of that wheel, which the
-    constraint cannot follow; the run stops if it lasts over the lift-off window
-    (:mod:`exurail.mbs.wheelset`).
+    path folds: the rigid contact's Painleve-type case) the state is that of the path's end:
+    the creep forces of both contacts scaled by the largest factor ``s`` reached, each contact
+    force inside its friction cone (contacts that stick, ``|F| <= s mu N``: a jam), and normal
+    forces that carry the load with them. It is continuous where the creep law's solution
+    ceases to exist (``s`` -> 1 there), which a rule that unloads a wheel at once is not (it
+    jumps at a fold, and the one-step-lagged load then cycles between both states). The run
+    stops where this lasts over the lift-off window (:mod:`exurail.mbs.wheelset`).
 
     Returns
     -------
     status : int
-        0 (solved), 16 / 17 (the left / right wheel unloaded by the creep forces), 6
-        (singular frictionless balance)
+        0 (solved), 16 / 17 (a jam; the left / right wheel carries the smaller normal force),
+        6 (singular frictionless balance)
+    s : float
+        the scale of the creep forces [-] (1 when solved)
     nl, nr : float
         the normal forces [N]
     """
-    st, _s, nl, nr = joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l,
-                                        pre_r, speed, material, abs(uly) + abs(ury))
-    if st == 0 or st == 6:
-        return st, nl, nr
-    if st == 16:
-        return 16, 0.0, one_wheel_load(lz, pre_r, nrz, speed, material)
-    return 17, one_wheel_load(lz, pre_l, nlz, speed, material), 0.0
+    return joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r,
+                              speed, material, abs(uly) + abs(ury))
 
 
 @njit(cache=True)
@@ -1054,8 +1035,9 @@ def contact_kernel(mode, kind, table, params, material, y_rel, ga, vy_rel, vga, 
         balance). A normal force <= 0 gives status 3 / 4 where the frictionless balance has it
         too (no creep force there; the output keeps the signed value, which the pre-step judges
         as lift-off on a 30 ms mean); where only the creep forces would pull a wheel onto its
-        rail, or no solution with them exists, the wheel is unloaded by them (status 16 / 17,
-        :func:`joint_solve`; the run stops where that lasts over the lift-off window).
+        rail, or no solution with them exists, a jam (status 16 / 17, :func:`joint_solve`: the
+        creep forces scaled so that a solution exists; the run stops where that lasts over the
+        lift-off window).
 
     Parameters
     ----------
@@ -1303,7 +1285,7 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                               ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz, speed)
         pre_r = creep_prepare(longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury,
                               urz, 0.0, nry, nrz, vy, z_rate, wx, wy, wz, speed)
-        jam = 0          # 16 / 17: a wheel unloaded by the creep forces (joint_solve)
+        jam = 0          # 16 / 17: a jam (joint_solve)
         for it in range(30):
             a11 = nlz + plz
             a12 = nrz + prz
@@ -1322,12 +1304,12 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                 # the fixed point did not converge (it contracts slowly or cycles where the
                 # creep forces turn the 2x2 balance near singular, or has no fixed point):
                 # the safeguarded Newton continuation in the friction (joint_continuation)
-                jam, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz, ury,
-                                            urz, pre_l, pre_r, speed, material)
+                jam, s_j, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz,
+                                                 ury, urz, pre_l, pre_r, speed, material)
                 if jam == 6:
                     return 6
-                res_l = side_force_prepared(f_l, pre_l, speed, material)
-                res_r = side_force_prepared(f_r, pre_r, speed, material)
+                res_l = scaled_side_force(f_l, s_j, pre_l, speed, material)
+                res_r = scaled_side_force(f_r, s_j, pre_r, speed, material)
                 break
             # a wheel the constraint pulls onto its rail (n <= 0) has no creep force
             # (side_force): its normal force alone carries its share, so that the forces
@@ -1342,13 +1324,13 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                 pry, prz = 0.0, 0.0
         if jam == 0 and (f_l <= 0.0 or f_r <= 0.0):
             # a wheel pulled onto its rail: a lift-off (3 / 4, signed) only if it is so without
-            # friction too; one that only the creep forces pull is unloaded by them (16 / 17)
+            # friction too; where only the creep forces pull it, a jam (16 / 17)
             n0l, n0r, ok0 = solve_2x2(nlz, nrz, ml, mr, load_z, load_mx)
             if ok0 and n0l > 0.0 and n0r > 0.0:
-                jam, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz, ury,
-                                            urz, pre_l, pre_r, speed, material)
-                res_l = side_force_prepared(f_l, pre_l, speed, material)
-                res_r = side_force_prepared(f_r, pre_r, speed, material)
+                jam, s_j, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz,
+                                                 ury, urz, pre_l, pre_r, speed, material)
+                res_l = scaled_side_force(f_l, s_j, pre_l, speed, material)
+                res_r = scaled_side_force(f_r, s_j, pre_r, speed, material)
         if f_l <= 0.0:
             status = 3
         elif f_r <= 0.0:

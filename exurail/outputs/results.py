@@ -169,11 +169,12 @@ class RunResult:
         Force and Jacobian calls of the reference elements at Newton iterates their kernel
         could not evaluate (zero contact there, the converged state judged in the pre-step),
         summed over the run's elements; 0 for the other methods.
-    friction_unloaded_x_m : list of float
+    jam_x_m : list of float
         Absolute x [m] of each converged step of a constraint method at which the joint
-        normal/creep equations had no admissible solution with the creep forces and a wheel
-        was unloaded (statuses 16/17 of :data:`exurail.methods.contact_forces.STATUS`; the run
-        stops where that lasts over the lift-off window).
+        normal/creep equations had no admissible solution with the creep law's forces: a jam,
+        the creep forces scaled down until one exists (statuses 16/17 of
+        :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
+        lift-off window).
     """
 
     profile: str
@@ -186,7 +187,7 @@ class RunResult:
     setup_s: float = 0.0
     files: list = field(default_factory=list)
     failed_iterates: int = 0         # reference: Newton iterates given zero contact
-    friction_unloaded_x_m: list = field(default_factory=list)   # statuses 16/17, per step
+    jam_x_m: list = field(default_factory=list)   # statuses 16/17, per step
 
     @property
     def rtf(self) -> float:

@@ -184,9 +184,9 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
                          "message": r.message, "solve_wall_s": r.wall_s,
                          "setup_wall_s": r.setup_s, "simulated_s": r.simulated_s,
                          "real_time_factor": r.rtf, "failed_iterates": r.failed_iterates,
-                         "friction_unloaded_steps": len(r.friction_unloaded_x_m),
-                         "friction_unloaded_x_m": [round(x, 3) for x in
-                                                   r.friction_unloaded_x_m],
+                         "jam_steps": len(r.jam_x_m),
+                         "jam_x_m": [round(x, 3) for x in
+                                                   r.jam_x_m],
                          "stats": r.stats(),
                          "csv": str(r.files[0].name)} for r in results]}
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1, default=float))

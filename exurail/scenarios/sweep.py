@@ -41,8 +41,8 @@ def sweep_case(params: dict) -> dict:
            "stopped_at_m": {m: float(r.data["x_m"][-1]) if r.data["x_m"].size else 0.0
                             for m, r in res.items() if r.status != "complete"},
            "real_time_factor": {m: r.rtf for m, r in res.items()},
-           "friction_unloaded_x_m": {m: [round(x, 3) for x in r.friction_unloaded_x_m]
-                                     for m, r in res.items() if r.friction_unloaded_x_m}}
+           "jam_x_m": {m: [round(x, 3) for x in r.jam_x_m]
+                                     for m, r in res.items() if r.jam_x_m}}
     if res["reference"].status == "complete":
         out["errors"] = {m: {k: v["rms_error"] for k, v in errors_against(res["reference"],
                                                                          res[m]).items()}
