@@ -490,6 +490,11 @@ class WheelsetContact:
         per side the distance run with Y/Q above Nadal's limit [m]
     status : int
         the last status (:data:`~exurail.methods.contact_forces.STATUS`)
+    jam_steps : int
+        converged steps (pre-step calls) with status 16/17, a jam
+        (:func:`~exurail.methods.contact_forces.joint_solve`)
+    jam_x : list of float
+        their absolute x [m]
     calls : int
         number of force evaluations
     jacobian_calls : int

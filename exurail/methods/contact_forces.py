@@ -796,8 +796,7 @@ def _joint_column(n, s, pre, nz, lever, uy, uz, speed, material, z0, x0, h, b):
 @njit(cache=True)
 def joint_newton(s, nl, nr, lz, lmx, b, tol, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l,
                  pre_r, speed, material):
-    """Safeguarded Newton on the joint normal/creep equations at the friction scale ``s``
-    (compiled kernel).
+    """Safeguarded Newton on the joint normal/creep equations at the friction scale ``s`` (compiled).
 
     The unknowns are the two normal forces; the equations are the vertical force and the roll
     moment (divided by ``b``) the contacts must carry, each wheel's contact force
@@ -807,6 +806,31 @@ def joint_newton(s, nl, nr, lz, lmx, b, tol, nlz, nrz, ml, mr, uly, ulz, ury, ur
     and the iteration stops (False) where no step lowers it, a stationary point of the
     residual's norm that is not a solution (the fold of a Painleve-type case), or where the
     Jacobian is singular.
+
+    Parameters
+    ----------
+    s : float
+        scale of the creep forces [-]
+    nl, nr : float
+        start of the normal forces [N]
+    lz, lmx : float
+        vertical force [N] and roll moment [N m] the contacts carry
+    b : float
+        length that scales the roll moment in the residual's norm [m]
+    tol : float
+        tolerance of the residual's norm [N]
+    nlz, nrz : float
+        vertical components of the normals [-]
+    ml, mr : float
+        roll levers of the normals [m]
+    uly, ulz, ury, urz : float
+        contact points relative to the centre of mass [m]
+    pre_l, pre_r : tuple of float
+        :func:`creep_prepare` of both contacts [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units]
 
     Returns
     -------
@@ -874,7 +898,7 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
     uly, ulz, ury, urz : float
         contact points relative to the centre of mass [m]
     pre_l, pre_r : tuple of float
-        :func:`creep_prepare` of both contacts
+        :func:`creep_prepare` of both contacts [SI units]
     speed : float
         forward speed V [m/s]
     material : ndarray
@@ -923,10 +947,10 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
 
 @njit(cache=True)
 def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed, material):
-    """The joint normal/creep equations where the fixed-point iteration does not converge or
-    ends with a wheel that only the creep forces pull onto its rail (compiled kernel).
+    """The joint normal/creep equations where the fixed-point iteration fails (compiled kernel).
 
-    :func:`joint_continuation` from the frictionless balance. Its status 0 (a solution with
+    Used where the fixed-point iteration of :func:`_contact_kernel_geo` does not converge or
+    ends with a wheel that only the creep forces pull onto its rail. :func:`joint_continuation` from the frictionless balance. Its status 0 (a solution with
     the full creep forces) is returned as it is. Where the path ends before the full creep
     forces (the normal forces with them are not admissible: a wheel unloads on the way, or the
     path folds: the rigid contact's Painleve-type case) the state is that of the path's end:
@@ -936,6 +960,23 @@ def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, spe
     ceases to exist (``s`` -> 1 there), which a rule that unloads a wheel at once is not (it
     jumps at a fold, and the one-step-lagged load then cycles between both states). The run
     stops where this lasts over the lift-off window (:mod:`exurail.mbs.wheelset`).
+
+    Parameters
+    ----------
+    lz, lmx : float
+        vertical force [N] and roll moment [N m] the contacts carry
+    nlz, nrz : float
+        vertical components of the normals [-]
+    ml, mr : float
+        roll levers of the normals [m]
+    uly, ulz, ury, urz : float
+        contact points relative to the centre of mass [m]
+    pre_l, pre_r : tuple of float
+        :func:`creep_prepare` of both contacts [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units]
 
     Returns
     -------
