@@ -1,39 +1,101 @@
-"""Statuses 16/17 of the one-point-per-wheel multiplier iteration in ``contact_kernel_geo``: the
-joint normal/creep iteration cycles, a wheel's normal force changing sign between iterates
-(positive without its creep forces, negative with them), so no admissible normal forces are
-found with friction (Painleve-type; a cycle does not prove that none exist), which is neither a
-lift-off nor a slow iteration (status 14). In the sweep's stops the wheel named is on its tread
-and the flange on the other wheel: a coupling through the 2x2 vertical/roll balance. The
-kernel's Python body is run with a creep force on one wheel whose vertical component is -2 N per
-N of normal force (and none at N <= 0)."""
+"""Statuses 16/17 of the one-point-per-wheel multiplier solve in ``contact_kernel_geo``: a jam,
+no admissible normal forces with the creep law's forces (issue 8: the sweep's stops at 20 m/s
+x1 and x2, new S1002).
+
+At the two stored states (the wheelset rebounding from its flange, tests/joint_states.py) the
+frictionless balance loads both wheels, but with the creep forces no pair of normal forces
+N_L, N_R >= 0 carries the load the z/roll constraint carries: checked here independently of the
+kernel's solver, by minimising the residual of the equations written out from the per-contact
+``creep_force`` over 0 <= N <= 4 load_z (grid and bounded local search): its smallest norm is
+above 10 % of the vertical load (measured 17.5 % and 18.4 %). The tread wheel's saturated
+lateral creep force (about 0.37 N) moves its line of action onto the flange contact's, so the
+contacts cannot make the roll moment; before, the fixed-point iteration ended the run (status 14
+or 16, "cycles"), and where it converged it gave the flange wheel -280 kN (pulled onto its rail)
+and the tread wheel 105 kN with a 35 kN creep force. Now the kernel follows the equations from
+the frictionless balance with the creep forces scaled by s = 0 ... 1 and stops where the flange
+wheel unloads: a jam (16 / 17), the creep forces of both wheels scaled by that s < 1 (each
+contact inside its friction cone), the normal forces carrying the load with them. The pre-step
+counts these steps and stops the run where they last over the lift-off window
+(test_jam_persistence)."""
+
+import math
 
 import numpy as np
 import pytest
 
 from exurail.methods import contact_forces as cf
+from joint_states import Balance, kernel_args, load_states
+
+STATES = load_states()
 
 
-@pytest.fixture(scope="module")
-def case(one_point_kernel_case):
-    return one_point_kernel_case
-
-
-@pytest.mark.parametrize("side, status", [(0, 16), (1, 17)])
-def test_friction_that_unloads_its_own_wheel_is_named(case, monkeypatch, side, status):
-    real = cf.side_force_prepared
-    calls = [0]
-
-    def pulling(nf, pre, speed, material):
-        r = np.array(real(nf, pre, speed, material))
-        if calls[0] % 2 == side and nf > 0.0:
-            r[10], r[11] = 0.0, -2.0 * nf           # friction, track Y and Z, on the wheel
-        calls[0] += 1
-        return r
-    monkeypatch.setattr(cf, "side_force_prepared", pulling)
+@pytest.mark.parametrize("name, status", [("lut_20mps_x1", 16), ("lut_20mps_x2", 17)])
+def test_no_admissible_normal_forces_is_a_jam(name, status):
+    s = STATES[name]
+    bal = Balance(s)
+    lz = s["load_z"]
+    # the frictionless balance loads both wheels ...
+    g = np.array(s["geo"])
+    n0l, n0r, ok = cf.solve_2x2(*_frictionless(g, s["yaw"]), lz, s["load_mx"])
+    assert ok and n0l > 0.0 and n0r > 0.0
+    # ... and with the creep forces no admissible normal forces exist (independent check)
+    assert bal.min_admissible_residual() > 0.10 * abs(lz)
     out = np.zeros(cf.N_OUT)
-    assert cf._contact_kernel_geo.py_func(*case, out) == status
-    assert status in cf.SOFT_STATUS
-    assert "no admissible normal forces found with friction" in cf.STATUS[status]
-    assert "Painleve-type" in cf.STATUS[status] and "paradox" not in cf.STATUS[status]
-    # the stop message's contact angles and last iterates
-    assert out[cf.I_LEFT + 8] == case[-1][7] and out[cf.I_RIGHT + 8] == case[-1][12]
+    st = cf.contact_kernel_geo(*kernel_args(s), out)
+    assert st == status and status in cf.SOFT_STATUS and status in cf.JAM_STATUS
+    named, other = (cf.I_LEFT, cf.I_RIGHT) if status == 16 else (cf.I_RIGHT, cf.I_LEFT)
+    # the named wheel is the one the creep forces unload: (nearly) no normal force left
+    assert 0.0 <= out[named] < 0.01 * abs(lz) and out[other] > 0.9 * abs(lz)
+    # the contact forces carry the load (Newton's law on the applied forces) ...
+    scale = abs(lz) + abs(s["load_mx"]) / 0.75
+    assert abs(out[2] - lz) < 1e-6 * scale and abs(out[3] - s["load_mx"]) < 1e-6 * scale
+    # ... with the creep law's creep forces of both wheels scaled by one factor below 1
+    ratios = []
+    for side, base in ((0, cf.I_LEFT), (1, cf.I_RIGHT)):
+        *_, fx, fy = bal.contact(side, out[base])
+        ratios += [out[base + 1] / fx, out[base + 2] / fy]
+    assert 0.0 <= ratios[0] < 1.0 and np.allclose(ratios, ratios[0], rtol=1e-9)
+    assert math.isfinite(out[3])
+    text = cf.STATUS[status]
+    assert "a jam" in text and "Painleve-type" in text and "lift-off window" in text
+    assert ("left" if status == 16 else "right") + " wheel carrying the smaller" in text
+
+
+def _frictionless(g, yaw):
+    cps = math.cos(yaw)
+    dl, dr = g[7], g[12]
+    nly, nlz, nry, nrz = -math.sin(dl), math.cos(dl), math.sin(dr), math.cos(dr)
+    ml = g[8] * cps * nlz - g[9] * nly
+    mr = g[13] * cps * nrz - g[14] * nry
+    return nlz, nrz, ml, mr
+
+
+def test_jam_persistence():
+    """The pre-step's rule: each converged step with status 16/17 is counted with its x; the run
+    stops as lift-off once they have followed each other over the lift-off window (30 ms: ten
+    steps of 3 ms), and any other status in between starts the count again."""
+    from types import SimpleNamespace
+
+    from exurail.errors import SimulationError
+    from exurail.mbs.wheelset import WheelsetContact
+
+    def stop(t, q, cause):
+        raise SimulationError(cause)
+    c = SimpleNamespace(_t_unf=None, _unf_s=0.0, jam_steps=0, jam_x=[],
+                        liftoff_window=0.03, _stop=stop)
+    rule = WheelsetContact._jammed
+    h = 0.003
+    t = 0.0
+    for k in range(9):                      # 0 ... 27 ms of jams, then a step without
+        t += h
+        rule(c, t, (10.0 + k, 0.0), 16)
+    t += h
+    rule(c, t, (19.0, 0.0), 0)
+    assert c.jam_steps == 9 and c.jam_x[0] == 10.0 and c._unf_s == 0.0
+    for k in range(9):                      # each step stands for the interval before it
+        t += h
+        rule(c, t, (20.0 + k, 0.0), 17)
+    with pytest.raises(SimulationError, match="right wheel the less loaded"):
+        t += h
+        rule(c, t, (30.0, 0.0), 17)
+    assert c.jam_steps == 19

@@ -219,8 +219,9 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     flights = c.flight_report() if hasattr(c, "flight_report") else None
     if flights is not None and progress:
         prog.stream.write(f"{prog.label}: {flight_line(flights)}\n")
+    jams = [x for e in elements for x in getattr(e, "jam_x", ())]
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                     failed_iterates=failed, flights=flights)
+                     failed_iterates=failed, flights=flights, jam_x_m=jams)
 
 
 def flight_line(flights) -> str:

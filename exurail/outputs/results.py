@@ -175,6 +175,12 @@ class RunResult:
         ``max_lift_m`` (largest vertical gap between wheel and rail in a flight) [m]
         (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
         one per wheelset; None for the constraint methods.
+    jam_x_m : list of float
+        Absolute x [m] of each converged step of a constraint method at which the joint
+        normal/creep equations had no admissible solution with the creep law's forces: a jam,
+        the creep forces scaled down until one exists (statuses 16/17 of
+        :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
+        lift-off window).
     """
 
     profile: str
@@ -188,6 +194,7 @@ class RunResult:
     files: list = field(default_factory=list)
     failed_iterates: int = 0         # reference: Newton iterates given zero contact
     flights: dict | list | None = None   # reference: per side its flights (no contact)
+    jam_x_m: list = field(default_factory=list)   # statuses 16/17, per step
 
     @property
     def rtf(self) -> float:
