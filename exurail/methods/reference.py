@@ -144,6 +144,28 @@ class MovingMassTrack:
     lateral_k_npm: float = 1.5e7
     lateral_c_nspm: float = 5.0e4
 
+    def foundation(self, direction: str) -> tuple:
+        """The smeared support of the rail: Winkler modulus and bending stiffness.
+
+        Parameters
+        ----------
+        direction : str
+            ``"vertical"`` or ``"lateral"``
+
+        Returns
+        -------
+        tuple of float
+            ``(k_f, EI)``: the foundation modulus ``k_f = k_support / a`` [N/m^2] (vertically
+            pad and ballast in series) and the rail's bending stiffness ``EI`` [N m^2]
+        """
+        if direction == "vertical":
+            kf = 1.0 / (1.0 / self.pad_k_npm + 1.0 / self.ballast_k_npm) / self.spacing_m
+            ei = self.rail_E_pa * self.rail_I_v_m4
+        else:
+            kf = self.lateral_k_npm / self.spacing_m
+            ei = self.rail_E_pa * self.rail_I_l_m4
+        return kf, ei
+
     def beta(self, direction: str) -> float:
         """Decay constant of the beam on its foundation.
 
@@ -157,12 +179,7 @@ class MovingMassTrack:
         float
             ``beta = (k_f / (4 EI))^(1/4)`` [1/m]
         """
-        if direction == "vertical":
-            kf = 1.0 / (1.0 / self.pad_k_npm + 1.0 / self.ballast_k_npm) / self.spacing_m
-            ei = self.rail_E_pa * self.rail_I_v_m4
-        else:
-            kf = self.lateral_k_npm / self.spacing_m
-            ei = self.rail_E_pa * self.rail_I_l_m4
+        kf, ei = self.foundation(direction)
         return (kf / (4.0 * ei)) ** 0.25
 
     def point_stiffness(self, direction: str) -> float:
@@ -178,11 +195,7 @@ class MovingMassTrack:
         float
             ``2 k_f / beta = 8 EI beta^3`` [N/m]
         """
-        if direction == "vertical":
-            kf = 1.0 / (1.0 / self.pad_k_npm + 1.0 / self.ballast_k_npm) / self.spacing_m
-        else:
-            kf = self.lateral_k_npm / self.spacing_m
-        return 2.0 * kf / self.beta(direction)
+        return 2.0 * self.foundation(direction)[0] / self.beta(direction)
 
     def side_matrices(self):
         """Mass, damping and stiffness of one side's coordinates ``(u, w, s)`` [SI units].
@@ -195,8 +208,8 @@ class MovingMassTrack:
         a = self.spacing_m
         lv = 1.5 / self.beta("vertical")
         ll = 1.5 / self.beta("lateral")
-        kf_v = 1.0 / (1.0 / self.pad_k_npm + 1.0 / self.ballast_k_npm) / a
-        kf_l = self.lateral_k_npm / a
+        kf_v = self.foundation("vertical")[0]
+        kf_l = self.foundation("lateral")[0]
         kp, kb = lv * self.pad_k_npm / a, lv * self.ballast_k_npm / a
         cp, cb = lv * self.pad_c_nspm / a, lv * self.ballast_c_nspm / a
         k_bend_v = kf_v / (2.0 * self.beta("vertical"))
