@@ -157,15 +157,83 @@ class LinearWheelset(SecondOrderSystem):
         M = np.diag([self.mass + self.inertia_roll * rho * rho, self.inertia_yaw])
         roll_term = 1.0 + (self.r0 * rho if self.roll_rate else 0.0)
         gyro = self.inertia_spin * v / self.r0 * rho
-        D = np.array([[self.cy + 2.0 * self.f22 * roll_term / v, -gyro],
-                      [gyro, self.cpsi + 2.0 * self.f11 * self.b0 ** 2 / v]])
-        K = np.array([[self.ky + self.gravitational_stiffness, -2.0 * self.f22],
-                      [2.0 * self.f11 * self.b0 * self.conicity / self.r0, self.kpsi]])
+        C, Kc = wheelset_creep_matrices(self.f11, self.f22, self.conicity, self.r0, self.b0, v,
+                                        lateral_rate=roll_term)
+        D = C + np.array([[self.cy, -gyro], [gyro, self.cpsi]])
+        K = Kc + np.array([[self.ky + self.gravitational_stiffness, 0.0], [0.0, self.kpsi]])
         # lateral spin force -f23 (phi_L + phi_R), phi = (omega . n) / V: the cone spin
         # (sin d_R / r_R - sin d_L / r_L) and the yaw rate 2 psi_t / V
         K[0, 0] += self.f23 * self.spin_slope
         D[0, 1] += 2.0 * self.f23 / v
         return M, D, K
+
+
+def wheelset_creep_matrices(f11, f22, conicity, r0, b0, speed, lateral_rate=1.0):
+    """The linear creep forces of one wheelset as damping and stiffness in its own ``(y, psi)``.
+
+    Two wheels, linear creep without spin: the lateral creep force
+    ``-2 f22 (lateral_rate y_t / V - psi)`` and the yaw creep moment
+    ``-2 f11 b0 (b0 psi_t / V + lambda y / r0)`` (the longitudinal creepages of the rolling-radius
+    difference ``2 lambda y`` and of the yaw rate), written as ``-C q_t - K q``. Shared by
+    :class:`LinearWheelset` and :class:`~exurail.methods.rigid_bogie.RigidBogie` (which carries
+    each of its wheelsets' matrices to the frame).
+
+    Parameters
+    ----------
+    f11 : float
+        longitudinal creep coefficient per wheel [N]
+    f22 : float
+        lateral creep coefficient per wheel [N]
+    conicity : float
+        (equivalent) conicity lambda [-]
+    r0 : float
+        nominal rolling radius [m]
+    b0 : float
+        lateral semi-spacing of the contact points [m]
+    speed : float
+        forward speed V [m/s], > 0 (not checked here: the callers pass
+        :func:`~exurail.methods.eigen_analysis.forward_speed`'s)
+    lateral_rate : float
+        factor on ``y_t / V`` in the lateral creepage [-] (``1 + r0 rho`` with the roll rate)
+
+    Returns
+    -------
+    C : ndarray
+        creep damping, 2 x 2 [N s/m, N m s/rad]
+    K : ndarray
+        creep stiffness, 2 x 2 [N, N] (``K[0, 1] = -2 f22``, ``K[1, 0] = 2 f11 b0 lambda / r0``)
+
+    References
+    ----------
+    A.H. Wickens, *Fundamentals of Rail Vehicle Dynamics: Guidance and Stability*, Swets &
+    Zeitlinger, Lisse, 2003 (the linear wheelset on lateral and yaw restraints).
+    """
+    C = np.array([[2.0 * f22 * lateral_rate / speed, 0.0], [0.0, 2.0 * f11 * b0 ** 2 / speed]])
+    K = np.array([[0.0, -2.0 * f22], [2.0 * f11 * b0 * conicity / r0, 0.0]])
+    return C, K
+
+
+def check_closed_form_inputs(conicity, r0, b0) -> None:
+    """Refuse inputs without a kinematic oscillation, for the large-creep closed forms.
+
+    Parameters
+    ----------
+    conicity : float
+        conicity lambda [-], must be > 0
+    r0 : float
+        nominal rolling radius [m], must be > 0
+    b0 : float
+        lateral semi-spacing of the contact points [m], must be > 0
+
+    Raises
+    ------
+    InputError
+        if any of the three is not positive
+    """
+    if not (conicity > 0 and r0 > 0 and b0 > 0):
+        raise InputError(f"conicity = {conicity!r}, r0 = {r0!r} m, b0 = {b0!r} m: the closed "
+                         "form needs all three positive (a conicity of 0 has no kinematic "
+                         "oscillation)")
 
 
 def large_creep_critical_speed(mass, inertia_yaw, ky, kpsi, conicity, r0, b0, gamma) -> float:
@@ -206,10 +274,7 @@ def large_creep_critical_speed(mass, inertia_yaw, ky, kpsi, conicity, r0, b0, ga
     A.H. Wickens, *Fundamentals of Rail Vehicle Dynamics: Guidance and Stability*, Swets &
     Zeitlinger, Lisse, 2003 (the linear wheelset on lateral and yaw restraints).
     """
-    if not (conicity > 0 and r0 > 0 and b0 > 0):
-        raise InputError(f"conicity = {conicity!r}, r0 = {r0!r} m, b0 = {b0!r} m: the closed "
-                         "form needs all three positive (a conicity of 0 has no kinematic "
-                         "oscillation)")
+    check_closed_form_inputs(conicity, r0, b0)
     return math.sqrt(r0 * b0 / conicity * (gamma * kpsi + b0 ** 2 * ky)
                      / (gamma * inertia_yaw + b0 ** 2 * mass))
 

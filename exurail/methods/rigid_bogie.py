@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
 from .eigen_analysis import SecondOrderSystem, forward_speed
+from .linear_wheelset import check_closed_form_inputs, wheelset_creep_matrices
 
 
 @dataclass(frozen=True)
@@ -22,7 +22,9 @@ class RigidBogie(SecondOrderSystem):
     """Two conical wheelsets in a rigid frame on lateral and yaw springs to ground (MODEL.md §19).
 
     Semi-wheelbase ``a``, linear creep, no spin, no gravitational stiffness; with the wheelsets at
-    ``y_i = y + x_i psi``, ``x_i = +-a``::
+    ``y_i = y + x_i psi``, ``x_i = +-a`` (each wheelset's creep forces
+    :func:`~exurail.methods.linear_wheelset.wheelset_creep_matrices` carried to the frame,
+    ``sum T_i^T C T_i``, ``T_i = [[1, x_i], [0, 1]]``)::
 
         M y_tt + 4 f22 (y_t / V - psi) + k_y y = 0
         J psi_tt + 4 (f11 b0^2 + f22 a^2) psi_t / V + 4 f11 b0 lambda y / r0 + k_psi psi = 0
@@ -92,10 +94,13 @@ class RigidBogie(SecondOrderSystem):
         """
         v = forward_speed(speed)
         M = np.diag([self.mass, self.inertia_yaw])
-        D = np.diag([4.0 * self.f22 / v, 4.0 * (self.f11 * self.b0 ** 2
-                                                + self.f22 * self.a ** 2) / v])
-        K = np.array([[self.ky, -4.0 * self.f22],
-                      [4.0 * self.f11 * self.b0 * self.conicity / self.r0, self.kpsi]])
+        C, Kc = wheelset_creep_matrices(self.f11, self.f22, self.conicity, self.r0, self.b0, v)
+        D = np.zeros((2, 2))
+        K = np.diag([self.ky, self.kpsi])
+        for x in (self.a, -self.a):
+            T = np.array([[1.0, x], [0.0, 1.0]])     # the wheelset's (y_i, psi_i) = T (y, psi)
+            D += T.T @ C @ T
+            K += T.T @ Kc @ T
         return M, D, K
 
 
@@ -136,10 +141,7 @@ def rigid_bogie_large_creep_speed(mass, inertia_yaw, ky, kpsi, conicity, r0, b0,
     A.H. Wickens, *Fundamentals of Rail Vehicle Dynamics: Guidance and Stability*, Swets &
     Zeitlinger, Lisse, 2003 (the linear wheelset on lateral and yaw restraints).
     """
-    if not (conicity > 0 and r0 > 0 and b0 > 0):
-        raise InputError(f"conicity = {conicity!r}, r0 = {r0!r} m, b0 = {b0!r} m: the closed "
-                         "form needs all three positive (a conicity of 0 has no kinematic "
-                         "oscillation)")
+    check_closed_form_inputs(conicity, r0, b0)
     s = gamma * a * a + b0 * b0
     return math.sqrt(r0 * s / (b0 * conicity) * (gamma * kpsi + s * ky)
                      / (gamma * inertia_yaw + s * mass))
