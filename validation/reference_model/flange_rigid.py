@@ -135,7 +135,7 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     from exurail.modelfile import load_model
     from exurail.scenarios.run import build_method, build_track, irregularities_for
     from exurail.vehicle.wheelset import WheelsetParameters
-    from exurail.mbs.wheelset import add_reference_wheelset, install_pre_step, simulation_settings
+    from exurail.mbs.wheelset import add_reference_wheelset
 
     model = load_model().set(["irregularities=none", f"distance_m={max(distance, 1.0)}",
                               f"reference_damping_spm={alpha}"])
@@ -151,8 +151,28 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     if lateral_force:
         mk = mbs.AddMarker(MarkerNodePosition(nodeNumber=c.node))
         mbs.AddLoad(Force(markerNumber=mk, loadVector=[0.0, float(lateral_force), 0.0]))
+    a, message = solve_recording_every_step(mbs, c, distance, speed, step)
+    from exurail.methods.contact_forces import N_OUT
+    return {"t": a[:, 0], "q": a[:, 1:7], "v": a[:, 7:13], "out": a[:, 13:13 + N_OUT],
+            "extra": a[:, 13 + N_OUT:], "message": message, "track": track, "ref": ref, "contact": c}
+
+
+def solve_recording_every_step(mbs, c, distance, speed, step, state=None):
+    """Solve a built reference wheelset's system, recording every solver step in the pre-step.
+
+    A row per step: the time, ``state(mbs)`` (default: the wheelset node's coordinates and
+    rates), the contact outputs ``c.last`` and ``c.last_extra``; and one at the end. Used by
+    :func:`simulate_every_step` and validation/reference_track/track_runs.py. Returns (rows as
+    an array, the message of a stopped run or "")."""
+    import exudyn as exu
+
+    from exurail.mbs.wheelset import install_pre_step, simulation_settings
+
     rows = []
     coords, rates = exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t
+    if state is None:
+        def state(mbs_):
+            return [mbs_.GetNodeOutput(c.node, coords), mbs_.GetNodeOutput(c.node, rates)]
 
     def record(mbs_, t, state_time=None):
         # Exudyn calls the pre-step with the time the step goes to; the state (and the
@@ -162,8 +182,7 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
               if state_time is None else state_time)
         if rows and ts <= rows[-1][0]:
             return True
-        rows.append(np.concatenate([[ts], mbs_.GetNodeOutput(c.node, coords),
-                                    mbs_.GetNodeOutput(c.node, rates), c.last, c.last_extra]))
+        rows.append(np.concatenate([[ts], *state(mbs_), c.last, c.last_extra]))
         return True
 
     install_pre_step(mbs, [c], record)
@@ -180,10 +199,26 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
         message = str(exc.__cause__ or exc)
     finally:
         exu.config.printToConsole = True
-    a = np.array(rows)
-    from exurail.methods.contact_forces import N_OUT
-    return {"t": a[:, 0], "q": a[:, 1:7], "v": a[:, 7:13], "out": a[:, 13:13 + N_OUT],
-            "extra": a[:, 13 + N_OUT:], "message": message, "track": track, "ref": ref, "contact": c}
+    return np.array(rows), message
+
+
+def wheelset_kinetic_energy(q, v, mass=M, inertia_roll=IX, inertia_spin=112.0):
+    """Kinetic energy of recorded wheelset states (rows of x, y, z, roll, yaw, spin and their
+    rates): translation and the exact rotation of the axisymmetric body, ``omega = X roll' +
+    Rx(a) Y yaw' + Rx(a) Ry(b) Z spin'``, ``a = pi/2 + roll``, ``b = yaw`` (roll and yaw
+    inertia equal). Returns an array [J]."""
+    kin = np.zeros(q.shape[0])
+    for i in range(q.shape[0]):
+        a = math.pi / 2 + q[i, 3]
+        b = q[i, 4]
+        c1 = np.array([1.0, 0.0, 0.0])
+        c2 = np.array([0.0, math.cos(a), math.sin(a)])
+        c3 = np.array([math.sin(b), -math.sin(a) * math.cos(b), math.cos(a) * math.cos(b)])
+        w = c1 * v[i, 3] + c2 * v[i, 4] + c3 * v[i, 5]
+        ws = float(w @ c3)
+        kin[i] = 0.5 * mass * (v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2) \
+            + 0.5 * inertia_spin * ws ** 2 + 0.5 * inertia_roll * (float(w @ w) - ws ** 2)
+    return kin
 
 
 def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gravity=GRAV,
@@ -202,19 +237,11 @@ def energy(run, mass=M, inertia_roll=IX, inertia_yaw=IX, inertia_spin=112.0, gra
     if abs(inertia_roll - inertia_yaw) > 1e-9:
         raise ValueError("energy(): the rotation formula assumes I_roll = I_yaw")
     n = q.shape[0]
-    kin, pot, el = np.zeros(n), np.zeros(n), np.zeros(n)
+    kin = wheelset_kinetic_energy(q, v, mass, inertia_roll, inertia_spin)
+    pot, el = np.zeros(n), np.zeros(n)
     res = np.zeros((MAX_CONTACTS, N_COL))
     cache = {}
     for i in range(n):
-        a = math.pi / 2 + q[i, 3]
-        b = q[i, 4]
-        c1 = np.array([1.0, 0.0, 0.0])
-        c2 = np.array([0.0, math.cos(a), math.sin(a)])
-        c3 = np.array([math.sin(b), -math.sin(a) * math.cos(b), math.cos(a) * math.cos(b)])
-        w = c1 * v[i, 3] + c2 * v[i, 4] + c3 * v[i, 5]
-        ws = float(w @ c3)
-        kin[i] = 0.5 * mass * (v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2) \
-            + 0.5 * inertia_spin * ws ** 2 + 0.5 * inertia_roll * (float(w @ w) - ws ** 2)
         z = c.z_ref + q[i, 2]
         pot[i] = mass * gravity * z
         for side in range(2):
