@@ -56,7 +56,8 @@ def test_klingel_wavelength_of_the_conicity_method(ideal, profile, variant):
     pytest.param("new", "expfit", marks=pytest.mark.xfail(
         strict=True, reason="new S1002's exponential fit is too flat at the centre (its "
         "equivalent conicity at 3 mm is 0.093 against 0.18): its wavelength is longer (about "
-        "35 % longer, measured with the exponential fit before 58afc4e (2026-12-17); not re-run); see README.md and "
+        "40 % longer: 12.43 m against the LUT's 8.89 m, re-measured 2026-12-17 after 58afc4e); "
+        "see README.md and "
         "validation/expfit_en15302"))])
 def test_methods_agree_at_3mm_amplitude(ideal, profile, method):
     """At the amplitude where the conicity method takes its conicity (3 mm), every method runs
