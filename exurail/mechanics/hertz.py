@@ -184,8 +184,36 @@ def semi_axes(normal_force, curvature_x, curvature_y, young, poisson):
     b = coef_b * c
     e_star = young / (2.0 * (1.0 - poisson * poisson))
     approach = r * ((3.0 * normal_force / (4.0 * e_star)) ** 2 * s) ** (1.0 / 3.0)
-    stiffness = (4.0 * e_star / 3.0) / (r ** 1.5 * math.sqrt(s))
-    return a, b, approach, stiffness, ok
+    return a, b, approach, hertz_constant(r, s, young, poisson), ok
+
+
+@njit(cache=True)
+def hertz_constant(r, s, young, poisson):
+    """The Hertz constant ``K_H = (4 E* / 3) / (r^1.5 sqrt(A + B))`` of ``N = K_H d^1.5``
+    (compiled kernel), ``E* = E / (2 (1 - nu^2))`` (both bodies of the same material).
+
+    Parameters
+    ----------
+    r : float
+        approach coefficient of :func:`ellipse_shape` [-]
+    s : float
+        ``A + B`` of :func:`ellipse_shape` [1/m]
+    young : float
+        Young's modulus [Pa]
+    poisson : float
+        Poisson's ratio [-]
+
+    Returns
+    -------
+    float
+        K_H [N/m^1.5]
+
+    References
+    ----------
+    K.L. Johnson, *Contact Mechanics* (1985), ch. 4.
+    """
+    e_star = young / (2.0 * (1.0 - poisson * poisson))
+    return (4.0 * e_star / 3.0) / (r ** 1.5 * math.sqrt(s))
 
 
 @njit(cache=True)
@@ -284,16 +312,8 @@ def stiffness_kernel(curvature_x, curvature_y, young, poisson):
     ----------
     K.L. Johnson, *Contact Mechanics* (1985), ch. 4.
     """
-    a_c = 0.5 * curvature_x
-    b_c = 0.5 * curvature_y
-    if a_c <= b_c:
-        g, m, n, r, ok = shape_from_ratio(b_c / a_c)
-        mx, my = m, n
-    else:
-        g, m, n, r, ok = shape_from_ratio(a_c / b_c)
-        mx, my = n, m
-    e_star = young / (2.0 * (1.0 - poisson * poisson))
-    return (4.0 * e_star / 3.0) / (r ** 1.5 * math.sqrt(a_c + b_c)), mx, my, ok
+    mx, my, r, s, ok = ellipse_shape(curvature_x, curvature_y)
+    return hertz_constant(r, s, young, poisson), mx, my, ok
 
 
 @dataclass(frozen=True)
