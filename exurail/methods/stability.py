@@ -82,7 +82,9 @@ from __future__ import annotations
 
 from .eigen_analysis import (CriticalSpeed, SecondOrderSystem, critical_speed, forward_speed,
                              root_locus)
-from .linear_wheelset import LinearWheelset, large_creep_critical_speed, with_conicity
+from .linear_wheelset import (LinearWheelset, check_closed_form_inputs,
+                              large_creep_critical_speed, wheelset_creep_matrices,
+                              with_conicity)
 from .quasi_linear import (CURVE_AMPLITUDES, DEFAULT_AMPLITUDE, centre_contact_points,
                            creep_coefficients_at_centre, describing_slope,
                            linear_model_of_method)
@@ -92,4 +94,4 @@ __all__ = ["CURVE_AMPLITUDES", "DEFAULT_AMPLITUDE", "CriticalSpeed", "LinearWhee
            "RigidBogie", "SecondOrderSystem", "centre_contact_points",
            "creep_coefficients_at_centre", "critical_speed", "describing_slope", "forward_speed",
            "large_creep_critical_speed", "linear_model_of_method", "rigid_bogie_large_creep_speed",
-           "root_locus", "with_conicity"]
+           "root_locus", "with_conicity", "check_closed_form_inputs", "wheelset_creep_matrices"]
