@@ -189,8 +189,9 @@ def semi_axes(normal_force, curvature_x, curvature_y, young, poisson):
 
 @njit(cache=True)
 def hertz_constant(r, s, young, poisson):
-    """The Hertz constant ``K_H = (4 E* / 3) / (r^1.5 sqrt(A + B))`` of ``N = K_H d^1.5``
-    (compiled kernel), ``E* = E / (2 (1 - nu^2))`` (both bodies of the same material).
+    """The Hertz constant ``K_H = (4 E* / 3) / (r^1.5 sqrt(A + B))`` (compiled kernel).
+
+    ``N = K_H d^1.5``, ``E* = E / (2 (1 - nu^2))`` (both bodies of the same material).
 
     Parameters
     ----------
