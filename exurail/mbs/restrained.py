@@ -193,19 +193,13 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
     from ..track.irregularities import none as no_irregularities
     from .contact import create_wheel_rail_contact, pre_step_hooks
     from .wheelset import simulation_settings, state_time
-    from ..mechanics.polach import POLACH_PRESETS
+    from ..mechanics.polach import creep_law_options
 
     for name, v in (("speed", speed), ("duration", duration), ("step", step)):
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"run_constant_speed: {name} = {v!r} must be positive")
     params = wheelset_parameters(model)
-    polach, friction = None, model["friction"]
-    if model["polach"] != "1999":
-        p = POLACH_PRESETS[model["polach"]]
-        polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
-        friction = p.mu0
-    if model["creep_law"] != "polach":      # Kalker's linear theory (unsaturated)
-        polach = dict(polach or {}, creep_law=model["creep_law"])
+    polach, friction = creep_law_options(model["polach"], model["creep_law"], model["friction"])
     irr = no_irregularities(speed * duration + 10.0, x_start=0.0)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()

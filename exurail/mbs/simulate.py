@@ -17,7 +17,7 @@ from ..errors import ExurailError, SimulationError
 from ..track.irregularity_data import Irregularities
 from ..modelfile import Model
 from ..modelfile import start_position
-from ..mechanics.polach import POLACH_PRESETS
+from ..mechanics.polach import creep_law_options
 from ..outputs.progress import Progress
 from ..outputs.results import _K, RunResult, _columns
 from ..geometry.placement import WheelsetTrack
@@ -29,6 +29,32 @@ REFERENCE_RHO = 0.8
 
 #: what the constraint methods report in the reference model's extra columns
 _CONSTRAINT_EXTRA = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0])
+
+
+def stop_message(exc: BaseException, t_last: float) -> str:
+    """The message of a run the solver stopped.
+
+    An :class:`~exurail.errors.ExurailError` raised inside a step (Exudyn wraps user-function
+    errors, the cause kept) as it is, any other failure as
+    ``solver failure near t = ... s: <type>: <its last line>``.
+
+    Parameters
+    ----------
+    exc : BaseException
+        what ``SolveDynamic`` raised
+    t_last : float
+        the time of the last recorded row [s]
+
+    Returns
+    -------
+    str
+        the message
+    """
+    cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
+    if isinstance(cause, ExurailError):
+        return str(cause)
+    return (f"solver failure near t = {t_last:.4f} s: "
+            f"{type(exc).__name__}: {str(exc).strip().splitlines()[-1] if str(exc).strip() else ''}")
 
 
 def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, profile: str = "",
@@ -66,14 +92,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                                 inertia_yaw=model["inertia_yaw_kgm2"],
                                 inertia_spin=model["inertia_spin_kgm2"],
                                 gravity=model["gravity_mps2"], axle_load=model["axle_load_N"])
-    polach = None
-    friction = model["friction"]
-    if model["polach"] != "1999":
-        p = POLACH_PRESETS[model["polach"]]
-        polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
-        friction = p.mu0
-    if model["creep_law"] != "polach":      # Kalker's linear theory (unsaturated)
-        polach = dict(polach or {}, creep_law=model["creep_law"])
+    polach, friction = creep_law_options(model["polach"], model["creep_law"], model["friction"])
     speed = model["speed_mps"]
     end_time = model["distance_m"] / speed
     SC = exu.SystemContainer()
@@ -196,11 +215,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
                      *state["nimp"]))
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
-        cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
         status = "incomplete"
-        message = str(cause) if isinstance(cause, ExurailError) else (
-            f"solver failure near t = {rows[-1][0] if rows else 0.0:.4f} s: "
-            f"{type(exc).__name__}: {str(exc).strip().splitlines()[-1] if str(exc).strip() else ''}")
+        message = stop_message(exc, rows[-1][0] if rows else 0.0)
     finally:
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0

@@ -608,24 +608,17 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
 
     import exudyn as exu
 
-    from ..errors import ExurailError, SimulationError
-    from ..mechanics.polach import POLACH_PRESETS
+    from ..errors import SimulationError
+    from ..mechanics.polach import creep_law_options
     from ..methods.contact_forces import OUT_KEYS
     from ..outputs.progress import Progress
     from ..outputs.results import RunResult
-    from .simulate import _warm_up
+    from .simulate import _warm_up, stop_message
     from .wheelset import simulation_settings, state_time
 
     K = {k: i for i, k in enumerate(OUT_KEYS)}
     t_setup = time.perf_counter()
-    polach = None
-    friction = model["friction"]
-    if model["polach"] != "1999":
-        p = POLACH_PRESETS[model["polach"]]
-        polach = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
-        friction = p.mu0
-    if model["creep_law"] != "polach":      # Kalker's linear theory (unsaturated)
-        polach = dict(polach or {}, creep_law=model["creep_law"])
+    polach, friction = creep_law_options(model["polach"], model["creep_law"], model["friction"])
     speed = model["speed_mps"]
     end_time = model["distance_m"] / speed
     x0 = vehicle_start(model, irr)
@@ -709,11 +702,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
             c.pre_step(mbs, end_time)
         rows.append(row(mbs, end_time))
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
-        cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
         status = "incomplete"
-        message = str(cause) if isinstance(cause, ExurailError) else (
-            f"solver failure near t = {rows[-1][0] if rows else 0.0:.4f} s: "
-            f"{type(exc).__name__}: {str(exc).strip().splitlines()[-1] if str(exc).strip() else ''}")
+        message = stop_message(exc, rows[-1][0] if rows else 0.0)
     finally:
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0

@@ -84,6 +84,43 @@ POLACH_PRESETS = {
 }
 
 
+
+def creep_law_options(preset: str, creep_law: str, friction: float):
+    """The creep-force options and friction coefficient of a model's contact keys.
+
+    Parameters
+    ----------
+    preset : str
+        the model's ``polach`` key: ``"1999"`` (k_A = k_S = 1, constant ``friction``) or a
+        :data:`POLACH_PRESETS` name (``"dry"``, ``"wet"``: Polach 2005, Table 2)
+    creep_law : str
+        the model's ``creep_law`` key: ``"polach"`` or ``"kalker_linear"``
+    friction : float
+        the model's friction coefficient [-], used with ``"1999"`` (a 2005 set brings its own
+        mu_0)
+
+    Returns
+    -------
+    options : dict or None
+        the keyword options of the contact element (``ka``, ``ks``, ``friction_ratio``,
+        ``friction_decay``, ``creep_law``), None for Polach 1999 with ``creep_law = polach``
+    friction : float
+        the friction coefficient to use [-]
+
+    References
+    ----------
+    O. Polach, Wear 258 (2005) 992-1000, Table 2.
+    """
+    options = None
+    if preset != "1999":
+        p = POLACH_PRESETS[preset]
+        options = dict(ka=p.ka, ks=p.ks, friction_ratio=p.A, friction_decay=p.B)
+        friction = p.mu0
+    if creep_law != "polach":      # Kalker's linear theory (unsaturated)
+        options = dict(options or {}, creep_law=creep_law)
+    return options, friction
+
+
 @njit(cache=True)
 def polach_creep_force(sx, sy, spin, q, a, b, mu0, ratio_a, decay_b, speed, shear, c11, c22,
                        ka, ks):
