@@ -357,9 +357,33 @@ def write_csv(result: RunResult, out_dir: Path) -> Path:
     pathlib.Path
         The file written.
     """
-    name = f"{result.profile}_{result.method}"
+    return write_columns_csv(result, out_dir, f"{result.profile}_{result.method}", list(COLUMNS))
+
+
+def write_columns_csv(result, out_dir: Path, name: str, cols) -> Path:
+    """Write ``cols`` of a run's data as ``<name>.csv`` (``<name>.incomplete.csv`` if it stopped).
+
+    ``%.9g``, SI units as the names say; written atomically, and the other of the two names (a
+    stale file of an earlier run) removed. Shared by :func:`write_csv` and
+    :func:`exurail.scenarios.vehicle_run.write_vehicle_csv`.
+
+    Parameters
+    ----------
+    result : RunResult
+        the run (its ``status`` and ``data``)
+    out_dir : pathlib.Path
+        the output folder (it must exist)
+    name : str
+        the file name without its ending
+    cols : sequence of str
+        the columns, in their order
+
+    Returns
+    -------
+    pathlib.Path
+        the file written
+    """
     path = out_dir / (f"{name}.csv" if result.status == "complete" else f"{name}.incomplete.csv")
-    cols = list(COLUMNS)
     buf = io.StringIO()
     buf.write(",".join(cols) + "\n")
     if result.data["t_s"].size:

@@ -19,7 +19,6 @@ sliding means (a section shorter than about 350 m).
 
 from __future__ import annotations
 
-import io
 import json
 from pathlib import Path
 
@@ -29,6 +28,7 @@ from ..errors import ExurailError, InputError
 from ..geometry.readers import atomic_write_text
 from ..mbs.vehicle import on_curve, simulate_vehicle, vehicle_columns, vehicle_start
 from ..modelfile import AUTO, Model, speeds_of
+from ..outputs.results import write_columns_csv
 from ..outputs.assessment import (count_unloaded, delta_q_over_q0, en14363_sliding_mean,
                                   nadal_limit, prudhomme_limit_N, sum_y, t_gamma, y_over_q)
 from ..track.irregularities import Irregularities, from_spec
@@ -140,19 +140,8 @@ def write_vehicle_csv(result, out_dir: Path, suffix: str = "") -> Path:
     pathlib.Path
         the file written
     """
-    name = f"{result.profile}_{result.method}{suffix}"
-    path = out_dir / (f"{name}.csv" if result.status == "complete" else f"{name}.incomplete.csv")
-    cols = vehicle_columns(curve="curvature_1pm" in result.data)
-    buf = io.StringIO()
-    buf.write(",".join(cols) + "\n")
-    if result.data["t_s"].size:
-        np.savetxt(buf, np.column_stack([result.data[c] for c in cols]), delimiter=",",
-                   fmt="%.9g")
-    atomic_write_text(path, buf.getvalue())
-    stale = out_dir / (f"{name}.incomplete.csv" if result.status == "complete" else f"{name}.csv")
-    if stale.exists():
-        stale.unlink()
-    return path
+    return write_columns_csv(result, out_dir, f"{result.profile}_{result.method}{suffix}",
+                             vehicle_columns(curve="curvature_1pm" in result.data))
 
 
 def vehicle_stats(result) -> dict:
