@@ -5,8 +5,9 @@ differ); the executor on an existing cluster (``--scheduler``); a clear error na
 when Dask is missing; which option wins.
 
 The cases are chosen so that both kinds of result are compared: at 20 m/s every method
-completes (errors against the reference), at 50 m/s x2 the LUT, conicity and reference runs stop
-(flange climb, range left, lift-off) at their own positions.
+completes (errors against the reference), at 50 m/s x2 the LUT stops (the joint normal/creep
+iteration) at its own position. (Until 2026-12-17 the reference stopped there too, on a flight
+of more than 30 ms; it now flies and lands, exurail.mbs.wheelset.ReferenceContact._flight.)
 
 Time (measured 2026-12-16 in a fresh clone and venv, 2 cores; with empty caches, that is
 ``XDG_CACHE_HOME`` on an empty folder): near-idle machine (load ~2), the file alone 48.6 s cold
@@ -62,11 +63,12 @@ def process_sweep(tmp_path_factory):
 
 
 def test_the_compared_sweep_has_completed_and_stopped_runs(process_sweep):
-    """The comparison below compares something: errors of completed runs and stop positions."""
+    """The comparison below compares something: errors of completed runs and stop positions
+    (at least one stopped run: the LUT; until 2026-12-17 also the reference, on a flight)."""
     slow, fast = process_sweep
     assert set(slow["status"].values()) == {"complete"}
     assert set(slow["errors"]) == {"lut", "expfit", "conicity"}
-    assert len(fast["stopped_at_m"]) >= 2 and set(fast["messages"]) == set(fast["stopped_at_m"])
+    assert len(fast["stopped_at_m"]) >= 1 and set(fast["messages"]) == set(fast["stopped_at_m"])
     assert all(0 < x < DISTANCE for x in fast["stopped_at_m"].values())
 
 
