@@ -110,7 +110,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     rows = []
     dt_out = model["output_step_s"]
     state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "nimp": [0.0, 0.0],
-             "t_prev": 0.0}
+             "t_prev": 0.0, "alg": None}
+    # generalized-alpha (Exudyn's CSolverImplicitSecondOrder.cpp, Arnold & Bruels): per accepted
+    # step v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}] with the algorithmic acceleration
+    # (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) q_tt_{n+1} + alpha_f q_tt_n, a_0 = q_tt_0
+    # (the initial-acceleration solve); a rejected step restores a (CSolverBase.cpp). The impulse
+    # the integrator applied over a step is that combination of the forces, not h times the
+    # step's end value (the two differ by 22 N s over the new profile's landing window).
+    rho = 0.0 if constrained else REFERENCE_RHO
+    alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
+    gamma = 0.5 + alpha_f - alpha_m
     i_qz = (_K["force_Z_left"], _K["force_Z_right"])
     i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
@@ -126,12 +135,28 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
             m[k] = max(m[k], float(c.last[a] + c.last[b]))
         return m
 
+    def forces_now():
+        """The vertical contact force on both rails and each wheel's load N + N2 of this state."""
+        return np.array([c.last[i_qz[0]] + c.last[i_qz[1]],
+                         *(c.last[a] + c.last[b] for a, b in i_load)], dtype=float)
+
     def add_impulses(dt):
-        """Add this step's impulses (the state's forces times the step): the vertical contact
-        forces on both rails, and each wheel's load N + N2."""
-        state["imp"] += float(c.last[i_qz[0]] + c.last[i_qz[1]]) * dt
-        for k, (a, b) in enumerate(i_load):
-            state["nimp"][k] += float(c.last[a] + c.last[b]) * dt
+        """Add this accepted step's impulses as the integrator applied them: the step's forces
+        through generalized-alpha's algorithmic-acceleration recursion and velocity update
+        (above; the constraint methods: the reported forces are m q_tt of every accepted step).
+        The reference (no initial-acceleration solve, elastic forces): the step's end value
+        times the step, as before."""
+        f = forces_now()
+        if constrained:
+            f_alg, f_prev = state["alg"]
+            f_new = (-alpha_m * f_alg + alpha_f * f_prev + (1.0 - alpha_f) * f) / (1.0 - alpha_m)
+            inc = dt * ((1.0 - gamma) * f_alg + gamma * f_new)
+            state["alg"] = (f_new, f)
+        else:
+            inc = f * dt
+        state["imp"] += float(inc[0])
+        for k in range(2):
+            state["nimp"][k] += float(inc[1 + k])
 
     def take_peaks():
         """The current interval's maxima (this state included); starts the next interval."""
@@ -145,9 +170,10 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # a step the solver repeats with a smaller size calls the pre-step again from the same
         # state with a new, earlier end time.)
         t = state_time(mbs_)
-        # impulse of the vertical contact forces over every solver step, the step's end value
-        # times its length (generalized-alpha with spectral radius 0 evaluates the forces at the
-        # step's end); a repeated step starts from the same state and adds nothing
+        if state["alg"] is None:        # the initial state: a_0 = q_tt_0
+            state["alg"] = (forces_now(), forces_now())
+        # impulse of the vertical contact forces over every accepted solver step (add_impulses);
+        # a repeated step starts from the same state and adds nothing
         if t > state["t_prev"]:
             add_impulses(t - state["t_prev"])
             state["t_prev"] = t

@@ -33,45 +33,25 @@ def _impulse_windows(profile, y0):
     return _IMPULSE_WINDOWS[profile, y0]
 
 
-# the new profile's landing window: a strict xfail since 2026-12-17 (t0fric), see below
-LANDING_XFAIL = ("new",)
-
-
 @pytest.mark.parametrize("profile,y0", [("new", 0.0075), ("worn", 0.009)])
 def test_vertical_impulse_balance_through_flange_contact(profile, y0):
     """int (Q_L + Q_R - W) dt = m dz_t over 0.3 s windows (Q: the vertical force of all contact
-    forces, normal and tangential, on the rail; integrated over every solver step, column
-    Q_impulse_Ns), within 5 % of the largest m dz_t + 15 N s, in every window (the worn
-    profile's landing window included; the new profile's: the strict xfail
-    test_vertical_impulse_balance_at_the_new_landing).
+    forces, normal and tangential, on the rail; integrated over every accepted solver step as
+    the integrator applies it, column Q_impulse_Ns: exurail.mbs.simulate, generalized-alpha's
+    velocity update), within 5 % of the largest m dz_t + 15 N s, in every window, the
+    flange/tread landing's included (a strict xfail on the new profile from 2026-12-17 t0fric
+    until the impulse stopped being summed as end value x step: 22.1 N s, now 2.29 N s).
     Windows are laid one after the other so that neither end lies within 0.12 s after (40
     steps: the ringing after a tread/flange switch) or 0.01 s before a contact switch (a jump
-    of a contact angle by more than 0.05 rad between steps); at least three must be found."""
+    of a contact angle by more than 0.05 rad between steps); at least three must be found.
+    Not robust in the start (README.md): from 7.40 / 7.48 / 7.60 mm the new landing window
+    still misses (25.8 / 23.2 / 26.9 N s) by the first accepted step after a step Exudyn
+    rejected, where the applied vertical force differs from the reported one (7.40 mm:
+    -34.3 kN over 1.5 ms at 61.5 ms), an outputs defect of the contact element."""
     imp, mom, hit, gross = _impulse_windows(profile, y0)
     err = np.abs(imp - mom)
-    keep = ~hit if profile in LANDING_XFAIL else np.ones(hit.size, bool)
-    assert imp.size >= 3 and (~hit).sum() >= 3
-    assert np.all(err[keep] <= 0.05 * np.max(np.abs(mom)) + 15.0), err
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "measured 2026-12-17 (after t0fric: t = 0 multipliers with friction): the new profile's "
-    "landing window (0-0.3 s) misses by 22.1 N s against 15.1 N s (before 10.75). Not the start: "
-    "the balance's error before the landing is 1.27 N s (before 1.32). At the landing (60-66 ms: "
-    "multipliers of +130 kN, then -59 kN pulling the wheel onto its rail) Exudyn now repeats the "
-    "66-69 ms step with 1.5 and 0.75 ms sub-steps, and the impulse summed as end value x step "
-    "keeps 22 N s of the impact's ringing instead of ringing down to 10.7 N s (the generalized-"
-    "alpha acceleration's memory weighted by a changed step). The window is that sensitive on the "
-    "old code as well: from y0 = 7.40 / 7.45 / 7.48 / 7.52 / 7.55 / 7.60 mm it misses by 88 / 10.8 / "
-    "80 / 3.4 / 25 / 91 N s (new code 87.5 / 10.8 / 80 / 3.4 / 25.5 / 90 N s): 7.5 mm passed by "
-    "chance. The worn landing window passes (0.15 N s; 0.03-1.0 N s from 8.9-9.1 mm)"))
-def test_vertical_impulse_balance_at_the_new_landing():
-    """The new profile's landing window (a contact-angle jump > 0.5 rad inside) of
-    test_vertical_impulse_balance_through_flange_contact, same criterion."""
-    imp, mom, hit, gross = _impulse_windows("new", 0.0075)
-    err = np.abs(imp - mom)
-    assert hit.any()
-    assert np.all(err[hit] <= 0.05 * np.max(np.abs(mom)) + 15.0), err[hit]
+    assert imp.size >= 3 and (~hit).sum() >= 3 and hit.any()
+    assert np.all(err <= 0.05 * np.max(np.abs(mom)) + 15.0), err
 
 
 def _compute_impulse_windows(profile, y0):
@@ -96,8 +76,9 @@ def _compute_impulse_windows(profile, y0):
             a += 0.003
             continue
         sel = (t >= a) & (t <= b)
-        # the impulse over every solver step (Q_impulse_Ns): a step the solver repeats with
-        # smaller sub-steps at a landing carries its impulse between two output rows
+        # the impulse over every accepted solver step as generalized-alpha applies it
+        # (Q_impulse_Ns): a step the solver repeats with smaller sub-steps at a landing carries
+        # its impulse between two output rows
         imp.append(np.interp(b, t, cum) - np.interp(a, t, cum) - MASS * G * (b - a))
         gross.append(np.trapezoid(np.abs(q[sel]), t[sel]))
         hit.append(bool(np.any((impact >= a) & (impact <= b))))
@@ -116,7 +97,10 @@ def _compute_impulse_windows(profile, y0):
     # early at repeated steps), and the impact windows were held to 5 % of their gross impulse
     # instead; both causes are fixed (tests/test_run_state_time.py), measured (2026-12-16) at
     # most 10.7 N s new (against 15.1) / 0.85 N s worn (against 24.4); 2026-12-17 (t0fric) new
-    # 22.1 N s in its landing window (test_vertical_impulse_balance_at_the_new_landing)
+    # 22.1 N s in its landing window: the impulse summed as end value x step, not as the
+    # integrator's velocity update applies the forces (h [(1 - gamma) a_n + gamma a_n+1] with the
+    # algorithmic accelerations; Exudyn's sub-steps after the landing weight a's memory by a
+    # changed step); since 2026-12-17 (impulse8) 2.29 N s new / 1.31 N s worn
     return imp, mom, hit, gross
 
 
@@ -270,7 +254,9 @@ def test_lut_flange_impulse_against_the_reference(flange_runs, profile, y0):
     start to 0.1 s after the wheelset first leaves the flange (each run's own leaving time,
     :func:`_flange_episode`), differs from the reference's by at most 15 % of the reference's
     int |N_L + N2_L - N_static| dt (peaks depend on the step and the damping; impulses do not).
-    Measured (2026-12-16): LUT / reference new 101.7 / 90.1 N s, worn 59.6 / 159.5 N s; allowed
+    Measured (2026-12-17, impulse8: the impulse as the integrator applies it): LUT / reference
+    new 95.2 / 90.0 N s, worn 48.5 / 151.8 N s; allowed 293.0 / 306.1 N s. Before (2026-12-16,
+    end value x step): new 101.7 / 90.1 N s, worn 59.6 / 159.5 N s; allowed
     292.9 / 305.7 N s. Seen red once: the LUT's wheel-load impulse scaled by 1.25 (a temporary
     edit of exurail/mbs/simulate.py) gives new 480.6 N s, a difference of 390.5 N s (worn
     423.2 N s, 263.8 N s: still within its 305.7 N s)."""
