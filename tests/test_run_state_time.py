@@ -43,9 +43,11 @@ def test_rows_and_impulse_follow_the_states_time_through_repeated_steps():
 
 def test_wheel_load_impulse_columns_integrate_every_solver_step():
     """N_left_impulse_Ns / N_right_impulse_Ns: with the output at every step (3 ms) and no
-    repeated step (new S1002 on its tread, y0 = 3 mm), the columns are the step-end sums of the
-    rows' N + N2 (the rule of Q_impulse_Ns) to 1e-6 of their value; and the two wheels' loads
-    carry the weight over the run."""
+    repeated step (new S1002 on its tread, y0 = 3 mm), the columns are the sums of the rows'
+    N + N2 as generalized-alpha with spectral radius 0 applies them (the rule of Q_impulse_Ns:
+    a_0 = n_0, a_k = (a_k-1 + n_k) / 2, impulse h (-a_k-1 / 2 + 3 a_k / 2); the step-end sums
+    until 2026-12-17) to 1e-6 of their value; and the two wheels' loads carry the weight over
+    the run."""
     model = load_model().set(["irregularities=none", "y0_m=0.003", "distance_m=2",
                               "output_step_s=0.003"])
     track = build_track(model, "new")
@@ -56,7 +58,11 @@ def test_wheel_load_impulse_columns_integrate_every_solver_step():
     t = d["t_s"]
     for side in ("left", "right"):
         n = d[f"N_{side}_N"] + d[f"N2_{side}_N"]
-        cum = np.concatenate([[0.0], np.cumsum(n[1:] * np.diff(t))])
+        a = np.empty_like(n)
+        a[0] = n[0]
+        for k in range(1, n.size):
+            a[k] = 0.5 * (a[k - 1] + n[k])
+        cum = np.concatenate([[0.0], np.cumsum(np.diff(t) * (1.5 * a[1:] - 0.5 * a[:-1]))])
         assert np.allclose(d[f"N_{side}_impulse_Ns"], cum, rtol=1e-6, atol=1e-6), side
     both = d["N_left_impulse_Ns"][-1] + d["N_right_impulse_Ns"][-1]
     # N cos(delta) and the creep forces' vertical parts carry W (measured 0.9988)
