@@ -47,7 +47,9 @@ def test_vertical_impulse_balance_through_flange_contact(profile, y0):
     Not robust in the start (README.md): from 7.40 / 7.48 / 7.60 mm the new landing window
     still misses (25.8 / 23.2 / 26.9 N s) by the first accepted step after a step Exudyn
     rejected, where the applied vertical force differs from the reported one (7.40 mm:
-    -34.3 kN over 1.5 ms at 61.5 ms), an outputs defect of the contact element."""
+    -34.3 kN over 1.5 ms at 61.5 ms), an outputs defect of the contact element. Seen red once
+    (2026-12-17): Q scaled by 1.01 in the impulse (temporary edit of exurail/mbs/simulate.py):
+    new 55.5 N s, worn 53.4 N s."""
     imp, mom, hit, gross = _impulse_windows(profile, y0)
     err = np.abs(imp - mom)
     assert imp.size >= 3 and (~hit).sum() >= 3 and hit.any()
