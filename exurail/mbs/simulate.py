@@ -6,6 +6,7 @@ it recorded and reports the time, position and cause in its :class:`~exurail.out
 
 from __future__ import annotations
 
+import sys
 import time
 
 import numpy as np
@@ -121,6 +122,11 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)
         c = element = add_wheelset(mbs, method, irr, speed, params,
                                    x0=start_position(model, irr), **kw)
+    label = f"run {profile}/{method.name}"
+    initial_status = int(getattr(c, "initial_status", 0))
+    warn_initial_status(label, [initial_status])
+    if not constrained:
+        warn_liftoff_window(label, model)
     if any(model[k] for k in ("ky_Npm", "kpsi_Nmprad", "cy_Nspm", "cpsi_Nmsprad")):
         # lateral and yaw spring-dampers to a fixed frame (models/restrained_wheelset)
         from .restrained import add_restraint
@@ -237,7 +243,57 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         prog.stream.write(f"{prog.label}: {flight_line(flights)}\n")
     jams = [x for e in elements for x in getattr(e, "jam_x", ())]
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                     failed_iterates=failed, flights=flights, jam_x_m=jams)
+                     failed_iterates=failed, flights=flights, jam_x_m=jams,
+                     initial_status=initial_status)
+
+
+def warn_initial_status(label: str, statuses, stream=None) -> None:
+    """Warn on stderr where a wheelset's t = 0 load solve did not succeed.
+
+    :func:`~exurail.mbs.wheelset._initial_loads`: status -1 (the secant steps did not converge)
+    starts the run from the frictionless release's loads; another non-zero status is the
+    kernel's at the solution.
+
+    Parameters
+    ----------
+    label : str
+        the run's label
+    statuses : list of int
+        per wheelset (front first) its ``initial_status``
+    stream : file or None
+        where to write (None: ``sys.stderr``)
+    """
+    bad = [(k, s) for k, s in enumerate(statuses) if s != 0]
+    if not bad:
+        return
+    what = ", ".join(f"wheelset {k}: status {s}" + (" (not converged: the run starts from the "
+                                                     "frictionless release's loads)"
+                                                     if s == -1 else "")
+                     for k, s in bad)
+    (stream or sys.stderr).write(f"warning: {label}: the t = 0 load solve with friction "
+                                 f"did not succeed ({what})\n")
+
+
+def warn_liftoff_window(label: str, model: Model, stream=None) -> None:
+    """Warn on stderr where a reference run's model sets ``liftoff_window_s`` (not used by it).
+
+    Set means given with ``--set`` or a value other than the key's default.
+
+    Parameters
+    ----------
+    label : str
+        the run's label
+    model : Model
+        the run's model
+    stream : file or None
+        where to write (None: ``sys.stderr``)
+    """
+    from ..modelfile import SCHEMA
+    key = "liftoff_window_s"
+    if key in model.set_keys or float(model[key]) != float(SCHEMA[key][2]):
+        (stream or sys.stderr).write(f"warning: {label}: {key} = {model[key]:g} s is not used "
+                                     "by the reference model (it flies and lands; its opt-in "
+                                     "stop on a flight is reference_max_flight_s)\n")
 
 
 def flight_line(flights) -> str:

@@ -613,7 +613,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     from ..methods.contact_forces import OUT_KEYS
     from ..outputs.progress import Progress
     from ..outputs.results import RunResult
-    from .simulate import _warm_up, stop_message
+    from .simulate import (_warm_up, flight_line, stop_message, warn_initial_status,
+                           warn_liftoff_window)
     from .wheelset import simulation_settings, state_time
 
     K = {k: i for i, k in enumerate(OUT_KEYS)}
@@ -633,6 +634,11 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
                          liftoff_window=model["liftoff_window_s"], design=design,
                          distance_m=model["distance_m"])
     ws = veh.wheelsets
+    label = f"run {profile}/{method.name}"
+    initial_status = [int(getattr(c, "initial_status", 0)) for c in ws]
+    warn_initial_status(label, initial_status)
+    if not constrained:
+        warn_liftoff_window(label, model)
     i_q = (K["force_Z_left"], K["force_Z_right"])
     i_y = (K["force_Y_left"], K["force_Y_right"])
     coords = exu.OutputVariableType.Coordinates
@@ -723,9 +729,13 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
     elements = {id(e): e for e in [*ws, veh.contact] if e is not None}.values()
     res = RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                    failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements))
+                    failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements),
+                    initial_status=initial_status)
     if all(hasattr(c, "flight_report") for c in ws):     # the reference: per wheelset
         res.flights = [c.flight_report() for c in ws]
+        if progress:
+            for k, f in enumerate(res.flights):
+                prog.stream.write(f"{prog.label}: wheelset {k}: {flight_line(f)}\n")
     res.vehicle = veh
     res.friction = float(friction)          # the friction of the Nadal limits
     res.speed_mps = float(speed)

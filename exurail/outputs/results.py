@@ -181,6 +181,11 @@ class RunResult:
         the creep forces scaled down until one exists (statuses 16/17 of
         :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
         lift-off window).
+    initial_status : int or list of int
+        The status of the t = 0 multiplier solve with friction
+        (:func:`exurail.mbs.wheelset._initial_loads`): 0 solved; -1 not converged, the run
+        started from the frictionless release's loads (a warning on stderr); otherwise the
+        kernel's status there. A vehicle's: a list, one per wheelset; 0 for the reference.
     """
 
     profile: str
@@ -195,6 +200,7 @@ class RunResult:
     failed_iterates: int = 0         # reference: Newton iterates given zero contact
     flights: dict | list | None = None   # reference: per side its flights (no contact)
     jam_x_m: list = field(default_factory=list)   # statuses 16/17, per step
+    initial_status: int | list = 0   # the t = 0 load solve's status (-1: not converged)
 
     @property
     def rtf(self) -> float:

@@ -184,6 +184,7 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
                          "message": r.message, "solve_wall_s": r.wall_s,
                          "setup_wall_s": r.setup_s, "simulated_s": r.simulated_s,
                          "real_time_factor": r.rtf, "failed_iterates": r.failed_iterates,
+                         "initial_status": r.initial_status,
                          "jam_steps": len(r.jam_x_m),
                          "jam_x_m": [round(x, 3) for x in
                                                    r.jam_x_m],
