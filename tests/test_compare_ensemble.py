@@ -37,6 +37,12 @@ def test_contract_call_exits_0_and_writes_report_and_json(contract):
         assert d["completed"] + len(d["stops"]) == 3
         for s in d["stops"]:
             assert s["seed"] in (1, 2, 3) and s["reason"]
+    # the reference's flights per seed (the simplified methods never fly)
+    fl = data["profiles"]["new"]["reference_flights"]
+    assert [f["seed"] for f in fl] == [1, 2, 3]
+    for f in fl:
+        assert set(f["airborne_share"]) == {"left", "right"}
+        assert all(0.0 <= v <= 1.0 for v in f["airborne_share"].values())
     # progress on stderr, one line per case
     assert proc.stderr.count("cases done") == 3
 

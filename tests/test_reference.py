@@ -40,6 +40,25 @@ def test_sweep_case_and_any_executor():
     json.dumps(res)    # plain data, serialisable for a distributed engine
     one = sweep_case({"speed_mps": 8.0, "scale": 1.0, "distance_m": 4.0})
     assert one["errors"]["lut"]["y_m"] == pytest.approx(res[0]["errors"]["lut"]["y_m"])
+    # the reference's flights travel with the case: its airborne share per side
+    fl, share = one["reference_flights"], one["reference_airborne_share"]
+    assert set(share) == {"left", "right"}
+    for side in share:
+        assert share[side] == pytest.approx(fl[side]["airborne_s"] / 4.0 * 8.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("share,flag", [({"left": 0.06, "right": 0.0}, "left 6.0 %"),
+                                        ({"left": 0.05, "right": 0.049}, ""),
+                                        ({"left": 0.0, "right": 0.2}, "right 20.0 %")])
+def test_sweep_flags_a_flying_reference(share, flag, tmp_path):
+    """A reference run airborne over more than 5 % of its time is flagged in the sweep's log
+    line and figure (a display threshold)."""
+    from exurail.scenarios.sweep import _describe_sweep_case, flying, plot_sweep
+    case = {"params": {"speed_mps": 8.0, "scale": 1.0, "distance_m": 4.0},
+            "stopped_at_m": {}, "reference_airborne_share": share, "errors": {}}
+    assert flying(case) == flag
+    assert ("reference airborne" in _describe_sweep_case(case)) is bool(flag)
+    plot_sweep([case], tmp_path / "sweep.png")
 
 
 def test_reference_fits_the_method_contract(track):

@@ -202,6 +202,25 @@ class RunResult:
     jam_x_m: list = field(default_factory=list)   # statuses 16/17, per step
     initial_status: int | list = 0   # the t = 0 load solve's status (-1: not converged)
 
+    def airborne_share(self):
+        """The reference's airborne share of the run per side: ``airborne_s`` of
+        :attr:`flights` over the simulated time.
+
+        Returns
+        -------
+        dict or list or None
+            ``{"left": share, "right": share}`` [-]; a vehicle's: a list, one per wheelset;
+            None without flights (the constraint methods) or without simulated time
+        """
+        if self.flights is None or not self.simulated_s > 0.0:
+            return None
+
+        def share(f):
+            return {side: float(f[side]["airborne_s"]) / self.simulated_s
+                    for side in ("left", "right")}
+        return ([share(f) for f in self.flights] if isinstance(self.flights, list)
+                else share(self.flights))
+
     @property
     def rtf(self) -> float:
         """Solver real-time factor: simulated time over wall time of the solve (NaN at 0 s)."""

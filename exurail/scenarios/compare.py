@@ -117,6 +117,10 @@ def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, e
     for prof in profiles:
         pc = [c for c in res if c["profile"] == prof]
         p = summarise_profile(pc, dx, model["distance_m"], contact_jumps(model, prof))
+        # the reference's flights per seed: its airborne share of the run per side
+        p["reference_flights"] = [{"seed": c["seed"], "flights": c["runs"]["reference"]["flights"],
+                                   "airborne_share": c["runs"]["reference"]["airborne_share"]}
+                                  for c in pc]
         summary["profiles"][prof] = p
         summary["findings"] += evaluate_findings(prof, p)
         summary["observations"] += observations(prof, p)

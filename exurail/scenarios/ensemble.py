@@ -123,6 +123,7 @@ def ensemble_case(params: dict) -> dict:
                       "stop_x_m": None if r.status == "complete" else
                       (float(x[-1]) if x.size else 0.0),
                       "solve_wall_s": r.wall_s, "real_time_factor": r.rtf,
+                      "flights": r.flights, "airborne_share": r.airborne_share(),
                       "series": {k: _series(r.data, k) for k in SERIES_KEYS}}
     return {"profile": prof, "seed": seed, "irregularities": irr.source, "runs": runs}
 

@@ -10,6 +10,12 @@ from .run import build_method, build_track, irregularities_for
 from ..mbs.simulate import simulate
 from .ensemble import SIMPLIFIED, errors_against, run_cases
 
+#: a reference run airborne (a wheel without contact) over more of its simulated time than
+#: this, on either side, is flagged in the sweep's log and figure: a display threshold that
+#: says the simplified methods (always in contact) are compared with a flying wheelset; not a
+#: validation criterion
+FLYING_SHARE = 0.05
+
 
 def sweep_case(params: dict) -> dict:
     """One sweep case: the four methods at one speed and irregularity scale.
@@ -42,7 +48,9 @@ def sweep_case(params: dict) -> dict:
                             for m, r in res.items() if r.status != "complete"},
            "real_time_factor": {m: r.rtf for m, r in res.items()},
            "jam_x_m": {m: [round(x, 3) for x in r.jam_x_m]
-                                     for m, r in res.items() if r.jam_x_m}}
+                                     for m, r in res.items() if r.jam_x_m},
+           "reference_flights": res["reference"].flights,
+           "reference_airborne_share": res["reference"].airborne_share()}
     if res["reference"].status == "complete":
         out["errors"] = {m: {k: v["rms_error"] for k, v in errors_against(res["reference"],
                                                                          res[m]).items()}
@@ -87,7 +95,18 @@ def run_sweep(speeds, scales, distance_m=60.0, profile="new", executor=None, pro
 def _describe_sweep_case(c) -> str:
     p = c["params"]
     stops = ", ".join(f"{m} stopped at {x:.1f} m" for m, x in c["stopped_at_m"].items())
+    fly = flying(c)
+    if fly:
+        stops = (stops + ", " if stops else "") + f"reference airborne {fly}"
     return f"[V = {p['speed_mps']:g} m/s, x{p['scale']:g}{': ' + stops if stops else ''}]"
+
+
+def flying(case) -> str:
+    """The sides of a sweep case's reference run airborne over more than :data:`FLYING_SHARE`
+    of its simulated time, as text (e.g. ``left 7.2 %``); empty if none."""
+    share = case.get("reference_airborne_share") or {}
+    return ", ".join(f"{side} {v * 100:.1f} %" for side, v in share.items()
+                     if v > FLYING_SHARE)
 
 
 def plot_sweep(results, path):
@@ -148,6 +167,12 @@ def plot_sweep(results, path):
                 xs, ys = zip(*pts)
                 ax[2].plot(xs, ys, color=col, marker=mk, ls=("-", "--", ":")[si % 3],
                            label=f"{m}, x{sc:g}")
+            if m == "reference":
+                fly = [(v, y) for v, y in pts if flying(case(v, sc))]
+                if fly:
+                    ax[2].plot(*zip(*fly), ls="none", marker="o", ms=12, mfc="none",
+                               mec="r", label=f"reference airborne > {FLYING_SHARE:.0%}"
+                               if si == 0 else None)
     ax[2].set_xlabel("speed V [m/s]")
     ax[2].set_ylabel("distance run before stopping [m]")
     ax[2].set_title("where each method breaks down (flange contact, lift-off)")
