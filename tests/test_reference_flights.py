@@ -113,23 +113,26 @@ def test_flight_record(new_reference):
     assert f["left"]["max_lift_m"] == pytest.approx(1e-3, abs=2e-5)
 
 
-@pytest.mark.parametrize("y,stops", [(0.060, False), (0.070, True)])
+@pytest.mark.parametrize("y,stops", [(0.060, False), (0.070, True), (-0.060, False),
+                                     (-0.070, True)])
 def test_a_wheel_that_cannot_land_back_stops_the_run(new_reference, y, stops):
     """A wheel in the air, lifted 40 mm: its flange tip (new S1002: the profile's lowest point,
     s = -55 mm) is over 60E1's crown (its highest point, 43 mm from the gauge point, rail
-    inclined 1/40) at y' = 65.5 mm. At 60 mm it can land back (a flight is recorded), at 70 mm
-    it cannot: derailment, status 8. Seen red once: the criterion removed from _flight, the
-    70 mm case goes on as a flight."""
+    inclined 1/40) at y' = 65.5 mm (left wheel; -65.5 mm the right). At 60 mm it can land back
+    (a flight is recorded), at 70 mm it cannot: derailment, status 8. Seen red once: the
+    criterion removed from _flight, the 70 mm case goes on as a flight; the right side's
+    (y' < 0) seen red once with the criterion restricted to the left wheel."""
     c, irr = _contact(*new_reference)
     c._out[:] = 0.0
     q = np.array([irr.x0, y, 0.040, 0.0, 0.0, 0.0])
+    name = "left" if y > 0 else "right"
     if stops:
-        with pytest.raises(SimulationError, match="cannot land back"):
+        with pytest.raises(SimulationError, match=f"the {name} wheel cannot land back"):
             c._flight(0.0, q)
         assert c.status == 8
     else:
         c._flight(0.0, q)
-        assert c.flight_report()["left"]["flights"] == 1
+        assert c.flight_report()[name]["flights"] == 1
 
 
 def test_flange_climb_is_judged_on_landing(new_reference):
@@ -147,6 +150,23 @@ def test_flange_climb_is_judged_on_landing(new_reference):
     c._out[I_TAIL + 4] = 10e3              # now it touches
     with pytest.raises(SimulationError, match="flange climb"):
         c._check_state(2e-3, q, q_t)
+
+
+@pytest.mark.parametrize("side", [0, 1])
+def test_the_opt_in_flight_stop_keeps_its_status(new_reference, side, monkeypatch):
+    """The opt-in stop on a flight ends the run with status 3 (left) / 4 (right), the
+    lift-off statuses, not the generic 20 (_stop keeps the status it is given). Seen red once:
+    _stop setting 20 whatever it is given."""
+    c, irr = _contact(*new_reference)
+    monkeypatch.setattr(c.method, "max_flight", 0.005, raising=False)
+    tail = I_TAIL + side * N_TAIL + 4
+    with pytest.raises(SimulationError, match="no contact for"):
+        for k in range(10):
+            c._out[:] = 0.0
+            c._out[I_TAIL + (1 - side) * N_TAIL + 4] = 40e3    # the other wheel touches
+            c._out[tail] = 0.0
+            c._flight(k * 1e-3, np.array([irr.x0, 0.0, 1e-3, 0.0, 0.0, 0.0]))
+    assert c.status == 3 + side
 
 
 def test_opt_in_flight_stop(new_reference):

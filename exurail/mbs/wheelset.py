@@ -849,10 +849,10 @@ class WheelsetContact:
             mean = means[side]
             if mean < 0.0:
                 name = "left" if side == 0 else "right"
-                self.status = 3 + side
                 self._stop(t, q, f"lift-off: the {name} wheel's normal force from the full "
                                  "balance (constraint reactions included) averages "
-                                 f"{mean:.0f} N over the last {self._window_s:.3f} s")
+                                 f"{mean:.0f} N over the last {self._window_s:.3f} s",
+                           status=3 + side)
 
     def _jammed(self, t, q, st):
         """Statuses 16/17 at a converged state: the joint normal/creep equations have no
@@ -933,8 +933,11 @@ class WheelsetContact:
         """Whether a wheel touches its rail (the constraint methods' wheels always do)."""
         return True
 
-    def _stop(self, t, q, cause):
-        self.status = 20
+    def _stop(self, t, q, cause, status=20):
+        """Stop the run with a :class:`~exurail.errors.SimulationError` naming ``cause``;
+        ``status`` (:data:`~exurail.methods.contact_forces.STATUS`, default 20: a criterion
+        without a status of its own) is kept as the wheelset's."""
+        self.status = status
         al = lookup_kernel(*self._irr, float(q[0]))[0]
         raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
                               f"{float(q[1]) * 1e3:.3f} mm (y' = {(float(q[1]) - al) * 1e3:.3f} "
@@ -1738,10 +1741,10 @@ class ReferenceContact(WheelsetContact):
             if gap < 1e29:
                 rec["max_lift_m"] = max(rec["max_lift_m"], float(gap))
             if max_flight > 0.0 and self._air[side] >= max_flight - 1e-12:
-                self.status = 3 + side
                 self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
                                  f"{self._air[side]:.3f} s (a flight; the opt-in stop "
-                                 f"reference_max_flight_s = {max_flight:g} s)")
+                                 f"reference_max_flight_s = {max_flight:g} s)",
+                           status=3 + side)
 
     def flight_report(self):
         """The flights recorded so far, per side (:meth:`_flight`).

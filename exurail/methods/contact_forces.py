@@ -77,9 +77,11 @@ NORMAL_FORCE_MODES = {"balance": BALANCE, "multiplier": MULTIPLIER}
 STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
           2: "gauge irregularity outside the contact method's range",
           3: "the left wheel lifts off (its normal force from the full balance, constraint "
-             "reactions included, is <= 0)",
+             "reactions included, is <= 0; the reference model: it has had no contact over "
+             "reference_max_flight_s, the opt-in stop on a flight)",
           4: "the right wheel lifts off (its normal force from the full balance, constraint "
-             "reactions included, is <= 0)",
+             "reactions included, is <= 0; the reference model: it has had no contact over "
+             "reference_max_flight_s, the opt-in stop on a flight)",
           5: "non-Hertzian contact (lateral curvature sum <= 0)",
           6: "singular vertical and roll balance",
           7: "non-finite value in the contact computation",
@@ -102,7 +104,10 @@ STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
               "Painleve-type case, where a creep force turns the 2x2 vertical/roll balance "
               "near singular); the contacts stick, both creep forces scaled by the largest "
               "factor that has a solution, the right wheel carrying the smaller normal force; "
-              "the run stops as lift-off where this lasts over the lift-off window"}
+              "the run stops as lift-off where this lasts over the lift-off window",
+          20: "the run stopped on a criterion of the pre-step without a status of its own "
+              "(exurail.mbs.wheelset: flange climb, Y/Q above Nadal's limit, a jam over the "
+              "lift-off window, both wheels lifting off)"}
 #: A jam (:func:`joint_solve`): a converged state with them goes on, counted; the run stops
 #: where they last over the lift-off window (:mod:`exurail.mbs.wheelset`).
 JAM_STATUS = (16, 17)
