@@ -203,8 +203,9 @@ class RunResult:
     initial_status: int | list = 0   # the t = 0 load solve's status (-1: not converged)
 
     def airborne_share(self):
-        """The reference's airborne share of the run per side: ``airborne_s`` of
-        :attr:`flights` over the simulated time.
+        """The reference's airborne share of the run per side.
+
+        ``airborne_s`` of :attr:`flights` over the simulated time.
 
         Returns
         -------

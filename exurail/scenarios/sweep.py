@@ -102,8 +102,18 @@ def _describe_sweep_case(c) -> str:
 
 
 def flying(case) -> str:
-    """The sides of a sweep case's reference run airborne over more than :data:`FLYING_SHARE`
-    of its simulated time, as text (e.g. ``left 7.2 %``); empty if none."""
+    """The sides of a sweep case's reference run airborne over more than :data:`FLYING_SHARE`.
+
+    Parameters
+    ----------
+    case : dict
+        a :func:`sweep_case` result (its ``reference_airborne_share``)
+
+    Returns
+    -------
+    str
+        those sides and their share of the simulated time, e.g. ``left 7.2 %``; empty if none
+    """
     share = case.get("reference_airborne_share") or {}
     return ", ".join(f"{side} {v * 100:.1f} %" for side, v in share.items()
                      if v > FLYING_SHARE)
