@@ -302,12 +302,13 @@ def flight_line(flights) -> str:
     Parameters
     ----------
     flights : dict
-        per side ``flights``, ``longest_s``, ``airborne_s``, ``max_lift_m``
+        per side ``flights``, ``longest_s``, ``airborne_s``, ``max_lift_m`` (the largest vertical
+        gap between wheel and rail profile in a flight)
 
     Returns
     -------
     str
-        e.g. ``flights: left 3 (longest 52.0 ms, 80.5 ms without contact, lift up to 0.45 mm),
+        e.g. ``flights: left 3 (longest 52.0 ms, 80.5 ms without contact, vertical gap up to 0.45 mm),
         right none``
     """
     parts = []
@@ -317,7 +318,7 @@ def flight_line(flights) -> str:
             parts.append(f"{side} none")
             continue
         parts.append(f"{side} {f['flights']} (longest {f['longest_s'] * 1e3:.1f} ms, "
-                     f"{f['airborne_s'] * 1e3:.1f} ms without contact, lift up to "
+                     f"{f['airborne_s'] * 1e3:.1f} ms without contact, vertical gap up to "
                      f"{f['max_lift_m'] * 1e3:.2f} mm)")
     return "flights: " + ", ".join(parts)
 

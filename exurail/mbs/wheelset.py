@@ -1525,7 +1525,8 @@ class ReferenceContact(WheelsetContact):
             self.method._steepest_flange = steep
         self._steep, self._steep_angle = steep
         self._air = [0.0, 0.0]
-        # the flights (a wheel without any contact): per side count, longest, total, lift
+        # the flights (a wheel without any contact): per side count, longest, total, and the
+        # largest vertical gap between wheel and rail profile (max_lift_m: a gap, not a lift)
         self._flying = [False, False]
         self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
                                "max_lift_m": 0.0} for side in ("left", "right")}
@@ -1738,7 +1739,7 @@ class ReferenceContact(WheelsetContact):
             self._air[side] += dt
             rec["airborne_s"] += dt
             rec["longest_s"] = max(rec["longest_s"], self._air[side])
-            if gap < 1e29:
+            if gap < 1e29:      # the vertical gap between the profiles (not the lift)
                 rec["max_lift_m"] = max(rec["max_lift_m"], float(gap))
             if max_flight > 0.0 and self._air[side] >= max_flight - 1e-12:
                 self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
@@ -1753,8 +1754,10 @@ class ReferenceContact(WheelsetContact):
         -------
         dict
             ``{"left": {...}, "right": {...}}`` with ``flights`` (number), ``longest_s``,
-            ``airborne_s`` (total time without contact) [s] and ``max_lift_m`` (largest
-            vertical gap between wheel and rail in a flight) [m]
+            ``airborne_s`` (total time without contact) [s] and ``max_lift_m`` (the largest
+            vertical gap between wheel and rail profile in a flight, the height the wheel would
+            drop vertically to touch; not its lift above the rigid contact height, which on a
+            flange flank is smaller) [m]
         """
         return {k: dict(v) for k, v in self.flights.items()}
 

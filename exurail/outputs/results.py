@@ -172,7 +172,8 @@ class RunResult:
     flights : dict or None
         The reference model's flights (a wheel without any contact), per side: ``flights``
         (number), ``longest_s``, ``airborne_s`` (total time without contact) [s],
-        ``max_lift_m`` (largest vertical gap between wheel and rail in a flight) [m]
+        ``max_lift_m`` (the largest vertical gap between wheel and rail profile in a flight, not
+        a lift) [m]
         (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
         one per wheelset; None for the constraint methods.
     jam_x_m : list of float
