@@ -1232,8 +1232,7 @@ def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
 
     The rigid wheelset at its initial state (``q`` absolute x, node coordinates otherwise;
     ``q_t`` the initial rates, spin included) on ``z = z(y')``, ``roll = roll(y')`` with
-    ``y'' `` unknown (the velocity terms ``z'' y'_t^2`` left out, as in the steps' lag: at rest
-    laterally they vanish) carries ``load_z = weight + m z' y''``, ``load_mx = I_x roll' y''``,
+    ``y'' `` unknown carries ``load_z = weight + m z' y''``, ``load_mx = I_x roll' y''``,
     and ``m y'' = Q_y - z' load_z - roll' load_mx``, with ``Q_y`` the element's lateral
     generalised force (friction forces and their share of the constraint force, conicity
     flange springs) from the kernel's joint normal/creep solve at that load
@@ -1242,6 +1241,14 @@ def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
     weight``) to ``tol`` of the weight. Forces on the wheelset other than gravity, axle load
     and ``weight``'s static load (a suspension's lateral force at t = 0) are not known here and
     left out, as before.
+
+    The velocity terms of the constraint's acceleration are left out as well (as in the steps'
+    lag): ``z_{y'y'} y'_t^2`` (and roll's) with ``y'_t = y_t - al'(x) V``, and the
+    irregularities' ``-z' al'' V^2``, ``vl'' V^2``, ``cl'' V^2 / (2 b)``. They vanish only where
+    the irregularities are straight and level under the wheelset at t = 0 (``al' = al'' =
+    vl'' = cl'' = 0`` at ``x0``, with ``y_t = 0``); a wheelset placed inside the irregularity
+    (``x0_m`` inside the data, a vehicle's rear axles) starts with ``y'_t = -al'(x0) V`` and
+    the curvatures at ``x0``, and its t = 0 loads miss these terms (not estimated here).
 
     ``status``: the kernel's at the solution (0; 3 / 4 a wheel the constraint pulls, 16 / 17
     the joint iteration cycles, 14 not converged: the pre-step at t = 0 judges it as any
