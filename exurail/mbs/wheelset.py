@@ -895,7 +895,8 @@ class WheelsetContact:
         for side, base, tail, sgn in ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0)):
             name = "left" if side == 0 else "right"
             # a wheel in the air (the reference's flights) has no contact to judge: the climb
-            # is judged when it lands, its Nadal distance held (neither run nor reset: Y/Q
+            # is judged from its landing on (by the same criterion: a wheel moving inward or
+            # lifted <= CLIMB_LIFT as it lands is not stopped), its Nadal distance held (neither run nor reset: Y/Q
             # is not defined without contact)
             touching = self._side_in_contact(side)
             # flange climb by lift beyond the steepest flange angle
@@ -1699,11 +1700,16 @@ class ReferenceContact(WheelsetContact):
           head's highest point in the side frame: 43 mm from the gauge point on 60E1 at
           1/40, reached at y' = 65.5 mm on level rails). There the rail falls away under the
           tip towards the field side, so the landing pushes the wheel outward, off its rail:
-          a derailment (status 8). From the profiles alone, stated before any run. Between
-          the gauge corner and the crown a landing wheel meets its rail on the flange beyond
-          the steepest angle and the flange-climb criterion judges it as it lands;
-        * the derailment criteria of :meth:`WheelsetContact._check_state` (flange climb on
-          landing, Nadal), as for the constraint methods;
+          a derailment (status 8). From the profiles alone, stated before any run.
+        * the derailment criteria of :meth:`WheelsetContact._check_state` (flange climb,
+          Nadal), as for the constraint methods, on the states with contact: a landing wheel
+          is judged from its first step in contact on, by the same criteria as any other.
+          Not covered (a gap between the two): a wheel landing between the gauge corner and
+          the crown, on the flange tip region or the rail head, while it moves inward (y'
+          decreasing) or lifted by no more than 5 mm above its height at the steepest angle
+          is not stopped by either; it goes on as a landed wheel, and the Nadal criterion
+          needs its Y/Q over 2 m. No criterion of its own (e.g. a flange tip on the rail head
+          lifted by the profile's flange height) is stated for it;
         * opt-in: a flight longer than the model's ``max_flight`` (model key
           ``reference_max_flight_s``, default 0: off).
 
