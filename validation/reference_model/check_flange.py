@@ -243,13 +243,17 @@ def test_contract_command_completes_with_the_calibrated_damping(tmp_path, profil
     """A record of a calibration, not a validation (README, 'Flights at the flange start',
     option (a)): with reference_damping_spm = 5 s/m (ten times steel's upper value; a
     restitution of 0.47 at 0.13 m/s) the issue's contract command for the reference exits 0,
-    writes DIR/<profile>_reference.csv and starts in flange contact (delta > 0.5 rad). Measured
-    (2026-12-17): both complete (new 18 s, worn 15 s of solve). Seen red once, while the
-    reference still stopped on any flight over 30 ms: with 0.5 s/m in the command both exited 1
-    (lift-off at 0.0925 / 0.09 s). Since 2026-12-17 the reference flies and lands and the
-    contract completes at the default damping as well (tests/test_reference_flights.py), so
-    this record no longer tells the calibration from the default; kept as the record of what
-    the calibration does (the flights it shortens: README)."""
+    writes DIR/<profile>_reference.csv, starts in flange contact (delta > 0.5 rad) and the
+    calibration's effect holds: no flight of either wheel lasts 30 ms (summary.json
+    ``flights``: ``longest_s`` < 0.03 s; the old stop's limit, which the calibration was chosen
+    to pass). Measured (2026-12-17): both complete (new 18 s, worn 15 s of solve); longest
+    flight (left wheel) 24.5 ms new, 25.5 ms worn. Seen red once (2026-12-17): at the default
+    damping 0.5 s/m in the command the longest flights are 53.0 / 57.5 ms. Seen red once, while
+    the reference still stopped on any flight over 30 ms: with 0.5 s/m in the
+    command both exited 1 (lift-off at 0.0925 / 0.09 s). Since 2026-12-17 the reference flies
+    and lands and the contract completes at the default damping as well
+    (tests/test_reference_flights.py): the longest-flight bound is what tells the calibration
+    from the default."""
     import subprocess
     import sys
     from pathlib import Path
@@ -265,3 +269,8 @@ def test_contract_command_completes_with_the_calibrated_damping(tmp_path, profil
         rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
     head = rows[0]
     assert float(rows[1][head.index("delta_left_rad")]) > 0.5
+    import json
+    flights = json.loads((tmp_path / "summary.json").read_text())["runs"][0]["flights"]
+    longest = {side: flights[side]["longest_s"] for side in ("left", "right")}
+    print(f"{profile}, alpha = 5 s/m: longest flight {longest}")
+    assert max(longest.values()) < 0.03, longest
