@@ -63,6 +63,8 @@ def test_contract_command_for_the_reference(tmp_path, profile, y0):
     assert float(rows[1][head.index("delta_left_rad")]) > 0.5
     run = summary["runs"][0]
     assert run["status"] == "complete"
+    assert run["initial_status"] == 0       # no t = 0 multiplier solve for the reference
+    assert "warning" not in p.stderr        # liftoff_window_s left at its default
     fl = run["flights"]
     for side in ("left", "right"):
         f = fl[side]
