@@ -849,10 +849,10 @@ class WheelsetContact:
             mean = means[side]
             if mean < 0.0:
                 name = "left" if side == 0 else "right"
-                self.status = 3 + side
                 self._stop(t, q, f"lift-off: the {name} wheel's normal force from the full "
                                  "balance (constraint reactions included) averages "
-                                 f"{mean:.0f} N over the last {self._window_s:.3f} s")
+                                 f"{mean:.0f} N over the last {self._window_s:.3f} s",
+                           status=3 + side)
 
     def _jammed(self, t, q, st):
         """Statuses 16/17 at a converged state: the joint normal/creep equations have no
@@ -895,7 +895,8 @@ class WheelsetContact:
         for side, base, tail, sgn in ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0)):
             name = "left" if side == 0 else "right"
             # a wheel in the air (the reference's flights) has no contact to judge: the climb
-            # is judged when it lands, its Nadal distance held (neither run nor reset: Y/Q
+            # is judged from its landing on (by the same criterion: a wheel moving inward or
+            # lifted <= CLIMB_LIFT as it lands is not stopped), its Nadal distance held (neither run nor reset: Y/Q
             # is not defined without contact)
             touching = self._side_in_contact(side)
             # flange climb by lift beyond the steepest flange angle
@@ -933,8 +934,11 @@ class WheelsetContact:
         """Whether a wheel touches its rail (the constraint methods' wheels always do)."""
         return True
 
-    def _stop(self, t, q, cause):
-        self.status = 20
+    def _stop(self, t, q, cause, status=20):
+        """Stop the run with a :class:`~exurail.errors.SimulationError` naming ``cause``;
+        ``status`` (:data:`~exurail.methods.contact_forces.STATUS`, default 20: a criterion
+        without a status of its own) is kept as the wheelset's."""
+        self.status = status
         al = lookup_kernel(*self._irr, float(q[0]))[0]
         raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {float(q[0]):.3f} m, y = "
                               f"{float(q[1]) * 1e3:.3f} mm (y' = {(float(q[1]) - al) * 1e3:.3f} "
@@ -1229,8 +1233,7 @@ def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
 
     The rigid wheelset at its initial state (``q`` absolute x, node coordinates otherwise;
     ``q_t`` the initial rates, spin included) on ``z = z(y')``, ``roll = roll(y')`` with
-    ``y'' `` unknown (the velocity terms ``z'' y'_t^2`` left out, as in the steps' lag: at rest
-    laterally they vanish) carries ``load_z = weight + m z' y''``, ``load_mx = I_x roll' y''``,
+    ``y'' `` unknown carries ``load_z = weight + m z' y''``, ``load_mx = I_x roll' y''``,
     and ``m y'' = Q_y - z' load_z - roll' load_mx``, with ``Q_y`` the element's lateral
     generalised force (friction forces and their share of the constraint force, conicity
     flange springs) from the kernel's joint normal/creep solve at that load
@@ -1239,6 +1242,14 @@ def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
     weight``) to ``tol`` of the weight. Forces on the wheelset other than gravity, axle load
     and ``weight``'s static load (a suspension's lateral force at t = 0) are not known here and
     left out, as before.
+
+    The velocity terms of the constraint's acceleration are left out as well (as in the steps'
+    lag): ``z_{y'y'} y'_t^2`` (and roll's) with ``y'_t = y_t - al'(x) V``, and the
+    irregularities' ``-z' al'' V^2``, ``vl'' V^2``, ``cl'' V^2 / (2 b)``. They vanish only where
+    the irregularities are straight and level under the wheelset at t = 0 (``al' = al'' =
+    vl'' = cl'' = 0`` at ``x0``, with ``y_t = 0``); a wheelset placed inside the irregularity
+    (``x0_m`` inside the data, a vehicle's rear axles) starts with ``y'_t = -al'(x0) V`` and
+    the curvatures at ``x0``, and its t = 0 loads miss these terms (not estimated here).
 
     ``status``: the kernel's at the solution (0; 3 / 4 a wheel the constraint pulls, 16 / 17
     the joint iteration cycles, 14 not converged: the pre-step at t = 0 judges it as any
@@ -1522,7 +1533,8 @@ class ReferenceContact(WheelsetContact):
             self.method._steepest_flange = steep
         self._steep, self._steep_angle = steep
         self._air = [0.0, 0.0]
-        # the flights (a wheel without any contact): per side count, longest, total, lift
+        # the flights (a wheel without any contact): per side count, longest, total, and the
+        # largest vertical gap between wheel and rail profile (max_lift_m: a gap, not a lift)
         self._flying = [False, False]
         self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
                                "max_lift_m": 0.0} for side in ("left", "right")}
@@ -1688,11 +1700,16 @@ class ReferenceContact(WheelsetContact):
           head's highest point in the side frame: 43 mm from the gauge point on 60E1 at
           1/40, reached at y' = 65.5 mm on level rails). There the rail falls away under the
           tip towards the field side, so the landing pushes the wheel outward, off its rail:
-          a derailment (status 8). From the profiles alone, stated before any run. Between
-          the gauge corner and the crown a landing wheel meets its rail on the flange beyond
-          the steepest angle and the flange-climb criterion judges it as it lands;
-        * the derailment criteria of :meth:`WheelsetContact._check_state` (flange climb on
-          landing, Nadal), as for the constraint methods;
+          a derailment (status 8). From the profiles alone, stated before any run.
+        * the derailment criteria of :meth:`WheelsetContact._check_state` (flange climb,
+          Nadal), as for the constraint methods, on the states with contact: a landing wheel
+          is judged from its first step in contact on, by the same criteria as any other.
+          Not covered (a gap between the two): a wheel landing between the gauge corner and
+          the crown, on the flange tip region or the rail head, while it moves inward (y'
+          decreasing) or lifted by no more than 5 mm above its height at the steepest angle
+          is not stopped by either; it goes on as a landed wheel, and the Nadal criterion
+          needs its Y/Q over 2 m. No criterion of its own (e.g. a flange tip on the rail head
+          lifted by the profile's flange height) is stated for it;
         * opt-in: a flight longer than the model's ``max_flight`` (model key
           ``reference_max_flight_s``, default 0: off).
 
@@ -1735,13 +1752,13 @@ class ReferenceContact(WheelsetContact):
             self._air[side] += dt
             rec["airborne_s"] += dt
             rec["longest_s"] = max(rec["longest_s"], self._air[side])
-            if gap < 1e29:
+            if gap < 1e29:      # the vertical gap between the profiles (not the lift)
                 rec["max_lift_m"] = max(rec["max_lift_m"], float(gap))
             if max_flight > 0.0 and self._air[side] >= max_flight - 1e-12:
-                self.status = 3 + side
                 self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
                                  f"{self._air[side]:.3f} s (a flight; the opt-in stop "
-                                 f"reference_max_flight_s = {max_flight:g} s)")
+                                 f"reference_max_flight_s = {max_flight:g} s)",
+                           status=3 + side)
 
     def flight_report(self):
         """The flights recorded so far, per side (:meth:`_flight`).
@@ -1750,8 +1767,10 @@ class ReferenceContact(WheelsetContact):
         -------
         dict
             ``{"left": {...}, "right": {...}}`` with ``flights`` (number), ``longest_s``,
-            ``airborne_s`` (total time without contact) [s] and ``max_lift_m`` (largest
-            vertical gap between wheel and rail in a flight) [m]
+            ``airborne_s`` (total time without contact) [s] and ``max_lift_m`` (the largest
+            vertical gap between wheel and rail profile in a flight, the height the wheel would
+            drop vertically to touch; not its lift above the rigid contact height, which on a
+            flange flank is smaller) [m]
         """
         return {k: dict(v) for k, v in self.flights.items()}
 

@@ -172,7 +172,8 @@ class RunResult:
     flights : dict or None
         The reference model's flights (a wheel without any contact), per side: ``flights``
         (number), ``longest_s``, ``airborne_s`` (total time without contact) [s],
-        ``max_lift_m`` (largest vertical gap between wheel and rail in a flight) [m]
+        ``max_lift_m`` (the largest vertical gap between wheel and rail profile in a flight, not
+        a lift) [m]
         (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
         one per wheelset; None for the constraint methods.
     jam_x_m : list of float
@@ -181,6 +182,11 @@ class RunResult:
         the creep forces scaled down until one exists (statuses 16/17 of
         :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
         lift-off window).
+    initial_status : int or list of int
+        The status of the t = 0 multiplier solve with friction
+        (:func:`exurail.mbs.wheelset._initial_loads`): 0 solved; -1 not converged, the run
+        started from the frictionless release's loads (a warning on stderr); otherwise the
+        kernel's status there. A vehicle's: a list, one per wheelset; 0 for the reference.
     """
 
     profile: str
@@ -195,6 +201,27 @@ class RunResult:
     failed_iterates: int = 0         # reference: Newton iterates given zero contact
     flights: dict | list | None = None   # reference: per side its flights (no contact)
     jam_x_m: list = field(default_factory=list)   # statuses 16/17, per step
+    initial_status: int | list = 0   # the t = 0 load solve's status (-1: not converged)
+
+    def airborne_share(self):
+        """The reference's airborne share of the run per side.
+
+        ``airborne_s`` of :attr:`flights` over the simulated time.
+
+        Returns
+        -------
+        dict or list or None
+            ``{"left": share, "right": share}`` [-]; a vehicle's: a list, one per wheelset;
+            None without flights (the constraint methods) or without simulated time
+        """
+        if self.flights is None or not self.simulated_s > 0.0:
+            return None
+
+        def share(f):
+            return {side: float(f[side]["airborne_s"]) / self.simulated_s
+                    for side in ("left", "right")}
+        return ([share(f) for f in self.flights] if isinstance(self.flights, list)
+                else share(self.flights))
 
     @property
     def rtf(self) -> float:
