@@ -70,32 +70,69 @@ def _frictionless(g, yaw):
     return nlz, nrz, ml, mr
 
 
-def test_jam_persistence():
-    """The pre-step's rule: each converged step with status 16/17 is counted with its x; the run
-    stops as lift-off once they have followed each other over the lift-off window (30 ms: ten
-    steps of 3 ms), and any other status in between starts the count again."""
+def _rule_host():
+    from collections import deque
     from types import SimpleNamespace
 
     from exurail.errors import SimulationError
-    from exurail.mbs.wheelset import WheelsetContact
 
     def stop(t, q, cause):
         raise SimulationError(cause)
-    c = SimpleNamespace(_t_unf=None, _unf_s=0.0, jam_steps=0, jam_x=[],
-                        liftoff_window=0.03, _stop=stop)
+    return SimpleNamespace(_t_unf=None, _jam_window=deque(), _jam_w_s=0.0, jam_steps=0,
+                           jam_x=[], liftoff_window=0.03, _stop=stop)
+
+
+def test_jam_persistence():
+    """The pre-step's rule: each converged step with status 16/17 (a friction clip) is counted
+    with its x; each step stands for the interval since the previous one, and the run stops
+    once clip steps fill at least half of the last lift-off window (30 ms: ten steps of 3 ms)."""
+    from exurail.errors import SimulationError
+    from exurail.mbs.wheelset import WheelsetContact
+
     rule = WheelsetContact._jammed
+    c = _rule_host()
     h = 0.003
     t = 0.0
-    for k in range(9):                      # 0 ... 27 ms of jams, then a step without
+    for k in range(4):                      # 4 clips, then 7 clean steps: below half
         t += h
         rule(c, t, (10.0 + k, 0.0), 16)
-    t += h
-    rule(c, t, (19.0, 0.0), 0)
-    assert c.jam_steps == 9 and c.jam_x[0] == 10.0 and c._unf_s == 0.0
-    for k in range(9):                      # each step stands for the interval before it
+    for k in range(7):
         t += h
-        rule(c, t, (20.0 + k, 0.0), 17)
+        rule(c, t, (14.0 + k, 0.0), 0)
+    assert c.jam_steps == 4 and c.jam_x[0] == 10.0
+    for k in range(4):                      # window: 6 clean + 4 clips < 50 %
+        t += h
+        rule(c, t, (30.0 + k, 0.0), 17)
     with pytest.raises(SimulationError, match="right wheel the less loaded"):
-        t += h
-        rule(c, t, (30.0, 0.0), 17)
-    assert c.jam_steps == 19
+        t += h                              # 5 of 10: half the window
+        rule(c, t, (34.0, 0.0), 17)
+    assert c.jam_steps == 9
+
+
+def test_alternating_jam_stops():
+    """A clip every other step (a period-2 alternation) fills half the window: the run stops,
+    which a count of consecutive clip steps never does."""
+    from exurail.errors import SimulationError
+    from exurail.mbs.wheelset import WheelsetContact
+
+    rule = WheelsetContact._jammed
+    c = _rule_host()
+    t = 0.0
+    with pytest.raises(SimulationError, match="friction clip"):
+        for k in range(40):
+            t += 0.003
+            rule(c, t, (float(k), 0.0), 16 if k % 2 else 0)
+    assert 0.03 - 1e-9 <= t <= 0.036
+
+
+def test_clip_feeds_full_balance_to_liftoff():
+    """In a friction-clip step the lift-off mean reads (N_balance) the full balance's signed
+    normal force, not the clip's: at lut_20mps_x1 the fixed point with the creep law's forces
+    converges with the flange wheel pulled onto its rail (about -280 kN), which the clip keeps
+    at a few N."""
+    s = STATES["lut_20mps_x1"]
+    out = np.zeros(cf.N_OUT)
+    assert cf.contact_kernel_geo(*kernel_args(s), out) == 16
+    assert 0.0 <= out[cf.I_LEFT] < 0.01 * abs(s["load_z"])
+    assert out[cf.I_TAIL + 4] < -10.0 * abs(s["load_z"])
+    assert out[cf.I_TAIL + cf.N_TAIL + 4] > 0.0

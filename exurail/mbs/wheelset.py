@@ -492,8 +492,8 @@ class WheelsetContact:
     status : int
         the last status (:data:`~exurail.methods.contact_forces.STATUS`)
     jam_steps : int
-        converged steps (pre-step calls) with status 16/17, a jam
-        (:func:`~exurail.methods.contact_forces.joint_solve`)
+        pre-step calls (repeated calls at one state counted too) with status 16/17, a friction
+        clip (:func:`~exurail.methods.contact_forces.joint_solve`)
     jam_x : list of float
         their absolute x [m]
     calls : int
@@ -536,10 +536,11 @@ class WheelsetContact:
     _window_s: float = 0.0
     _n_raw: np.ndarray = field(default_factory=lambda: np.zeros(2))
     nadal_m: list = field(default_factory=lambda: [0.0, 0.0])
-    jam_steps: int = 0                # converged steps with status 16/17 (a jam)
+    jam_steps: int = 0                # pre-steps with status 16/17 (a friction clip)
     jam_x: list = field(default_factory=list)
     _t_unf: float | None = None
-    _unf_s: float = 0.0
+    _jam_window: deque = field(default_factory=deque)
+    _jam_w_s: float = 0.0
     status: int = 0
     calls: int = 0
     jacobian_calls: int = 0
@@ -855,26 +856,38 @@ class WheelsetContact:
                                  f"{mean:.0f} N over the last {self._window_s:.3f} s")
 
     def _jammed(self, t, q, st):
-        """Statuses 16/17 at a converged state: the joint normal/creep equations have no
-        admissible solution with the creep law's forces, and the kernel scales them down until
-        one exists (a jam, :func:`~exurail.methods.contact_forces.joint_solve`). Each such step
-        is counted (``jam_steps``, its absolute x in ``jam_x``); the run stops where the state
-        lasts, step after step, over ``liftoff_window`` (the lift-off criterion's window: the
-        rigid contact model does not hold there)."""
+        """Statuses 16/17 at a converged state: a friction clip (the joint normal/creep
+        equations have no admissible solution with the creep law's forces; the kernel scales
+        the creep forces down by a factor s so that the balance has one,
+        :func:`~exurail.methods.contact_forces.joint_solve`: a regularisation that keeps the
+        wheelset on its rail, not sticking). The lift-off mean reads the full balance's signed
+        normal force there (kernel output ``N_balance``), not the clip's. Each such step is
+        counted (``jam_steps``, its absolute x in ``jam_x``; a pre-step repeated at the same
+        state counts again). Rule: each step stands for the interval since the previous one;
+        the run stops where the clip steps fill at least half of the last ``liftoff_window``
+        seconds (the lift-off criterion's window; a clip every other step, a period-2
+        alternation, stops too): the rigid contact model does not hold there."""
         dt = t - self._t_unf if self._t_unf is not None else 0.0
         self._t_unf = t
+        w = self._jam_window
+        w.append((dt, st in JAM_STATUS))
+        self._jam_w_s += dt
+        while len(w) > 1 and self._jam_w_s - w[0][0] >= self.liftoff_window:
+            self._jam_w_s -= w.popleft()[0]
         if st not in JAM_STATUS:
-            self._unf_s = 0.0
             return
         self.jam_steps += 1
         self.jam_x.append(float(q[0]))
-        self._unf_s += dt
-        if self._unf_s >= self.liftoff_window - 1e-12:
+        if self._jam_w_s < self.liftoff_window - 1e-12:
+            return
+        share = sum(e[0] for e in w if e[1]) / self._jam_w_s
+        if share >= 0.5 - 1e-12:
             name = "left" if st == 16 else "right"
-            self._stop(t, q, "no admissible normal forces with the creep law's forces (the rigid "
-                             "contact's Painleve-type case, a jam: the creep forces scaled down, "
-                             f"the {name} wheel the less loaded) at every step for "
-                             f"{self._unf_s:.3f} s, the lift-off window")
+            self._stop(t, q, "friction clip: no admissible normal forces with the creep law's "
+                             "forces (the rigid contact's Painleve-type case; the creep forces "
+                             f"scaled down, the {name} wheel the less loaded) at "
+                             f"{100.0 * share:.0f} % of the last {self._jam_w_s:.3f} s (the "
+                             "lift-off window; the run stops at 50 %)")
 
     def _check_state(self, t, q, q_t):
         """Derailment criteria at a converged state (MODEL.md §18, issue 8):

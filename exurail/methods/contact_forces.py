@@ -946,6 +946,27 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
 
 
 @njit(cache=True)
+def full_balance(nl, nr, lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed,
+                 material):
+    """The signed normal forces [N] of the full balance at a friction clip (compiled kernel):
+    the joint normal/creep equations with the creep law's forces (``s = 1``) solved on the
+    branch where the clip's less loaded wheel (normal force ``min(nl, nr)``) is pulled onto its
+    rail (``N <= 0``, no creep force on it) by :func:`joint_newton` from the clip's state with
+    that wheel at ``-1e-3`` of the load. Where no such solution is found (the rigid contact's
+    Painleve-type case: none on that branch either), the clip's own ``nl, nr`` (the
+    frictionless path's end, with their signs) are returned."""
+    tol = 1e-9 * (abs(lz) + abs(lmx) + 1.0)
+    pull = -1e-3 * abs(lz)
+    left = nl <= nr
+    sl, sr = (pull, nr) if left else (nl, pull)
+    ok, fl, fr = joint_newton(1.0, sl, sr, lz, lmx, abs(uly) + abs(ury), tol, nlz, nrz, ml, mr,
+                              uly, ulz, ury, urz, pre_l, pre_r, speed, material)
+    if ok and math.isfinite(fl) and math.isfinite(fr) and (fl if left else fr) <= 0.0:
+        return fl, fr
+    return nl, nr
+
+
+@njit(cache=True)
 def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed, material):
     """The joint normal/creep equations where the fixed-point iteration fails (compiled kernel).
 
@@ -1326,7 +1347,8 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                               ulz, 0.0, nly, nlz, vy, z_rate, wx, wy, wz, speed)
         pre_r = creep_prepare(longitudinal_curvature(kind, params, dr, geo[11], 1), kyr, urx, ury,
                               urz, 0.0, nry, nrz, vy, z_rate, wx, wy, wz, speed)
-        jam = 0          # 16 / 17: a jam (joint_solve)
+        jam = 0          # 16 / 17: a friction clip (joint_solve)
+        full_l, full_r = 0.0, 0.0     # a clip's signed normal forces of the full balance
         for it in range(30):
             a11 = nlz + plz
             a12 = nrz + prz
@@ -1349,6 +1371,12 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                                                  ury, urz, pre_l, pre_r, speed, material)
                 if jam == 6:
                     return 6
+                if jam != 0:
+                    # no converged balance with the full creep forces: the one they demand at
+                    # the clip's state (for the lift-off mean, out N_balance)
+                    full_l, full_r = full_balance(f_l, f_r, load_z, load_mx, nlz, nrz, ml,
+                                                  mr, uly, ulz, ury, urz, pre_l, pre_r,
+                                                  speed, material)
                 res_l = scaled_side_force(f_l, s_j, pre_l, speed, material)
                 res_r = scaled_side_force(f_r, s_j, pre_r, speed, material)
                 break
@@ -1368,6 +1396,7 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
             # friction too; where only the creep forces pull it, a jam (16 / 17)
             n0l, n0r, ok0 = solve_2x2(nlz, nrz, ml, mr, load_z, load_mx)
             if ok0 and n0l > 0.0 and n0r > 0.0:
+                full_l, full_r = f_l, f_r    # the converged balance with the full creep forces
                 jam, s_j, f_l, f_r = joint_solve(load_z, load_mx, nlz, nrz, ml, mr, uly, ulz,
                                                  ury, urz, pre_l, pre_r, speed, material)
                 res_l = scaled_side_force(f_l, s_j, pre_l, speed, material)
@@ -1432,6 +1461,11 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
             nz_s = nlz if side == 0 else nrz
             fr_lat = fr_y if nf > 0.0 else 0.0
             out[tail] = fr_lat + constraint_lateral_share(nf, nz_s, lever, geo[3], geo[2])
+    if status == 16 or status == 17:
+        # a friction clip: N_balance (what the lift-off mean reads) is the full balance's
+        # signed normal force, not the clip's, so that lift-off judges the creep law's pull
+        out[I_TAIL + 4] = full_l
+        out[I_TAIL + N_TAIL + 4] = full_r
     out[0] = fx_t
     out[1] = fy_t
     out[2] = fz_t
