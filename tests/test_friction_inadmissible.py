@@ -1,4 +1,5 @@
-"""Statuses 16/17 of the one-point-per-wheel multiplier solve in ``contact_kernel_geo``: a jam,
+"""Statuses 16/17 of the one-point-per-wheel multiplier solve in ``contact_kernel_geo``: a
+friction clip,
 no admissible normal forces with the creep law's forces (issue 8: the sweep's stops at 20 m/s
 x1 and x2, new S1002).
 
@@ -8,15 +9,17 @@ N_L, N_R >= 0 carries the load the z/roll constraint carries: checked here indep
 kernel's solver, by minimising the residual of the equations written out from the per-contact
 ``creep_force`` over 0 <= N <= 4 load_z (grid and bounded local search): its smallest norm is
 above 10 % of the vertical load (measured 17.5 % and 18.4 %). The tread wheel's saturated
-lateral creep force (about 0.37 N) moves its line of action onto the flange contact's, so the
+lateral creep force (0.37 N per N) moves its line of action onto the flange contact's, so the
 contacts cannot make the roll moment; before, the fixed-point iteration ended the run (status 14
 or 16, "cycles"), and where it converged it gave the flange wheel -280 kN (pulled onto its rail)
 and the tread wheel 105 kN with a 35 kN creep force. Now the kernel follows the equations from
 the frictionless balance with the creep forces scaled by s = 0 ... 1 and stops where the flange
-wheel unloads: a jam (16 / 17), the creep forces of both wheels scaled by that s < 1 (each
-contact inside its friction cone), the normal forces carrying the load with them. The pre-step
-counts these steps and stops the run where they last over the lift-off window
-(test_jam_persistence)."""
+wheel unloads: a friction clip (16 / 17), the creep forces of both wheels scaled down by that
+s < 1 (a regularisation that keeps the wheelset on its rail, not sticking), the normal forces
+carrying the load with them. The kernel's N_balance (the lift-off mean's input) keeps the full
+balance's signed normal force (test_clip_feeds_full_balance_to_liftoff). The pre-step counts
+these steps and stops the run, with the message "friction clip: no admissible normal forces
+...", where they fill at least half of the lift-off window (test_jam_persistence)."""
 
 import math
 
@@ -57,7 +60,8 @@ def test_no_admissible_normal_forces_is_a_jam(name, status):
     assert 0.0 <= ratios[0] < 1.0 and np.allclose(ratios, ratios[0], rtol=1e-9)
     assert math.isfinite(out[3])
     text = cf.STATUS[status]
-    assert "a jam" in text and "Painleve-type" in text and "lift-off window" in text
+    assert "a friction clip" in text and "Painleve-type" in text and "lift-off window" in text
+    assert "stops as lift-off" not in text
     assert ("left" if status == 16 else "right") + " wheel carrying the smaller" in text
 
 

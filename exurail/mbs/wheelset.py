@@ -50,8 +50,7 @@ from exudyn.itemInterface import (CoordinateConstraint, Force, MarkerNodeCoordin
 from ..methods.contact_forces import I_FLANGE
 from ..methods.contact_forces import (BALANCE, I_LEFT, I_RIGHT, I_TAIL, N_TAIL, MULTIPLIER, N_OUT,
                                       NORMAL_FORCE_MODES, SOFT_STATUS, STATUS, contact_kernel,
-                                      JAM_STATUS,
-                                      contact_kernel_geo,
+                                      JAM_STATUS, contact_kernel_geo,
                                       material_vector)
 from ..errors import InputError, SimulationError
 from ..track.irregularities import CROSS_LEVEL_BASE_M, Irregularities, lookup_kernel
@@ -1254,8 +1253,7 @@ def _initial_loads(c, q, q_t, weight, zp, rp, tol=1e-9, max_iter=50):
     left out, as before.
 
     ``status``: the kernel's at the solution (0; 3 / 4 a wheel the constraint pulls, 16 / 17
-    the joint iteration cycles, 14 not converged: the pre-step at t = 0 judges it as any
-    step's) or -1 where the secant steps do not converge (then the frictionless release's
+    a friction clip: the pre-step at t = 0 judges it as any step's) or -1 where the secant steps do not converge (then the frictionless release's
     loads are returned). ``balance`` runs do not read the multipliers: the frictionless
     release is returned with status 0."""
     m, ix = c.params.mass, c.params.inertia_roll

@@ -89,22 +89,28 @@ STATUS = {0: "ok", 1: "lateral position outside the contact method's range",
               "gives the right wheel a normal force <= 0",
           15: "a Newton iterate outside the contact method's range (y' or ga): evaluated at the "
               "range's edge, judged at the converged state",
-          16: "a jam: the joint normal/creep equations have no admissible solution with the "
-              "creep law's forces (their path from the frictionless balance, both wheels "
-              "loaded, unloads a wheel or folds before it gets there: the rigid contact's "
-              "Painleve-type case, where a creep force turns the 2x2 vertical/roll balance "
-              "near singular); the contacts stick, both creep forces scaled by the largest "
-              "factor that has a solution, the left wheel carrying the smaller normal force; "
-              "the run stops as lift-off where this lasts over the lift-off window",
-          17: "a jam: the joint normal/creep equations have no admissible solution with the "
-              "creep law's forces (their path from the frictionless balance, both wheels "
-              "loaded, unloads a wheel or folds before it gets there: the rigid contact's "
-              "Painleve-type case, where a creep force turns the 2x2 vertical/roll balance "
-              "near singular); the contacts stick, both creep forces scaled by the largest "
-              "factor that has a solution, the right wheel carrying the smaller normal force; "
-              "the run stops as lift-off where this lasts over the lift-off window"}
-#: A jam (:func:`joint_solve`): a converged state with them goes on, counted; the run stops
-#: where they last over the lift-off window (:mod:`exurail.mbs.wheelset`).
+          16: "a friction clip: the joint normal/creep equations have no admissible solution "
+              "with the creep law's forces (their path from the frictionless balance, both "
+              "wheels loaded, unloads a wheel or folds before it gets there: the rigid "
+              "contact's Painleve-type case, where a creep force turns the 2x2 vertical/roll "
+              "balance near singular); both creep forces scaled down by the largest factor s "
+              "for which the balance has a solution (a regularisation that keeps the wheelset "
+              "on its rail, not sticking), the left wheel carrying the smaller normal force; "
+              "the lift-off mean reads the full balance's signed normal force; the run stops "
+              "('friction clip: no admissible normal forces ...') where clip steps fill at "
+              "least half of the lift-off window",
+          17: "a friction clip: the joint normal/creep equations have no admissible solution "
+              "with the creep law's forces (their path from the frictionless balance, both "
+              "wheels loaded, unloads a wheel or folds before it gets there: the rigid "
+              "contact's Painleve-type case, where a creep force turns the 2x2 vertical/roll "
+              "balance near singular); both creep forces scaled down by the largest factor s "
+              "for which the balance has a solution (a regularisation that keeps the wheelset "
+              "on its rail, not sticking), the right wheel carrying the smaller normal force; "
+              "the lift-off mean reads the full balance's signed normal force; the run stops "
+              "('friction clip: no admissible normal forces ...') where clip steps fill at "
+              "least half of the lift-off window"}
+#: A friction clip (:func:`joint_solve`): a converged state with them goes on, counted; the run
+#: stops where they fill at least half of the lift-off window (:mod:`exurail.mbs.wheelset`).
 JAM_STATUS = (16, 17)
 #: Statuses that a Newton iterate may pass through: the force evaluation carries on (no creep
 #: force on a wheel whose normal force is <= 0), and only the converged state of a step (the
@@ -885,7 +891,7 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
     frictionless balance loads both wheels, the path must keep them loaded. It ends before
     ``s = 1`` where a wheel unloads on the way (the creep forces unload it) or the path folds
     (no solution nearby: the rigid contact's Painleve-type inconsistency): :func:`joint_solve`
-    takes the state there (a jam).
+    takes the state there (a friction clip).
 
     Parameters
     ----------
@@ -948,13 +954,40 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
 @njit(cache=True)
 def full_balance(nl, nr, lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, speed,
                  material):
-    """The signed normal forces [N] of the full balance at a friction clip (compiled kernel):
-    the joint normal/creep equations with the creep law's forces (``s = 1``) solved on the
+    """The signed normal forces of the full balance at a friction clip (compiled kernel).
+
+    The joint normal/creep equations with the creep law's forces (``s = 1``) solved on the
     branch where the clip's less loaded wheel (normal force ``min(nl, nr)``) is pulled onto its
     rail (``N <= 0``, no creep force on it) by :func:`joint_newton` from the clip's state with
     that wheel at ``-1e-3`` of the load. Where no such solution is found (the rigid contact's
     Painleve-type case: none on that branch either), the clip's own ``nl, nr`` (the
-    frictionless path's end, with their signs) are returned."""
+    frictionless path's end, with their signs) are returned. What the lift-off mean reads in a
+    clip step (output ``N_balance``).
+
+    Parameters
+    ----------
+    nl, nr : float
+        the clip's normal forces [N]
+    lz, lmx : float
+        vertical force [N] and roll moment [N m] the contacts carry
+    nlz, nrz : float
+        vertical components of the normals [-]
+    ml, mr : float
+        roll levers of the normals [m]
+    uly, ulz, ury, urz : float
+        contact points relative to the centre of mass [m]
+    pre_l, pre_r : tuple of float
+        :func:`creep_prepare` of both contacts [SI units]
+    speed : float
+        forward speed V [m/s]
+    material : ndarray
+        material and friction vector [SI units]
+
+    Returns
+    -------
+    tuple of float
+        the signed normal forces (left, right) [N]
+    """
     tol = 1e-9 * (abs(lz) + abs(lmx) + 1.0)
     pull = -1e-3 * abs(lz)
     left = nl <= nr
@@ -971,16 +1004,18 @@ def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, spe
     """The joint normal/creep equations where the fixed-point iteration fails (compiled kernel).
 
     Used where the fixed-point iteration of :func:`_contact_kernel_geo` does not converge or
-    ends with a wheel that only the creep forces pull onto its rail. :func:`joint_continuation` from the frictionless balance. Its status 0 (a solution with
+    ends with a wheel that only the creep forces pull onto its rail: :func:`joint_continuation`
+    from the frictionless balance. Its status 0 (a solution with
     the full creep forces) is returned as it is. Where the path ends before the full creep
     forces (the normal forces with them are not admissible: a wheel unloads on the way, or the
     path folds: the rigid contact's Painleve-type case) the state is that of the path's end:
-    the creep forces of both contacts scaled by the largest factor ``s`` reached, each contact
-    force inside its friction cone (contacts that stick, ``|F| <= s mu N``: a jam), and normal
-    forces that carry the load with them. It is continuous where the creep law's solution
+    the creep forces of both contacts scaled down by the largest factor ``s`` reached (a
+    friction clip: a regularisation that keeps the wheelset on its rail, not sticking), and
+    normal forces that carry the load with them. It is continuous where the creep law's solution
     ceases to exist (``s`` -> 1 there), which a rule that unloads a wheel at once is not (it
-    jumps at a fold, and the one-step-lagged load then cycles between both states). The run
-    stops where this lasts over the lift-off window (:mod:`exurail.mbs.wheelset`).
+    jumps at a fold, and the one-step-lagged load then cycles between both states). The
+    lift-off mean reads :func:`full_balance` there; the run stops where clip steps fill at least
+    half of the lift-off window (:mod:`exurail.mbs.wheelset`).
 
     Parameters
     ----------
@@ -1002,7 +1037,8 @@ def joint_solve(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre_r, spe
     Returns
     -------
     status : int
-        0 (solved), 16 / 17 (a jam; the left / right wheel carries the smaller normal force),
+        0 (solved), 16 / 17 (a friction clip; the left / right wheel carries the smaller normal
+        force),
         6 (singular frictionless balance)
     s : float
         the scale of the creep forces [-] (1 when solved)
@@ -1097,8 +1133,10 @@ def contact_kernel(mode, kind, table, params, material, y_rel, ga, vy_rel, vga, 
         balance). A normal force <= 0 gives status 3 / 4 where the frictionless balance has it
         too (no creep force there; the output keeps the signed value, which the pre-step judges
         as lift-off on a 30 ms mean); where only the creep forces would pull a wheel onto its
-        rail, or no solution with them exists, a jam (status 16 / 17, :func:`joint_solve`: the
-        creep forces scaled so that a solution exists; the run stops where that lasts over the
+        rail, or no solution with them exists, a friction clip (status 16 / 17,
+        :func:`joint_solve`: the creep forces scaled down so that a solution exists; the output
+        ``N_balance`` holds the full balance's signed normal force, :func:`full_balance`, which
+        the lift-off mean reads; the run stops where clip steps fill at least half of the
         lift-off window).
 
     Parameters
@@ -1393,7 +1431,7 @@ def _contact_kernel_geo(mode, kind, params, material, vy_rel, vga, vy, yaw, yaw_
                 pry, prz = 0.0, 0.0
         if jam == 0 and (f_l <= 0.0 or f_r <= 0.0):
             # a wheel pulled onto its rail: a lift-off (3 / 4, signed) only if it is so without
-            # friction too; where only the creep forces pull it, a jam (16 / 17)
+            # friction too; where only the creep forces pull it, a friction clip (16 / 17)
             n0l, n0r, ok0 = solve_2x2(nlz, nrz, ml, mr, load_z, load_mx)
             if ok0 and n0l > 0.0 and n0r > 0.0:
                 full_l, full_r = f_l, f_r    # the converged balance with the full creep forces

@@ -176,11 +176,13 @@ class RunResult:
         (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
         one per wheelset; None for the constraint methods.
     jam_x_m : list of float
-        Absolute x [m] of each converged step of a constraint method at which the joint
-        normal/creep equations had no admissible solution with the creep law's forces: a jam,
-        the creep forces scaled down until one exists (statuses 16/17 of
-        :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
-        lift-off window).
+        The friction-clip steps: absolute x [m] of each pre-step call of a constraint method
+        (a pre-step repeated at one state is counted again) at which the joint normal/creep
+        equations had no admissible solution with the creep law's forces, and the creep forces
+        were scaled down by a factor s so that the balance has one (a regularisation that keeps
+        the wheelset on its rail, not sticking; statuses 16/17 of
+        :data:`exurail.methods.contact_forces.STATUS`; the run stops where clip steps fill at
+        least half of the lift-off window).
     """
 
     profile: str
