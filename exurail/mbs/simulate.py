@@ -220,10 +220,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     finally:
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0
+    n_clip = sum(int(getattr(e, "jam_steps", 0)) for e in {id(e): e for e in (element, c)}.values())
+    clips = f" ({n_clip} friction-clip steps)" if n_clip else ""
     if status == "complete":
-        prog(1.0)
+        prog(1.0, clips.strip())
     elif progress:
-        prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
+        prog.stream.write(f"\n{prog.label}: stopped: {message}{clips}\n")
     arr = np.array(rows) if rows else np.zeros((0, 18 + len(OUT_KEYS) + len(EXTRA_KEYS)))
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref, friction=model["friction"],
                     vl_irr=irr.vl, cl_irr=irr.cl)

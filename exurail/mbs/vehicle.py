@@ -707,10 +707,13 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     finally:
         exu.config.printToConsole = True
     wall = time.perf_counter() - t0
+    elements = {id(e): e for e in [*ws, veh.contact] if e is not None}.values()
+    jams = [x for e in elements for x in getattr(e, "jam_x", ())]     # friction-clip steps
+    clips = f" ({len(jams)} friction-clip steps)" if jams else ""
     if status == "complete":
-        prog(1.0)
+        prog(1.0, clips.strip())
     elif progress:
-        prog.stream.write(f"\n{prog.label}: stopped: {message}\n")
+        prog.stream.write(f"\n{prog.label}: stopped: {message}{clips}\n")
     cols = recorded_columns(len(ws))
     arr = np.array(rows) if rows else np.zeros((0, len(cols)))
     data = {c: arr[:, j] for j, c in enumerate(cols)}
@@ -721,9 +724,9 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
         data["curvature_1pm"] = design.curvature(xb)
         data["cant_angle_rad"] = design.cant_angle(xb)
     simulated = float(data["t_s"][-1]) if arr.size else 0.0
-    elements = {id(e): e for e in [*ws, veh.contact] if e is not None}.values()
     res = RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
-                    failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements))
+                    failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements),
+                    jam_x_m=jams)
     if all(hasattr(c, "flight_report") for c in ws):     # the reference: per wheelset
         res.flights = [c.flight_report() for c in ws]
     res.vehicle = veh

@@ -438,12 +438,13 @@ def summary_markdown(results, model: Model) -> str:
              f"'{model['irregularities']}', generalized-alpha h = {model['step_s']} s.", "",
              "| profile | method | status | y RMS / peak [mm] | yaw RMS / peak [mrad] | "
              "Fy_L mean, std / range [kN] | N_L mean, std / peak [kN] | solve [s] | "
-             "real-time factor |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "real-time factor | friction-clip steps |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         s = r.stats()
         if not s:
-            lines.append(f"| {r.profile} | {r.method} | {r.status} | | | | | | |")
+            lines.append(f"| {r.profile} | {r.method} | {r.status} | | | | | | | "
+                         f"{len(r.jam_x_m)} |")
             continue
         lines.append(
             f"| {r.profile} | {r.method} | {r.status} | {s['y_m']['rms'] * 1e3:.3f} / "
@@ -452,7 +453,7 @@ def summary_markdown(results, model: Model) -> str:
             f"{s['Fy_left_N']['std'] * 1e-3:.3f} / {s['Fy_left_N']['range'] * 1e-3:.3f} | "
             f"{s['N_left_N']['mean'] * 1e-3:.2f}, "
             f"{s['N_left_N']['std'] * 1e-3:.3f} / {s['N_left_N']['peak'] * 1e-3:.2f} | "
-            f"{r.wall_s:.2f} | {r.rtf:.1f} |")
+            f"{r.wall_s:.2f} | {r.rtf:.1f} | {len(r.jam_x_m)} |")
     bad = [r for r in results if r.status != "complete"]
     if bad:
         lines += ["", "## Runs that stopped early", ""]

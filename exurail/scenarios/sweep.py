@@ -87,6 +87,8 @@ def run_sweep(speeds, scales, distance_m=60.0, profile="new", executor=None, pro
 def _describe_sweep_case(c) -> str:
     p = c["params"]
     stops = ", ".join(f"{m} stopped at {x:.1f} m" for m, x in c["stopped_at_m"].items())
+    clips = ", ".join(f"{m} {len(x)} friction-clip steps" for m, x in c.get("jam_x_m", {}).items())
+    stops = "; ".join(part for part in (stops, clips) if part)
     return f"[V = {p['speed_mps']:g} m/s, x{p['scale']:g}{': ' + stops if stops else ''}]"
 
 
