@@ -140,3 +140,27 @@ def test_clip_feeds_full_balance_to_liftoff():
     assert 0.0 <= out[cf.I_LEFT] < 0.01 * abs(s["load_z"])
     assert out[cf.I_TAIL + 4] < -10.0 * abs(s["load_z"])
     assert out[cf.I_TAIL + cf.N_TAIL + 4] > 0.0
+
+
+def test_converged_pull_by_creep_forces_is_a_clip():
+    """The second trigger: the fixed-point iteration converges, but to a wheel that only the
+    creep forces pull onto its rail (the frictionless balance loads both). Constructed from
+    lut_20mps_x1: its last step's creep forces per unit normal force (``prev``) replaced by
+    those of the full balance's fixed point (flange wheel pulled, -280 kN: none; tread wheel
+    at its normal force there), so that the iteration converges at once. It is a friction
+    clip (16), not a lift-off (3), with the pull kept in N_balance for the lift-off mean."""
+    s = dict(STATES["lut_20mps_x1"])
+    out = np.zeros(cf.N_OUT)
+    assert cf.contact_kernel_geo(*kernel_args(s), out) == 16
+    n_l, n_r = out[cf.I_TAIL + 4], out[cf.I_TAIL + cf.N_TAIL + 4]
+    assert n_l < 0.0 < n_r
+    cx, ky, u, n, vy, vz, wx, wy, wz = Balance(s).sides[1]
+    r = cf.creep_force(n_r, cx, ky, u[0], u[1], u[2], n[0], n[1], n[2], vy, vz, wx, wy, wz,
+                       s["speed"], np.array(s["material"]))
+    s["prev"] = [0.0, 0.0, r[10] / n_r, r[11] / n_r]
+    out2 = np.zeros(cf.N_OUT)
+    st = cf.contact_kernel_geo(*kernel_args(s), out2)
+    # the same fixed point: reached by the iteration itself now (not by full_balance's Newton)
+    assert abs(out2[cf.I_TAIL + 4] - n_l) < 1e-6 * abs(n_l)
+    assert st == 16
+    assert 0.0 <= out2[cf.I_LEFT] < 0.01 * abs(s["load_z"])
