@@ -164,3 +164,25 @@ def test_converged_pull_by_creep_forces_is_a_clip():
     assert abs(out2[cf.I_TAIL + 4] - n_l) < 1e-6 * abs(n_l)
     assert st == 16
     assert 0.0 <= out2[cf.I_LEFT] < 0.01 * abs(s["load_z"])
+
+
+@pytest.mark.parametrize("name", ["lut_20mps_x1", "lut_20mps_x2"])
+def test_clip_scale_resolved(name):
+    """The path's end is bisected to JOINT_S_TOL (1e-9) in s: the unloading wheel ends at
+    N = 0 to within that tolerance's share of the load (before: s on a 1/1024 grid, N_flange
+    5-24 N, jumping with the load), and the clipped forces follow a load change of 1e-4 steps
+    smoothly (no step of the other wheel's lateral creep force beyond twice the mean step)."""
+    s0 = STATES[name]
+    named, other = [], []
+    for k in range(-10, 11):
+        s = dict(s0)
+        s["load_z"], s["load_mx"] = s0["load_z"] * (1 + k * 1e-4), s0["load_mx"] * (1 + k * 1e-4)
+        out = np.zeros(cf.N_OUT)
+        st = cf.contact_kernel_geo(*kernel_args(s), out)
+        assert st in cf.JAM_STATUS
+        i, o = (cf.I_LEFT, cf.I_RIGHT) if st == 16 else (cf.I_RIGHT, cf.I_LEFT)
+        assert 0.0 <= out[i] < 1e-6 * abs(s["load_z"])
+        named.append(out[i])
+        other.append(out[o + 2])
+    steps = np.abs(np.diff(other))
+    assert steps.max() < 2.0 * steps.mean()

@@ -732,9 +732,11 @@ def solve_2x2(a11, a12, a21, a22, r1, r2):
 
 
 #: The joint normal/creep continuation (:func:`joint_continuation`): Newton iterations per
-#: friction scale, and the smallest step of the scale before the path's end is accepted.
+#: friction scale, the smallest step of the scale before a failure brackets the path's end, and
+#: the tolerance on the scale to which that end is then bisected.
 JOINT_NEWTON_MAX = 40
-JOINT_DS_MIN = 1.0 / 1024.0
+JOINT_DS_MIN = 1.0 / 64.0
+JOINT_S_TOL = 1e-9
 
 
 @njit(cache=True)
@@ -887,7 +889,9 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
     (vertical force and roll moment; no creep force on a wheel at ``N <= 0``) are followed from
     the frictionless balance (``s = 0``, linear) to the creep law's forces (``s = 1``), each
     step of ``s`` by :func:`joint_newton` from the last solution (steps 0.25, halved on a
-    failure down to :data:`JOINT_DS_MIN`, doubled after a success up to 0.5). Where the
+    failure down to :data:`JOINT_DS_MIN`, doubled after a success up to 0.5; a failure at that
+    smallest step brackets the path's end, which is then bisected to :data:`JOINT_S_TOL` in
+    ``s``, so that the clipped forces are smooth in the load to that tolerance). Where the
     frictionless balance loads both wheels, the path must keep them loaded. It ends before
     ``s = 1`` where a wheel unloads on the way (the creep forces unload it) or the path folds
     (no solution nearby: the rigid contact's Painleve-type inconsistency): :func:`joint_solve`
@@ -932,8 +936,14 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
     admissible = nl > 0.0 and nr > 0.0
     s = 0.0
     ds = 0.25
+    s_hi = 2.0                  # the smallest scale known to fail (none yet: > 1)
     while s < 1.0:
-        st = min(1.0, s + ds)
+        if s_hi <= 1.0:
+            if s_hi - s <= JOINT_S_TOL:
+                break
+            st = 0.5 * (s + s_hi)
+        else:
+            st = min(1.0, s + ds)
         ok, tl, tr = joint_newton(st, nl, nr, lz, lmx, b, tol, nlz, nrz, ml, mr, uly, ulz, ury,
                                   urz, pre_l, pre_r, speed, material)
         if ok and admissible and not (tl > 0.0 and tr > 0.0):
@@ -942,10 +952,10 @@ def joint_continuation(lz, lmx, nlz, nrz, ml, mr, uly, ulz, ury, urz, pre_l, pre
             s = st
             nl, nr = tl, tr
             ds = min(2.0 * ds, 0.5)
-        else:
+        elif s_hi > 1.0 and ds > JOINT_DS_MIN:
             ds *= 0.5
-            if ds < JOINT_DS_MIN:
-                break
+        else:
+            s_hi = st
     if s >= 1.0:
         return 0, 1.0, nl, nr
     return (16 if nl <= nr else 17), s, nl, nr
