@@ -177,11 +177,13 @@ class RunResult:
         (:meth:`exurail.mbs.wheelset.ReferenceContact.flight_report`); a vehicle's: a list,
         one per wheelset; None for the constraint methods.
     jam_x_m : list of float
-        Absolute x [m] of each converged step of a constraint method at which the joint
-        normal/creep equations had no admissible solution with the creep law's forces: a jam,
-        the creep forces scaled down until one exists (statuses 16/17 of
-        :data:`exurail.methods.contact_forces.STATUS`; the run stops where that lasts over the
-        lift-off window).
+        The friction-clip steps: absolute x [m] of each pre-step call of a constraint method
+        (a pre-step repeated at one state is counted again) at which the joint normal/creep
+        equations had no admissible solution with the creep law's forces, and the creep forces
+        were scaled down by a factor s so that the balance has one (a regularisation that keeps
+        the wheelset on its rail, not sticking; statuses 16/17 of
+        :data:`exurail.methods.contact_forces.STATUS`; the run stops where clip steps fill at
+        least half of the lift-off window).
     initial_status : int or list of int
         The status of the t = 0 multiplier solve with friction
         (:func:`exurail.mbs.wheelset._initial_loads`): 0 solved; -1 not converged, the run
@@ -463,12 +465,13 @@ def summary_markdown(results, model: Model) -> str:
              f"'{model['irregularities']}', generalized-alpha h = {model['step_s']} s.", "",
              "| profile | method | status | y RMS / peak [mm] | yaw RMS / peak [mrad] | "
              "Fy_L mean, std / range [kN] | N_L mean, std / peak [kN] | solve [s] | "
-             "real-time factor |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "real-time factor | friction-clip steps |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         s = r.stats()
         if not s:
-            lines.append(f"| {r.profile} | {r.method} | {r.status} | | | | | | |")
+            lines.append(f"| {r.profile} | {r.method} | {r.status} | | | | | | | "
+                         f"{len(r.jam_x_m)} |")
             continue
         lines.append(
             f"| {r.profile} | {r.method} | {r.status} | {s['y_m']['rms'] * 1e3:.3f} / "
@@ -477,7 +480,7 @@ def summary_markdown(results, model: Model) -> str:
             f"{s['Fy_left_N']['std'] * 1e-3:.3f} / {s['Fy_left_N']['range'] * 1e-3:.3f} | "
             f"{s['N_left_N']['mean'] * 1e-3:.2f}, "
             f"{s['N_left_N']['std'] * 1e-3:.3f} / {s['N_left_N']['peak'] * 1e-3:.2f} | "
-            f"{r.wall_s:.2f} | {r.rtf:.1f} |")
+            f"{r.wall_s:.2f} | {r.rtf:.1f} | {len(r.jam_x_m)} |")
     bad = [r for r in results if r.status != "complete"]
     if bad:
         lines += ["", "## Runs that stopped early", ""]

@@ -98,6 +98,8 @@ def _describe_sweep_case(c) -> str:
     fly = flying(c)
     if fly:
         stops = (stops + ", " if stops else "") + f"reference airborne {fly}"
+    clips = ", ".join(f"{m} {len(x)} friction-clip steps" for m, x in c.get("jam_x_m", {}).items())
+    stops = "; ".join(part for part in (stops, clips) if part)
     return f"[V = {p['speed_mps']:g} m/s, x{p['scale']:g}{': ' + stops if stops else ''}]"
 
 
