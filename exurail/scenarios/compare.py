@@ -41,7 +41,7 @@ from .ensemble_stats import (NEAR_JUMP_M, PEAK_COUNT, PEAK_SEPARATION_M, peaks_a
 from .findings import (CAPTURE_CORR, CAPTURE_NRMS, CRITERIA_TEXT, LEVEL_TOLERANCE, LITTLE_STD,
                        JUMP_P_VALUE, MIN_COMPLETED_FRACTION, PEAK_HEIGHT, PEAKS_NONE,
                        PEAKS_SOME, RANGE_HI, RANGE_LO, evaluate_findings, observations)
-from .sweep import plot_sweep, run_sweep, sweep_case
+from .sweep import FLYING_SHARE, flying, plot_sweep, run_sweep, sweep_case
 
 __all__ = ["CAPTURE_CORR", "CAPTURE_NRMS", "COLOURS", "CRITERIA_TEXT", "DEFAULT_SEEDS",
            "JUMP_P_VALUE", "LEVEL_TOLERANCE", "LITTLE_STD", "METHODS",

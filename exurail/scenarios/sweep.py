@@ -177,7 +177,7 @@ def plot_sweep(results, path):
                 xs, ys = zip(*pts)
                 ax[2].plot(xs, ys, color=col, marker=mk, ls=("-", "--", ":")[si % 3],
                            label=f"{m}, x{sc:g}")
-            if m == "reference":
+            if m == methods[-1]:        # the reference (last of methods)
                 fly = [(v, y) for v, y in pts if flying(case(v, sc))]
                 if fly:
                     ax[2].plot(*zip(*fly), ls="none", marker="o", ms=12, mfc="none",
