@@ -54,7 +54,7 @@ __all__ = ["CAPTURE_CORR", "CAPTURE_NRMS", "COLOURS", "CRITERIA_TEXT", "DEFAULT_
            "plot_against_reference", "plot_ensemble_distributions",
            "plot_ensemble_errors", "plot_ensemble_psd", "plot_sweep", "report_markdown",
            "run_cases", "run_sweep", "sensitivity_case", "summarise_profile",
-           "sweep_case"]
+           "sweep_case", "FLYING_SHARE", "flying"]
 
 
 def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, executor=None,
