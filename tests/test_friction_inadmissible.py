@@ -75,14 +75,14 @@ def _frictionless(g, yaw):
 
 
 def _rule_host():
-    from collections import deque
     from types import SimpleNamespace
 
     from exurail.errors import SimulationError
+    from exurail.mbs.wheelset import TimeWindow
 
     def stop(t, q, cause):
         raise SimulationError(cause)
-    return SimpleNamespace(_t_unf=None, _jam_window=deque(), _jam_w_s=0.0, jam_steps=0,
+    return SimpleNamespace(_jam_window=TimeWindow(), jam_steps=0,
                            jam_x=[], liftoff_window=0.03, _stop=stop)
 
 

@@ -441,6 +441,70 @@ def _vertical_rows(ix0, idx, ivl, icl, q, c, jac):
 
 
 # -------------------------------------------------------------------------------------------
+class TimeWindow:
+    """Samples over the last seconds of a run, each weighted by the time since the one before.
+
+    The pre-step's criteria over the lift-off window use it
+    (:meth:`WheelsetContact._unloading`, :meth:`WheelsetContact._jammed`). ``entries`` holds
+    ``(dt, *values)``; ``span`` is their summed dt [s]. The oldest entry is dropped while the
+    rest still span the window's length.
+    """
+
+    def __init__(self):
+        self.entries = deque()
+        self.span = 0.0
+        self._t = None
+
+    def push(self, t: float, length: float, *values) -> None:
+        """Add a sample and trim the window.
+
+        Parameters
+        ----------
+        t : float
+            the sample's time [s]
+        length : float
+            the window's length [s]
+        *values : float
+            the sample's values
+        """
+        dt = t - self._t if self._t is not None else 0.0
+        self._t = t
+        self.entries.append((dt, *values))
+        self.span += dt
+        while len(self.entries) > 1 and self.span - self.entries[0][0] >= length:
+            self.span -= self.entries.popleft()[0]
+
+    def full(self, length: float) -> bool:
+        """Whether the samples span the window.
+
+        Parameters
+        ----------
+        length : float
+            the window's length [s]
+
+        Returns
+        -------
+        bool
+            True once ``span`` reaches ``length``
+        """
+        return self.span >= length - 1e-12
+
+    def mean(self, k: int) -> float:
+        """Time-weighted mean of one of the values over the window.
+
+        Parameters
+        ----------
+        k : int
+            index of the value in ``*values`` of :meth:`push`
+
+        Returns
+        -------
+        float
+            the mean (the values' unit)
+        """
+        return sum(e[0] * e[1 + k] for e in self.entries) / self.span
+
+
 @dataclass
 class WheelsetContact:
     """The contact element of one wheelset in an Exudyn system, and the items it created.
@@ -531,15 +595,12 @@ class WheelsetContact:
     _started: bool = False
     _t_last: float | None = None
     _t_unl: float | None = None
-    _window: deque = field(default_factory=deque)
-    _window_s: float = 0.0
+    _window: TimeWindow = field(default_factory=TimeWindow)
     _n_raw: np.ndarray = field(default_factory=lambda: np.zeros(2))
     nadal_m: list = field(default_factory=lambda: [0.0, 0.0])
     jam_steps: int = 0                # pre-steps with status 16/17 (a friction clip)
     jam_x: list = field(default_factory=list)
-    _t_unf: float | None = None
-    _jam_window: deque = field(default_factory=deque)
-    _jam_w_s: float = 0.0
+    _jam_window: TimeWindow = field(default_factory=TimeWindow)
     status: int = 0
     calls: int = 0
     jacobian_calls: int = 0
@@ -832,16 +893,11 @@ class WheelsetContact:
         ``liftoff_window`` seconds (default 0.03 s: ten steps of 3 ms, long against the
         ringing, and short against the kinematic period of about 1.8 s), is negative (one or
         both wheels)."""
-        dt = t - self._t_unl if self._t_unl is not None else 0.0
-        self._t_unl = t
         w = self._window
-        w.append((dt, self._n_raw[0], self._n_raw[1]))
-        self._window_s += dt
-        while len(w) > 1 and self._window_s - w[0][0] >= self.liftoff_window:
-            self._window_s -= w.popleft()[0]
-        if st == 0 or self._window_s < self.liftoff_window - 1e-12:
+        w.push(t, self.liftoff_window, self._n_raw[0], self._n_raw[1])
+        if st == 0 or not w.full(self.liftoff_window):
             return
-        means = [sum(e[0] * e[1 + side] for e in w) / self._window_s for side in range(2)]
+        means = [w.mean(side) for side in range(2)]
         if means[0] < 0.0 and means[1] < 0.0:
             self._stop(t, q, "lift-off: both wheels are unloaded on a 30 ms mean (the wheelset "
                              "leaves the rails)")
@@ -851,7 +907,7 @@ class WheelsetContact:
                 name = "left" if side == 0 else "right"
                 self._stop(t, q, f"lift-off: the {name} wheel's normal force from the full "
                                  "balance (constraint reactions included) averages "
-                                 f"{mean:.0f} N over the last {self._window_s:.3f} s",
+                                 f"{mean:.0f} N over the last {w.span:.3f} s",
                            status=3 + side)
 
     def _jammed(self, t, q, st):
@@ -866,26 +922,21 @@ class WheelsetContact:
         the run stops where the clip steps fill at least half of the last ``liftoff_window``
         seconds (the lift-off criterion's window; a clip every other step, a period-2
         alternation, stops too): the rigid contact model does not hold there."""
-        dt = t - self._t_unf if self._t_unf is not None else 0.0
-        self._t_unf = t
         w = self._jam_window
-        w.append((dt, st in JAM_STATUS))
-        self._jam_w_s += dt
-        while len(w) > 1 and self._jam_w_s - w[0][0] >= self.liftoff_window:
-            self._jam_w_s -= w.popleft()[0]
+        w.push(t, self.liftoff_window, 1.0 if st in JAM_STATUS else 0.0)
         if st not in JAM_STATUS:
             return
         self.jam_steps += 1
         self.jam_x.append(float(q[0]))
-        if self._jam_w_s < self.liftoff_window - 1e-12:
+        if not w.full(self.liftoff_window):
             return
-        share = sum(e[0] for e in w if e[1]) / self._jam_w_s
+        share = w.mean(0)
         if share >= 0.5 - 1e-12:
             name = "left" if st == 16 else "right"
             self._stop(t, q, "friction clip: no admissible normal forces with the creep law's "
                              "forces (the rigid contact's Painleve-type case; the creep forces "
                              f"scaled down, the {name} wheel the less loaded) at "
-                             f"{100.0 * share:.0f} % of the last {self._jam_w_s:.3f} s (the "
+                             f"{100.0 * share:.0f} % of the last {w.span:.3f} s (the "
                              "lift-off window; the run stops at 50 %)")
 
     def _check_state(self, t, q, q_t):
