@@ -21,7 +21,9 @@ def test_rows_and_impulse_follow_the_states_time_through_repeated_steps():
     the landing where steps are repeated; the vertical impulse balance from 0.03 s (on the
     flange) to 0.15 s (on the tread, clear of the landing's ringing) closes within 5 % of
     m dz_t + 15 N s (the issue's criterion; measured 0.9 N s, 82 N s with the rows timed by the
-    previous call, 11 N s with the rows right but a pulled wheel's creep ratio kept)."""
+    previous call, 11 N s with the rows right but a pulled wheel's creep ratio kept; 2026-12-17:
+    1.9 N s with the impulse through generalized-alpha's recursion, 1.7 N s with the memory
+    Exudyn's repeated steps start from, exurail.mbs.simulate.memory_scale)."""
     model = load_model().set(["irregularities=none", "y0_m=0.009", "distance_m=0.75",
                               "output_step_s=0.003"])
     track = build_track(model, "worn")

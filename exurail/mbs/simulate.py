@@ -135,13 +135,23 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     rows = []
     dt_out = model["output_step_s"]
     state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "nimp": [0.0, 0.0],
-             "t_prev": 0.0, "alg": None}
+             "t_prev": 0.0, "alg": None, "exu": None, "calls": 0}
     # generalized-alpha (Exudyn's CSolverImplicitSecondOrder.cpp, Arnold & Bruels): per accepted
     # step v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}] with the algorithmic acceleration
     # (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) q_tt_{n+1} + alpha_f q_tt_n, a_0 = q_tt_0
-    # (the initial-acceleration solve); a rejected step restores a (CSolverBase.cpp). The impulse
-    # the integrator applied over a step is that combination of the forces, not h times the
-    # step's end value (the two differ by 22 N s over the new profile's landing window).
+    # (the initial-acceleration solve). The impulse the integrator applied over a step is that
+    # combination of the forces, not h times the step's end value (the two differ by 22 N s over
+    # the new profile's landing window). A rejected attempt (Newton failed, the step is repeated
+    # smaller) does NOT restore a: Exudyn 1.13.6 restores the state, but the attempt has already
+    # replaced a_n by its first update, -alpha_m / (1 - alpha_m) a_n + alpha_f / (1 - alpha_m)
+    # q_tt_n (a_n / 2 at rho = 0), and the repeated attempt starts from that (CSolverBase::
+    # SolveSteps copies a only at a new step; a restart inside Newton restores it). Measured: the
+    # first accepted step after a rejection weights the memory a_n by 1/2, which took 25.8 N s
+    # out of the impulse balance at the 7.40 mm landing (memory_scale).
+    w_nc = float(model["mass_kg"] * model["gravity_mps2"] + model["axle_load_N"])
+    # the memory Exudyn scales is the acceleration's: for the vertical force the scaling acts on
+    # Q - W (m z_tt of the node), the wheel loads have no coordinate of their own (scaled as they are)
+    offsets = np.array([w_nc, 0.0, 0.0])
     rho = 0.0 if constrained else REFERENCE_RHO
     alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
     gamma = 0.5 + alpha_f - alpha_m
@@ -165,15 +175,20 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         return np.array([c.last[i_qz[0]] + c.last[i_qz[1]],
                          *(c.last[a] + c.last[b] for a, b in i_load)], dtype=float)
 
-    def add_impulses(dt):
+    def add_impulses(dt, scale=1.0):
         """Add this accepted step's impulses as the integrator applied them: the step's forces
         through generalized-alpha's algorithmic-acceleration recursion and velocity update
-        (above; the constraint methods: the reported forces are m q_tt of every accepted step).
-        The reference (no initial-acceleration solve, elastic forces): the step's end value
-        times the step, as before."""
+        (above; the constraint methods: the reported forces are m q_tt of every accepted step),
+        the recursion's memory scaled by ``scale`` (:func:`memory_scale`: 1 unless the step was
+        repeated after a rejected attempt). The reference (no initial-acceleration solve,
+        elastic forces): the step's end value times the step, as before."""
         f = forces_now()
         if constrained:
             f_alg, f_prev = state["alg"]
+            if scale != 1.0:
+                # the memory the accepted attempt started from: s a_n + (1 - s) e q_tt_n
+                e = alpha_f / (1.0 - alpha_m) / (1.0 + alpha_m / (1.0 - alpha_m))
+                f_alg = offsets + scale * (f_alg - offsets) + (1.0 - scale) * e * (f_prev - offsets)
             f_new = (-alpha_m * f_alg + alpha_f * f_prev + (1.0 - alpha_f) * f) / (1.0 - alpha_m)
             inc = dt * ((1.0 - gamma) * f_alg + gamma * f_new)
             state["alg"] = (f_new, f)
@@ -182,6 +197,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         state["imp"] += float(inc[0])
         for k in range(2):
             state["nimp"][k] += float(inc[1 + k])
+
+    def step_scale(mbs_):
+        """The memory scale of the step that ended in this state: 1 unless it was repeated
+        (then ``state["exu"]`` holds Exudyn's memory at its start), from Exudyn's algorithmic
+        accelerations (:func:`memory_scale`)."""
+        start, state["exu"] = state["exu"], None
+        if not constrained or start is None:
+            return 1.0
+        now = integrator_memory(mbs_)
+        return 1.0 if now is None else memory_scale(*start, *now, alpha_m, alpha_f)
 
     def take_peaks():
         """The current interval's maxima (this state included); starts the next interval."""
@@ -198,10 +223,14 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         if state["alg"] is None:        # the initial state: a_0 = q_tt_0
             state["alg"] = (forces_now(), forces_now())
         # impulse of the vertical contact forces over every accepted solver step (add_impulses);
-        # a repeated step starts from the same state and adds nothing
+        # a repeated step starts from the same state and adds nothing, but keeps the memory the
+        # step started from (the rejected attempt has changed Exudyn's: memory_scale)
         if t > state["t_prev"]:
-            add_impulses(t - state["t_prev"])
+            add_impulses(t - state["t_prev"], step_scale(mbs_))
             state["t_prev"] = t
+        elif state["calls"] > 0 and state["exu"] is None:
+            state["exu"] = integrator_memory(mbs_, start_of_step=True)
+        state["calls"] += 1
         if t + 1e-12 < state["next"]:
             load_peaks()
             return True
@@ -236,12 +265,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     t0 = time.perf_counter()
     exu.config.printToConsole = False   # Exudyn's own chatter; errors are reported below
     try:
-        mbs.SolveDynamic(ss)
+        mbs.SolveDynamic(ss, storeSolver=True)     # the solver: its algorithmic accelerations
         # the last state (the pre-step of the final step is not called after it), judged like
         # every step's: a bad final state ends the run incomplete with the rows recorded
         (element if design is not None else c).pre_step(mbs, end_time)
         if end_time > state["t_prev"]:
-            add_impulses(end_time - state["t_prev"])
+            add_impulses(end_time - state["t_prev"], step_scale(mbs))
         q = mbs.GetNodeOutput(c.node, coords)
         v = mbs.GetNodeOutput(c.node, rates)
         rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
@@ -273,6 +302,73 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
                      failed_iterates=failed, flights=flights, jam_x_m=jams,
                      initial_status=initial_status)
+
+
+def integrator_memory(mbs, start_of_step: bool = False):
+    """Exudyn's generalized-alpha memory at the current state, or None where there is none.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system, solved by ``SolveDynamic(..., storeSolver=True)`` (``mbs.sys['dynamicSolver']``)
+    start_of_step : bool
+        the algorithmic accelerations Exudyn saved at the start of the current step (in a
+        pre-step repeated after a rejected attempt: those the step should start from) instead
+        of its working copy
+
+    Returns
+    -------
+    tuple of ndarray or None
+        (algorithmic accelerations a, accelerations q_tt) of the ODE2 coordinates [SI units]
+    """
+    solver = mbs.sys.get("dynamicSolver") if hasattr(mbs, "sys") else None
+    if solver is None or not hasattr(solver, "GetAAlgorithmic"):
+        return None
+    a = np.asarray(solver.GetStartOfStepStateAAlgorithmic() if start_of_step
+                   else solver.GetAAlgorithmic(), dtype=float)
+    qtt = np.asarray(mbs.systemData.GetODE2Coordinates_tt(), dtype=float)
+    if a.size == 0 or a.shape != qtt.shape:
+        return None
+    return a, qtt
+
+
+def memory_scale(a_n, qtt_n, a_next, qtt_next, alpha_m: float, alpha_f: float) -> float:
+    """The factor by which Exudyn's accepted step scaled the algorithmic acceleration it started from.
+
+    Generalized-alpha's first update of a step replaces the memory a by
+    ``T(a) = c a + d q_tt_n`` (``c = -alpha_m / (1 - alpha_m)``, ``d = alpha_f / (1 - alpha_m)``)
+    and ends with ``a_n+1 = T(a_s) + (1 - c - d) q_tt_n+1``. Exudyn 1.13.6 does not undo that
+    update when it rejects an attempt (Newton failed) and repeats the step smaller, so the
+    accepted attempt starts from ``a_s = T^k(a_n) = s a_n + (1 - s) e q_tt_n`` with ``s = c^k``
+    and ``e = d / (1 - c)`` (k the rejected attempts since a restart inside Newton, which
+    restores a_n). ``s`` is recovered from the end state by least squares over the coordinates
+    (they share it).
+
+    Parameters
+    ----------
+    a_n, qtt_n : ndarray
+        algorithmic accelerations and accelerations at the start of the step
+    a_next, qtt_next : ndarray
+        the same at its end
+    alpha_m, alpha_f : float
+        generalized-alpha's parameters (``alpha_m < 0``: c != 0)
+
+    Returns
+    -------
+    float
+        s (1: the step started from a_n, as generalized-alpha prescribes)
+    """
+    den_m = 1.0 - alpha_m
+    c, d = -alpha_m / den_m, alpha_f / den_m
+    if c == 0.0:
+        return 1.0
+    a_s = (np.asarray(a_next) - d * np.asarray(qtt_n) - (1.0 - alpha_f) / den_m * np.asarray(qtt_next)) / c
+    e = d / (1.0 - c)
+    u = np.asarray(a_n) - e * np.asarray(qtt_n)
+    den = float(u @ u)
+    if not np.isfinite(den) or den <= 1e-24 * (1.0 + float(np.asarray(qtt_next) @ np.asarray(qtt_next))):
+        return 1.0
+    return float((a_s - e * np.asarray(qtt_n)) @ u / den)
 
 
 def warn_initial_status(label: str, statuses, stream=None) -> None:

@@ -33,23 +33,43 @@ def _impulse_windows(profile, y0):
     return _IMPULSE_WINDOWS[profile, y0]
 
 
-@pytest.mark.parametrize("profile,y0", [("new", 0.0075), ("worn", 0.009)])
+# the starts around the issue's (7.5 mm new, 9 mm worn), all as measured (2026-12-17, rejstep):
+# every one's balance holds in every window laid; on the worn profile from 8.9 and 9.1 mm no
+# window containing the landing can be laid (the check's rule, a strict xfail)
+_NO_LANDING_WINDOW = pytest.mark.xfail(strict=True, reason=(
+    "no 0.3 s window containing the flange/tread landing (57 / 60 ms) can be laid: the next "
+    "contact switch (0.285 / 0.273 s) lies within 0.12 s before every end such a window can "
+    "have, so the check's 'an impact window is found' fails; the windows laid balance "
+    "(2026-12-17: largest 0.00 / 0.06 N s against 15.3 N s), and the impulse column equals the "
+    "node's m dv_z at every accepted step, the landing's included (tests/"
+    "test_rejected_step_impulse.py's criterion, measured 2.5e-10 / 3.1e-10 relative)"))
+IMPULSE_STARTS = [("new", 0.0074), ("new", 0.00745), ("new", 0.00748), ("new", 0.0075),
+                  ("new", 0.00752), ("new", 0.00755), ("new", 0.0076),
+                  pytest.param("worn", 0.0089, marks=_NO_LANDING_WINDOW), ("worn", 0.009),
+                  pytest.param("worn", 0.0091, marks=_NO_LANDING_WINDOW)]
+
+
+@pytest.mark.parametrize("profile,y0", IMPULSE_STARTS)
 def test_vertical_impulse_balance_through_flange_contact(profile, y0):
     """int (Q_L + Q_R - W) dt = m dz_t over 0.3 s windows (Q: the vertical force of all contact
     forces, normal and tangential, on the rail; integrated over every accepted solver step as
     the integrator applies it, column Q_impulse_Ns: exurail.mbs.simulate, generalized-alpha's
     velocity update), within 5 % of the largest m dz_t + 15 N s, in every window, the
     flange/tread landing's included (a strict xfail on the new profile from 2026-12-17 t0fric
-    until the impulse stopped being summed as end value x step: 22.1 N s, now 2.29 N s).
+    until the impulse stopped being summed as end value x step: 22.1 N s, then 2.29 N s).
     Windows are laid one after the other so that neither end lies within 0.12 s after (40
     steps: the ringing after a tread/flange switch) or 0.01 s before a contact switch (a jump
-    of a contact angle by more than 0.05 rad between steps); at least three must be found.
-    Not robust in the start (README.md): from 7.40 / 7.48 / 7.60 mm the new landing window
-    still misses (25.8 / 23.2 / 26.9 N s) by the first accepted step after a step Exudyn
-    rejected, where the applied vertical force differs from the reported one (7.40 mm:
-    -34.3 kN over 1.5 ms at 61.5 ms), an outputs defect of the contact element. Seen red once
-    (2026-12-17): Q scaled by 1.01 in the impulse (temporary edit of exurail/mbs/simulate.py):
-    new 55.5 N s, worn 53.4 N s."""
+    of a contact angle by more than 0.05 rad between steps); at least three must be found, one
+    with the landing. Ten starts (IMPULSE_STARTS, README.md): measured 2026-12-17 (rejstep)
+    landing windows 0.0002 / 0.0003 / 0.0002 / 0.025 / 0.010 / 0.069 / 0.002 N s new from
+    7.40 / 7.45 / 7.48 / 7.50 / 7.52 / 7.55 / 7.60 mm, 1.07 N s worn from 9.0 mm. Before, 7.40 /
+    7.48 / 7.60 mm missed (25.8 / 23.2 / 26.9 N s): the impulse was summed as if Exudyn restored
+    its algorithmic accelerations after a rejected attempt, which it does not (the repeated
+    step starts from half the memory; exurail.mbs.simulate.memory_scale); the reported forces
+    were the applied ones throughout (m z_tt to 5e-10). Seen red once (2026-12-17): Q scaled by
+    1.01 in the impulse (temporary edit of exurail/mbs/simulate.py): new 55.5 N s, worn
+    53.4 N s; and the memory scale forced to 1 (the recorder before the fix): 7.40 / 7.48 /
+    7.60 mm red again with the numbers above."""
     imp, mom, hit, gross = _impulse_windows(profile, y0)
     err = np.abs(imp - mom)
     assert imp.size >= 3 and (~hit).sum() >= 3 and hit.any()
@@ -102,7 +122,10 @@ def _compute_impulse_windows(profile, y0):
     # 22.1 N s in its landing window: the impulse summed as end value x step, not as the
     # integrator's velocity update applies the forces (h [(1 - gamma) a_n + gamma a_n+1] with the
     # algorithmic accelerations; Exudyn's sub-steps after the landing weight a's memory by a
-    # changed step); since 2026-12-17 (impulse8) 2.29 N s new / 1.31 N s worn
+    # changed step); since 2026-12-17 (impulse8) 2.29 N s new / 1.31 N s worn; since 2026-12-17
+    # (rejstep) with the memory Exudyn's repeated step really starts from (it does not undo a
+    # rejected attempt's first update: memory_scale) 0.025 N s new / 1.07 N s worn, and from
+    # 7.40 / 7.48 / 7.60 mm 0.0002 / 0.0002 / 0.002 N s instead of 25.8 / 23.2 / 26.9 N s
     return imp, mom, hit, gross
 
 
@@ -256,8 +279,10 @@ def test_lut_flange_impulse_against_the_reference(flange_runs, profile, y0):
     start to 0.1 s after the wheelset first leaves the flange (each run's own leaving time,
     :func:`_flange_episode`), differs from the reference's by at most 15 % of the reference's
     int |N_L + N2_L - N_static| dt (peaks depend on the step and the damping; impulses do not).
-    Measured (2026-12-17, impulse8: the impulse as the integrator applies it): LUT / reference
-    new 95.2 / 90.0 N s, worn 48.5 / 151.8 N s; allowed 293.0 / 306.1 N s. Before (2026-12-16,
+    Measured (2026-12-17, rejstep: the impulse as the integrator applies it, its memory after a
+    rejected attempt included): LUT / reference new 92.1 / 90.0 N s, worn 44.5 / 151.8 N s;
+    allowed 293.0 / 306.1 N s (impulse8, the memory taken as restored after a rejected attempt:
+    new 95.2 / 90.0, worn 48.5 / 151.8 N s). Before (2026-12-16,
     end value x step): new 101.7 / 90.1 N s, worn 59.6 / 159.5 N s; allowed
     292.9 / 305.7 N s. Seen red once: the LUT's wheel-load impulse scaled by 1.25 (a temporary
     edit of exurail/mbs/simulate.py) gives new 480.6 N s, a difference of 390.5 N s (worn
