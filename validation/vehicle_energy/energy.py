@@ -205,7 +205,7 @@ def _disturb(mbs, veh, scale=1.0):
 
 
 def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample_every=0.01,
-               extra_damping=None, disturb=True, newton_tol=1e-8):
+               extra_damping=None, disturb=True, newton_tol=1e-8, powers=None):
     """A frictionless, undamped vehicle run with generalized-alpha at spectral radius 1.
 
     Parameters
@@ -224,6 +224,10 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
         apply the disturbance (False: the static equilibrium)
     newton_tol : float
         relative Newton tolerance
+    powers : callable or None
+        ``powers(mbs, veh)`` returns a callable giving a dict of powers [W] at the current
+        state; each is integrated like the moments' work (``W``, dict of arrays [J];
+        ``powers_obj`` the object); None: none
 
     Returns
     -------
@@ -260,6 +264,8 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
     rows, ys, work, state = [], [], [], {"next": 0.0, "t": 0.0}
 
     contacts = [veh.contact] if constrained else list(veh.wheelsets)
+    pobj = powers(mbs, veh) if powers is not None else None
+    wp, wrows = {}, []
 
     def moment_power():
         """Power of the contact element's yaw and spin moments [W] (the forces that have no
@@ -284,10 +290,19 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
             state["w"] += 0.5 * (pw + state["p"]) * (t - state["tp"])
         state["p"], state["tp"] = pw, t
         state.setdefault("w", 0.0)
+        if pobj is not None:
+            px = pobj()
+            if "px" in state:
+                for k, v in px.items():
+                    wp[k] = wp.get(k, 0.0) + 0.5 * (v + state["px"][k]) * (t - state["tpx"])
+            else:
+                wp.update({k: 0.0 for k in px})
+            state["px"], state["tpx"] = px, t
         if t + 1e-12 >= state["next"]:
             state["next"] += sample_every
             rows.append((t, en.terms()))
             work.append(state["w"])
+            wrows.append(dict(wp))
             ys.append([mbs_.GetNodeOutput(c.node, OV.Coordinates)[1] for c in veh.wheelsets])
         return True
 
@@ -320,11 +335,14 @@ def energy_run(method_name, profile, speed=5.0, duration=10.0, step=None, sample
         if t_end + 1e-12 < state["next"]:
             rows.append((t_end, en.terms()))
             work.append(state["w"])
+            wrows.append(dict(wp))
     t = np.array([r[0] for r in rows])
     E = {k: np.array([r[1][k] for r in rows]) for k in rows[0][1]}
     return {"t": t, "E": E, "U_eq": u_eq, "status": status, "wall_s": wall,
             "y_max_m": float(np.max(np.abs(ys))) if ys else 0.0,
             "W_moments": np.array(work),
+            "W": {k: np.array([w[k] for w in wrows]) for k in (wrows[0] if pobj else {})},
+            "powers_obj": pobj,
             "method": method_name, "profile": profile}
 
 
