@@ -155,6 +155,69 @@ def test_contact_forces_are_the_gradient_of_the_hertz_energy(ref, track, y):
     assert out[1] == pytest.approx(grad[0], abs=0.02 * scale)
 
 
+def _model_energy(ref, y, z, roll):
+    """The reference's own elastic energy at (y, z, roll): per contact the sum over its shares
+    of w_t 2/5 K_t d_t^2.5 (``contact_normal``, the energy the vehicle_energy check holds)."""
+    from exurail.methods.reference import (MAX_CONTACTS, N_COL, contact_normal,
+                                           reference_search)
+    wheel, nwheel, rail, nrail, sp, _a = ref.kernel_args()
+    found, ncont = np.zeros((2, MAX_CONTACTS, N_COL)), np.zeros(2, dtype=np.int64)
+    reference_search(wheel, nwheel, rail, nrail, sp, y, 0.0, z, roll, found, ncont)
+    e = 0.0
+    for side in (0, 1):
+        for j in range(int(ncont[side])):
+            r = found[side, j]
+            cd = 1.0 / math.sqrt(1.0 + r[4] ** 2)
+            e += contact_normal(r, cd / r[7], 2.1e11, 0.3)[1]
+    return e
+
+
+@pytest.mark.parametrize("y", [0.0, 0.0001, -0.0002, 0.0003])
+def test_two_point_contact_forces_are_the_gradient_of_the_model_energy(ref, track, y):
+    """New S1002 on 60E1 1/40 touches at two tread points near the centre, their penetrated
+    regions shared (``side_contacts``): the shares' weights, levels and Hertz constants depend
+    on the state. Without damping and friction the force must still be -grad U of the model's
+    own energy U (the shares' sum of w_t 2/5 K_t d_t^2.5), differenced here over (y', z, roll):
+    vertical force and lateral force within 0.2 % of the resultant, roll moment within 0.2 % of
+    it times 0.75 m. Measured: at most 0.06 %; the force along the normals alone (before
+    2026-12-17, validation/vehicle_energy) misses by up to 6.6 % (vertical, the Hertz
+    constants' change with the state) and 1.7 % (lateral, the shares'); the frictionless,
+    undamped vehicle then gained 1.9 J in 1 s."""
+    z0, roll, _rig = static_state(ref, y, track)
+    out, extra = forces(ref, y, z0, roll)
+    assert extra[6] == 2 or extra[7] == 2       # a two-point contact on a side
+    h = 1e-7
+    grad = [-(_model_energy(ref, y + h, z0, roll) - _model_energy(ref, y - h, z0, roll)) / (2 * h),
+            -(_model_energy(ref, y, z0 + h, roll) - _model_energy(ref, y, z0 - h, roll)) / (2 * h),
+            -(_model_energy(ref, y, z0, roll + h) - _model_energy(ref, y, z0, roll - h)) / (2 * h)]
+    scale = math.hypot(out[1], out[2])
+    assert out[2] == pytest.approx(grad[1], abs=2e-3 * scale)
+    assert out[1] == pytest.approx(grad[0], abs=2e-3 * scale)
+    assert out[3] == pytest.approx(grad[2], abs=2e-3 * scale * 0.75)
+
+
+@pytest.mark.parametrize("y, yaw", [(0.0, 0.005), (0.0003, -0.004), (0.003, 0.005),
+                                    (0.0075, -0.003)])
+def test_the_normal_forces_of_a_yawed_wheelset_pass_through_its_axle(ref, track, y, yaw):
+    """A wheel's surface normal lies in a plane through its axle, so without friction the
+    contact forces have no moment about the yawed, rolled axle (the spin axis, Exudyn's third
+    rotation axis: (sin yaw, -cos yaw cos roll, -cos yaw sin roll)). Within 1e-6 of N r yaw;
+    the contact points turned with the axle but without their lead r tan(delta) tan(yaw)
+    (before 2026-12-17) gave about yaw * sum F_y * r (validation/vehicle_energy: it drove the
+    frictionless vehicle's spin)."""
+    z0, roll, _rig = static_state(ref, y, track)
+    out, extra = np.zeros(N_OUT), np.zeros(len(EXTRA_KEYS))
+    st = reference_kernel(*ref.kernel_args(), material_vector(friction=1e-12), y, 0.0, z0, roll,
+                          0.0, 0.0, 0.0, yaw, 0.0, 5.0 / 0.46, 5.0, out, extra)
+    assert st == 0
+    axle = np.array([math.sin(yaw), -math.cos(yaw) * math.cos(roll),
+                     -math.cos(yaw) * math.sin(roll)])
+    scale = (out[10 + 0] + out[24 + 0]) * 0.46 * abs(yaw)
+    assert abs(float(np.dot(out[3:6], axle))) < 1e-6 * scale
+    # not vacuous: the normal forces' yaw moment about the vertical is there
+    assert abs(out[5]) > 1e-3 * scale or abs(y) < 1e-9
+
+
 def test_damping_dissipates(track):
     """Hunt-Crossley: moving into the rail the normal force is larger than moving out."""
     damped = ReferenceModel(track, alpha=0.5)
