@@ -67,6 +67,11 @@ N_COL = I_GRAD + 9 * N_TERMS + 3
 N_GRAD = 9
 #: Local gap minima per side the search follows.
 MAX_MINIMA = 64
+#: Whether the Hertz constant's gradient includes that of the local curvature sum at the moving
+#: point (False: held there; the profiles' curvatures are piecewise constant, arcs, and their
+#: steps at the arcs' junctions would become force impulses; the interpenetration's curvature,
+#: an average over the patch, keeps its gradient).
+LOCAL_K_GRADIENT = False
 #: Penetration beyond which the wheel is taken as falling through the rail [m].
 MAX_PENETRATION = 1.0e-3
 #: Extra per-side outputs of the reference model: second contact point.
@@ -845,6 +850,8 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
             glocal[u] = (-dr5_dt / (1.0 + f1 * f1) ** 1.5 * gt[u]
                          - dr2_dq / (1.0 + r1 * r1) ** 1.5 * (qgrad[u] + dq_dt * gt[u]))
             res[n, I_GRAD + N_GRAD * N_TERMS + u] = -cosd / (r0 + f0) ** 2 * hs * f1_i * gt[u]
+            if not LOCAL_K_GRADIENT:
+                glocal[u] = 0.0
         local = res[n, 5] + res[n, 6]
         for t in range(nt[mm]):
             depth = -g - terms[mm, t, 1]
