@@ -16,13 +16,6 @@ contact is elastic:
 * normal force Hertzian in the penetration along the normal, with Hunt-Crossley damping,
   ``N = K_H d^(3/2) (1 + 3/2 alpha d_dot)`` (summed over the contact's shares), ``K_H`` from the local curvatures
   (:func:`exurail.mechanics.hertz.stiffness_kernel`); ``d = -gap cos(delta)``;
-* plus the rest of the gradient of the elastic energy ``U = sum_t w_t 2/5 K_t d_t^(5/2)``
-  (:func:`share_force`): the shares' weights ``w_t``, their levels and the Hertz constants
-  ``K_t`` depend on the state, and the force along the normal alone is not a gradient (the
-  frictionless, undamped vehicle on new wheels gained 1.9 J in 1 s, validation/vehicle_energy).
-  The force is then ``-grad U`` over (y, z, roll), the contact angle and the profiles' slopes
-  at the moving point held (measured: within 0.06 % of the resultant on new S1002's two tread
-  points, validation/reference_model);
 * creepages from the rigid-body kinematics at the contact point, the Hertz ellipse from ``N``,
   Kalker's coefficients and Polach's forces, exactly as for the constraint methods.
 
@@ -58,20 +51,10 @@ SEPARATION = 1.5e-3
 MAX_CONTACTS = 4
 #: Shares of the penetrated region a contact point keeps (further shares join the last).
 N_TERMS = 3
-#: First column of the shares' gradients in a contact row of :func:`side_contacts`.
-I_GRAD = 11 + 3 * N_TERMS
 #: Columns of a contact row of :func:`side_contacts`.
-N_COL = I_GRAD + 9 * N_TERMS + 3
-#: Columns per share of the gradients: weight, level, lateral curvature sum (each over the
-#: side's o, z, phi); the contact's longitudinal curvature's gradient follows the shares'.
-N_GRAD = 9
+N_COL = 11 + 3 * N_TERMS
 #: Local gap minima per side the search follows.
 MAX_MINIMA = 64
-#: Whether the Hertz constant's gradient includes that of the local curvature sum at the moving
-#: point (False: held there; the profiles' curvatures are piecewise constant, arcs, and their
-#: steps at the arcs' junctions would become force impulses; the interpenetration's curvature,
-#: an average over the patch, keeps its gradient).
-LOCAL_K_GRADIENT = False
 #: Penetration beyond which the wheel is taken as falling through the rail [m].
 MAX_PENETRATION = 1.0e-3
 #: Extra per-side outputs of the reference model: second contact point.
@@ -445,10 +428,9 @@ def _edge_right(s_w, pen, hi, level, hs, nw):
 
 
 @njit(cache=True)
-def _add_term(terms, tgrad, nt, m, w, level, width, gw, gl, gwd):
-    """Append a share (weight, level, width) to minimum m's terms, with the gradients of its
-    weight ``gw``, level ``gl`` and width ``gwd`` over the side's (o, z, phi) in ``tgrad`` (the
-    last slot absorbs any beyond N_TERMS: its weight and the weight's gradient)."""
+def _add_term(terms, nt, m, w, level, width):
+    """Append a share (weight, level, width) to minimum m's terms (the last slot absorbs any
+    beyond N_TERMS)."""
     if w <= 0.0:
         return
     t = nt[m]
@@ -456,56 +438,9 @@ def _add_term(terms, tgrad, nt, m, w, level, width, gw, gl, gwd):
         terms[m, t, 0] = w
         terms[m, t, 1] = level
         terms[m, t, 2] = width
-        for i in range(3):
-            tgrad[m, t, i] = gw[i]
-            tgrad[m, t, 3 + i] = gl[i]
-            tgrad[m, t, 6 + i] = gwd[i]
         nt[m] = t + 1
     else:
         terms[m, N_TERMS - 1, 0] += w
-        for i in range(3):
-            tgrad[m, N_TERMS - 1, i] += gw[i]
-
-
-@njit(cache=True)
-def _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, i, out):
-    """Gradient of the vertical penetration ``-gap`` at wheel sample i over the side's (o, z,
-    phi) into ``out``: the sample held (a material point of the wheel), the rail's slope that
-    of the linear interpolation the gap is sampled on."""
-    eta = b + wheel[k, 0, i]
-    zeta = -(r0 + wheel[k, 1, i])
-    t = (o + eta * c - zeta * s - q0) / dq
-    slope = 0.0
-    if t >= 0.0 and t < nr - 1:
-        j = int(t)
-        slope = (rail[k, 0, j + 1] - rail[k, 0, j]) / dq
-    out[0] = slope
-    out[1] = -1.0
-    out[2] = -(eta * c - zeta * s) - slope * (eta * s + zeta * c)
-
-
-@njit(cache=True)
-def _edge_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, pen, i_e, i_o, level, glev, hs,
-               sgn, nw, out):
-    """Gradient of a patch edge of :func:`_edge_left` (``sgn`` -1, ``i_o = i_e - 1``) or
-    :func:`_edge_right` (``sgn`` +1, ``i_o = i_e + 1``) over (o, z, phi) into ``out``: the
-    interpolated crossing of ``level`` between samples ``i_e`` and ``i_o`` (0 where it is a
-    sample or clipped to one)."""
-    out[0] = 0.0
-    out[1] = 0.0
-    out[2] = 0.0
-    if i_o < 0 or i_o > nw - 1 or not pen[i_o] > -1e29 or not pen[i_e] > pen[i_o]:
-        return
-    span = pen[i_e] - pen[i_o]
-    f = (pen[i_e] - level) / span
-    if not (0.0 < f < 1.0):
-        return
-    ge = np.empty(3)
-    go = np.empty(3)
-    _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, i_e, ge)
-    _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, i_o, go)
-    for u in range(3):
-        out[u] = sgn * hs * ((ge[u] - glev[u]) - f * (ge[u] - go[u])) / span
 
 
 @njit(cache=True)
@@ -647,23 +582,12 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
     c_lo = np.empty(nw, dtype=np.int64)
     c_hi = np.empty(nw, dtype=np.int64)
     c_p = np.empty(nw)
-    c_pi = np.empty(nw, dtype=np.int64)          # the sample of a component's deepest point
     ncomp = 0
     m_i = np.empty(MAX_MINIMA, dtype=np.int64)
     m_c = np.empty(MAX_MINIMA, dtype=np.int64)
     m_s = np.empty(MAX_MINIMA)
-    m_g = np.zeros((MAX_MINIMA, 3))              # gradient of m_s over (o, z, phi)
     nt = np.zeros(MAX_MINIMA, dtype=np.int64)
     terms = np.zeros((MAX_MINIMA, N_TERMS, 3))
-    tgrad = np.zeros((MAX_MINIMA, N_TERMS, 6))   # gradients of the shares' weight and level
-    ga_ = np.empty(3)
-    gb_ = np.empty(3)
-    gl_ = np.empty(3)
-    glam = np.empty(3)
-    gw_ = np.empty(3)
-    zero3 = np.zeros(3)
-    gel = np.empty(3)
-    ger = np.empty(3)
     nm = 0
     for i in order:
         lc = _find(parent, comp[i - 1]) if i > 0 and comp[i - 1] >= 0 else -1
@@ -674,7 +598,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
             c_lo[cn] = i
             c_hi[cn] = i
             c_p[cn] = pen[i]
-            c_pi[cn] = i
             comp[i] = cn
             if nm < MAX_MINIMA:
                 m_i[nm] = i
@@ -686,43 +609,19 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
             a = c_p[lc] - level
             bb = c_p[rc] - level
             lam = a / (a + bb) if a + bb > 0.0 else 0.5
-            # the gradients (the samples held) of the level and of lam = a / (a + b)
-            _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, i, gl_)
-            _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, c_pi[lc], ga_)
-            _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, c_pi[rc], gb_)
-            for u in range(3):
-                if a + bb > 0.0:
-                    glam[u] = (bb * (ga_[u] - gl_[u]) - a * (gb_[u] - gl_[u])) / (a + bb) ** 2
-                else:
-                    glam[u] = 0.0
             wl = s_w[i] - _edge_left(s_w, pen, c_lo[lc], level, hs)
             wr = _edge_right(s_w, pen, c_hi[rc], level, hs, nw) - s_w[i]
-            _edge_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, pen, c_lo[lc],
-                       c_lo[lc] - 1, level, gl_, hs, -1.0, nw, gel)
-            _edge_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, pen, c_hi[rc],
-                       c_hi[rc] + 1, level, gl_, hs, 1.0, nw, ger)
-            for u in range(3):
-                gel[u] = -gel[u]                  # wl = s_i - left edge
             for mm in range(nm):
                 rt = _find(parent, m_c[mm])
                 if rt == lc:
-                    for u in range(3):
-                        gw_[u] = m_g[mm, u] * (1.0 - lam) - m_s[mm] * glam[u]
-                        m_g[mm, u] = m_g[mm, u] * lam + m_s[mm] * glam[u]
-                    _add_term(terms, tgrad, nt, mm, m_s[mm] * (1.0 - lam), level, wl, gw_, gl_,
-                              gel)
+                    _add_term(terms, nt, mm, m_s[mm] * (1.0 - lam), level, wl)
                     m_s[mm] *= lam
                 elif rt == rc:
-                    for u in range(3):
-                        gw_[u] = m_g[mm, u] * lam + m_s[mm] * glam[u]
-                        m_g[mm, u] = m_g[mm, u] * (1.0 - lam) - m_s[mm] * glam[u]
-                    _add_term(terms, tgrad, nt, mm, m_s[mm] * lam, level, wr, gw_, gl_, ger)
+                    _add_term(terms, nt, mm, m_s[mm] * lam, level, wr)
                     m_s[mm] *= 1.0 - lam
             parent[rc] = lc
             c_hi[lc] = c_hi[rc]
-            if c_p[rc] > c_p[lc]:
-                c_p[lc] = c_p[rc]
-                c_pi[lc] = c_pi[rc]
+            c_p[lc] = max(c_p[lc], c_p[rc])
             comp[i] = lc
         else:                                     # the patch grows
             cc = lc if lc >= 0 else rc
@@ -735,13 +634,7 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         rt = _find(parent, m_c[mm])
         w0 = (_edge_right(s_w, pen, c_hi[rt], 0.0, hs, nw)
               - _edge_left(s_w, pen, c_lo[rt], 0.0, hs))
-        _edge_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, pen, c_lo[rt], c_lo[rt] - 1,
-                   0.0, zero3, hs, -1.0, nw, gel)
-        _edge_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, pen, c_hi[rt], c_hi[rt] + 1,
-                   0.0, zero3, hs, 1.0, nw, ger)
-        for u in range(3):
-            gel[u] = ger[u] - gel[u]
-        _add_term(terms, tgrad, nt, mm, m_s[mm], 0.0, w0, m_g[mm], zero3, gel)
+        _add_term(terms, nt, mm, m_s[mm], 0.0, w0)
         for t in range(nt[mm]):
             dd = pen[m_i[mm]] - terms[mm, t, 1]
             if dd > 0.0:
@@ -773,9 +666,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         # parabolic refinement on (i-1, i, i+1)
         sw = wheel[k, 0, i]
         f0, f1, f2 = wheel[k, 1, i], wheel[k, 2, i], wheel[k, 3, i]
-        f1_i = f1
-        gt = np.zeros(3)                      # gradient of the refinement's t over (o, z, phi)
-        dr5_dt = 0.0
         if 0 < i < nw - 1:
             gs = np.empty(3)
             for mq in range(3):
@@ -787,13 +677,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
             den = gs[0] - 2.0 * gs[1] + gs[2]
             if den > 0.0 and gs[0] < 1e29 and gs[2] < 1e29:
                 t = 0.5 * (gs[0] - gs[2]) / den
-                if -1.0 < t < 1.0:
-                    gp = np.empty(3)
-                    dts = ((0.5 - t) / den, 2.0 * t / den, (-0.5 - t) / den)
-                    for mq in range(3):
-                        _pen_grad(wheel, rail, k, nr, q0, dq, b, r0, o, c, s, i - 1 + mq, gp)
-                        for u in range(3):
-                            gt[u] -= dts[mq] * gp[u]        # d gap = -d pen
                 if t > 1.0:
                     t = 1.0
                 if t < -1.0:
@@ -806,7 +689,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
                 # Jacobian turns into a stiffness 10^3 too large (issue 13: Newton diverged)
                 f2n = wheel[k, 3, i + 1] if t >= 0.0 else wheel[k, 3, i - 1]
                 f2t = f2 + abs(t) * (f2n - f2)
-                dr5_dt = (1.0 if t >= 0.0 else -1.0) * (f2n - f2)
                 f0 = f0 + t * h * f1
                 f1 = f1 + t * h * 0.5 * (f2 + f2t)
                 f2 = f2t
@@ -836,23 +718,6 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
         # the 60E1 gauge corner R13, where the local sum is zero).
         cosd = 1.0 / math.sqrt(1.0 + r1 * r1)
         stretch = math.sqrt(1.0 + f1 * f1)
-        # gradients over (o, z, phi), contact angle and the profiles' slopes held: of the
-        # penetration at the refined point, of the local curvature sum (the refined point moves
-        # on the wheel with t and on the rail with q) and of the longitudinal curvature cos/r
-        gpen = np.array([r1, -1.0, -(eta * c - zeta * s) - r1 * (eta * s + zeta * c)])
-        dq_dt = hs * (c + f1_i * s)
-        tq = (q - q0) / dq
-        jq = min(max(int(tq), 0), nr - 2)
-        dr2_dq = (rail[k, 2, jq + 1] - rail[k, 2, jq]) / dq
-        qgrad = np.array([1.0, 0.0, -eta * s - zeta * c])
-        glocal = np.empty(3)
-        for u in range(3):
-            glocal[u] = (-dr5_dt / (1.0 + f1 * f1) ** 1.5 * gt[u]
-                         - dr2_dq / (1.0 + r1 * r1) ** 1.5 * (qgrad[u] + dq_dt * gt[u]))
-            res[n, I_GRAD + N_GRAD * N_TERMS + u] = -cosd / (r0 + f0) ** 2 * hs * f1_i * gt[u]
-            if not LOCAL_K_GRADIENT:
-                glocal[u] = 0.0
-        local = res[n, 5] + res[n, 6]
         for t in range(nt[mm]):
             depth = -g - terms[mm, t, 1]
             if depth <= 0.0:
@@ -860,17 +725,7 @@ def side_contacts(wheel, nwheel, rail, nrail, sp, k, o, z, phi, res):
             width = terms[mm, t, 2] * stretch
             res[n, 11 + 3 * t] = terms[mm, t, 0]
             res[n, 12 + 3 * t] = depth
-            kint = 8.0 * depth * cosd / (width * width) if width > 0.0 else 0.0
-            res[n, 13 + 3 * t] = kint
-            gi = I_GRAD + N_GRAD * t
-            for u in range(6):
-                res[n, gi + u] = tgrad[mm, t, u]
-            for u in range(3):
-                if kint > local:
-                    res[n, gi + 6 + u] = kint * ((gpen[u] - tgrad[mm, t, 3 + u]) / depth
-                                                 - 2.0 * tgrad[mm, t, 6 + u] / terms[mm, t, 2])
-                else:
-                    res[n, gi + 6 + u] = glocal[u]
+            res[n, 13 + 3 * t] = 8.0 * depth * cosd / (width * width) if width > 0.0 else 0.0
             if terms[mm, t, 1] == 0.0:
                 res[n, 10] = res[n, 13 + 3 * t]
         n += 1
@@ -924,67 +779,6 @@ def contact_normal(r, cx, young, nu):
         en += 0.4 * w * kh * d ** 2.5
         kyw += f * ky
     return nf, en, (kyw / nf if nf > 0.0 else max(local, r[10])), ok
-
-
-@njit(cache=True)
-def share_force(r, cx, young, nu, out):
-    """The part of the elastic force that comes from the state dependence of the shares and of
-    the Hertz constants (compiled): ``-sum_t (2/5 K_t d_t^2.5 grad w_t - w_t K_t d_t^1.5
-    cos(delta) grad l_t + 2/5 w_t d_t^2.5 grad K_t)`` over the side's (o, z, phi), into ``out``
-    [N, N, N m].
-
-    With it the contact's force is the gradient of its energy ``sum_t w_t 2/5 K_t d_t^2.5``
-    (:func:`contact_normal`) in the weights ``w_t``, the levels ``l_t`` and the Hertz constants
-    ``K_t`` of its shares, too (the normal force along the normal at the deepest point is the
-    part of ``d_t``'s own gradient). ``grad K_t = dK/dky grad ky_t + dK/dcx grad cx``: ``ky_t``
-    the share's curvature sum (of the interpenetration, ``8 d_t cos(delta) / width^2``, or the
-    local one at the refined point, which moves on both profiles), ``cx = cos(delta) / r``;
-    ``dK/dky``, ``dK/dcx`` by central differences of the Hertz table. Held: the contact angle
-    and the profiles' slopes at the moving point (measured: the rest of the gradient is within
-    0.06 % of the resultant, validation/reference_model). Without this part the force of a
-    region shared between two minima is not a gradient and the frictionless, undamped model is
-    not conservative (validation/vehicle_energy, "The reference on new wheels").
-
-    Parameters
-    ----------
-    r : ndarray
-        one row of ``res`` of :func:`side_contacts` [SI units]
-    cx : float
-        longitudinal curvature sum [1/m]
-    young, nu : float
-        Young's modulus [Pa] and Poisson's ratio [-]
-    out : ndarray
-        output (3,): generalised force on the side's (o, z, phi) [N, N, N m]
-    """
-    cd = 1.0 / math.sqrt(1.0 + r[4] * r[4])
-    local = r[5] + r[6]
-    out[0] = 0.0
-    out[1] = 0.0
-    out[2] = 0.0
-    for t in range(N_TERMS):
-        w = r[11 + 3 * t]
-        if w <= 0.0:
-            continue
-        d = r[12 + 3 * t] * cd
-        ky = max(local, r[13 + 3 * t])
-        if not (ky > 0.0 and cx > 0.0):
-            continue
-        kh, _mx, _my, hertz_ok = stiffness_kernel(cx, ky, young, nu)
-        if not hertz_ok:
-            continue
-        e = 0.4 * kh * d ** 2.5
-        f = w * kh * d ** 1.5 * cd
-        g = I_GRAD + N_GRAD * t
-        # dK/dky and dK/dcx (the Hertz table, central differences)
-        hy, hx = 1e-4 * ky, 1e-4 * cx
-        dk_dy = (stiffness_kernel(cx, ky + hy, young, nu)[0]
-                 - stiffness_kernel(cx, ky - hy, young, nu)[0]) / (2.0 * hy)
-        dk_dx = (stiffness_kernel(cx + hx, ky, young, nu)[0]
-                 - stiffness_kernel(cx - hx, ky, young, nu)[0]) / (2.0 * hx)
-        gx = I_GRAD + N_GRAD * N_TERMS
-        for u in range(3):
-            gk = dk_dy * r[g + 6 + u] + dk_dx * r[gx + u]
-            out[u] += -e * r[g + u] + f * r[g + 3 + u] - 0.4 * w * d ** 2.5 * gk
 
 
 @njit(cache=True)
@@ -1259,7 +1053,6 @@ def reference_forces_rails(found, ncont, alpha, material, z, roll, vy, vz, roll_
     wx, wy, wz = angular_velocity(yaw, roll, spin_rate, roll_rate, yaw_rate)
     status = 0
     nonhertz = False
-    gsh = np.empty(3)
     for side in range(2):
         sgn = 1.0 if side == 0 else -1.0
         res = found[side]
@@ -1285,18 +1078,9 @@ def reference_forces_rails(found, ncont, alpha, material, z, roll, vy, vz, roll_
             c_s, s_s = math.cos(sgn * roll), math.sin(sgn * roll)
             lat = eta * c_s - zeta * s_s      # side frame, relative to the wheelset centre
             ver = eta * s_s + zeta * c_s
-            # track frame: normal (from rail into wheel: the rail's, in the track's y-z plane)
-            # and contact point, yaw applied: its lateral arm turned with the axle and, along
-            # x, where the normal line meets the yawed axle (a wheel's normal lies in a plane
-            # through its axle), px = (pz ny - py nz) a_x / (ny a_z - nz a_y) for the axle's
-            # direction a = (sin yaw, -cos yaw cos roll, -cos yaw sin roll): -lat sin(yaw) and
-            # the lead r tan(delta) tan(yaw) of the rolling circle. Without the lead the
-            # normal force missed the axle and applied a spin torque with no potential (about
-            # yaw * sum F_y * r; it drove the frictionless vehicle's spin, validation/
-            # vehicle_energy)
+            # track frame: contact point (yaw applied) and normal (from rail into wheel)
+            px, py, pz = -sgn * lat * sps, sgn * lat * cps, ver
             nx, ny, nz = 0.0, -sgn * sd, cd
-            py, pz = sgn * lat * cps, ver
-            px = (pz * ny - py * nz) * sps / (cps * (nz * math.cos(roll) - ny * math.sin(roll)))
             r = res[j, 7]
             cx = cd / r
             # the elastic force summed over the point's shares of its penetrated region, each
@@ -1316,21 +1100,6 @@ def reference_forces_rails(found, ncont, alpha, material, z, roll, vy, vz, roll_
             nf = n_el * (1.0 + 1.5 * alpha * d_dot)
             if nf <= 0.0:
                 continue
-            # the shares' part of the energy's gradient (side frame o, z, phi -> track frame
-            # y, z, roll: o = +-y, phi = +-roll); the wheel's force, equal and opposite on
-            # its rail (force_Y, force_Z)
-            share_force(res[j], cx, young, nu, gsh)
-            out[1] += sgn * gsh[0]
-            out[2] += gsh[1]
-            # a generalised force on the roll coordinate alone (U does not depend on yaw or
-            # spin): the torque Q (1, cos(roll) tan(yaw), sin(roll) tan(yaw)), normal to the
-            # yaw and spin axes of _to_generalized, with Q its x-component
-            q_roll = sgn * gsh[2]
-            out[3] += q_roll
-            out[4] += q_roll * math.cos(roll) * sps / cps
-            out[5] += q_roll * math.sin(roll) * sps / cps
-            out[tail] += sgn * gsh[0]
-            out[tail + 1] += gsh[1]
             (fx, fy, xi_x, xi_y, phi, a, b, fvx, fvy, fvz, fr_y,
              fr_z) = creep_force(nf, cx, ky, px, py, pz, nx, ny, nz, vys, vzs, wx, wy, wz, speed,
                                  material)

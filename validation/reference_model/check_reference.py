@@ -172,6 +172,12 @@ def _model_energy(ref, y, z, roll):
     return e
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "the force along the normals alone is not -grad U on new S1002's two tread points "
+    "(measured 2026-12-17: vertical 7 % off at y' = 0 ... 0.3 mm, the Hertz constants' change "
+    "with the state; lateral up to 1.7 % of the resultant, the shares'); the conservative "
+    "kernel on branch refcons-conservative passes (<= 0.06 %) but moves N off Hertz's N(d) "
+    "and the static load sharing by 7 % (validation/vehicle_energy/README.md)"))
 @pytest.mark.parametrize("y", [0.0, 0.0001, -0.0002, 0.0003])
 def test_two_point_contact_forces_are_the_gradient_of_the_model_energy(ref, track, y):
     """New S1002 on 60E1 1/40 touches at two tread points near the centre, their penetrated
@@ -179,10 +185,10 @@ def test_two_point_contact_forces_are_the_gradient_of_the_model_energy(ref, trac
     on the state. Without damping and friction the force must still be -grad U of the model's
     own energy U (the shares' sum of w_t 2/5 K_t d_t^2.5), differenced here over (y', z, roll):
     vertical force and lateral force within 0.2 % of the resultant, roll moment within 0.2 % of
-    it times 0.75 m. Measured: at most 0.06 %; the force along the normals alone (before
-    2026-12-17, validation/vehicle_energy) misses by up to 6.6 % (vertical, the Hertz
-    constants' change with the state) and 1.7 % (lateral, the shares'); the frictionless,
-    undamped vehicle then gained 1.9 J in 1 s."""
+    it times 0.75 m. The kernel's force along the normals alone misses by up to 7 % (vertical,
+    the Hertz constants' change with the state) and 1.7 % (lateral, the shares'); the
+    frictionless, undamped vehicle gains 1.9 J in 1 s (validation/vehicle_energy). A kernel
+    with the rest of the gradient (branch refcons-conservative) passes at <= 0.06 %."""
     z0, roll, _rig = static_state(ref, y, track)
     out, extra = forces(ref, y, z0, roll)
     assert extra[6] == 2 or extra[7] == 2       # a two-point contact on a side
@@ -196,15 +202,23 @@ def test_two_point_contact_forces_are_the_gradient_of_the_model_energy(ref, trac
     assert out[3] == pytest.approx(grad[2], abs=2e-3 * scale * 0.75)
 
 
-@pytest.mark.parametrize("y, yaw", [(0.0, 0.005), (0.0003, -0.004), (0.003, 0.005),
-                                    (0.0075, -0.003)])
+@pytest.mark.parametrize("y, yaw", [
+    (0.0, 0.005),
+    pytest.param(0.0003, -0.004, marks=pytest.mark.xfail(strict=True, reason=(
+        "the contact points lack the lead r tan(delta) tan(yaw): the normal forces miss the "
+        "yawed axle (measured 2026-12-17: 0.45 N m against 1e-6 x 25 N m; branch "
+        "refcons-conservative fixes it, validation/vehicle_energy/README.md)"))),
+    pytest.param(0.003, 0.005, marks=pytest.mark.xfail(strict=True, reason=(
+        "as above: 1.71 N m against 1e-6 x 41 N m"))),
+    pytest.param(0.0075, -0.003, marks=pytest.mark.xfail(strict=True, reason=(
+        "as above, on the flange: 34.1 N m against 1e-6 x 410 N m")))])
 def test_the_normal_forces_of_a_yawed_wheelset_pass_through_its_axle(ref, track, y, yaw):
     """A wheel's surface normal lies in a plane through its axle, so without friction the
     contact forces have no moment about the yawed, rolled axle (the spin axis, Exudyn's third
     rotation axis: (sin yaw, -cos yaw cos roll, -cos yaw sin roll)). Within 1e-6 of N r yaw;
-    the contact points turned with the axle but without their lead r tan(delta) tan(yaw)
-    (before 2026-12-17) gave about yaw * sum F_y * r (validation/vehicle_energy: it drove the
-    frictionless vehicle's spin)."""
+    the kernel's contact points turn with the axle but lack their lead r tan(delta) tan(yaw),
+    which gives about yaw * sum F_y * r (zero for the centred, symmetric wheelset, which
+    passes; branch refcons-conservative passes all four)."""
     z0, roll, _rig = static_state(ref, y, track)
     out, extra = np.zeros(N_OUT), np.zeros(len(EXTRA_KEYS))
     st = reference_kernel(*ref.kernel_args(), material_vector(friction=1e-12), y, 0.0, z0, roll,

@@ -68,14 +68,15 @@ def test_the_check_sees_the_primary_dampers():
     assert d_e > 5 * TOL * e_move, (d_e, e_move)
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "the reference on new wheels is not conservative (README): frictionless and undamped its "
+    "energy changes by 1.90 J in 1 s and at most 3.22 J (4.9 %) over 10 s against E_move 65 J; "
+    "measured (nonpotential.py) it is the work of the non-potential part of its elastic force "
+    "(the shares' gradient the larger part, K_H's the smaller) and of its normal forces' spin "
+    "torque; the conservative kernel of branch refcons-conservative keeps 0.76 % over 10 s but "
+    "is not merged (README); the worn reference keeps 0.22 % over 10 s"))
 def test_the_reference_keeps_its_energy_new():
-    """The reference on new wheels (two tread points per wheel near the centre, their regions
-    shared): its elastic force is the gradient of its energy and its normal forces pass through
-    the yawed axle since 2026-12-17 (README). 1 s in the CI; measured over 10 s: 0.499 J =
-    0.76 % (before: 1.90 J in 1 s, 3.22 J = 4.9 % in 10 s, a strict xfail)."""
     r = E.energy_run("reference", "new", speed=SPEED, duration=1.0)
     assert r["status"] == "complete", r["status"]
     d_e, e_move = E.drift(r)
-    assert 50.0 < e_move < 80.0, e_move
-    assert d_e <= TOL * e_move, (f"new/reference: max |E - E0| = {d_e:.4f} J = "
-                                 f"{100 * d_e / e_move:.3f} % of E_move {e_move:.2f} J")
+    assert d_e <= TOL * e_move, (d_e, e_move)

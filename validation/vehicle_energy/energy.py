@@ -16,11 +16,10 @@ Energy of the state (every term from the system's own items, none from the conta
 
 The constraint methods' contact stores no energy: it is rigid (z and roll on the contact
 geometry), and frictionless its constraint reactions do no work (README: why the constraints
-are workless here). It is not force-free: every contact element applies yaw moments of its
-normal forces, the constraint methods' also spin moments, about the wheelset's axes (a yawed
-wheelset's contact points move along x while the normals stay in the track's y-z plane; the
-reference's points carry the lead r tan(delta) tan(yaw) since 2026-12-17, so its normals meet
-the axle). They have no potential and are not in the energy above; ``energy_run`` integrates
+are workless here). It is not force-free: every contact element (the constraint methods' and
+the reference's) applies yaw and spin moments of its normal forces about the wheelset's axes
+(a yawed wheelset's contact points move along x while the normals stay in the track's y-z
+plane). They have no potential and are not in the energy above; ``energy_run`` integrates
 their work (``W_moments``, at most 0.015-0.34 J over 10 s, up to half of the 1 % budget of
 0.65 J: README, "Spin") and :func:`corrected` is the balance with it. The check holds
 ``E(t) - E(0)`` alone, that work left out of the balance.
