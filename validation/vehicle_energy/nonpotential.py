@@ -19,7 +19,8 @@ group's share of ``F_np``:
 * ``rest``: the force against the gradient of ``pen`` alone with all of the above frozen (the
   sampled search's normal against the gap's gradient).
 
-``python nonpotential.py [duration] [profile]`` prints the balance.
+``python nonpotential.py [duration] [profile]`` prints the balance (README, "The reference on new
+wheels": 1 s 1.90 J against a residual of 0.073 J, 10 s 3.22 J against 0.144 J).
 """
 
 from __future__ import annotations
@@ -194,5 +195,3 @@ if __name__ == "__main__":
         print(f"  {k:24s} {v:+.4f} J")
     print("  evaluations not split (structure change within +-H):", r["powers_obj"].mismatch,
           "of", r["powers_obj"].evaluations)
-    np.savez(f"/tmp/nonpot_{prof}_{dur:g}.npz", t=r["t"], E=r["E"]["total"],
-             Wm=r["W_moments"], **{f"W_{k}": v for k, v in r["W"].items()})
