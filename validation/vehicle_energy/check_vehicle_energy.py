@@ -70,9 +70,11 @@ def test_the_check_sees_the_primary_dampers():
 
 @pytest.mark.xfail(strict=True, reason=(
     "the reference on new wheels is not conservative (README): frictionless and undamped its "
-    "energy changes by 1.90 J in 1 s and at most 3.22 J (4.9 %) over 10 s against E_move 65 J "
-    "(before the shared penetration: +41 J in 1 s, +725 J in 10 s); the worn reference keeps "
-    "it to 0.22 % over 10 s"))
+    "energy changes by 1.90 J in 1 s and at most 3.22 J (4.9 %) over 10 s against E_move 65 J; "
+    "measured (nonpotential.py) it is the work of the non-potential part of its elastic force "
+    "(the shares' gradient the larger part, K_H's the smaller) and of its normal forces' spin "
+    "torque; the conservative kernel of branch refcons-conservative keeps 0.76 % over 10 s but "
+    "is not merged (README); the worn reference keeps 0.22 % over 10 s"))
 def test_the_reference_keeps_its_energy_new():
     r = E.energy_run("reference", "new", speed=SPEED, duration=1.0)
     assert r["status"] == "complete", r["status"]
