@@ -228,14 +228,18 @@ def test_flange_climb_by_lift_beyond_the_steepest_angle(contact):
     assert _judge(e, series(ys - 0.0005, 0.01, 0.0051)) is None
 
 
-def test_steepest_flange_is_the_start_of_a_held_plateau_on_both_sides():
-    """The exponential fit holds its flange angle beyond its domain (a plateau): the flange's
-    steepest point, from which the climb's lift is measured, is the plateau's start on both
-    sides (mirror images), not the range's end on the right (-15 mm, where no contact lifts)."""
+def test_steepest_flange_is_the_fits_steepest_point_on_both_sides():
+    """The exponential fit follows the search's flank to its steepest angle and falls beyond
+    (2026-12-17; before, it held its flange angle beyond its domain, a plateau, whose start was
+    found): the flange's steepest point, from which the climb's lift is measured, is the fit's
+    ``u_peak`` on both sides (mirror images, the 25 um grid), not the range's end on the right
+    (-15 mm, where no contact lifts); its angle is the search's steepest, 1.2248 rad."""
     model = load_model()
     m = build_method("expfit", build_track(model, "new"), model)
     (yl, zl), (yr, zr) = W.steepest_flange(m)
     assert yl > 0 and yr < 0
     assert yr == pytest.approx(-yl, abs=3e-5)            # the 25 um grid
     assert zr == pytest.approx(zl, abs=1e-6)
-    assert yl < m.fit.left.domain[1] + 3e-5
+    assert abs(yl - m.fit.left.flange[0]) <= 3e-5
+    al, ar = W.steepest_flange_angle(m, ((yl, zl), (yr, zr)))
+    assert al == pytest.approx(1.2248, abs=2e-4) and ar == pytest.approx(al, abs=1e-6)

@@ -13,8 +13,10 @@ that ``z`` and roll, and their rates, follow the geometry). Methods are chosen b
     Keck et al. (Mechatronics 73, 2021): ``r(u) = r1 + r2 exp(r3 u)``,
     ``delta(u) = d1 exp(d2 u) + d3 exp(d4 u)`` with ``u = y' - ga/2`` on the left and
     ``u = -y' - ga/2`` on the right, fitted by least squares to the contact search at ``ga = 0``,
-    weighted to the tread, delta pinned to the search at the end of the fitted domain and both
-    held beyond it (:mod:`exurail.geometry.expfit`). Contact angles in the track frame.
+    weighted to the tread, up to flange contact; on the flange the search's flank up to its
+    steepest angle, then a falling branch of the contact angle (and a rising one of the radius)
+    fitted separately and joining continuously; held beyond the search's range
+    (:mod:`exurail.geometry.expfit`). Contact angles in the track frame.
 ``conicity``
     Conical wheels: ``r = r0 + lambda u``; ``lambda`` is the equivalent conicity at 3 mm
     amplitude and ``delta0`` the contact angle at 3 mm, both from exurail's own contact search
@@ -57,7 +59,8 @@ the radii: the contact points are the lowest points of the rolled wheels (arm ``
 the rolled axle, the rolling radius perpendicular to it) and each contact must stay closed,
 ``n_y du + n_z dz + (u x n)_x droll = 0`` per side (:func:`consistent_rates`, a 2x2 system at
 every ``y'``); ``z(y')`` and ``roll(y')`` are integrated from it at ``ga = 0`` and tabulated
-(cubic Hermite in y' with the exact slopes on ga lines 0.2 mm apart, linear between them;
+(cubic Hermite in y' with the exact slopes on ga lines 0.1 mm (expfit) / 0.2 mm (conicity)
+apart, linear between them;
 :func:`consistent_table`). By
 virtual work the normal forces' lateral resultant is then ``-W dz/dy'`` for the frictionless
 balance of eq. 9 (``validation/expfit_conicity_geometry``). ``z = (r_L + r_R)/2`` with
@@ -105,8 +108,15 @@ if not (len(SIDE_COLUMNS) == 8 and SIDE_COLUMNS[6].startswith("cy_")):  # pragma
 
 #: EXPFIT parameter layout: 0-6 left fit, 7-13 right fit, 14 b0, 15-16 lateral curvature sums
 #: (left, right), 17-18 the method's u range, 19-20 constant longitudinal curvatures, 21-22 the
-#: left fit's domain (held beyond), 23-24 the right fit's; then the height and roll table.
-EXP_HEADER = 25
+#: left fit's domain (held beyond), 23-24 the right fit's, 25-36 the left flange branch
+#: (:data:`EXP_FLANGE`), 37-48 the right's; then the height and roll table.
+EXP_HEADER = 49
+#: Per side the flange branch of the fit (:attr:`~exurail.geometry.expfit.SideFit.flange`):
+#: u_hold (the rising exponentials' end), u_peak, delta_p (the steepest angle; delta linear from
+#: delta_h at u_hold to delta_p at u_peak), g, e1, e2 (delta = delta_p (g exp(-e1 v) + (1 - g)
+#: exp(-e2 v)), v = u - u_peak), r_hold, ra1, k1, ra2, k2 (r = r_hold + ra1 (1 - exp(-k1 w)) +
+#: ra2 (1 - exp(-k2 w)), w = u - u_hold), delta_h.
+EXP_FLANGE = 12
 #: CONICITY parameter layout: 0-1 r0 (left, right), 2 lambda, 3 delta0, 4 b0, 5-6 lateral
 #: curvature sums, 7-8 the u range, 9 contact angles (0 rolled, 1 constant), 10-11 constant
 #: longitudinal curvatures, 12 flange (0 none, 1 spring), 13 the flange spring's stiffness k0
@@ -173,10 +183,25 @@ def _sides(kind, params, ul, ur, roll, out):
             off = 7 * side
             u = ul if side == 0 else ur
             uc = min(max(u, params[21 + 2 * side]), params[22 + 2 * side])   # held beyond
+            fl = 25 + EXP_FLANGE * side
             base = 6 + 5 * side
-            out[base] = params[off] + params[off + 1] * math.exp(params[off + 2] * uc)
-            out[base + 1] = (params[off + 3] * math.exp(params[off + 4] * uc)
-                             + params[off + 5] * math.exp(params[off + 6] * uc))
+            uh = params[fl]
+            if uc <= uh:        # the rising exponentials (tread, flange root)
+                out[base] = params[off] + params[off + 1] * math.exp(params[off + 2] * uc)
+                out[base + 1] = (params[off + 3] * math.exp(params[off + 4] * uc)
+                                 + params[off + 5] * math.exp(params[off + 6] * uc))
+            else:               # the flange branch: steepest angle, then falling
+                w = uc - uh
+                out[base] = (params[fl + 6] + params[fl + 7] * (1.0 - math.exp(-params[fl + 8] * w))
+                             + params[fl + 9] * (1.0 - math.exp(-params[fl + 10] * w)))
+                if uc <= params[fl + 1]:    # the flank, up to its steepest point
+                    out[base + 1] = params[fl + 11] + (params[fl + 2] - params[fl + 11]) * (
+                        w / max(params[fl + 1] - uh, 1e-12))
+                else:
+                    v = uc - params[fl + 1]
+                    g = params[fl + 3]
+                    out[base + 1] = params[fl + 2] * (g * math.exp(-params[fl + 4] * v)
+                                                      + (1.0 - g) * math.exp(-params[fl + 5] * v))
             out[base + 4] = params[15 + side]
         al, ar = b0 - ul, b0 - ur
     else:
@@ -568,6 +593,11 @@ class ContactMethod:
 TABLE_STEP = 2e-5
 TABLE_STEP_GA = 2e-4
 TABLE_GA_RANGE = (-0.010, 0.010)
+#: The exponential fit's ga lines are closer (0.1 mm): its contact angle rises from the tread to
+#: the flange within 0.5 mm (d4 about 2500 /m), and with lines 0.2 mm apart the linear
+#: interpolation between them left 1.1 % (new) / 1.3 % (worn) of max |W dz/dy'| in the lateral
+#: resultant on the tread (validation/expfit_conicity_geometry; the issue's limit 1 %).
+EXP_TABLE_STEP_GA = 1e-4
 
 
 @njit(cache=True)
@@ -781,10 +811,22 @@ def _check_bounded(method, u_range):
                                f"{y[i] * 1e3:.2f} mm: outside {0.5 * r0:.3g} ... {2 * r0:.3g} m")
 
 
+def _flange_header(f):
+    """The kernel's flange block (:data:`EXP_FLANGE`) of one side's fit; without a flange branch
+    (the earlier design) delta and r held from ``u_hold`` (a constant branch)."""
+    uh = f.joint
+    dp, rh = float(f.delta_unbounded(uh)), float(f.r_unbounded(uh))
+    if f.flange is None:
+        return [uh, uh, dp, 1.0, 0.0, 0.0, rh, 0.0, 0.0, 0.0, 0.0, dp]
+    u_peak, _, d_peak, g, e1, e2, ra1, k1, ra2, k2 = f.flange
+    return [uh, u_peak, d_peak, g, e1, e2, rh, ra1, k1, ra2, k2, dp]
+
+
 class ExpFitMethod(ContactMethod):
     """Analytic exponential functions fitted to the contact search (method 2 of the source study).
 
-    Held at the fit's values beyond the fitted domain (see :mod:`exurail.geometry.expfit`); z and
+    With the fit's flange branch, held beyond the fitted domain (see
+    :mod:`exurail.geometry.expfit`); z and
     roll consistent with the normals (:func:`consistent_table`); constant curvatures (lateral from
     the search at y' = 0, longitudinal ``cos(delta(0)) / r(0)`` of the fit).
 
@@ -815,9 +857,9 @@ class ExpFitMethod(ContactMethod):
         p = list(fl.params) + list(fr.params)
         self.u_range = u_range
         header = np.array(p + [track.b0, kyl, kyr, u_range[0], u_range[1], kxl, kxr,
-                               *fl.domain, *fr.domain])
+                               *fl.domain, *fr.domain, *_flange_header(fl), *_flange_header(fr)])
         self.params = np.concatenate([header, consistent_table(
-            EXPFIT, header, 0.5 * (u_range[1] - u_range[0]))])
+            EXPFIT, header, 0.5 * (u_range[1] - u_range[0]), step_ga=EXP_TABLE_STEP_GA)])
         self.longitudinal_curvatures = (kxl, kxr)
         _check_bounded(self, u_range)
 

@@ -50,9 +50,11 @@ def plot_irregularities(irr: Irregularities, path, x_max=None):
 def plot_fit(fits: dict, path, u_range=(-0.015, 0.015)):
     """Data against fit for several profiles: r and delta over the method's whole range.
 
-    Solid faint: contact search; dashed: the fit as the method uses it (held beyond the fitted
-    domain, whose ends are dotted); thin dash-dot: the unbounded exponentials, to show what
-    holding prevents.
+    Solid faint: contact search; dashed: the fit as the method uses it (the rising exponentials
+    up to flange contact, the flank to the steepest angle, the flange branch beyond, held beyond
+    the fitted domain; dotted: the domain's ends and, denser, the joints at flange contact and
+    at the steepest point); thin dash-dot: the rising exponentials extrapolated, to show what
+    the flange branch replaces.
 
     Parameters
     ----------
@@ -79,22 +81,26 @@ def plot_fit(fits: dict, path, u_range=(-0.015, 0.015)):
         da = f.delta_all if f.delta_all is not None else f.delta_data
         ax[0].plot(ua * MM, ra * MM, color=c, lw=2.5, alpha=0.35,
                    label=f"{label}: contact search")
-        ax[0].plot(uu * MM, f.r(uu) * MM, color=c, ls="--", label=f"{label}: fit (held beyond)")
+        ax[0].plot(uu * MM, f.r(uu) * MM, color=c, ls="--", label=f"{label}: fit as used")
         ax[0].plot(uu * MM, f.r_unbounded(uu) * MM, color=c, ls="-.", lw=0.7,
-                   label=f"{label}: unbounded exponential")
+                   label=f"{label}: rising exponential extrapolated")
         ax[1].plot(ua * MM, da, color=c, lw=2.5, alpha=0.35, label=f"{label}: contact search")
-        ax[1].plot(uu * MM, f.delta(uu), color=c, ls="--", label=f"{label}: fit (held beyond)")
+        ax[1].plot(uu * MM, f.delta(uu), color=c, ls="--", label=f"{label}: fit as used")
         ax[1].plot(uu * MM, f.delta_unbounded(uu), color=c, ls="-.", lw=0.7,
-                   label=f"{label}: unbounded exponential")
+                   label=f"{label}: rising exponentials extrapolated")
+        joints = [f.joint] + ([f.flange[0]] if f.flange is not None else [])
         for a in ax:
             for x in f.domain:
                 a.axvline(x * MM, color=c, ls=":", lw=1)
+            for x in joints:
+                a.axvline(x * MM, color=c, ls=(0, (1, 1)), lw=0.6)
     ax[0].set_ylim(455, 495)
     ax[1].set_ylim(-0.1, 1.6)
     ax[1].axhline(math.pi / 2, color="k", lw=0.6)
     ax[0].set_ylabel("rolling radius $r_L$ [mm]")
     ax[1].set_ylabel(r"contact angle $\delta_L$ [rad] (line: $\pi/2$)")
-    ax[1].set_xlabel("$u = y' - ga/2$ [mm] (dotted: ends of the fitted domain)")
+    ax[1].set_xlabel("$u = y' - ga/2$ [mm] (dotted: ends of the fitted domain; fine: flange "
+                     "contact, steepest point)")
     ax[0].set_title("Exponential fits of the left wheel's contact geometry")
     for a in ax:
         a.grid(True, alpha=0.3)

@@ -33,10 +33,10 @@ KNOWN = {
                            "centre", True),
     ("new", "expfit", 2): ("the same: too flat at the centre", True),
     ("new", "expfit", 3): ("the same: too flat at the centre", True),
-    ("worn", "expfit", 1): ("the fitted delta_r is nearly linear (0.19 at every amplitude), the "
-                            "worn pair's conicity rises from 0.14 at 1 mm; misses by 0.0501 "
-                            "against 0.05, at the limit, so not strict", False),
 }
+# worn 1 mm was a non-strict xfail (0.0501 against 0.05) until the radius was fitted on the tread
+# alone (2026-12-17, expflange: r1 + r2 exp(r3 u) up to flange contact, a flange branch beyond):
+# +0.0484, within the tolerance by 0.0016, so no longer listed.
 
 
 @pytest.fixture(scope="module")
