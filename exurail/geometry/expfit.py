@@ -40,7 +40,7 @@ wheel's lift (``z + b0 roll``) against the search at 6.4 mm, because the search'
 6.26 and 6.40 mm (0.14 mm at 70 deg) carries it; pinned at ``u_fc`` the lift follows the search
 within 0.3 mm (new) from 6.4 to 14.9 mm. Between about 57 deg and the steepest angle the flange
 normal's roll lever ``b cos(delta) - r sin(delta)`` is negative, so the frictionless balance of
-eq. 9 has no admissible solution there (new 6.30-7.48 mm, worn 7.98-9.13 mm, y' at ideal gauge),
+eq. 9 has no admissible solution there (new 6.18-7.48 mm, worn 7.83-9.10 mm, y' at ideal gauge),
 as for the search's own geometry: the ``multiplier`` normal forces are needed at the flange.
 
 Before (2026-12-16 ... 12-17) the fit was held from its domain's end at the search's angle 2 mm

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from exurail.geometry.expfit import FIT_PAST_FLANGE
 from exurail.methods import make_method
 from exurail.modelfile import load_model
 from exurail.scenarios.run import PROFILES, build_method, build_track, irregularities_for
@@ -117,17 +118,18 @@ def test_bounded_on_the_scenario():
     """The source study's scenario (150 m, 5 m/s, default irregularities): every run completes
     (multiplier normal forces hold through flange contact, issue 8) and keeps |yaw| < 10 mrad.
     The lateral bound is each
-    method's flange: LUT and expfit stay within 2 mm past the search's flange contact (the end
-    of the data the fit sees; beyond its fitted domain the fit holds its flange angle); the conicity method has no flange, only its range
+    method's flange: LUT and expfit stay within 2 mm past the search's flange contact (where
+    the search's flange is steepest within that window; the fit follows it, 2026-12-17); the
+    conicity method has no flange, only its range
     (+-15 mm, which a complete run respects). This does not rely on a realisation that keeps
     the runs on the tread (the default seed is not selected)."""
     model = load_model()
     irr = irregularities_for(model)
     for prof in PROFILES:
         track = build_track(model, prof)
-        # 2 mm past the search's flange contact: the end of the data the fit sees (since the
-        # fit's domain end is fitted, its domain may end before it: geometry/expfit.py)
-        flange_end = float(build_method("expfit", track, model).fit.left.u[-1])
+        # 2 mm past the search's flange contact (geometry/expfit.py, FIT_PAST_FLANGE)
+        flange_end = (build_method("expfit", track, model).fit.left.flange_contact_u
+                      + FIT_PAST_FLANGE)
         for name in ("lut", "expfit", "conicity"):
             r = simulate(model, track, build_method(name, track, model), irr, prof,
                          progress=False)
