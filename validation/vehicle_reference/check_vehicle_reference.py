@@ -89,11 +89,11 @@ CASES = [(p, m, k) for p in ("new", "worn") for m in ("lut", "expfit", "conicity
 XFAIL = {
     ("new", "lut", "Y"): "Y_1L NRMS 0.54, correlation 0.86; Y_1R NRMS 0.68 (0.77) in 60 m (the reported Y "
                          "is the applied one since ylin12: the z/roll constraint's reaction, README)",
-    ("new", "expfit", "y"): "re-measured 2026-12-17 with the fitted domain end (58afc4e): y_1 leaves its band (0.49 mm) after D_y = 1.7 m < 20 m",
-    ("new", "expfit", "Y"): "re-measured 2026-12-17 with the fitted domain end (58afc4e): Y_1L NRMS 0.90, correlation 0.52; Y_1R 1.14, 0.32 in 20 m",
+    ("new", "expfit", "y"): "re-measured 2026-12-17 with the fit's flange branch (expflange): y_1 leaves its band (0.49 mm) after D_y = 2.0 m < 20 m (1.7 m with the fitted domain end, 58afc4e)",
+    ("new", "expfit", "Y"): "re-measured 2026-12-17 with the fit's flange branch (expflange): Y_1L NRMS 0.85, correlation 0.59; Y_1R 1.08, 0.40 in 20 m (58afc4e: 0.90, 0.52; 1.14, 0.32)",
     ("new", "conicity", "y"): "y_1 leaves its band (0.49 mm) after D_y = 5.0 m < 20 m",
     ("new", "conicity", "Y"): "Y_1L NRMS 0.98, correlation 0.70; Y_1R 0.90, 0.65 in 20 m",
-    ("worn", "expfit", "Y"): "re-measured 2026-12-17 with the fitted domain end (58afc4e): Y_1L NRMS 1.49, Y_1R 1.62 (correlations 0.95, 0.93) in 49 m",
+    ("worn", "expfit", "Y"): "re-measured 2026-12-17 with the fit's flange branch (expflange): Y_1L NRMS 1.48, Y_1R 1.62 (correlations 0.95, 0.94) in 49 m (58afc4e: 1.49, 1.62; 0.95, 0.93)",
 }
 
 
