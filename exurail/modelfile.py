@@ -105,6 +105,13 @@ SCHEMA = {
                          "full balance negative on a mean over this time stops the run (a "
                          "value longer than the run turns the stop off); not used by the "
                          "reference, which flies and lands: reference_max_flight_s"),
+    "liftoff": ("scenario", str, "flight", None,
+                "constraint methods on a single wheelset (exurail run, compare, sweep): flight "
+                "(a wheel whose normal force from the full balance is negative on the "
+                "liftoff_window_s mean has its contact constraint released, no normal or creep "
+                "force, until its gap closes; the landing is an impact carried by the "
+                "constraint; flights reported as the reference's) or stop (the run stops "
+                "there, as before 2026-12-17); vehicles and curved track always stop"),
     "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
                                "the reference model's opt-in stop on a flight: a wheel without "
                                "any contact for this long stops the run; 0 (default): off, "
@@ -245,7 +252,7 @@ class Model:
     def check(self):
         """Check what a single key's type and range cannot: the keys against each other.
 
-        ``output_step_s >= step_s``, the admissible words of ``normal_forces``,
+        ``output_step_s >= step_s``, the admissible words of ``normal_forces``, ``liftoff``,
         ``vertical_irregularities`` (and that it fits ``irregularities``), ``polach``,
         ``creep_law``, ``conicity_contact_angles`` and ``reference_track``, the ranges of
         ``x0_m``, ``conicity`` and ``contact_angle_rad`` when they are numbers, profiles that
@@ -269,6 +276,8 @@ class Model:
         if v["normal_forces"] not in ("multiplier", "balance"):
             raise ModelFileError(f"{where}: normal_forces = '{v['normal_forces']}': expected "
                                  "multiplier or balance")
+        if v["liftoff"] not in ("flight", "stop"):
+            raise ModelFileError(f"{where}: liftoff = '{v['liftoff']}': expected flight or stop")
         vert, irr = v["vertical_irregularities"], str(v["irregularities"])
         if vert not in VERTICAL_SOURCES:
             raise ModelFileError(f"{where}: vertical_irregularities = '{vert}': expected "

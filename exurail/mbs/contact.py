@@ -31,13 +31,16 @@ kernels: :func:`~exurail.mbs.wheelset._generalized`, ``_jacobian_work``,
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
 import exudyn as exu
-from exudyn.itemInterface import (MarkerNodeCoordinates, MarkerObjectODE2Coordinates,
-                                  NodePointGround, ObjectConnectorCoordinateVector,
-                                  ObjectGenericODE2)
+from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate,
+                                  MarkerNodeCoordinates, MarkerObjectODE2Coordinates,
+                                  NodeGenericODE2, NodePointGround,
+                                  ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from ..errors import InputError
 from ..methods.constrained import N_GEOMETRY, geometry_kernel
@@ -46,8 +49,9 @@ from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, MULTIPLIER, N_OUT
                                       SOFT_STATUS)
 from ..vehicle.wheelset import WheelsetParameters
 from ..track.irregularities import lookup_kernel
-from .wheelset import (CLAMPED, _constraint_rows, _create_wheelset, _generalized_cached,
-                       _geometry_cached, _hard, _jacobian_work, _vertical_rows)
+from .wheelset import (CLAMPED, LIFTOFF_MODES, _constraint_rows, _create_wheelset,
+                       _generalized_cached, _geometry_cached, _hard, _jacobian_work,
+                       _vertical_rows, state_time)
 
 
 # -------------------------------------------------------------------------------------------
@@ -163,6 +167,77 @@ def _constraints_all(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo, 
     last_q[6 * n] = 1.0
     return 0, -1
 
+
+@njit(cache=True)
+def gap_matrix(delta_l, uly, ulz, delta_r, ury, urz):
+    """The linearised gap matrix ``G`` of the two contact points and its inverse ``A``.
+
+    ``gap_i = n_iz dz + m_i droll`` (MODEL.md §12, "Two contact points": the approach is its
+    negative) for a rigid offset ``(dz, droll)`` of the wheelset from the contact geometry at
+    fixed y', with ``m_i = (u_i x n_i)_x`` the roll lever of contact i's normal (``u_i`` the
+    contact point from the centre of mass, yaw applied). ``G`` is the transpose of eq. 9's
+    matrix ``B`` (``B (N_L, N_R) = (F_z, M_x)``).
+
+    Parameters
+    ----------
+    delta_l, delta_r : float
+        contact angles [rad]
+    uly, ulz, ury, urz : float
+        contact points relative to the centre of mass (track Y, Z) [m]
+
+    Returns
+    -------
+    tuple of float
+        ``(nlz, ml, nrz, mr, a11, a12, a21, a22, ok)``: the rows of ``G`` and ``A = G^-1``
+        (``ok`` 0.0 where ``G`` is singular)
+    """
+    nly, nlz = -math.sin(delta_l), math.cos(delta_l)
+    nry, nrz = math.sin(delta_r), math.cos(delta_r)
+    ml = uly * nlz - ulz * nly
+    mr = ury * nrz - urz * nry
+    det = nlz * mr - ml * nrz
+    if not abs(det) > 1e-12:
+        return nlz, ml, nrz, mr, 0.0, 0.0, 0.0, 0.0, 0.0
+    return nlz, ml, nrz, mr, mr / det, -ml / det, -nrz / det, nlz / det, 1.0
+
+
+@njit(cache=True)
+def _gap_terms(cache, q, c6, cj6, c, cj):
+    """The z/roll rows with the gap coordinates (``liftoff = "flight"``): per wheelset k
+    ``(dz, droll) - A s_k = 0`` (``A`` of :func:`gap_matrix` at the geometry in
+    ``cache[k]``, ``s_k`` the gap node's two coordinates ``q[6N + 2k : 6N + 2k + 2]``) into
+    ``c`` (2N) and ``cj`` (2N x 8N), from the rows ``c6``, ``cj6`` without them. ``s = 0``
+    gives the rows unchanged. The derivative of ``A`` in y' times ``s`` is left out of the
+    Jacobian (a gap of a millimetre times the geometry's change)."""
+    n = c6.size // 2
+    for i in range(2 * n):
+        c[i] = c6[i]
+        for j in range(8 * n):
+            cj[i, j] = cj6[i, j] if j < 6 * n else 0.0
+    for k in range(n):
+        g = cache[k]
+        cy = math.cos(q[6 * k + 4])
+        _nlz, _ml, _nrz, _mr, a11, a12, a21, a22, ok = gap_matrix(g[7], g[8] * cy, g[9],
+                                                                  g[12], g[13] * cy, g[14])
+        if ok == 0.0:
+            a11, a12, a21, a22 = 0.0, 0.0, 0.0, 0.0
+        s0, s1 = q[6 * n + 2 * k], q[6 * n + 2 * k + 1]
+        c[2 * k] -= a11 * s0 + a12 * s1
+        c[2 * k + 1] -= a21 * s0 + a22 * s1
+        o = 6 * n + 2 * k
+        cj[2 * k, o] = -a11
+        cj[2 * k, o + 1] = -a12
+        cj[2 * k + 1, o] = -a21
+        cj[2 * k + 1, o + 1] = -a22
+
+
+#: ``liftoff = "flight"``: the mass of each gap coordinate, as a share of the wheelset's mass
+#: (the released wheel's normal force is zero up to this mass times the gap's acceleration)
+GAP_MASS_SHARE = 1e-4
+#: ``liftoff = "flight"``: the smallest ``1 + (B^-1 phi)`` of the one-wheel normal/creep
+#: equation (below it the creep force's vertical part would carry the wheel: the one-wheel
+#: Painleve case; the creep forces are scaled down to it and the step counted, ``flight_clips``)
+FLIGHT_DEN_MIN = 0.1
 
 #: half-width of the central difference of the geometry's slopes in y' [m]
 #: (:func:`_geometric_stiffness`)
@@ -282,10 +357,19 @@ class WheelRailContact:
     #: forces; :func:`_geometric_stiffness`: fewer Newton iterations, the same solution)
     geometric_stiffness = True
 
-    def __init__(self, mbs, wheelsets, grounds, speed):
+    def __init__(self, mbs, wheelsets, grounds, speed, liftoff="stop"):
         self.wheelsets = wheelsets
         n = len(wheelsets)
         self.n = n
+        if liftoff not in LIFTOFF_MODES:
+            raise InputError(f"liftoff = {liftoff!r}: expected one of {', '.join(LIFTOFF_MODES)}")
+        if liftoff == "flight" and wheelsets[0].mode != MULTIPLIER:
+            raise InputError("liftoff = 'flight' needs normal_forces = 'multiplier' (eq. 9's "
+                             "balance has no constraint reaction to release)")
+        self.liftoff = liftoff
+        self.flight = liftoff == "flight"
+        for c in wheelsets:
+            c.liftoff = liftoff
         c0 = wheelsets[0]
         self.mode = c0.mode
         self.speed = float(speed)
@@ -335,12 +419,15 @@ class WheelRailContact:
         #: converged state is judged unclamped in the pre-step (leaving the range stops there)
         self.range_clamps = np.zeros(n, dtype=np.int64)
         self._prev_w = np.empty(6)
-        self._res = np.zeros(6 * n)
-        self._jac = np.zeros((6 * n, 6 * n))
+        nc = 8 * n if self.flight else 6 * n      # the element's coordinates (gap nodes: +2)
+        self._res = np.zeros(nc)
+        self._jac = np.zeros((nc, nc))
         self._block = np.zeros((6, 6))
         self._w = [np.empty(6) for _ in range(6)]
         self._c = np.zeros(2 * n)
         self._cj = np.zeros((2 * n, 6 * n))
+        self._c_out = np.zeros(2 * n)             # with the gap terms (flight)
+        self._cj_out = np.zeros((2 * n, nc))
         self._c2 = np.zeros(2)
         self._cj2 = np.zeros((2, 6))
         self._last_q = np.zeros(6 * n + 1)
@@ -348,15 +435,40 @@ class WheelRailContact:
         # the last force evaluation (q, q_t lists; None: invalid) and its results, the base
         # point of a Jacobian at the same state
         self._base_q = None
-        self._base_res = np.zeros(6 * n)
+        self._base_res = np.zeros(nc)
         self._base_out = np.zeros((n, N_OUT))
         self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
         self.calls = 0
         self.jacobian_calls = 0
         self.nodes = [c.node for c in wheelsets]
+        # liftoff = "flight": per wheelset a gap node s = (s_L, s_R) (the linearised normal
+        # gaps of its wheels), held at s = 0 by two coordinate constraints that the pre-step
+        # releases at a lift-off and holds again at the landing (_flight_*)
+        self.gap_nodes, self.gap_constraints = [], []
+        self.fs = np.zeros((n, 2))          # generalised forces on the gap coordinates [N]
+        self.flight_clips = 0               # pre-steps with a one-wheel Painleve clip
+        self._ramp = [[None, None] for _ in range(n)]
+        self._t_flight = None
+        self._gap_idx = None
+        if self.flight:
+            m_g = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=grounds, coordinate=0))
+            for c in wheelsets:
+                g = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0, 0.0],
+                                                initialCoordinates=[0.0, 0.0],
+                                                initialCoordinates_t=[0.0, 0.0],
+                                                numberOfODE2Coordinates=2))
+                mu = GAP_MASS_SHARE * c.params.mass
+                mbs.AddObject(ObjectGenericODE2(nodeNumbers=[g], massMatrix=exu.MatrixContainer(
+                    np.eye(2) * mu)))
+                cons = []
+                for side in range(2):
+                    m_s = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=side))
+                    cons.append(mbs.AddObject(CoordinateConstraint(markerNumbers=[m_g, m_s])))
+                self.gap_nodes.append(g)
+                self.gap_constraints.append(cons)
         self.contact_object = mbs.AddObject(ObjectGenericODE2(
-            nodeNumbers=self.nodes, massMatrix=exu.MatrixContainer(),
+            nodeNumbers=self.nodes + self.gap_nodes, massMatrix=exu.MatrixContainer(),
             forceUserFunction=self.force, jacobianUserFunction=self.jacobian))
         m_all = mbs.AddMarker(MarkerObjectODE2Coordinates(objectNumber=self.contact_object))
         m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=grounds))
@@ -589,11 +701,15 @@ class WheelRailContact:
         if type(q) is list and q == self._q_list:
             return
         self._q_list = None
-        st, k = _constraints_all(*self._kargs, *self._irr, *self._vert, np.asarray(q), self._geo,
+        qn = np.asarray(q, dtype=float)
+        st, k = _constraints_all(*self._kargs, *self._irr, *self._vert,
+                                 qn[:6 * self.n] if self.flight else qn, self._geo,
                                  self._c, self._cj, self._c2, self._cj2, self._last_q,
                                  self._key, self._cache, self.range_clamps)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
+        if self.flight:
+            _gap_terms(self._cache, qn, self._c, self._cj, self._c_out, self._cj_out)
         if type(q) is list:
             self._q_list = list(q)
 
@@ -621,7 +737,7 @@ class WheelRailContact:
             2 residuals per wheelset [m, rad]
         """
         self._evaluate_constraints(t, q)
-        return self._c
+        return self._c_out if self.flight else self._c
 
     def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn Jacobian user function of :meth:`constraint`.
@@ -647,7 +763,7 @@ class WheelRailContact:
             (2 N) x (6 N) Jacobian of the residuals
         """
         self._evaluate_constraints(t, q)
-        return self._cj
+        return self._cj_out if self.flight else self._cj
 
     def coordinates(self, mbs):
         """The element's coordinates and rates (displacements, 6 per wheelset).
@@ -709,6 +825,12 @@ class WheelRailContact:
         self._update_loads(mbs, t)
         q, v = self._kernel_state(q, v)
         self._loads_read = True
+        if self.flight:
+            ts = state_time(mbs)
+            self._flight_state = (q, v)
+            gaps, gap_rates = self._gap_state(mbs)
+            self._flight_landings(mbs, ts, q, v, gaps, gap_rates)
+            self._flight_loads(q, v)
         _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
                     self.loads, self.prev, self._geo, self.out, self._res, self._qa,
                     self.status, self._key, self._cache, False)
@@ -716,11 +838,161 @@ class WheelRailContact:
             qa = q[6 * k:6 * k + 6].copy()
             qa[0] += c.x_ref
             c._after_evaluation(t, qa, v[6 * k:6 * k + 6], int(self.status[k]))
+        if self.flight:
+            self._flight_releases(mbs, ts, q, v)
         if self.mode == MULTIPLIER:
             o = self.out
             self.prev[:, 4] = o[:, I_LEFT + 11] + o[:, I_RIGHT + 11]
             self.prev[:, 5] = o[:, I_TAIL + 5] + o[:, I_TAIL + N_TAIL + 5]
         return True
+
+    # -- flights (liftoff = "flight") -----------------------------------------------------
+    def _gap_state(self, mbs):
+        """The gap nodes' coordinates and rates, ``(n, 2)`` each [m, m/s]."""
+        if self._gap_idx is None:
+            self._gap_idx = np.concatenate([np.arange(2) + mbs.GetNodeODE2Index(g)
+                                            for g in self.gap_nodes])
+        sd = mbs.systemData
+        return (sd.GetODE2Coordinates()[self._gap_idx].reshape(self.n, 2),
+                sd.GetODE2Coordinates_t()[self._gap_idx].reshape(self.n, 2))
+
+    def _gap_rows(self, k):
+        """:func:`gap_matrix` of wheelset k from its outputs at the last evaluation."""
+        o = self.out[k]
+        return gap_matrix(o[I_LEFT + 8], o[I_LEFT + 12], o[I_LEFT + 13], o[I_RIGHT + 8],
+                          o[I_RIGHT + 12], o[I_RIGHT + 13])
+
+    def _flight_landings(self, mbs, ts, q, v, gaps, gap_rates):
+        """Flight time and gap of the released wheels since the last state; a released wheel
+        whose gap has closed (``s <= 0``) lands: its gap constraint holds it again, from the
+        gap it reached (a penetration of at most one step's approach: the constraint's offset
+        starts there and is ramped to zero over the lift-off window, so that the landing's
+        impact is the approach velocity's, not a position jump's); its landing speed (the gap
+        rate) is recorded. The ramps of earlier landings go on."""
+        dt = ts - self._t_flight if self._t_flight is not None else 0.0
+        dt = max(dt, 0.0)
+        self._t_flight = ts
+        window = self.wheelsets[0].liftoff_window
+        for k, c in enumerate(self.wheelsets):
+            for side in range(2):
+                item = self.gap_constraints[k][side]
+                if c.released[side]:
+                    nz = math.cos(self.out[k, (I_LEFT if side == 0 else I_RIGHT) + 8])
+                    c.fly(side, dt, max(float(gaps[k, side]), 0.0) / max(nz, 1e-3))
+                    if gaps[k, side] > 0.0:
+                        c._clip_release = -1     # the gap opened: a flight, not a clip's stop
+                    else:
+                        qa = q[6 * k:6 * k + 6].copy()
+                        qa[0] += c.x_ref
+                        c.land(side, ts, qa)
+                        rec = c.flights["left" if side == 0 else "right"]
+                        rec["landings"] = rec.get("landings", 0) + 1
+                        rec["max_landing_speed_mps"] = max(rec.get("max_landing_speed_mps", 0.0),
+                                                           -float(gap_rates[k, side]))
+                        self._ramp[k][side] = (ts, float(gaps[k, side]))
+                        mbs.SetObjectParameter(item, "offset", float(gaps[k, side]))
+                        mbs.SetObjectParameter(item, "activeConnector", True)
+                    continue
+                ramp = self._ramp[k][side]
+                if ramp is not None:
+                    f = max(0.0, 1.0 - (ts - ramp[0]) / window)
+                    mbs.SetObjectParameter(item, "offset", ramp[1] * f)
+                    if f == 0.0:
+                        self._ramp[k][side] = None
+
+    def _flight_releases(self, mbs, ts, q, v):
+        """Release the gap constraint of every wheel the lift-off criterion marked
+        (:meth:`~exurail.mbs.wheelset.WheelsetContact._judge_release`), then the loads and
+        gap forces of the coming step (:meth:`_flight_loads`)."""
+        any_new = False
+        for k, c in enumerate(self.wheelsets):
+            for side in range(2):
+                if c._release_now[side] and not c.released[side]:
+                    item = self.gap_constraints[k][side]
+                    mbs.SetObjectParameter(item, "activeConnector", False)
+                    mbs.SetObjectParameter(item, "offset", 0.0)
+                    self._ramp[k][side] = None
+                    c.release(side, ts)
+                    any_new = True
+                c._release_now[side] = False
+        if any_new:
+            self._flight_loads(q, v)
+
+    def _flight_loads(self, q, v):
+        """The loads the kernel reads and the gap forces, for wheelsets with a released wheel.
+
+        One wheel released (say L), the other (R) held: the z/roll constraint's two rows act
+        on the wheelset only in the direction of R's normal, ``(n_Rz, m_R)`` in (z, roll), so
+        R's normal force is the R component of the frictionless mapping of what it carried,
+        ``r = (B^-1 F)_R`` (``F`` the lagged multipliers' negatives, ``B`` eq. 9's matrix),
+        less the share of R's own creep force: ``N_R (1 + (B^-1 phi_R(N_R))_R) = r``, solved by
+        fixed point (``phi_R`` R's friction force's vertical force and roll moment per unit
+        normal force, from the kernel at the trial load; the one-wheel joint normal/creep
+        solve). The kernel then reads the load ``N_R (n_R + phi_R)`` (exactly R's contact
+        force: its balance gives ``N_L = 0``, no creep force on L, and R's normal and creep
+        forces), and the gap coordinate s_L gets the generalised force ``(B^-1 N_R
+        phi_R)_L``, the part of R's creep force that the constraint's R direction cannot carry,
+        so that at the converged state the constraint's reaction is R's whole contact force
+        (the friction enters the lateral balance as with both wheels held). Both released: no
+        load, no gap force (free flight). Where ``1 + (B^-1 phi_R)_R`` falls below
+        :data:`FLIGHT_DEN_MIN` (R's creep force would carry the wheel) it is held there (the
+        creep force's share scaled down) and counted in :attr:`flight_clips`."""
+        self.fs[:] = 0.0
+        for k, c in enumerate(self.wheelsets):
+            rel = c.released
+            if not (rel[0] or rel[1]):
+                continue
+            if rel[0] and rel[1]:
+                self.loads[k] = 0.0
+                continue
+            held = 1 if rel[0] else 0
+            base = I_LEFT if held == 0 else I_RIGHT
+            tail = I_TAIL + held * N_TAIL
+            fz, fm = float(self.loads[k, 0]), float(self.loads[k, 1])
+            self._eval_one()
+            nlz, ml, nrz, mr, a11, a12, a21, a22, ok = self._gap_rows(k)
+            if ok == 0.0:
+                continue
+            # B^-1 = A^T: (B^-1 x)_L = a11 x0 + a21 x1, (B^-1 x)_R = a12 x0 + a22 x1
+            col = (a11, a21) if held == 0 else (a12, a22)
+            oth = (a12, a22) if held == 0 else (a11, a21)
+            nz_h, m_h = (nlz, ml) if held == 0 else (nrz, mr)
+            r = col[0] * fz + col[1] * fm
+            n_h = r
+            phi = (0.0, 0.0)
+            clipped = False
+            for _ in range(30):
+                self.loads[k, 0] = n_h * nz_h + n_h * phi[0]
+                self.loads[k, 1] = n_h * m_h + n_h * phi[1]
+                self._eval_one()
+                o = self.out[k]
+                nf = o[base]
+                phi = (o[base + 11] / nf, o[tail + 5] / nf) if nf > 0.0 else (0.0, 0.0)
+                den = 1.0 + col[0] * phi[0] + col[1] * phi[1]
+                clipped = den < FLIGHT_DEN_MIN
+                new = r / max(den, FLIGHT_DEN_MIN)
+                if abs(new - n_h) <= 1e-9 * (abs(r) + 1.0):
+                    n_h = new
+                    break
+                n_h = new
+            if clipped:
+                self.flight_clips += 1
+                d = col[0] * phi[0] + col[1] * phi[1]
+                sc = (FLIGHT_DEN_MIN - 1.0) / d if d != 0.0 else 1.0
+                phi = (sc * phi[0], sc * phi[1])
+            self.loads[k, 0] = n_h * (nz_h + phi[0])
+            self.loads[k, 1] = n_h * (m_h + phi[1])
+            self.fs[k, 1 - held] = n_h * (oth[0] * phi[0] + oth[1] * phi[1])
+        n6 = 6 * self.n
+        self._res[n6:] = self.fs.ravel()
+        self._base_res[n6:] = self._res[n6:]
+
+    def _eval_one(self):
+        """The kernel at the current loads, into ``out`` (the pre-step's evaluation)."""
+        q, v = self._flight_state
+        _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                    self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+                    self.status, self._key, self._cache, False)
 
     def _kernel_state(self, q, v):
         """The coordinates and rates the kernels evaluate (here the nodes'; a curved track's
@@ -739,7 +1011,8 @@ def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
                               y0=0.0, yaw0=0.0, spin_rate0=None, friction: float = 0.4,
                               young: float = 2.1e11, poisson: float = 0.3,
                               polach: dict | None = None, normal_forces: str = "multiplier",
-                              liftoff_window: float = 0.03, static_load=0.0) -> WheelRailContact:
+                              liftoff_window: float = 0.03, static_load=0.0,
+                              liftoff: str = "stop") -> WheelRailContact:
     """Add N wheelsets with one contact element over all of them to ``mbs``.
 
     The other arguments as :func:`exurail.mbs.wheelset.add_wheelset` (``external_force_z`` and
@@ -781,6 +1054,11 @@ def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
         ``"multiplier"`` or ``"balance"``
     liftoff_window : float
         averaging window of the lift-off judgement [s]
+    liftoff : str
+        ``"stop"`` (a lift-off stops the run) or ``"flight"`` (the wheel's contact constraint
+        is released until its gap closes: :meth:`WheelRailContact._flight_loads`; model key
+        ``liftoff``, whose default is ``flight``; this function's default stays ``stop`` for
+        the vehicles, whose flights are not covered)
     static_load : float or sequence of float
         the vertical load each wheelset carries at t = 0 beyond its weight (a preloaded
         suspension's) [N]; it sets only the t = 0 multipliers, so the first evaluation
@@ -814,4 +1092,4 @@ def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
                                 x_constraint="velocity", static_load=float(loads[k]))
         wheelsets.append(c)
         grounds.append(g)
-    return WheelRailContact(mbs, wheelsets, grounds[0], speed)
+    return WheelRailContact(mbs, wheelsets, grounds[0], speed, liftoff=liftoff)

@@ -114,9 +114,13 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         c = element.wheelsets[0]
     elif constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
+        # a lift-off: a flight (the wheel's contact constraint released) or a stop (model
+        # key liftoff; a flight needs the multipliers: eq. 9's balance stops)
+        liftoff = model["liftoff"] if model["normal_forces"] == "multiplier" else "stop"
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
-                                            normal_forces=model["normal_forces"], **kw)
+                                            normal_forces=model["normal_forces"],
+                                            liftoff=liftoff, **kw)
         c = element.wheelsets[0]
     else:
         # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)

@@ -64,6 +64,10 @@ from ..methods.reference import reference_forces_rails, reference_search_rails
 from ..methods.reference import side_gap
 
 HALF_PI = 0.5 * math.pi
+#: what the constraint methods do where a wheel's normal force from the full balance is tensile
+#: on the lift-off window's mean (model key ``liftoff``): stop the run, or release that wheel's
+#: contact constraint until its gap closes (a flight; :class:`exurail.mbs.contact.WheelRailContact`)
+LIFTOFF_MODES = ("flight", "stop")
 #: a contact angle above this is called a flange contact in messages [rad]
 FLANGE_ANGLE = 0.5
 #: flange climb: lift of the wheel beyond its height at the flange's steepest angle [m]
@@ -605,6 +609,11 @@ class WheelsetContact:
     calls: int = 0
     jacobian_calls: int = 0
     initial_status: int = 0           # the t = 0 load solve's (_initial_loads)
+    liftoff: str = "stop"             # "stop" or "flight" (LIFTOFF_MODES)
+    released: list = field(default_factory=lambda: [False, False])
+    _release_now: list = field(default_factory=lambda: [False, False])
+    clip_releases: int = 0            # flights started by the friction-clip rule (flight)
+    _clip_release: int = -1           # the side a clip released at the last state (-1: none)
 
     # -- data handed to the kernels -------------------------------------------------------
     def __post_init__(self):
@@ -616,6 +625,18 @@ class WheelsetContact:
             raise InputError(f"normal_forces = {self.normal_forces!r}: expected one of "
                              f"{', '.join(NORMAL_FORCE_MODES)}")
         self.mode = NORMAL_FORCE_MODES[self.normal_forces]
+        if self.liftoff not in LIFTOFF_MODES:
+            raise InputError(f"liftoff = {self.liftoff!r}: expected one of "
+                             f"{', '.join(LIFTOFF_MODES)}")
+        if self.liftoff == "flight" and self.mode != MULTIPLIER:
+            raise InputError("liftoff = 'flight' needs normal_forces = 'multiplier' (eq. 9's "
+                             "balance has no constraint reaction to release)")
+        # the flights (a wheel whose contact constraint is released, liftoff = "flight"): per
+        # side count, longest, total and the largest vertical gap (the linearised normal gap
+        # over the normal's vertical component), as the reference's (flight_report)
+        self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
+                               "max_lift_m": 0.0} for side in ("left", "right")}
+        self._air = [0.0, 0.0]
         self._steep = steepest_flange(self.method)
         self._steep_angle = steepest_flange_angle(self.method, self._steep)
 
@@ -895,6 +916,9 @@ class WheelsetContact:
         both wheels)."""
         w = self._window
         w.push(t, self.liftoff_window, self._n_raw[0], self._n_raw[1])
+        if self.liftoff == "flight":
+            self._judge_release(w)
+            return
         if st == 0 or not w.full(self.liftoff_window):
             return
         means = [w.mean(side) for side in range(2)]
@@ -909,6 +933,112 @@ class WheelsetContact:
                                  "balance (constraint reactions included) averages "
                                  f"{mean:.0f} N over the last {w.span:.3f} s",
                            status=3 + side)
+
+    def _judge_release(self, w):
+        """``liftoff = "flight"``: mark a wheel in contact for release (``_release_now``; the
+        element releases its contact constraint, :class:`exurail.mbs.contact.WheelRailContact`)
+        where the lift-off criterion of the stop holds for it: its normal force from the full
+        balance, averaged over the last ``liftoff_window`` seconds (the window full), is
+        negative, and so is its value at this state. The mean was stated before any flight was
+        measured: the one that stopped the run, so that a run the stop let through is
+        unchanged (no flight starts), and a single ringing step after a contact jump (the
+        multipliers alternate in sign for tens of steps; their mean over ten steps carries the
+        impulse's sign) starts none. The condition on the current value was added after the
+        first measurement (LUT, 30 m/s x1: a wheel released on a negative mean while its
+        current normal force was +4.9 kN closed its gap at the next step): a wheel the
+        balance presses onto its rail now cannot leave it. A landed wheel's window starts
+        empty (:meth:`land`): it must carry a full window before it can lift again."""
+        self._release_now[0] = self._release_now[1] = False
+        if not w.full(self.liftoff_window):
+            return
+        for side in range(2):
+            if not self.released[side] and w.mean(side) < 0.0 and self._n_raw[side] < 0.0:
+                self._release_now[side] = True
+
+    def release(self, side, t):
+        """Record the release of a wheel's contact constraint (the start of a flight).
+
+        Parameters
+        ----------
+        side : int
+            0 left, 1 right
+        t : float
+            the state's time [s]
+        """
+        self.released[side] = True
+        self._air[side] = 0.0
+        self.flights["left" if side == 0 else "right"]["flights"] += 1
+
+    def land(self, side, t, q):
+        """Record a landing (the wheel's gap closed; the element holds it again).
+
+        A wheel the friction-clip rule released (:meth:`_jammed`) that lands at the first
+        state after its release stops the run (the clip's stop of ``liftoff = "stop"``).
+
+        Parameters
+        ----------
+        side : int
+            0 left, 1 right
+        t : float
+            the state's time [s]
+        q : array_like
+            the wheelset's coordinates (absolute x) [m, rad]
+
+        Raises
+        ------
+        SimulationError
+            for a clip's release whose gap did not open
+        """
+        if self._clip_release == side:
+            # a wheel released by the friction-clip rule whose gap did not open: the flight
+            # does not resolve the clip; the run stops on it as with liftoff = "stop"
+            self._clip_release = -1
+            self.released[side] = False
+            self._stop(t, q, "friction clip: no admissible normal forces with the creep "
+                                   "law's forces (the rigid contact's Painleve-type case), "
+                                   "clip steps over half of the lift-off window; the less "
+                                   f"loaded ({'left' if side == 0 else 'right'}) wheel, "
+                                   "released, did not leave its rail (its gap closed at the "
+                                   "next step): no flight resolves it")
+        self.released[side] = False
+        self._air[side] = 0.0
+        self._window = TimeWindow()      # the landed wheel carries a full window before a lift
+        self._jam_window = TimeWindow()
+
+    def fly(self, side, dt, gap_vertical):
+        """Add ``dt`` of flight of a released wheel and its vertical gap.
+
+        Parameters
+        ----------
+        side : int
+            0 left, 1 right
+        dt : float
+            time since the last state [s]
+        gap_vertical : float
+            the wheel's gap to its rail, vertical (linearised normal gap over the normal's
+            vertical component) [m]
+        """
+        rec = self.flights["left" if side == 0 else "right"]
+        self._air[side] += dt
+        rec["airborne_s"] += dt
+        rec["longest_s"] = max(rec["longest_s"], self._air[side])
+        rec["max_lift_m"] = max(rec["max_lift_m"], float(gap_vertical))
+
+    def flight_report(self):
+        """The flights recorded so far, per side (``liftoff = "flight"``; None with ``"stop"``).
+
+        Returns
+        -------
+        dict or None
+            ``{"left": {...}, "right": {...}}`` with ``flights`` (number), ``longest_s``,
+            ``airborne_s`` (total time with the wheel's contact released) [s] and
+            ``max_lift_m`` (the largest vertical gap to the rail in a flight: the linearised
+            normal gap of the released wheel over its normal's vertical component) [m], as
+            :meth:`ReferenceContact.flight_report`
+        """
+        if self.liftoff != "flight":
+            return None
+        return {k: dict(v) for k, v in self.flights.items()}
 
     def _jammed(self, t, q, st):
         """Statuses 16/17 at a converged state: a friction clip (the joint normal/creep
@@ -931,6 +1061,17 @@ class WheelsetContact:
         if not w.full(self.liftoff_window):
             return
         share = w.mean(0)
+        if share >= 0.5 - 1e-12 and self.liftoff == "flight":
+            # a flight instead of the stop: the clip's less loaded wheel (the one the creep
+            # forces unload) is released; it lands at once where its gap does not open. The
+            # clip window starts empty again (a full window of clips before the next release)
+            side = 0 if st == 16 else 1
+            if not self.released[side]:
+                self._release_now[side] = True
+                self._clip_release = side
+                self.clip_releases += 1
+            self._jam_window = TimeWindow()
+            return
         if share >= 0.5 - 1e-12:
             name = "left" if st == 16 else "right"
             self._stop(t, q, "friction clip: no admissible normal forces with the creep law's "
@@ -994,8 +1135,9 @@ class WheelsetContact:
             self.nadal_m[side] = 0.0
 
     def _side_in_contact(self, side):
-        """Whether a wheel touches its rail (the constraint methods' wheels always do)."""
-        return True
+        """Whether a wheel touches its rail (the constraint methods' wheels do unless their
+        contact constraint is released, ``liftoff = "flight"``)."""
+        return not self.released[side]
 
     def _stop(self, t, q, cause, status=20):
         """Stop the run with a :class:`~exurail.errors.SimulationError` naming ``cause``;
