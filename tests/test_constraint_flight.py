@@ -74,6 +74,11 @@ def test_lift_off_is_a_flight_and_lands(method):
     assert np.all(np.abs(rows[flying, 1]) < 1.0), rows[flying, 1].min()
     assert np.all(np.abs(rows[flying, 2]) < 1e-6) and np.all(np.abs(rows[flying, 3]) < 1e-6)
     assert np.max(rows[flying, 5]) > 1e-3
+    # the constraint carried the held wheel's whole contact force, friction included (the gap
+    # force's sign: flipped, the difference was 2.5 %; the median over the
+    # flight's steps, since a step where the roll moment ends lags by a step)
+    err = np.median(e.flight_carry_errors)
+    assert len(e.flight_carry_errors) > 10 and err < 5e-3, err
     # the right wheel carries the whole weight during the flight (and the roll moment's
     # reaction), between 0.5 and 3 times the weight along its normal
     weight = c.params.mass * c.params.gravity

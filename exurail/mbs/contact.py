@@ -449,6 +449,12 @@ class WheelRailContact:
         self.fs = np.zeros((n, 2))          # generalised forces on the gap coordinates [N]
         self.flight_clips = 0               # pre-steps with a one-wheel Painleve clip
         self._ramp = [[None, None] for _ in range(n)]
+        #: one wheel released: per step the relative difference between the load the
+        #: constraint carried over it and the held wheel's contact force set for it at its
+        #: start (:meth:`_flight_loads`; the gap forces' check; large where the other loads
+        #: change within the step: it lags by one step as every multiplier load)
+        self.flight_carry_errors = []
+        self._target = [None] * n
         self._t_flight = None
         self._gap_idx = None
         if self.flight:
@@ -940,6 +946,13 @@ class WheelRailContact:
         self.fs[:] = 0.0
         for k, c in enumerate(self.wheelsets):
             rel = c.released
+            tgt = self._target[k]
+            if tgt is not None and tgt[0] == (rel[0], rel[1]) and tgt[2] != self._t_flight:
+                # what the constraint carried over the step against the load this method set
+                # for it (one wheel held: its whole contact force, friction included)
+                err = math.hypot(self.loads[k, 0] - tgt[1][0], self.loads[k, 1] - tgt[1][1])
+                self.flight_carry_errors.append(err / (abs(tgt[1][0]) + abs(tgt[1][1]) + 1.0))
+            self._target[k] = None
             if not (rel[0] or rel[1]):
                 continue
             if rel[0] and rel[1]:
@@ -983,6 +996,7 @@ class WheelRailContact:
             self.loads[k, 0] = n_h * (nz_h + phi[0])
             self.loads[k, 1] = n_h * (m_h + phi[1])
             self.fs[k, 1 - held] = n_h * (oth[0] * phi[0] + oth[1] * phi[1])
+            self._target[k] = ((rel[0], rel[1]), self.loads[k].copy(), self._t_flight)
         n6 = 6 * self.n
         self._res[n6:] = self.fs.ravel()
         self._base_res[n6:] = self._res[n6:]
