@@ -202,19 +202,24 @@ def gap_matrix(delta_l, uly, ulz, delta_r, ury, urz):
 
 
 @njit(cache=True)
-def _gap_terms(cache, q, c6, cj6, c, cj):
+def _gap_terms(cache, q, c6, cj6, c, cj, released):
     """The z/roll rows with the gap coordinates (``liftoff = "flight"``): per wheelset k
     ``(dz, droll) - A s_k = 0`` (``A`` of :func:`gap_matrix` at the geometry in
     ``cache[k]``, ``s_k`` the gap node's two coordinates ``q[6N + 2k : 6N + 2k + 2]``) into
     ``c`` (2N) and ``cj`` (2N x 8N), from the rows ``c6``, ``cj6`` without them. ``s = 0``
     gives the rows unchanged. The derivative of ``A`` in y' times ``s`` is left out of the
-    Jacobian (a gap of a millimetre times the geometry's change)."""
+    Jacobian (a gap of a millimetre times the geometry's change). A wheelset with both
+    wheels held (``released[k]`` 0) gets its rows without the gap terms (its s is held at 0:
+    the same residuals; the gap coordinates decoupled, so that its Newton iterates are
+    those without gap nodes)."""
     n = c6.size // 2
     for i in range(2 * n):
         c[i] = c6[i]
         for j in range(8 * n):
             cj[i, j] = cj6[i, j] if j < 6 * n else 0.0
     for k in range(n):
+        if released[k] == 0:
+            continue
         g = cache[k]
         cy = math.cos(q[6 * k + 4])
         _nlz, _ml, _nrz, _mr, a11, a12, a21, a22, ok = gap_matrix(g[7], g[8] * cy, g[9],
@@ -455,6 +460,7 @@ class WheelRailContact:
         #: change within the step: it lags by one step as every multiplier load)
         self.flight_carry_errors = []
         self._target = [None] * n
+        self._released = np.zeros(n, dtype=np.int64)     # per wheelset: a wheel released
         self._t_flight = None
         self._gap_idx = None
         if self.flight:
@@ -467,12 +473,7 @@ class WheelRailContact:
                 mu = GAP_MASS_SHARE * c.params.mass
                 mbs.AddObject(ObjectGenericODE2(nodeNumbers=[g], massMatrix=exu.MatrixContainer(
                     np.eye(2) * mu)))
-                cons = []
-                for side in range(2):
-                    m_s = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=side))
-                    cons.append(mbs.AddObject(CoordinateConstraint(markerNumbers=[m_g, m_s])))
                 self.gap_nodes.append(g)
-                self.gap_constraints.append(cons)
         self.contact_object = mbs.AddObject(ObjectGenericODE2(
             nodeNumbers=self.nodes + self.gap_nodes, massMatrix=exu.MatrixContainer(),
             forceUserFunction=self.force, jacobianUserFunction=self.jacobian))
@@ -484,6 +485,15 @@ class WheelRailContact:
         for c in wheelsets:
             c.contact_object = self.contact_object
             c.zroll_constraint = self.constraint_object
+        # the gap constraints after the z/roll constraint (their multipliers last: with every
+        # wheel held the gap coordinates are decoupled, _gap_terms, and the wheelsets' Newton
+        # system is eliminated in the same order as without them)
+        for g in self.gap_nodes:
+            cons = []
+            for side in range(2):
+                m_s = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=side))
+                cons.append(mbs.AddObject(CoordinateConstraint(markerNumbers=[m_g, m_s])))
+            self.gap_constraints.append(cons)
         self.hooks = pre_step_hooks(mbs).hooks
         pre_step_hooks(mbs).contacts.append(self)
         self._started = False
@@ -715,7 +725,8 @@ class WheelRailContact:
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
         if self.flight:
-            _gap_terms(self._cache, qn, self._c, self._cj, self._c_out, self._cj_out)
+            _gap_terms(self._cache, qn, self._c, self._cj, self._c_out, self._cj_out,
+                       self._released)
         if type(q) is list:
             self._q_list = list(q)
 
@@ -946,6 +957,10 @@ class WheelRailContact:
         self.fs[:] = 0.0
         for k, c in enumerate(self.wheelsets):
             rel = c.released
+            r = 1 if (rel[0] or rel[1]) else 0
+            if r != self._released[k]:
+                self._released[k] = r
+                self._q_list = None          # the rows change with it at the same q
             tgt = self._target[k]
             if tgt is not None and tgt[0] == (rel[0], rel[1]) and tgt[2] != self._t_flight:
                 # what the constraint carried over the step against the load this method set
