@@ -896,6 +896,8 @@ class WheelRailContact:
                 if c.released[side]:
                     nz = math.cos(self.out[k, (I_LEFT if side == 0 else I_RIGHT) + 8])
                     c.fly(side, dt, max(float(gaps[k, side]), 0.0) / max(nz, 1e-3))
+                    if ts <= c._t_release[side]:
+                        continue                 # the release's own state (a repeated step)
                     if gaps[k, side] > 0.0:
                         c._clip_release = -1     # the gap opened: a flight, not a clip's stop
                     else:

@@ -613,6 +613,7 @@ class WheelsetContact:
     released: list = field(default_factory=lambda: [False, False])
     _release_now: list = field(default_factory=lambda: [False, False])
     clip_releases: int = 0            # flights started by the friction-clip rule (flight)
+    _t_release: list = field(default_factory=lambda: [-math.inf, -math.inf])
     _clip_release: int = -1           # the side a clip released at the last state (-1: none)
 
     # -- data handed to the kernels -------------------------------------------------------
@@ -966,6 +967,7 @@ class WheelsetContact:
             the state's time [s]
         """
         self.released[side] = True
+        self._t_release[side] = float(t)
         self._air[side] = 0.0
         self.flights["left" if side == 0 else "right"]["flights"] += 1
 
