@@ -329,7 +329,9 @@ def warn_liftoff_window(label: str, model: Model, stream=None) -> None:
 
 
 def flight_line(flights) -> str:
-    """One log line of the reference's flights (:meth:`~exurail.mbs.wheelset.ReferenceContact.flight_report`).
+    """One log line of the flights (:meth:`~exurail.mbs.wheelset.ReferenceContact.flight_report`).
+
+    The constraint methods' with ``liftoff = "flight"`` too, with their landings.
 
     Parameters
     ----------
@@ -349,9 +351,11 @@ def flight_line(flights) -> str:
         if not f["flights"]:
             parts.append(f"{side} none")
             continue
+        land = (f", {f['landings']} landed, at up to {f['max_landing_speed_mps']:.3f} m/s"
+                if "max_landing_speed_mps" in f else "")      # the constraint methods' flights
         parts.append(f"{side} {f['flights']} (longest {f['longest_s'] * 1e3:.1f} ms, "
                      f"{f['airborne_s'] * 1e3:.1f} ms without contact, vertical gap up to "
-                     f"{f['max_lift_m'] * 1e3:.2f} mm)")
+                     f"{f['max_lift_m'] * 1e3:.2f} mm{land})")
     return "flights: " + ", ".join(parts)
 
 

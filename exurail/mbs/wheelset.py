@@ -917,7 +917,7 @@ class WheelsetContact:
         both wheels)."""
         w = self._window
         w.push(t, self.liftoff_window, self._n_raw[0], self._n_raw[1])
-        if self.liftoff == "flight":
+        if getattr(self, "liftoff", "stop") == "flight":
             self._judge_release(w)
             return
         if st == 0 or not w.full(self.liftoff_window):
@@ -1063,7 +1063,7 @@ class WheelsetContact:
         if not w.full(self.liftoff_window):
             return
         share = w.mean(0)
-        if share >= 0.5 - 1e-12 and self.liftoff == "flight":
+        if share >= 0.5 - 1e-12 and getattr(self, "liftoff", "stop") == "flight":
             # a flight instead of the stop: the clip's less loaded wheel (the one the creep
             # forces unload) is released; it lands at once where its gap does not open. The
             # clip window starts empty again (a full window of clips before the next release)
