@@ -356,6 +356,10 @@ class WheelRailContact:
         the ground node of the z/roll constraint
     speed : float
         forward speed V [m/s]
+    liftoff : str
+        ``"stop"`` or ``"flight"`` (per wheelset a gap node and two gap constraints, released
+        at a lift-off and held again at the landing: :meth:`_flight_loads`; multiplier normal
+        forces only)
     """
 
     #: add the z/roll constraint's geometric stiffness to the Jacobian (multiplier normal

@@ -733,7 +733,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     res = RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
                     failed_iterates=sum(int(getattr(e, "failed_iterates", 0)) for e in elements),
                     initial_status=initial_status, jam_x_m=jams)
-    if all(hasattr(c, "flight_report") for c in ws):     # the reference: per wheelset
+    # the reference: per wheelset (a constraint method's vehicle stops on a lift-off: None)
+    if all(hasattr(c, "flight_report") and c.flight_report() is not None for c in ws):
         res.flights = [c.flight_report() for c in ws]
         if progress:
             for k, f in enumerate(res.flights):

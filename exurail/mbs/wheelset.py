@@ -569,6 +569,14 @@ class WheelsetContact:
         number of Jacobian evaluations
     initial_status : int
         the status of the t = 0 multiplier solve with friction (:func:`_initial_loads`)
+    liftoff : str
+        ``"stop"`` (a lift-off stops the run) or ``"flight"`` (the wheel's contact constraint
+        is released by the element over the wheelsets,
+        :class:`exurail.mbs.contact.WheelRailContact`, which sets it; :data:`LIFTOFF_MODES`)
+    released : list of bool
+        per side (left, right) whether its contact constraint is released (in flight)
+    clip_releases : int
+        flights started by the friction-clip rule (``liftoff = "flight"``, :meth:`_jammed`)
     """
 
     method: ContactMethod
