@@ -114,9 +114,13 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         c = element.wheelsets[0]
     elif constrained:
         # the contact element over N wheelsets with N = 1 (the same numerics as add_wheelset)
+        # a lift-off: a flight (the wheel's contact constraint released) or a stop (model
+        # key liftoff; a flight needs the multipliers: eq. 9's balance stops)
+        liftoff = model["liftoff"] if model["normal_forces"] == "multiplier" else "stop"
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
-                                            normal_forces=model["normal_forces"], **kw)
+                                            normal_forces=model["normal_forces"],
+                                            liftoff=liftoff, **kw)
         c = element.wheelsets[0]
     else:
         # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)
@@ -421,7 +425,9 @@ def warn_liftoff_window(label: str, model: Model, stream=None) -> None:
 
 
 def flight_line(flights) -> str:
-    """One log line of the reference's flights (:meth:`~exurail.mbs.wheelset.ReferenceContact.flight_report`).
+    """One log line of the flights (:meth:`~exurail.mbs.wheelset.ReferenceContact.flight_report`).
+
+    The constraint methods' with ``liftoff = "flight"`` too, with their landings.
 
     Parameters
     ----------
@@ -441,9 +447,11 @@ def flight_line(flights) -> str:
         if not f["flights"]:
             parts.append(f"{side} none")
             continue
+        land = (f", {f['landings']} landed, at up to {f['max_landing_speed_mps']:.3f} m/s"
+                if "max_landing_speed_mps" in f else "")      # the constraint methods' flights
         parts.append(f"{side} {f['flights']} (longest {f['longest_s'] * 1e3:.1f} ms, "
                      f"{f['airborne_s'] * 1e3:.1f} ms without contact, vertical gap up to "
-                     f"{f['max_lift_m'] * 1e3:.2f} mm)")
+                     f"{f['max_lift_m'] * 1e3:.2f} mm{land})")
     return "flights: " + ", ".join(parts)
 
 
