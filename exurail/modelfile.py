@@ -105,13 +105,13 @@ SCHEMA = {
                          "full balance negative on a mean over this time stops the run (a "
                          "value longer than the run turns the stop off); not used by the "
                          "reference, which flies and lands: reference_max_flight_s"),
-    "liftoff": ("scenario", str, "flight", None,
+    "liftoff": ("scenario", str, "stop", None,
                 "constraint methods on a single wheelset (exurail run, compare, sweep): flight "
-                "(a wheel whose normal force from the full balance is negative on the "
+                "(experimental, known defects: README 'Lift-off as a flight'; a wheel whose normal force from the full balance is negative on the "
                 "liftoff_window_s mean has its contact constraint released, no normal or creep "
                 "force, until its gap closes; the landing is an impact carried by the "
                 "constraint; flights reported as the reference's) or stop (the run stops "
-                "there, as before 2026-12-17); vehicles and curved track always stop"),
+                "there, the default); vehicles, curved track and normal_forces = balance always stop"),
     "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
                                "the reference model's opt-in stop on a flight: a wheel without "
                                "any contact for this long stops the run; 0 (default): off, "
