@@ -56,9 +56,9 @@ def test_klingel_wavelength_of_the_conicity_method(ideal, profile, variant):
     ("new", "conicity"), ("worn", "conicity"), ("worn", "expfit"),
     pytest.param("new", "expfit", marks=pytest.mark.xfail(
         strict=True, reason="new S1002's exponential fit is too flat at the centre (its "
-        "equivalent conicity at 3 mm is 0.093 against 0.18): its wavelength is longer (about "
-        "40 % longer: 12.43 m against the LUT's 8.89 m, re-measured 2026-12-17 after 58afc4e); "
-        "see README.md and "
+        "equivalent conicity at 3 mm is 0.123 against 0.18): its wavelength is longer (about "
+        "21 % longer: first cycle 10.73 m against the LUT's 8.89 m, same 60 m run, y0 = 3 mm, "
+        "measured by review 2026-12-17 on the fit with its flange branch); see README.md and "
         "validation/expfit_en15302"))])
 def test_methods_agree_at_3mm_amplitude(ideal, profile, method):
     """At the amplitude where the conicity method takes its conicity (3 mm), every method runs
