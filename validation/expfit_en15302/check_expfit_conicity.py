@@ -36,7 +36,8 @@ KNOWN = {
 }
 # worn 1 mm was a non-strict xfail (0.0501 against 0.05) until the radius was fitted on the tread
 # alone (2026-12-17, expflange: r1 + r2 exp(r3 u) up to flange contact, a flange branch beyond):
-# +0.0484, within the tolerance by 0.0016, so no longer listed.
+# +0.0484, within the tolerance by 0.0016, so no longer listed. New 5 mm passes the same way
+# (+0.0484 against 0.05, measured by review 2026-12-17): both sit 0.0016 inside the limit.
 
 
 @pytest.fixture(scope="module")
