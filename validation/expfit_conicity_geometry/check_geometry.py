@@ -96,9 +96,11 @@ def test_lateral_resultant_on_the_flange_at_ideal_gauge(methods, profile, name):
     """At ga = 0 (where z and roll are integrated) the balance holds over the whole range,
     flange included: 1 % of max |W dz/dy'| there, wherever eq. 9 is admissible. It is not (a
     normal force negative) exactly where the flange normal's roll lever is negative (expfit since
-    its flange follows the search to 70 deg, 2026-12-17: new 6.30-7.48 mm, worn 7.98-9.13 mm at
-    ga = 0; the search's own geometry has such a band too), one band per side around the
-    steepest angle; conicity has none."""
+    its flange follows the search to 70 deg, 2026-12-17: new 6.175-7.475 mm, worn 7.825-9.100 mm
+    at ga = 0; the search's own geometry has such a band too), one band per side around the
+    steepest angle; conicity has none. The band contains both joints of the fit's flange
+    pieces (flange contact 6.255 / 7.855 mm, the steepest point 6.40 / 8.00 mm), so this check
+    does not cover the table's miss there (README.md, "Open (review 2026-12-17)")."""
     m = methods[profile, name]
     y = np.linspace(-0.014, 0.014, 1121)
     adm = []
@@ -165,8 +167,8 @@ def test_reported_slopes_are_those_of_the_height_and_roll(methods, profile, name
 def test_expfit_bounded_over_the_whole_range(methods, profile):
     """Over the method's whole range (|u| <= 15 mm): delta < pi/2, cos delta > 0, rolling radii
     0.40 ... 0.52 m; the kernel's geometry is the fit's (SideFit.r, SideFit.delta: the rising
-    exponentials, the flank, the flange branch); the fit is continuous at its joints (flange
-    contact u_hold, the steepest point u_peak) and pinned to the search there; r and delta held
+    exponentials, the flank, the flange branch); the fit is continuous in value (not in slope)
+    at its joints (flange contact u_hold, the steepest point u_peak) and pinned to the search there; r and delta held
     below the fitted domain (u < -10 mm) at the fit's end values."""
     m = methods[profile, "expfit"]
     y = np.linspace(-0.015, 0.015, 3001)
