@@ -174,8 +174,10 @@ def _model_energy(ref, y, z, roll):
 
 @pytest.mark.xfail(strict=True, reason=(
     "the force along the normals alone is not -grad U on new S1002's two tread points "
-    "(measured 2026-12-17: vertical 7 % off at y' = 0 ... 0.3 mm, the Hertz constants' change "
-    "with the state; lateral up to 1.7 % of the resultant, the shares'); the conservative "
+    "(measured by review 2026-12-17: vertical 7.6 / 7.3 / 6.0 / 4.0 % off at y' = 0 / 0.1 / "
+    "-0.2 / 0.3 mm, the Hertz constants' change with the state; the test fails at this "
+    "vertical assert first, so the lateral force (up to 1.7 % of the resultant, the shares', "
+    "measured separately earlier) and the roll moment are not tested here); the conservative "
     "kernel on branch refcons-conservative passes (<= 0.06 %) but moves N off Hertz's N(d) "
     "and the static load sharing by 7 % (validation/vehicle_energy/README.md)"))
 @pytest.mark.parametrize("y", [0.0, 0.0001, -0.0002, 0.0003])
@@ -185,8 +187,10 @@ def test_two_point_contact_forces_are_the_gradient_of_the_model_energy(ref, trac
     on the state. Without damping and friction the force must still be -grad U of the model's
     own energy U (the shares' sum of w_t 2/5 K_t d_t^2.5), differenced here over (y', z, roll):
     vertical force and lateral force within 0.2 % of the resultant, roll moment within 0.2 % of
-    it times 0.75 m. The kernel's force along the normals alone misses by up to 7 % (vertical,
-    the Hertz constants' change with the state) and 1.7 % (lateral, the shares'); the
+    it times 0.75 m. The kernel's force along the normals alone misses by up to 7.6 % (vertical,
+    the Hertz constants' change with the state: 7.6 / 7.3 / 6.0 / 4.0 % at the four y'); the
+    vertical assert comes first and fails, so the lateral one (1.7 %, the shares', measured
+    separately) and the roll moment are not reached while this is an xfail; the
     frictionless, undamped vehicle gains 1.9 J in 1 s (validation/vehicle_energy). A kernel
     with the rest of the gradient (branch refcons-conservative) passes at <= 0.06 %."""
     z0, roll, _rig = static_state(ref, y, track)
