@@ -36,6 +36,9 @@ def _impulse_windows(profile, y0):
 # the starts around the (7.5 mm new, 9 mm worn), all as measured (2026-12-17, rejstep):
 # every one's balance holds in every window laid; on the worn profile from 8.9 and 9.1 mm no
 # window containing the landing can be laid (the check's rule, a strict xfail)
+# Known weakness (review 2026-12-17): the xfail covers the whole test, so any other assertion
+# failure of these two runs (e.g. a balance miss in a window laid) would xfail as well; only an
+# unexpected pass is caught. Not restructured; stated in README.md.
 _NO_LANDING_WINDOW = pytest.mark.xfail(strict=True, reason=(
     "no 0.3 s window containing the flange/tread landing (57 / 60 ms) can be laid: the next "
     "contact switch (0.285 / 0.273 s) lies within 0.12 s before every end such a window can "
