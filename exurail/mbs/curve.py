@@ -64,7 +64,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..errors import InputError, SimulationError
+from ..errors import InputError
 from ..methods.contact_forces import N_OUT
 from ..methods.reference import EXTRA_KEYS
 from ..track.irregularity_data import lookup_kernel
@@ -639,6 +639,70 @@ class RailFrames:
     def _kernel_state(self, q, v):
         return self.rail_state(q, v)
 
+    # -- Exudyn user functions: the same for both curved elements, which give the compiled
+    # call over all wheelsets (_frame_forces, _frame_jacobian) and the judgement of its status
+    def force(self, mbs, t, itemNumber, q, q_t):
+        """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
+
+        All wheelsets in one compiled call: the coordinates into the rail frames, the
+        tangent-track kernels there, the forces back into F.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s]
+        itemNumber : int
+            the object's item number
+        q : array_like
+            the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,
+            spin [rad] in the frame F)
+        q_t : array_like
+            their rates [m/s, rad/s]
+
+        Returns
+        -------
+        ndarray
+            generalised forces [N, N m], 6 per wheelset
+        """
+        self.calls += 1
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._check_stations(t, q)
+        self._judge_frame_iterate(self._frame_forces(q, q_t), t)
+        return self._res
+
+    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
+        """Exudyn Jacobian user function of :meth:`force` (one compiled call).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            the system
+        t : float
+            time [s]
+        itemNumber : int
+            the object's item number
+        q : array_like
+            the element's coordinates (displacements) [m, rad]
+        q_t : array_like
+            their rates [m/s, rad/s]
+        f_q : float
+            factor of the stiffness part [-]
+        f_qt : float
+            factor of the damping part [s]
+
+        Returns
+        -------
+        ndarray
+            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
+        """
+        self.jacobian_calls += 1
+        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        self._check_stations(t, q)
+        self._judge_frame_iterate(self._frame_jacobian(q, q_t, f_q, f_qt), t)
+        return self._jac
+
 
 
 class CurvedWheelRailContact(RailFrames, WheelRailContact):
@@ -675,80 +739,27 @@ class CurvedWheelRailContact(RailFrames, WheelRailContact):
         self._init_frames(wheelsets, speed, design, z_ref, s_range, fictitious, frame_offsets)
         self._cj_c = np.zeros((2 * self.n, 6 * self.n))
 
-    def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,
-            spin [rad] in the frame F)
-        q_t : array_like
-            their rates [m/s, rad/s]
-
-        Returns
-        -------
-        ndarray
-            generalised forces [N, N m], 6 per wheelset
-        """
-        self.calls += 1
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        st = _curve_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
-                           self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
-                           self._res, self._qa, self.status, self._key, self._cache, True,
-                           *self._track, self._inertia, self._qc, self._vc, self._rot,
-                           self._res_c, self.fictitious, *self._frame)
-        self._count_clamped()
-        if st != 0:
-            self._fail(t, self._qc, self.status)
-        return self._res
-
-    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
-        """Exudyn Jacobian user function of :meth:`force`.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements)
-        q_t : array_like
-            their rates
-        f_q : float
-            factor of the stiffness part [-]
-        f_qt : float
-            factor of the damping part [s]
-
-        Returns
-        -------
-        ndarray
-            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
-        """
-        self.jacobian_calls += 1
-        w = self._w
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        st = _curve_jacobian(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
+    def _frame_forces(self, q, q_t):
+        return _curve_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
                              self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
-                             float(f_q), float(f_qt), self._jac, self._block, w[0], w[1], w[2],
-                             w[3], w[4], w[5], self.status, self._geo_b, self._prev_w,
-                             self._key, self._cache, *self._track, self._inertia, self._qc,
-                             self._vc, self._rot, self._jac_c, *self._frame)
+                             self._res, self._qa, self.status, self._key, self._cache, True,
+                             *self._track, self._inertia, self._qc, self._vc, self._rot,
+                             self._res_c, self.fictitious, *self._frame)
+
+    def _frame_jacobian(self, q, q_t, f_q, f_qt):
+        w = self._w
+        return _curve_jacobian(self.mode, *self._kargs, self.material, *self._irr, self.x_ref,
+                               self.z_ref, q, q_t, self.loads, self.prev, self._geo, self.out,
+                               float(f_q), float(f_qt), self._jac, self._block, w[0], w[1],
+                               w[2], w[3], w[4], w[5], self.status, self._geo_b, self._prev_w,
+                               self._key, self._cache, *self._track, self._inertia, self._qc,
+                               self._vc, self._rot, self._jac_c, *self._frame)
+
+    def _judge_frame_iterate(self, st, t):
+        """As the tangent-track element: clamped iterates counted, a hard status stops."""
         self._count_clamped()
         if st != 0:
             self._fail(t, self._qc, self.status)
-        return self._jac
 
     def _evaluate_constraints(self, t, q):
         self._check_stations(t, q, absolute=True)
@@ -1250,77 +1261,24 @@ class CurvedReferenceContact(RailFrames):
     def _args(self):
         return (*self._kargs, self.material, *self._irr, *self._vert, self.x_ref, self.z_ref)
 
-    def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function: the elastic contacts and F's fictitious loads (one call).
+    def _frame_forces(self, q, q_t):
+        return _ref_curve_forces(*self._args(), q, q_t, self.out, self.extra, self._res,
+                                 self._res_c, self._qa, self.status, *self._track,
+                                 self._inertia, self._qc, self._vc, self._rot, self.fictitious,
+                                 *self._frame)
 
-        All wheelsets in one compiled call: the contacts in the rail frames, the forces in F.
+    def _frame_jacobian(self, q, q_t, f_q, f_qt):
+        return _ref_curve_jacobian(*self._args(), q, q_t, self.out, self.extra, float(f_q),
+                                   float(f_qt), self._jac, self._jac_c, self._block, self._qa,
+                                   self.status, *self._track, self._inertia, self._qc, self._vc,
+                                   self._rot, *self._frame)
 
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,
-            spin [rad] in the frame F)
-        q_t : array_like
-            their rates [m/s, rad/s]
-
-        Returns
-        -------
-        ndarray
-            generalised forces [N, N m], 6 per wheelset
-        """
-        self.calls += 1
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        st = _ref_curve_forces(*self._args(), q, q_t, self.out, self.extra, self._res,
-                               self._res_c, self._qa, self.status, *self._track, self._inertia,
-                               self._qc, self._vc, self._rot, self.fictitious, *self._frame)
+    def _judge_frame_iterate(self, st, t):
+        """A Newton iterate the kernel cannot evaluate (_SOFT): counted, not raised (that
+        wheelset's forces and Jacobian block are zero there); the converged state is judged in
+        the pre-step."""
         if st != 0:
-            # a Newton iterate the kernel cannot evaluate (_SOFT): counted, not raised; the
-            # converged state is judged in the pre-step
             self.failed_iterates += 1
-        return self._res
-
-    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
-        """Exudyn Jacobian user function of :meth:`force` (one compiled call).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements)
-        q_t : array_like
-            their rates
-        f_q : float
-            factor of the stiffness part [-]
-        f_qt : float
-            factor of the damping part [s]
-
-        Returns
-        -------
-        ndarray
-            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
-        """
-        self.jacobian_calls += 1
-        q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        st = _ref_curve_jacobian(*self._args(), q, q_t, self.out, self.extra, float(f_q),
-                                 float(f_qt), self._jac, self._jac_c, self._block, self._qa,
-                                 self.status, *self._track, self._inertia, self._qc, self._vc,
-                                 self._rot, *self._frame)
-        if st != 0:
-            self.failed_iterates += 1           # as in force: judged at the converged state
-        return self._jac
 
     def pre_step(self, mbs, t):
         """Every wheelset at the converged state of the last step, in its rail frame.
@@ -1350,15 +1308,7 @@ class CurvedReferenceContact(RailFrames):
             va = vc[o:o + 6].copy()
             st = _ref_generalized(*self._kargs, self.material, *self._irr, *self._vert,
                                   float(self.z_ref[k]), qa, va, c._out, c.extra, self._res_w)
-            if st != 0:
-                c.fail(st, t, qa)
-            if "error" in c.initial:        # no consistent initial state
-                c.status = 12
-                raise SimulationError(c.initial["error"])
-            c.last[:] = c._out
-            c.last_extra[:] = c.extra
-            c._flight(t_state, qa)
-            c._check_state(t, qa, va)
+            c._judge_converged(st, t, qa, va, lambda: t_state)
         return True
 
 

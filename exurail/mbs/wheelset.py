@@ -730,9 +730,36 @@ class WheelsetContact:
         return _generalized(self.mode, *self._kargs, self.material, *self._irr, np.asarray(q),
                             np.asarray(q_t), lz, lm, self.prev, self._geo, self._out, self._res)
 
+    # -- the kernels and the judgement of a Newton iterate, per contact model -------------
+    # (force and jacobian below are the same for every tangent-track element: the reference's
+    # override these three)
+    def _forces_at(self, mbs, t, qa, q_t):
+        """The kernel's generalised forces at ``qa`` (absolute x) into ``self._res``; its status."""
+        return self._evaluate(mbs, t, qa, q_t)
+
+    def _jacobian_at(self, mbs, t, qa, q_t, f_q, f_qt):
+        """The kernel's Jacobian at ``qa`` (absolute x) into ``self._jac``; its status."""
+        lz, lm = self._loads(mbs, t)
+        return _jacobian(self.mode, *self._kargs, self.material, *self._irr, qa,
+                         np.asarray(q_t), lz, lm, self.prev, self._geo, self._out, float(f_q),
+                         float(f_qt), self._jac)
+
+    def _judge_iterate(self, st, t, qa, result):
+        """A Newton iterate's status: a hard one stops the run (a soft one, SOFT_STATUS, is
+        judged at the converged state, :meth:`pre_step`); returns ``result``."""
+        if st != 0 and st not in SOFT_STATUS:
+            self.fail(st, t, qa)
+        return result
+
     # -- Exudyn user functions ------------------------------------------------------------
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the generalised contact forces on the wheelset.
+
+        The same for every tangent-track element: the constraint methods' kernel (a hard status
+        stops the run), the reference's elastic one (:class:`ReferenceContact`: an iterate it
+        cannot evaluate gets zero forces, judged at the converged state) and the reference's on
+        the moving-mass track (:class:`ReferenceTrackContact`: 12 coordinates, the wheelset's
+        then the track node's).
 
         Parameters
         ----------
@@ -743,24 +770,24 @@ class WheelsetContact:
         itemNumber : int
             the object's item number
         q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
+            the element's coordinates (displacements; x, y, z [m], roll, yaw, spin [rad], then
+            on the moving-mass track the track node's [m])
         q_t : array_like
             their rates [m/s, rad/s]
 
         Returns
         -------
         ndarray
-            generalised forces [N, N m], 6 entries
+            generalised forces [N, N m], 6 entries (12 on the moving-mass track)
         """
         self.calls += 1
         qa = self._absolute(q)
-        st = self._evaluate(mbs, t, qa, q_t)
-        if st != 0 and st not in SOFT_STATUS:
-            self.fail(st, t, qa)
-        return self._res
+        return self._judge_iterate(self._forces_at(mbs, t, qa, q_t), t, qa, self._res)
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
         """Exudyn Jacobian user function of :meth:`force` (finite differences inside the kernel).
+
+        The reference's kernels reuse one online search for the velocity columns.
 
         Parameters
         ----------
@@ -771,7 +798,7 @@ class WheelsetContact:
         itemNumber : int
             the object's item number
         q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
+            the element's coordinates (displacements; as :meth:`force`) [m, rad]
         q_t : array_like
             their rates [m/s, rad/s]
         f_q : float
@@ -782,17 +809,13 @@ class WheelsetContact:
         Returns
         -------
         ndarray
-            ``f_q df/dq + f_qt df/dq_t``, 6 x 6 [N/m, N, N s/m, ...]
+            ``f_q df/dq + f_qt df/dq_t``, 6 x 6 (12 x 12 on the moving-mass track) [N/m, N,
+            N s/m, ...]
         """
         self.jacobian_calls += 1
-        lz, lm = self._loads(mbs, t)
         qa = self._absolute(q)
-        st = _jacobian(self.mode, *self._kargs, self.material, *self._irr, qa,
-                       np.asarray(q_t), lz, lm, self.prev, self._geo, self._out, float(f_q),
-                       float(f_qt), self._jac)
-        if st != 0 and st not in SOFT_STATUS:
-            self.fail(st, t, qa)
-        return self._jac
+        return self._judge_iterate(self._jacobian_at(mbs, t, qa, q_t, f_q, f_qt), t, qa,
+                                   self._jac)
 
     def _evaluate_constraint(self, t, q):
         """Fill the residuals ``_c`` and their Jacobian ``_cj`` at ``q`` (one compiled call)."""
@@ -1766,72 +1789,30 @@ class ReferenceContact(WheelsetContact):
             self._tip.append((b + float(m.wheel[k, 0, i]), -(r0 + float(m.wheel[k, 1, i])),
                               q0 + dq * j))
 
-    def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function: the elastic contact forces on the wheelset.
+    # -- the kernels of WheelsetContact.force / jacobian and the judgement of an iterate ----
+    def _forces_at(self, mbs, t, qa, q_t):
+        return _ref_generalized(*self._kargs, self.material, *self._irr, *self._vert,
+                                self.z_ref, qa, np.asarray(q_t), self._out, self.extra,
+                                self._res)
 
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
-        q_t : array_like
-            their rates [m/s, rad/s]
+    def _jacobian_at(self, mbs, t, qa, q_t, f_q, f_qt):
+        return _ref_jacobian(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
+                             qa, np.asarray(q_t), self._out, self.extra, float(f_q),
+                             float(f_qt), self._jac)
 
-        Returns
-        -------
-        ndarray
-            generalised forces [N, N m], 6 entries
-        """
-        self.calls += 1
-        qa = self._absolute(q)
-        st = _ref_generalized(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
-                              qa, np.asarray(q_t), self._out, self.extra, self._res)
-        if st not in (0, 5, 9):     # 5 and 9 at a Newton iterate: judged at the converged state
-            # so is every other status of an iterate (a diverging one's: 7, 8, 10, 11), with no
-            # contact forces there; Exudyn goes on or halves the step (exurail.mbs.curve._SOFT)
-            self._res[:] = 0.0
-            self.failed_iterates += 1
-        return self._res
-
-    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
-        """Exudyn Jacobian user function of :meth:`force` (one online search for the velocity columns).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
-        q_t : array_like
-            their rates [m/s, rad/s]
-        f_q : float
-            factor of the stiffness part (d force / d q) [-]
-        f_qt : float
-            factor of the damping part (d force / d q_t) [s]
-
-        Returns
-        -------
-        ndarray
-            ``f_q df/dq + f_qt df/dq_t``, 6 x 6
-        """
-        self.jacobian_calls += 1
-        qa = self._absolute(q)
-        st = _ref_jacobian(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref, qa,
-                           np.asarray(q_t), self._out, self.extra, float(f_q), float(f_qt),
-                           self._jac)
+    def _judge_iterate(self, st, t, qa, result):
+        """5 and 9 at a Newton iterate are judged at the converged state; so is every other
+        status of an iterate (a diverging one's: 7, 8, 10, 11), with no contact forces (and no
+        Jacobian) there: Exudyn goes on or halves the step (:data:`exurail.mbs.curve._SOFT`)."""
         if st not in (0, 5, 9):
-            self._jac[:] = 0.0              # as in force: judged at the converged state
+            result[:] = 0.0
             self.failed_iterates += 1
-        return self._jac
+        return result
+
+    def _state(self, mbs):
+        """The node's coordinates (absolute x) and rates at the current state."""
+        q = self._absolute(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates))
+        return q, np.asarray(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates_t))
 
     def pre_step(self, mbs, t):
         """Evaluate the contact at the converged state: store the outputs and check for flight.
@@ -1848,10 +1829,18 @@ class ReferenceContact(WheelsetContact):
         bool
             True to go on
         """
-        q = self._absolute(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates))
-        q_t = mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates_t)
-        st = _ref_generalized(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
-                              q, np.asarray(q_t), self._out, self.extra, self._res)
+        q, q_t = self._state(mbs)
+        self._judge_converged(self._forces_at(mbs, t, q, q_t), t, q, q_t,
+                              lambda: self.judged_time(mbs, t))
+        return True
+
+    def _judge_converged(self, st, t, q, q_t, state_time_of):
+        """What every reference element's pre-step does with the contact evaluated at a
+        converged state (outputs in ``_out``, ``extra``; status ``st``; ``q`` absolute, the
+        wheelset's six coordinates first): judge the status and the initial state, store the
+        outputs, the flights (at the time ``state_time_of()``, :meth:`judged_time`) and the
+        derailment criteria. Shared by :class:`ReferenceTrackContact` and
+        :class:`exurail.mbs.curve.CurvedReferenceContact` (per wheelset, in its rail frame)."""
         if st != 0:
             self.fail(st, t, q)
         if "error" in self.initial:         # no consistent initial state (after falling through)
@@ -1859,9 +1848,8 @@ class ReferenceContact(WheelsetContact):
             raise SimulationError(self.initial["error"])
         self.last[:] = self._out
         self.last_extra[:] = self.extra
-        self._flight(self.judged_time(mbs, t), q)
-        self._check_state(t, q, q_t)
-        return True
+        self._flight(state_time_of(), q[:6])
+        self._check_state(t, q[:6], q_t[:6])
 
     def judged_time(self, mbs, t):
         """The time of the state a pre-step judges.
@@ -2159,69 +2147,15 @@ class ReferenceTrackContact(ReferenceContact):
         qa[0] += self.x_ref
         return qa
 
-    def force(self, mbs, t, itemNumber, q, q_t):
-        """Exudyn force user function (12 coordinates: the wheelset's, then the track's).
+    def _forces_at(self, mbs, t, qa, q_t):
+        return _reft_generalized(*self._kargs, self.material, *self._irr, *self._vert,
+                                 self.z_ref, qa, np.asarray(q_t, dtype=float), self._out,
+                                 self.extra, self._res)
 
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the 12 coordinates: the wheelset's (displacements) and the track node's [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-
-        Returns
-        -------
-        ndarray
-            generalised forces [N, N m], 12 entries
-        """
-        self.calls += 1
-        st = _reft_generalized(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
-                               self._absolute(q), np.asarray(q_t, dtype=float), self._out,
-                               self.extra, self._res)
-        if st not in (0, 5, 9):
-            self._res[:] = 0.0
-            self.failed_iterates += 1
-        return self._res
-
-    def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
-        """Exudyn Jacobian user function of :meth:`force` (12 x 12).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the 12 coordinates: the wheelset's (displacements) and the track node's [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        f_q : float
-            factor of the stiffness part [-]
-        f_qt : float
-            factor of the damping part [s]
-
-        Returns
-        -------
-        ndarray
-            ``-(f_q df/dq + f_qt df/dq_t)``, 12 x 12
-        """
-        self.jacobian_calls += 1
-        st = _reft_jacobian(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
-                            self._absolute(q), np.asarray(q_t, dtype=float), self._out,
-                            self.extra, float(f_q), float(f_qt), self._jac)
-        if st not in (0, 5, 9):
-            self._jac[:] = 0.0
-            self.failed_iterates += 1
-        return self._jac
+    def _jacobian_at(self, mbs, t, qa, q_t, f_q, f_qt):
+        return _reft_jacobian(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
+                              qa, np.asarray(q_t, dtype=float), self._out, self.extra,
+                              float(f_q), float(f_qt), self._jac)
 
     def _rails_now(self):
         """The rails' displacements ``(u_L, w_L, u_R, w_R)`` [m] at the judged state."""
@@ -2248,35 +2182,15 @@ class ReferenceTrackContact(ReferenceContact):
                               mbs.GetNodeOutput(self.track_node, ot.Coordinates_t)])
         return self._absolute(q), q_t
 
-    def pre_step(self, mbs, t):
-        """As :meth:`ReferenceContact.pre_step`, with the rails where the track node has them.
+    def _state(self, mbs):
+        return self.state(mbs)
 
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-
-        Returns
-        -------
-        bool
-            True to go on
-        """
-        q, q_t = self.state(mbs)
-        st = _reft_generalized(*self._kargs, self.material, *self._irr, *self._vert, self.z_ref,
-                               q, q_t, self._out, self.extra, self._res)
-        if st != 0:
-            self.fail(st, t, q)
-        if "error" in self.initial:
-            self.status = 12
-            raise SimulationError(self.initial["error"])
-        self.last[:] = self._out
-        self.last_extra[:] = self.extra
-        self.track_state[:] = q[6:]
-        self._flight(self.judged_time(mbs, t), q[:6])
-        self._check_state(t, q[:6], q_t[:6])
-        return True
+    def _judge_converged(self, st, t, q, q_t, state_time_of):
+        """As :meth:`ReferenceContact._judge_converged`, the track node's state kept first
+        (the rails of the flight judgement, :meth:`_rails_now`)."""
+        if st == 0 and "error" not in self.initial:
+            self.track_state[:] = q[6:]
+        super()._judge_converged(st, t, q, q_t, state_time_of)
 
 
 def _rigid_slopes(track, y_rel, ga, direction):
