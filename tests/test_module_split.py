@@ -32,6 +32,10 @@ SPLITS = {
                                             "exurail.scenarios.vehicle_en14363"),
     "exurail.outputs.assessment": ("exurail.outputs.running_safety", "exurail.outputs.butterworth",
                                    "exurail.outputs.en14363"),
+    "exurail.mbs.wheelset": ("exurail.mbs.wheelset_element", "exurail.mbs.element_kernels",
+                             "exurail.mbs.reference_element", "exurail.mbs.reference_kernels",
+                             "exurail.mbs.criteria", "exurail.mbs.initial_state",
+                             "exurail.mbs.pre_step"),
 }
 
 

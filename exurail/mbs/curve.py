@@ -70,7 +70,8 @@ from ..methods.reference import EXTRA_KEYS
 from ..track.irregularity_data import lookup_kernel
 from .contact import (WheelRailContact, _constraints_all, _forces_all, _jacobian_all,
                       pre_step_hooks)
-from .wheelset import _ref_generalized, _ref_jacobian, add_reference_wheelset
+from .reference_kernels import _ref_generalized, _ref_jacobian
+from .wheelset import add_reference_wheelset
 
 HALF_PI = 0.5 * math.pi
 
@@ -1086,7 +1087,7 @@ class FrameLoads:
 # twice: the element uses the frame hook of :mod:`exurail.mbs.curve` (:class:`RailFrames`,
 # :func:`_frame_to_rail` into the rail frames, :func:`forces_to_frame` /
 # :func:`jacobian_to_frame` back into F) around the tangent-track reference kernels of
-# :mod:`exurail.mbs.wheelset` (``_ref_generalized``, ``_ref_jacobian``), unchanged. So the
+# :mod:`exurail.mbs.reference_kernels` (``_ref_generalized``, ``_ref_jacobian``), unchanged. So the
 # creepage terms are those of the constraint methods (the absolute yaw rate ``psi_dot + Omega
 # cos(phi)`` in the longitudinal creepages and the spin, the centre's absolute velocity resolved
 # along and across the local tangent, ``Omega x_i`` and ``V (1 - kappa y)`` included, the roll
