@@ -243,3 +243,20 @@ def test_steepest_flange_is_the_fits_steepest_point_on_both_sides():
     assert abs(yl - m.fit.left.flange[0]) <= 3e-5
     al, ar = W.steepest_flange_angle(m, ((yl, zl), (yr, zr)))
     assert al == pytest.approx(1.2248, abs=2e-4) and ar == pytest.approx(al, abs=1e-6)
+
+
+# -- (e) both wheelset builders refuse an unknown Polach option ----------------------------------
+
+@pytest.mark.parametrize("name", ["conicity", "reference"])
+def test_an_unknown_polach_option_is_refused_by_both_builders(name):
+    """add_wheelset and add_reference_wheelset share one material vector
+    (exurail.mbs.wheelset._material): a misspelt Polach option is refused, naming it, by the
+    constraint methods' builder and by the reference's (which before 2026-12-17 ignored it)."""
+    import exudyn as exu
+    from exurail.errors import InputError
+    model = load_model().set(["irregularities=none"])
+    track = build_track(model, "new")
+    method = build_method(name, track, model)
+    mbs = exu.SystemContainer().AddSystem()
+    with pytest.raises(InputError, match="unknown Polach parameter.*kaa"):
+        W.add_wheelset(mbs, method, from_spec("none", length=10.0), 30.0, polach={"kaa": 1.0})

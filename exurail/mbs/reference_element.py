@@ -59,8 +59,7 @@ class ReferenceContact(WheelsetContact):
 
     def __post_init__(self):
         self._kargs = self.method.kernel_args()
-        self._irr = self.irregularities.arrays()
-        self._vert = self.irregularities.vertical_arrays()[2:]
+        self._init_track_and_flights()
         # the flange's steepest point depends on the profiles alone: once per model object
         steep = getattr(self.method, "_steepest_flange", None)
         if steep is None:
@@ -68,12 +67,8 @@ class ReferenceContact(WheelsetContact):
             steep = (s, steepest_flange_angle(self.method, s))
             self.method._steepest_flange = steep
         self._steep, self._steep_angle = steep
-        self._air = [0.0, 0.0]
-        # the flights (a wheel without any contact): per side count, longest, total, and the
-        # largest vertical gap between wheel and rail profile (max_lift_m: a gap, not a lift)
+        # a wheel without any contact is in flight (max_lift_m: a gap, not a lift)
         self._flying = [False, False]
-        self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
-                               "max_lift_m": 0.0} for side in ("left", "right")}
         self._t_call = None
         # per side the flange tip (the lowest point of the wheel profile, its largest radius)
         # in the wheel's side frame (eta lateral, zeta vertical from the axle) and the rail's
@@ -250,11 +245,8 @@ class ReferenceContact(WheelsetContact):
             if not self._flying[side]:
                 self._flying[side] = True
                 rec["flights"] += 1
-            self._air[side] += dt
-            rec["airborne_s"] += dt
-            rec["longest_s"] = max(rec["longest_s"], self._air[side])
-            if gap < 1e29:      # the vertical gap between the profiles (not the lift)
-                rec["max_lift_m"] = max(rec["max_lift_m"], float(gap))
+            # the vertical gap between the profiles (not the lift); none found: not recorded
+            self.fly(side, dt, float(gap) if gap < 1e29 else -math.inf)
             if max_flight > 0.0 and self._air[side] >= max_flight - 1e-12:
                 self._stop(t, q, f"lift-off: the {name} wheel has had no contact for "
                                  f"{self._air[side]:.3f} s (a flight; the opt-in stop "

@@ -96,6 +96,20 @@ def _start(irr: Irregularities, x0):
     return x0
 
 
+def _material(young, poisson, friction, polach):
+    """The material and friction vector of both builders
+    (:func:`~exurail.methods.contact_forces.material_vector`) from the Polach options
+    ``polach`` (``friction_ratio``, ``friction_decay``, ``ka``, ``ks``, ``creep_law``); an
+    unknown option is refused."""
+    pk = dict(polach or {})
+    mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
+                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0),
+                          pk.pop("creep_law", "polach"))
+    if pk:
+        raise InputError(f"unknown Polach parameter(s) {sorted(pk)}")
+    return mat
+
+
 def _add_body(mbs, c, x0, params, speed, z_ref, initial, spin0, vz0=0.0, vroll0=0.0,
               x_constraint=True):
     """Node, rigid body, gravity and the x = V t constraint of a wheelset; returns the ground
@@ -248,12 +262,7 @@ def _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0, spin_
         if not math.isfinite(v):
             raise InputError(f"{name} = {v!r} must be finite")
     x0 = _start(irregularities, x0)
-    pk = dict(polach or {})
-    mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
-                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0),
-                          pk.pop("creep_law", "polach"))
-    if pk:
-        raise InputError(f"unknown Polach parameter(s) {sorted(pk)}")
+    mat = _material(young, poisson, friction, polach)
     al0, ga0 = irregularities.at(x0)
     g0 = method.geometry(0.0, 0.0)
     gi = method.geometry(y0 - float(al0), float(ga0))
@@ -422,10 +431,7 @@ def add_reference_wheelset(mbs, ref, irregularities: Irregularities, speed: floa
     if not (math.isfinite(speed) and speed > 0):
         raise InputError(f"speed = {speed!r} m/s must be positive")
     x0 = _start(irregularities, x0)
-    pk = dict(polach or {})
-    mat = material_vector(young, poisson, None, friction, pk.pop("friction_ratio", 1.0),
-                          pk.pop("friction_decay", 0.0), pk.pop("ka", 1.0), pk.pop("ks", 1.0),
-                          pk.pop("creep_law", "polach"))
+    mat = _material(young, poisson, friction, polach)
     al0, ga0 = irregularities.at(x0)
     rigid = contact_search(ref.track, np.array([y0 - float(al0)]), float(ga0))
     rigid0 = contact_search(ref.track, np.array([0.0]), 0.0)

@@ -146,8 +146,7 @@ class WheelsetContact:
     def __post_init__(self):
         m = self.method
         self._kargs = (m.kind, m.table, m.params)
-        self._irr = self.irregularities.arrays()
-        self._vert = self.irregularities.vertical_arrays()[2:]
+        self._init_track_and_flights()
         if self.normal_forces not in NORMAL_FORCE_MODES:
             raise InputError(f"normal_forces = {self.normal_forces!r}: expected one of "
                              f"{', '.join(NORMAL_FORCE_MODES)}")
@@ -158,14 +157,21 @@ class WheelsetContact:
         if self.liftoff == "flight" and self.mode != MULTIPLIER:
             raise InputError("liftoff = 'flight' needs normal_forces = 'multiplier' (eq. 9's "
                              "balance has no constraint reaction to release)")
-        # the flights (a wheel whose contact constraint is released, liftoff = "flight"): per
-        # side count, longest, total and the largest vertical gap (the linearised normal gap
-        # over the normal's vertical component), as the reference's (flight_report)
+        self._steep = steepest_flange(self.method)
+        self._steep_angle = steepest_flange_angle(self.method, self._steep)
+
+    def _init_track_and_flights(self):
+        """The irregularities' arrays the kernels take and the empty flight records, for this
+        element and the reference's. The flights: per side count, longest, total time in the air
+        and the largest vertical gap (here, ``liftoff = "flight"``: a wheel whose contact
+        constraint is released, its linearised normal gap over the normal's vertical component;
+        the reference's: a wheel without any contact, the gap between wheel and rail profile),
+        :meth:`fly`, :meth:`flight_report`."""
+        self._irr = self.irregularities.arrays()
+        self._vert = self.irregularities.vertical_arrays()[2:]
         self.flights = {side: {"flights": 0, "longest_s": 0.0, "airborne_s": 0.0,
                                "max_lift_m": 0.0} for side in ("left", "right")}
         self._air = [0.0, 0.0]
-        self._steep = steepest_flange(self.method)
-        self._steep_angle = steepest_flange_angle(self.method, self._steep)
 
     def _absolute(self, q):
         """The node's coordinates with the absolute x (Exudyn hands the force, its Jacobian and
