@@ -124,6 +124,10 @@ def hertz_constant_johnson(curv_x, curv_y, young=2.1e11, poisson=0.3):
     return 1.0e4 / d ** 1.5
 
 
+#: reference methods of simulate_every_step by (profile, reference_damping_spm)
+_METHODS: dict = {}
+
+
 def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alpha=0.5,
                         friction=0.4, speed=5.0, lateral_force=0.0):
     """A reference run (no irregularities) recording every solver step in the pre-step:
@@ -139,8 +143,16 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
 
     model = load_model().set(["irregularities=none", f"distance_m={max(distance, 1.0)}",
                               f"reference_damping_spm={alpha}"])
-    track = build_track(model, profile)
-    ref = build_method("reference", track, model)
+    # the track and the reference method once per (profile, damping): the method's flange sweep
+    # (exurail.mbs.wheelset.steepest_flange, about 3 s, cached on the method object) would
+    # otherwise be repeated by every run; the product reuses a method across runs the same way
+    # (exurail.scenarios.run.build_method's cache); distance_m enters only the irregularities
+    key = (profile, float(alpha))
+    if key not in _METHODS:
+        track = build_track(model, profile)
+        _METHODS[key] = build_method("reference", track, model)
+    ref = _METHODS[key]
+    track = ref.track
     irr = irregularities_for(model)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
