@@ -39,6 +39,28 @@ INERTIA_TOL = {"R1200": 0.001}
 CURVE_DISTANCE = "distance_m=287"
 
 
+#: (track, method) by model file, method and the model's non-scenario values: the tangent
+#: check's two runs and the shared-frame check's two runs build their method once (a build
+#: takes seconds; the product reuses built methods across runs, exurail.scenarios.ensemble)
+_BUILT: dict = {}
+
+
+def _built(m, method):
+    """The new profile's track and the method ``method`` for model ``m``, built once per model
+    source, method and non-scenario values (every key outside the schema's scenario keys)."""
+    import json
+
+    from exurail.modelfile import SCHEMA
+    from exurail.scenarios.run import build_method, build_track
+    key = (str(m.source), method, json.dumps(
+        {k: v for k, v in m.values.items() if SCHEMA.get(k, ("",))[0] != "scenario"},
+        sort_keys=True, default=str))
+    if key not in _BUILT:
+        track = build_track(m, "new")
+        _BUILT[key] = (track, build_method(method, track, m, {}))
+    return _BUILT[key]
+
+
 def _vehicle_run(settings, method="lut", applied=False):
     """A vehicle run (``simulate_vehicle``) with its CSV columns; with ``applied`` also each
     wheelset's applied lateral force in its canted rail frame per output row (the contact
@@ -54,12 +76,10 @@ def _vehicle_run(settings, method="lut", applied=False):
     import exurail.mbs.vehicle as V
     from exurail.mbs.contact import pre_step_hooks
     from exurail.mbs.wheelset import state_time
-    from exurail.scenarios.run import build_method, build_track
     from exurail.scenarios.vehicle_run import vehicle_assessment, vehicle_irregularities
 
     m = load_model(VEHICLE).set(settings)
-    track = build_track(m, "new")
-    meth = build_method(method, track, m, {})
+    track, meth = _built(m, method)
     irr = vehicle_irregularities(m)
     rows = []
     orig = V.create_vehicle
@@ -255,7 +275,7 @@ def _offset_wheelset_run(monkeypatch, x_i):
     from exurail.mbs.contact import pre_step_hooks
     from exurail.mbs.simulate import simulate
     from exurail.mbs.wheelset import state_time
-    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.scenarios.run import irregularities_for
     rows = []
     base = C.CurvedWheelRailContact
 
@@ -285,8 +305,7 @@ def _offset_wheelset_run(monkeypatch, x_i):
 
     monkeypatch.setattr(C, "CurvedWheelRailContact", Offset)
     m = load_model().set(FREE_CURVE)
-    track = build_track(m, "new")
-    meth = build_method("conicity", track, m)
+    track, meth = _built(m, "conicity")
     r = simulate(m, track, meth, irregularities_for(m), "new", progress=False)
     assert r.status == "complete", r.message
     return m, meth, np.array(rows)
