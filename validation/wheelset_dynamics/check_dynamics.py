@@ -13,6 +13,30 @@ from exurail.scenarios.run import PROFILES, build_method, build_track, irregular
 from exurail.mbs.simulate import simulate
 
 
+#: (track, method) by profile, method name and the model's non-scenario values: built once in
+#: this file (a build takes up to 1.6 s; the product reuses built methods across runs the same
+#: way, exurail.scenarios.run.build_method's cache)
+_BUILT: dict = {}
+
+
+def _method(name, prof, model):
+    """The track of ``prof`` and the method ``name`` on it for ``model``, built once per
+    profile, method and non-scenario model values (``conicity-constant``: the conicity method
+    with constant contact angles)."""
+    from exurail.modelfile import SCHEMA
+    key = (prof, name) + tuple((k, repr(model[k])) for k, spec in SCHEMA.items()
+                               if spec[0] != "scenario")
+    if key not in _BUILT:
+        tkey = ("track",) + key[:1] + key[2:]
+        if tkey not in _BUILT:
+            _BUILT[tkey] = build_track(model, prof)
+        track = _BUILT[tkey]
+        m = (make_method("conicity", track, contact_angles="constant")
+             if name == "conicity-constant" else build_method(name, track, model))
+        _BUILT[key] = (track, m)
+    return _BUILT[key]
+
+
 def wavelengths(x, y):
     s = np.sign(y)
     i = np.nonzero((s[:-1] < 0) & (s[1:] >= 0))[0]
@@ -25,10 +49,8 @@ def ideal():
     model = load_model().set(["irregularities=none", "distance_m=60", "y0_m=0.003"])
     runs = {}
     for prof in PROFILES:
-        track = build_track(model, prof)
         for name in ("lut", "expfit", "conicity", "conicity-constant"):
-            m = (make_method("conicity", track, contact_angles="constant")
-                 if name == "conicity-constant" else build_method(name, track, model))
+            track, m = _method(name, prof, model)
             r = simulate(model, track, m, irregularities_for(model), prof, progress=False)
             assert r.status == "complete", r.message
             wl = wavelengths(r.data["x_m"], r.data["y_m"])
@@ -70,9 +92,8 @@ def test_methods_agree_at_3mm_amplitude(ideal, profile, method):
 
 def test_static_equilibrium_at_rest_in_the_centre():
     model = load_model().set(["irregularities=none", "distance_m=10"])
-    track = build_track(model, "new")
     for name in ("lut", "expfit", "conicity"):
-        m = build_method(name, track, model)
+        track, m = _method(name, "new", model)
         r = simulate(model, track, m, irregularities_for(model), "new", progress=False)
         assert r.status == "complete", (name, r.message)
         d = r.data
@@ -126,13 +147,12 @@ def test_bounded_on_the_scenario():
     model = load_model()
     irr = irregularities_for(model)
     for prof in PROFILES:
-        track = build_track(model, prof)
         # 2 mm past the search's flange contact (geometry/expfit.py, FIT_PAST_FLANGE)
-        flange_end = (build_method("expfit", track, model).fit.left.flange_contact_u
+        flange_end = (_method("expfit", prof, model)[1].fit.left.flange_contact_u
                       + FIT_PAST_FLANGE)
         for name in ("lut", "expfit", "conicity"):
-            r = simulate(model, track, build_method(name, track, model), irr, prof,
-                         progress=False)
+            track, meth = _method(name, prof, model)
+            r = simulate(model, track, meth, irr, prof, progress=False)
             assert r.status == "complete", r.message
             if name != "conicity":
                 assert np.max(np.abs(r.data["y_rel_m"])) < flange_end
