@@ -71,6 +71,11 @@ def run_every_step(profile="new", y0=0.0, distance=0.5, step=5e-4, alpha=0.5, fr
     mbs = sc.AddSystem()
     c = add_reference_wheelset(mbs, ref, irr, speed, WheelsetParameters(), y0=y0,
                                friction=friction, liftoff_window=liftoff_window)
+    # the flange's steepest point (exurail.mbs.wheelset.steepest_flange, a sweep of about 3 s
+    # that the contact caches on its method object) depends on the profiles alone, which the
+    # copy shares with the cached method: kept there, so the next copy does not repeat it
+    if "_steepest_flange" in vars(ref):
+        vars(_MODELS[key]).setdefault("_steepest_flange", ref._steepest_flange)
     if vz0:
         v0 = list(mbs.GetNodeParameter(c.node, "initialVelocities"))
         v0[2] += float(vz0)
