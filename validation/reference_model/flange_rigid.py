@@ -149,8 +149,14 @@ def simulate_every_step(profile="new", y0=0.0075, distance=30.0, step=5e-4, alph
     # (exurail.scenarios.run.build_method's cache); distance_m enters only the irregularities
     key = (profile, float(alpha))
     if key not in _METHODS:
-        track = build_track(model, profile)
+        same = [m for (p, _a), m in _METHODS.items() if p == profile]
+        track = same[0].track if same else build_track(model, profile)
         _METHODS[key] = build_method("reference", track, model)
+        # the sweep depends on the profiles alone (the rigid search: reference.geometry), not
+        # on the damping: a method of another damping on the same track hands it on
+        done = [vars(m)["_steepest_flange"] for m in same if "_steepest_flange" in vars(m)]
+        if done:
+            vars(_METHODS[key]).setdefault("_steepest_flange", done[0])
     ref = _METHODS[key]
     track = ref.track
     irr = irregularities_for(model)
