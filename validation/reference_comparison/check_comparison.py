@@ -184,9 +184,14 @@ def reference_peaks(seed, track):
     highest distinct left-wheel normal-load peaks: (n, pk, k near a jump, null rate p0, P)."""
     if seed not in _PEAKS:
         model = load_model().set(["distance_m=60", f"irregularity_seed={seed}"])
-        tr = build_track(model, "new")
-        r = simulate(model, tr, build_method("reference", tr, model), irregularities_for(model),
-                     "new", progress=False)
+        # the track and the reference method once for the three seeds (the seed is a scenario
+        # key; the method's flange sweep, about 3 s, is cached on the method object, and the
+        # ensemble reuses its methods across seeds the same way: exurail.scenarios.ensemble)
+        if "method" not in _PEAKS:
+            tr = build_track(model, "new")
+            _PEAKS["method"] = (tr, build_method("reference", tr, model))
+        tr, ref = _PEAKS["method"]
+        r = simulate(model, tr, ref, irregularities_for(model), "new", progress=False)
         assert r.status == "complete", r.message
         # the left wheel's normal load: its largest value over every solver step of each
         # output interval (the reference's peaks last 1-1.5 ms, the output step is 10 ms)
