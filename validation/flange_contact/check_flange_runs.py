@@ -3,22 +3,40 @@ impulse balance, and multiplier against balance (eq. 9) on the tread. Criteria: 
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
-from exurail.modelfile import load_model
+from exurail.modelfile import SCHEMA, load_model
 from exurail.scenarios.run import build_method, build_track, irregularities_for
 from exurail.mbs.simulate import simulate
 
 MASS, G = 1813.0, 9.81
 
 
+#: the runs of this file by (profile, method, model values): the flange start's LUT runs
+#: (7.5 mm new, 9 mm worn, 30 m, every step) serve both the impulse balance and the flange
+#: fixture, which asked for the same model (its step_s=0.003 is the default)
+_RUNS: dict = {}
+#: (track, method) by profile, method and the model's non-scenario values (the product's
+#: ensemble reuses a built method across runs the same way: exurail.scenarios.ensemble)
+_METHODS: dict = {}
+
+
 def _run(profile, method, *sets):
     model = load_model().set(["irregularities=none", *sets])
-    track = build_track(model, profile)
-    r = simulate(model, track, build_method(method, track, model), irregularities_for(model),
-                 profile, progress=False)
-    return r
+    key = (profile, method, json.dumps(model.values, sort_keys=True, default=str))
+    if key not in _RUNS:
+        mkey = (profile, method) + tuple((k, repr(model[k])) for k, spec in SCHEMA.items()
+                                         if spec[0] != "scenario")
+        if mkey not in _METHODS:
+            track = build_track(model, profile)
+            _METHODS[mkey] = (track, build_method(method, track, model))
+        track, meth = _METHODS[mkey]
+        _RUNS[key] = simulate(model, track, meth, irregularities_for(model), profile,
+                              progress=False)
+    return _RUNS[key]
 
 
 _IMPULSE_WINDOWS = {}

@@ -30,18 +30,32 @@ PROFILES = ("new", "worn")
 HERE = Path(__file__).resolve().parent
 
 
+#: this process's tracks and built methods (at most four profile/model pairs): see case()
+_BUILT: dict = {}
+
+
 def case(params):
     """One seed on one profile: the named methods' runs (plain data in, plain data out)."""
     from exurail.mbs.simulate import simulate
     from exurail.modelfile import load_model
     from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.modelfile import SCHEMA
     seed, profile = int(params["seed"]), params["profile"]
     model = load_model().set([f"irregularity_seed={seed}", *params.get("sets", ())])
-    track = build_track(model, profile)
+    # the track and the methods once per profile and model in this process, not per seed (the
+    # seed is a scenario key; exurail's ensemble reuses its built methods the same way)
+    key = (profile,) + tuple((k, repr(model[k])) for k, spec in SCHEMA.items()
+                             if spec[0] != "scenario")
+    if key not in _BUILT:
+        if len(_BUILT) >= 4:
+            _BUILT.clear()
+        _BUILT[key] = (build_track(model, profile), {})
+    track, cache = _BUILT[key]
     irr = irregularities_for(model)
     out = []
     for m in params.get("methods", METHODS):
-        r = simulate(model, track, build_method(m, track, model), irr, profile, progress=False)
+        r = simulate(model, track, build_method(m, track, model, cache), irr, profile,
+                     progress=False)
         x = r.data["x_m"]
         out.append({"seed": seed, "profile": profile, "method": m, "status": r.status,
                     "message": r.message, "x_end_m": float(x[-1]) if x.size else 0.0})
