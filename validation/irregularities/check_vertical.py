@@ -36,6 +36,24 @@ def _csv(path, vl=None, cl=None, length=DISTANCE + 5.0):
     return irr.to_csv(path)
 
 
+#: (track, method) by method name and the model's non-scenario values: the runs of this file
+#: differ only in scenario keys (irregularities, speed, distance), so each method is built once
+#: (a build takes up to 1.6 s, and a new reference method sweeps its flange again,
+#: exurail.mbs.wheelset.steepest_flange); the product reuses built methods the same way
+_BUILT: dict = {}
+
+
+def _built(name, m):
+    """The new profile's track and the method ``name`` for model ``m``, built once per method
+    and non-scenario model values."""
+    from exurail.modelfile import SCHEMA
+    key = (name,) + tuple((k, repr(m[k])) for k, spec in SCHEMA.items() if spec[0] != "scenario")
+    if key not in _BUILT:
+        track = build_track(m, "new")
+        _BUILT[key] = (track, build_method(name, track, m))
+    return _BUILT[key]
+
+
 def _model(csv, distance, speed):
     return load_model().set([f"irregularities={csv}", "vertical_irregularities=file",
                              f"speed_mps={speed}", f"distance_m={distance}"])
@@ -45,11 +63,11 @@ def _model(csv, distance, speed):
 def level_runs(tmp_path_factory):
     csv = _csv(tmp_path_factory.mktemp("vl") / "level.csv", vl=lambda x: A * np.sin(K * x))
     m = _model(csv, DISTANCE, SPEED)
-    track = build_track(m, "new")
     irr = irregularities_for(m)
     out = {}
     for name in METHODS:
-        r = simulate(m, track, build_method(name, track, m), irr, "new", progress=False)
+        track, meth = _built(name, m)
+        r = simulate(m, track, meth, irr, "new", progress=False)
         assert r.status == "complete", r.message
         out[name] = r.data
     return m, out
@@ -120,8 +138,7 @@ def _node_history(method_name, irr, speed, end_time, model):
     """add_wheelset path: the node's (x, z, roll) every step, read from Exudyn."""
     import exudyn as exu
     from exurail.mbs.wheelset import add_wheelset, install_pre_step, simulation_settings
-    track = build_track(model, "new")
-    method = build_method(method_name, track, model)
+    _track, method = _built(method_name, model)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     c = add_wheelset(mbs, method, irr, speed)
@@ -163,8 +180,8 @@ def test_reference_roll_follows_cross_level(tmp_path):
     geometry in y' is that of the level track), so the wheelset stays centred."""
     csv = _csv(tmp_path / "cl.csv", cl=lambda x: CL + 0 * x, length=10.0)
     m = _model(csv, 4.0, 5.0)
-    track = build_track(m, "new")
-    r = simulate(m, track, build_method("reference", track, m), irregularities_for(m), "new",
+    track, ref = _built("reference", m)
+    r = simulate(m, track, ref, irregularities_for(m), "new",
                  progress=False)
     assert r.status == "complete", r.message
     d = r.data
