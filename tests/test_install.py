@@ -43,9 +43,8 @@ def test_wheel_installs_and_runs_the_main_job_from_an_empty_folder():
     try:
         os.chmod(top, 0o755)
         dist = top / "dist"
-        isolation = [] if importlib.util.find_spec("wheel") else None
-        cmd = [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(dist)]
-        _run(cmd + (["--no-build-isolation"] if isolation is not None else []), 300)
+        dist.mkdir()
+        _build_wheel(dist)
         (whl,) = dist.glob("exurail-*.whl")
         venv = top / "venv"
         _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], 120)
@@ -54,9 +53,12 @@ def test_wheel_installs_and_runs_the_main_job_from_an_empty_folder():
                          60).stdout.strip())
         # the dependencies come from this interpreter's site directories (as with
         # --system-site-packages; nothing is downloaded); exurail only from the wheel
+        # (--ignore-installed: an exurail installed in those directories, e.g. the editable one
+        # of the test environment, is neither taken for this one nor uninstalled)
         (site / "deps.pth").write_text("\n".join(_dep_dirs()) + "\n")
         _run([sys.executable, "-m", "pip", "--python", str(py), "install", "--no-deps", "-q",
-              str(whl)], 300) if _pip_has_python_option() else _unzip(whl, site)
+              "--ignore-installed", "--disable-pip-version-check", "--no-index", str(whl)],
+             300) if _pip_has_python_option() else _unzip(whl, site)
         if not (venv / "bin" / "exurail").exists():
             _script(venv, py)
         home = top / "home"
@@ -96,6 +98,19 @@ def test_wheel_installs_and_runs_the_main_job_from_an_empty_folder():
         print(f"install test: {time.perf_counter() - t0:.1f} s")
     finally:
         shutil.rmtree(top, ignore_errors=True)
+
+
+def _build_wheel(dist):
+    """Build exurail's wheel into ``dist`` through its PEP 517 backend (pyproject.toml's
+    ``setuptools.build_meta``), in this interpreter's environment, as ``pip wheel --no-deps
+    --no-build-isolation`` does, but in one backend process instead of pip's two (metadata, then
+    wheel) and without pip's start-up (2026-12-17, on the loaded 2-core machine: 14.7 s against
+    48-51 s for ``pip wheel``)."""
+    import tomllib
+    backend = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["build-backend"]
+    code = ("import importlib, sys; b = importlib.import_module(sys.argv[1]); "
+            "print(b.build_wheel(sys.argv[2]))")
+    _run([sys.executable, "-c", code, backend, str(dist)], 300, cwd=ROOT)
 
 
 def _read_only(site):

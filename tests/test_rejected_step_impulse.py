@@ -15,6 +15,7 @@ import numpy as np
 from exurail.modelfile import load_model
 from exurail.mbs.simulate import memory_scale, simulate
 from exurail.scenarios.run import build_method, build_track, irregularities_for
+from pre_step_probe import record_pre_step
 
 MASS, G = 1813.0, 9.81
 
@@ -29,28 +30,16 @@ def test_impulse_column_is_the_integrators_velocity_update_after_a_rejected_step
     step_scale in exurail/mbs/simulate.py): largest difference 19.3 N s, in the row interval
     after the rejection, and every row interval from 63 ms on beyond the tolerance."""
     import exudyn as exu
-    import exurail.mbs.contact as contact
     from exurail.outputs.results import _K
 
-    seen = []
-    orig = contact.pre_step_hooks
-
-    def hooks(mbs):
-        d = orig(mbs)
-        if not getattr(d, "_test_hook", False):
-            d._test_hook = True
-
-            def hook(mbs_, t):
-                c = d.contacts[0].wheelsets[0]
-                i = mbs_.GetNodeODE2Index(c.node) + 2
-                seen.append((mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep),
-                             float(mbs_.systemData.GetODE2Coordinates_t()[i]),
-                             float(mbs_.systemData.GetODE2Coordinates_tt()[i]),
-                             float(c.last[_K["force_Z_left"]] + c.last[_K["force_Z_right"]])))
-                return True
-            d.hooks.append(hook)
-        return d
-    monkeypatch.setattr(contact, "pre_step_hooks", hooks)
+    def probe(mbs_, d):
+        c = d.contacts[0].wheelsets[0]
+        i = mbs_.GetNodeODE2Index(c.node) + 2
+        return (mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep),
+                float(mbs_.systemData.GetODE2Coordinates_t()[i]),
+                float(mbs_.systemData.GetODE2Coordinates_tt()[i]),
+                float(c.last[_K["force_Z_left"]] + c.last[_K["force_Z_right"]]))
+    seen = record_pre_step(monkeypatch, probe)
     model = load_model().set(["irregularities=none", "y0_m=0.0074", "distance_m=0.75",
                               "output_step_s=0.003"])
     track = build_track(model, "new")

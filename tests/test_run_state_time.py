@@ -12,6 +12,7 @@ import numpy as np
 from exurail.modelfile import load_model
 from exurail.mbs.simulate import simulate
 from exurail.scenarios.run import build_method, build_track, irregularities_for
+from pre_step_probe import record_pre_step
 
 MASS, G = 1813.0, 9.81
 
@@ -80,28 +81,16 @@ def test_reported_vertical_forces_are_the_constraints_through_a_flange_landing(m
     per unit normal force of its last loaded step: new S1002 from 7.5 mm, at 0.066 s, Q -29.1 kN
     against the constraint's -35.2 kN (18 N s of the landing window's impulse balance)."""
     import exudyn as exu
-    import exurail.mbs.contact as contact
     from exurail.outputs.results import _K
 
-    seen = []
-    orig = contact.pre_step_hooks
-
-    def hooks(mbs):
-        d = orig(mbs)
-        if not getattr(d, "_test_hook", False):
-            d._test_hook = True
-
-            def hook(mbs_, t):
-                e = d.contacts[0]
-                c = e.wheelsets[0]
-                seen.append((mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep),
-                             -float(e.lam[0, 0]),
-                             float(c.last[_K["force_Z_left"]] + c.last[_K["force_Z_right"]]),
-                             int(e.status[0])))
-                return True
-            d.hooks.append(hook)
-        return d
-    monkeypatch.setattr(contact, "pre_step_hooks", hooks)
+    def probe(mbs_, d):
+        e = d.contacts[0]
+        c = e.wheelsets[0]
+        return (mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep),
+                -float(e.lam[0, 0]),
+                float(c.last[_K["force_Z_left"]] + c.last[_K["force_Z_right"]]),
+                int(e.status[0]))
+    seen = record_pre_step(monkeypatch, probe)
     model = load_model().set(["irregularities=none", "y0_m=0.0075", "distance_m=0.5",
                               "output_step_s=0.003"])
     track = build_track(model, "new")

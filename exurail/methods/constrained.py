@@ -726,6 +726,40 @@ def consistent_table(kind, header, y_max, step=TABLE_STEP, ga_range=TABLE_GA_RAN
                             float(ga0), float(step_ga)], cols.ravel()])
 
 
+#: What the method constructors derive from a set-up by contact search and integration (the
+#: exponential fit, the Klingel conicity and its search, the flange clearance, the height and roll
+#: tables), kept per process by their inputs: these are deterministic functions of them, so a
+#: repeated build (a sweep's or an ensemble's cases, the test suite) gets the same arrays, bit for
+#: bit, without searching again. The set-up enters by :meth:`WheelsetTrack.describe` (each
+#: profile's points and smoothing by their digest, radii, spacing, gauge, inclinations: the key of
+#: the on-disk contact-table cache, :mod:`exurail.geometry.cache`). At most :data:`_BUILT_MAX`
+#: entries (the oldest dropped first).
+_BUILT: dict = {}
+_BUILT_MAX = 32
+
+
+def _built(what, track, args, build):
+    """``build()``, or its earlier result for the same ``what``, set-up and ``args``."""
+    import json
+    key = (what, None if track is None else json.dumps(track.describe(), sort_keys=True,
+                                                       default=repr), args)
+    if key not in _BUILT:
+        value = build()
+        while len(_BUILT) >= _BUILT_MAX:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = value
+    return _BUILT[key]
+
+
+def _consistent_table(kind, header, y_max, step_ga=TABLE_STEP_GA, constant=False):
+    """:func:`consistent_table` through :func:`_built` (a copy: the caller may keep it)."""
+    header = np.ascontiguousarray(header, dtype=float)
+    return _built("consistent_table", None,
+                  (kind, header.tobytes(), float(y_max), float(step_ga), bool(constant)),
+                  lambda: consistent_table(kind, header, y_max, step_ga=step_ga,
+                                           constant=constant)).copy()
+
+
 def _centre_curvatures(track):
     c = contact_search(track, np.array([0.0]), 0.0)
     return (float(c["curv_wheel_left_1pm"][0] + c["curv_rail_left_1pm"][0]),
@@ -849,7 +883,7 @@ class ExpFitMethod(ContactMethod):
     def __init__(self, track, fit=None, u_range=(-0.015, 0.015)):
         from ..geometry.expfit import fit_exponential
         super().__init__(track)
-        self.fit = fit or fit_exponential(track)
+        self.fit = fit or _built("fit_exponential", track, (), lambda: fit_exponential(track))
         kyl, kyr = _centre_curvatures(track)
         fl, fr = self.fit.left, self.fit.right
         kxl = float(np.cos(fl.delta(0.0)) / fl.r(0.0))
@@ -858,7 +892,7 @@ class ExpFitMethod(ContactMethod):
         self.u_range = u_range
         header = np.array(p + [track.b0, kyl, kyr, u_range[0], u_range[1], kxl, kxr,
                                *fl.domain, *fr.domain, *_flange_header(fl), *_flange_header(fr)])
-        self.params = np.concatenate([header, consistent_table(
+        self.params = np.concatenate([header, _consistent_table(
             EXPFIT, header, 0.5 * (u_range[1] - u_range[0]), step_ga=EXP_TABLE_STEP_GA)])
         self.longitudinal_curvatures = (kxl, kxr)
         _check_bounded(self, u_range)
@@ -939,7 +973,8 @@ class ConicityMethod(ContactMethod):
                              "expected a positive number")
         search = None
         if conicity is None or contact_angle is None:
-            lam, search = conicity_of_track(track, amplitude, "klingel")
+            lam, search = _built("conicity_of_track", track, (float(amplitude),),
+                                 lambda: conicity_of_track(track, amplitude, "klingel"))
             y, res = search
             i = int(np.argmin(np.abs(y - amplitude)))
             conicity = lam if conicity is None else conicity
@@ -963,7 +998,9 @@ class ConicityMethod(ContactMethod):
         self.flange_clearance = (None if flange == "none" else
                                  tuple(float(v) for v in flange_clearance)
                                  if flange_clearance is not None
-                                 else flange_clearance_of(track, search))
+                                 else _built("flange_clearance_of", track,
+                                             (None if search is None else float(amplitude),),
+                                             lambda: flange_clearance_of(track, search)))
         if self.flange_clearance is not None and not all(
                 0.0 < v < u_range[1] for v in self.flange_clearance):
             raise InputError(f"conicity method: flange clearance {self.flange_clearance} m is "
@@ -972,7 +1009,7 @@ class ConicityMethod(ContactMethod):
         header = np.array([track.r0_left, track.r0_right, self.conicity, self.contact_angle,
                            track.b0, kyl, kyr, u_range[0], u_range[1], float(constant),
                            kxl, kxr, float(flange == "spring"), self.flange_stiffness, dfl, dfr])
-        self.params = np.concatenate([header, consistent_table(
+        self.params = np.concatenate([header, _consistent_table(
             CONICITY, header, 0.5 * (u_range[1] - u_range[0]), constant=constant)])
         self.longitudinal_curvatures = (kxl, kxr)
         #: sigma in roll = sigma lambda y' / b0 near the centre (0 with constant angles)
