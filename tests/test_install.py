@@ -71,9 +71,11 @@ def test_wheel_installs_and_runs_the_main_job_from_an_empty_folder():
         check = _run(as_user + [str(py), "-c", "import exurail, sys; print(exurail.__file__)"],
                      120, cwd=work, env=env)
         assert check.stdout.strip().startswith(str(site)), check.stdout
+        # the first run compiles every kernel into the empty user cache (over 300 s seen on
+        # the 2 cores under a load of 12, 2026-12-17), hence the long timeout
         res = _run(as_user + [str(venv / "bin" / "exurail"), "run", "--method", "conicity",
                               "--profile", "new", "--set", "distance_m=2", "--out", "out",
-                              "--quiet"], 300, cwd=work, env=env)
+                              "--quiet"], 900, cwd=work, env=env)
         out = work / "out"
         assert (out / "new_conicity.csv").is_file() and (out / "summary.json").is_file(), res.stdout
         summ = json.loads((out / "summary.json").read_text())
