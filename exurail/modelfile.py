@@ -112,6 +112,13 @@ SCHEMA = {
                 "force, until its gap closes; the landing is an impact carried by the "
                 "constraint; flights reported as the reference's) or stop (the run stops "
                 "there, the default); vehicles, curved track and normal_forces = balance always stop"),
+    "flange_compliance": ("contact", str, "off", None,
+                          "constraint methods lut and expfit on a single wheelset (exurail run, "
+                          "compare, sweep; multiplier normal forces, liftoff = stop): hertz "
+                          "(experimental: both wheels' normal forces from a Hertz law with "
+                          "Hunt-Crossley damping on the gap coordinates instead of the rigid "
+                          "contact, README 'A compliant normal contact') or off (the rigid "
+                          "contact, the default)"),
     "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
                                "the reference model's opt-in stop on a flight: a wheel without "
                                "any contact for this long stops the run; 0 (default): off, "
@@ -278,6 +285,9 @@ class Model:
                                  "multiplier or balance")
         if v["liftoff"] not in ("flight", "stop"):
             raise ModelFileError(f"{where}: liftoff = '{v['liftoff']}': expected flight or stop")
+        if v["flange_compliance"] not in ("off", "hertz"):
+            raise ModelFileError(f"{where}: flange_compliance = '{v['flange_compliance']}': "
+                                 "expected off or hertz")
         vert, irr = v["vertical_irregularities"], str(v["irregularities"])
         if vert not in VERTICAL_SOURCES:
             raise ModelFileError(f"{where}: vertical_irregularities = '{vert}': expected "

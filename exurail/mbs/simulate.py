@@ -117,10 +117,13 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # a lift-off: a flight (the wheel's contact constraint released) or a stop (model
         # key liftoff; a flight needs the multipliers: eq. 9's balance stops)
         liftoff = model["liftoff"] if model["normal_forces"] == "multiplier" else "stop"
+        # flange_compliance: lut and expfit (the conicity method's flange is a spring already)
+        compliance = model["flange_compliance"] if method.name in ("lut", "expfit") else "off"
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
                                             normal_forces=model["normal_forces"],
-                                            liftoff=liftoff, **kw)
+                                            liftoff=liftoff,
+                                            flange_compliance=compliance, **kw)
         c = element.wheelsets[0]
     else:
         # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)
@@ -272,7 +275,9 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         mbs.SolveDynamic(ss, storeSolver=True)     # the solver: its algorithmic accelerations
         # the last state (the pre-step of the final step is not called after it), judged like
         # every step's: a bad final state ends the run incomplete with the rows recorded
-        (element if design is not None else c).pre_step(mbs, end_time)
+        # (flange_compliance = hertz: the element's, whose contact is the compliant one)
+        (element if design is not None or getattr(element, "compliant", False)
+         else c).pre_step(mbs, end_time)
         if end_time > state["t_prev"]:
             add_impulses(end_time - state["t_prev"], step_scale(mbs))
         q = mbs.GetNodeOutput(c.node, coords)
