@@ -14,8 +14,9 @@ cell's step) and completes with it on (over the whole cell: in its first 30 m th
 wheelset does not reach the flank).
 
 Checked red (2026-12-17): with the key ignored (simulate's compliance forced off) three tests
-fail (the 30 m/s cell stops on the friction clip at 26.2 m); the gap force without its
-B^-1 Phi term and a Hertz constant doubled: see the commit message."""
+fail (the 30 m/s cell stops on the friction clip at 26.2 m); with the gap force without its
+B^-1 Phi term the flange press fails (N_L mean 283 kN against the reference's 4.1 kN); with
+the Hertz constant doubled the static approach fails (10.1 um against 16.3 um)."""
 
 import numpy as np
 import pytest
