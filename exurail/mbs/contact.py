@@ -666,6 +666,10 @@ class WheelRailContact:
         ``"stop"`` or ``"flight"`` (per wheelset a gap node and two gap constraints, released
         at a lift-off and held again at the landing: :meth:`_flight_loads`; multiplier normal
         forces only)
+    flange_compliance : str
+        ``"off"`` or ``"hertz"`` (per wheelset a gap node whose constraints never act: both
+        wheels' normal forces from a Hertz law on it, :func:`_compliant_at`; lut and expfit,
+        multiplier normal forces, ``liftoff = "stop"``)
     """
 
     #: add the z/roll constraint's geometric stiffness to the Jacobian (multiplier normal
@@ -1280,8 +1284,14 @@ class WheelRailContact:
         return True
 
     def compliance_report(self):
-        """``flange_compliance = "hertz"``: per wheelset the pre-step statistics (``steps``,
-        per side ``unloaded_steps``, ``max_N`` [N], ``max_approach_m`` [m]); None when off."""
+        """The compliant contact's pre-step statistics (``flange_compliance = "hertz"``).
+
+        Returns
+        -------
+        list of dict or None
+            per wheelset ``steps``, per side ``unloaded_steps``, ``max_N`` [N],
+            ``max_approach_m`` [m], and per step ``missing_lateral_N`` [N]; None when off
+        """
         return self.compliance_stats if self.compliant else None
 
     def _static_gaps(self, mbs):

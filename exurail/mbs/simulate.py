@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from ..methods.constrained import CONICITY
 from ..methods.contact_forces import OUT_KEYS
 from ..methods.reference import EXTRA_KEYS
 from ..methods.registry import spec_of
@@ -118,7 +119,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # key liftoff; a flight needs the multipliers: eq. 9's balance stops)
         liftoff = model["liftoff"] if model["normal_forces"] == "multiplier" else "stop"
         # flange_compliance: lut and expfit (the conicity method's flange is a spring already)
-        compliance = model["flange_compliance"] if method.name in ("lut", "expfit") else "off"
+        compliance = "off" if method.kind == CONICITY else model["flange_compliance"]
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
                                             normal_forces=model["normal_forces"],
