@@ -44,3 +44,38 @@ def test_conicity_amplitude_is_part_of_the_key():
     assert a.conicity != b.conicity == fresh.conicity
     assert b.params.tobytes() == fresh.params.tobytes()
     assert b.flange_clearance == fresh.flange_clearance
+
+
+
+def test_reference_steepest_flange_reused_per_set_up(monkeypatch):
+    """The reference element's flange criterion point (the contact search's steepest flange
+    angle per side, ~3.5 s) is searched once per process per set-up: a second reference run on
+    an equal set-up (a new track and method object) does not search again and gets the fresh
+    search's values; the worn set-up is searched anew."""
+    import exurail.mbs.reference_element as RE
+    from exurail.mbs.criteria import steepest_flange, steepest_flange_angle
+    from exurail.mbs.simulate import simulate
+    from exurail.scenarios.run import irregularities_for
+    calls = []
+
+    def counted(method):
+        calls.append(method)
+        return steepest_flange(method)
+
+    monkeypatch.setattr(RE, "steepest_flange", counted)
+    m = load_model().set(["distance_m=0.1"])
+    C._BUILT.clear()
+    steep = {}
+    for profile in ("new", "new", "worn"):
+        track = build_track(m, profile)
+        method = build_method("reference", track, m)
+        r = simulate(m, track, method, irregularities_for(m), profile, progress=False)
+        assert r.status == "complete", r.message
+        steep.setdefault(profile, method._steepest_flange)
+        assert method._steepest_flange == steep[profile]
+    assert [c.track.describe()["wheel_left"] for c in calls] == [
+        build_track(m, "new").describe()["wheel_left"], build_track(m, "worn").describe()["wheel_left"]]
+    fresh = build_method("reference", build_track(m, "new"), m)
+    s = steepest_flange(fresh)
+    assert steep["new"] == (s, steepest_flange_angle(fresh, s)) != steep["worn"]
+    C._BUILT.clear()

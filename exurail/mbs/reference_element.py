@@ -18,6 +18,7 @@ import numpy as np
 import exudyn as exu
 
 from ..errors import SimulationError
+from ..methods.constrained import _built
 from ..methods.contact_forces import I_TAIL, N_TAIL
 from ..methods.reference import EXTRA_KEYS, MAX_PENETRATION, side_gap
 from ..track.irregularities import lookup_kernel
@@ -27,6 +28,12 @@ from .reference_kernels import (N_TRACK, _rails, _ref_generalized, _ref_jacobian
                                 _reft_generalized, _reft_jacobian)
 from .wheelset_element import WheelsetContact
 
+
+
+def _steep_and_angle(method):
+    """:func:`steepest_flange` of ``method`` and the contact angles there (tuples, immutable)."""
+    s = steepest_flange(method)
+    return (s, steepest_flange_angle(method, s))
 
 @dataclass
 class ReferenceContact(WheelsetContact):
@@ -60,11 +67,14 @@ class ReferenceContact(WheelsetContact):
     def __post_init__(self):
         self._kargs = self.method.kernel_args()
         self._init_track_and_flights()
-        # the flange's steepest point depends on the profiles alone: once per model object
+        # the flange's steepest point depends on the profiles and their placement alone (the
+        # reference's rigid-limit geometry is the contact search on ``track``): once per model
+        # object, and once per process for the same set-up (the search's 6 x 1201 points take
+        # about 3.5 s; :func:`exurail.methods.constrained._built`, keyed by the set-up)
         steep = getattr(self.method, "_steepest_flange", None)
         if steep is None:
-            s = steepest_flange(self.method)
-            steep = (s, steepest_flange_angle(self.method, s))
+            steep = _built("reference_steepest_flange", self.method.track, (),
+                           lambda: _steep_and_angle(self.method))
             self.method._steepest_flange = steep
         self._steep, self._steep_angle = steep
         # a wheel without any contact is in flight (max_lift_m: a gap, not a lift)
