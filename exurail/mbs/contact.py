@@ -57,6 +57,7 @@ from ..mechanics.hertz import stiffness_kernel
 from .wheelset import (CLAMPED, LIFTOFF_MODES, _constraint_rows, _create_wheelset,
                        _generalized_cached, _geometry_cached, _hard, _jacobian_work,
                        _to_generalized, _track_state, _vertical_rows, state_time)
+from .user_functions import exudyn_user_function
 
 
 # -------------------------------------------------------------------------------------------
@@ -975,21 +976,10 @@ class WheelRailContact:
                 c.fail(st, t, qa)
 
     # -- Exudyn user functions ------------------------------------------------------------
+    @exudyn_user_function("force", coordinates="the element's coordinates (displacements; per "
+                          "wheelset x, y, z [m], roll, yaw, spin [rad])")
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the generalised contact forces on all wheelsets (one kernel call).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
-        q_t : array_like
-            their rates [m/s, rad/s]
 
         Returns
         -------
@@ -1024,25 +1014,9 @@ class WheelRailContact:
             self._base_q = (list(q), list(q_t))
         return self._res
 
+    @exudyn_user_function("jacobian")
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
         """Exudyn Jacobian user function of :meth:`force` (block diagonal, one kernel call).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset x, y, z [m], roll, yaw, spin [rad])
-        q_t : array_like
-            their rates [m/s, rad/s]
-        f_q : float
-            factor of the stiffness part (d force / d q) [-]
-        f_qt : float
-            factor of the damping part (d force / d q_t) [s]
 
         Returns
         -------
@@ -1108,23 +1082,9 @@ class WheelRailContact:
         if type(q) is list:
             self._q_list = list(q)
 
+    @exudyn_user_function("constraint")
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn constraint user function: per wheelset ``z - z(y', ga)`` and ``roll - roll(y', ga)``.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the connector's item number
-        q : array_like
-            the marked coordinates (reference + displacement) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        velocityLevel : bool
-            Exudyn's flag for a velocity-level constraint (position level here)
 
         Returns
         -------
@@ -1134,23 +1094,9 @@ class WheelRailContact:
         self._evaluate_constraints(t, q)
         return self._c_out if self.gapped else self._c
 
+    @exudyn_user_function("constraint")
     def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn Jacobian user function of :meth:`constraint`.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the connector's item number
-        q : array_like
-            the marked coordinates (reference + displacement) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        velocityLevel : bool
-            Exudyn's flag for a velocity-level constraint (position level here)
 
         Returns
         -------
@@ -1183,18 +1129,12 @@ class WheelRailContact:
         sd = mbs.systemData
         return sd.GetODE2Coordinates()[self._ode2], sd.GetODE2Coordinates_t()[self._ode2]
 
+    @exudyn_user_function("pre_step")
     def pre_step(self, mbs, t):
         """All wheelsets at the converged state of the last step (one kernel call), then their checks.
 
         The per-wheelset bookkeeping and checks are those of
         :meth:`~exurail.mbs.wheelset.WheelsetContact.pre_step`.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
 
         Returns
         -------

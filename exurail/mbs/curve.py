@@ -72,6 +72,7 @@ from .contact import (WheelRailContact, _constraints_all, _forces_all, _jacobian
                       pre_step_hooks)
 from .reference_kernels import _ref_generalized, _ref_jacobian
 from .wheelset import add_reference_wheelset
+from .user_functions import exudyn_user_function
 
 HALF_PI = 0.5 * math.pi
 
@@ -642,25 +643,14 @@ class RailFrames:
 
     # -- Exudyn user functions: the same for both curved elements, which give the compiled
     # call over all wheelsets (_frame_forces, _frame_jacobian) and the judgement of its status
+    @exudyn_user_function("force", coordinates=(
+        "the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,"
+        ' spin [rad] in the frame F)'))
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: contact forces in the rail frames and F's fictitious loads.
 
         All wheelsets in one compiled call: the coordinates into the rail frames, the
         tangent-track kernels there, the forces back into F.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; per wheelset station, y, z [m], roll, yaw,
-            spin [rad] in the frame F)
-        q_t : array_like
-            their rates [m/s, rad/s]
 
         Returns
         -------
@@ -673,25 +663,9 @@ class RailFrames:
         self._judge_frame_iterate(self._frame_forces(q, q_t), t)
         return self._res
 
+    @exudyn_user_function("jacobian")
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
         """Exudyn Jacobian user function of :meth:`force` (one compiled call).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        f_q : float
-            factor of the stiffness part [-]
-        f_qt : float
-            factor of the damping part [s]
 
         Returns
         -------
@@ -1017,19 +991,11 @@ class FrameLoads:
         self._xa[:] = self.x_ref + q[0::6]
         return s_f
 
+    @exudyn_user_function("force", coordinates="the bodies' coordinates (displacements) [m, rad]")
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: F's fictitious loads on every body.
 
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s] (F's station ``s0 + V t``)
-        itemNumber : int
-            the object's item number
-        q, q_t : array_like
-            the bodies' coordinates (displacements) and rates [m, rad, m/s, rad/s]
+        F is at the station ``s0 + V t`` at the time ``t``.
 
         Returns
         -------
@@ -1042,23 +1008,10 @@ class FrameLoads:
         _bodies_loads(self.props, self._xa, s_f, self.speed, q, q_t, *self._track, self._res)
         return self._res
 
+    @exudyn_user_function("jacobian",
+                          coordinates="the bodies' coordinates (displacements) [m, rad]")
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
         """Exudyn Jacobian user function of :meth:`force`.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q, q_t : array_like
-            the bodies' coordinates (displacements) and rates
-        f_q : float
-            factor of the stiffness part [-]
-        f_qt : float
-            factor of the damping part [s]
 
         Returns
         -------
@@ -1281,18 +1234,12 @@ class CurvedReferenceContact(RailFrames):
         if st != 0:
             self.failed_iterates += 1
 
+    @exudyn_user_function("pre_step")
     def pre_step(self, mbs, t):
         """Every wheelset at the converged state of the last step, in its rail frame.
 
         The outputs stored and the checks of :class:`~exurail.mbs.wheelset.ReferenceContact`
         (its pre-step's, in the same order).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
 
         Returns
         -------

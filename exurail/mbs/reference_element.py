@@ -27,6 +27,7 @@ from .pre_step import state_time
 from .reference_kernels import (N_TRACK, _rails, _ref_generalized, _ref_jacobian,
                                 _reft_generalized, _reft_jacobian)
 from .wheelset_element import WheelsetContact
+from .user_functions import exudyn_user_function
 
 
 
@@ -118,15 +119,9 @@ class ReferenceContact(WheelsetContact):
         q = self._absolute(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates))
         return q, np.asarray(mbs.GetNodeOutput(self.node, exu.OutputVariableType.Coordinates_t))
 
+    @exudyn_user_function("pre_step")
     def pre_step(self, mbs, t):
         """Evaluate the contact at the converged state: store the outputs and check for flight.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
 
         Returns
         -------

@@ -25,6 +25,7 @@ from ..vehicle.wheelset import WheelsetParameters
 from .criteria import (CLIMB_LIFT, FLANGE_ANGLE, LIFTOFF_MODES, NADAL_DISTANCE, TimeWindow,
                        nadal_limit, steepest_flange, steepest_flange_angle)
 from .element_kernels import _constraint_vertical, _generalized, _jacobian
+from .user_functions import exudyn_user_function
 
 
 @dataclass
@@ -276,6 +277,9 @@ class WheelsetContact:
         return result
 
     # -- Exudyn user functions ------------------------------------------------------------
+    @exudyn_user_function("force", coordinates=(
+        "the element's coordinates (displacements; x, y, z [m], roll, yaw, spin [rad], then "
+        "on the moving-mass track the track node's [m])"))
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the generalised contact forces on the wheelset.
 
@@ -284,20 +288,6 @@ class WheelsetContact:
         cannot evaluate gets zero forces, judged at the converged state) and the reference's on
         the moving-mass track (:class:`ReferenceTrackContact`: 12 coordinates, the wheelset's
         then the track node's).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; x, y, z [m], roll, yaw, spin [rad], then
-            on the moving-mass track the track node's [m])
-        q_t : array_like
-            their rates [m/s, rad/s]
 
         Returns
         -------
@@ -308,27 +298,11 @@ class WheelsetContact:
         qa = self._absolute(q)
         return self._judge_iterate(self._forces_at(mbs, t, qa, q_t), t, qa, self._res)
 
+    @exudyn_user_function("jacobian")
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
         """Exudyn Jacobian user function of :meth:`force` (finite differences inside the kernel).
 
         The reference's kernels reuse one online search for the velocity columns.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the object's item number
-        q : array_like
-            the element's coordinates (displacements; as :meth:`force`) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        f_q : float
-            factor of the stiffness part (d force / d q) [-]
-        f_qt : float
-            factor of the damping part (d force / d q_t) [s]
 
         Returns
         -------
@@ -348,24 +322,10 @@ class WheelsetContact:
         if st != 0:
             self.fail(st, t, q)
 
+    @exudyn_user_function("constraint")
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         # q: reference + displacement (MarkerNodeCoordinates), so q[0] is the absolute x already
         """Exudyn constraint user function: ``z - z(y', ga)`` and ``roll - roll(y', ga)``.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the connector's item number
-        q : array_like
-            the marked coordinates (reference + displacement) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        velocityLevel : bool
-            Exudyn's flag for a velocity-level constraint (position level here)
 
         Returns
         -------
@@ -375,23 +335,9 @@ class WheelsetContact:
         self._evaluate_constraint(t, q)
         return self._c
 
+    @exudyn_user_function("constraint")
     def constraint_jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
         """Exudyn Jacobian user function of :meth:`constraint`.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
-        itemNumber : int
-            the connector's item number
-        q : array_like
-            the marked coordinates (reference + displacement) [m, rad]
-        q_t : array_like
-            their rates [m/s, rad/s]
-        velocityLevel : bool
-            Exudyn's flag for a velocity-level constraint (position level here)
 
         Returns
         -------
@@ -401,6 +347,7 @@ class WheelsetContact:
         self._evaluate_constraint(t, q)
         return self._cj
 
+    @exudyn_user_function("pre_step")
     def pre_step(self, mbs, t):
         """Evaluate the contact at the converged state of the last step.
 
@@ -410,13 +357,6 @@ class WheelsetContact:
         a Newton iterate is judged here, at a converged state: eq. 9 inadmissible stops a
         ``balance`` run, a normal force <= 0 from the full balance (``multiplier``) is a lift-off: a
         rigid-contact constraint cannot follow a wheel that leaves its rail.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-            the system
-        t : float
-            time [s]
 
         Returns
         -------
