@@ -1,8 +1,9 @@
 """The modules split along their responsibilities (issue 10) keep their public import paths: every
 public name defined in one of their parts is re-exported by the old module, as the same object,
 and listed in its ``__all__``. So ``exurail.geometry.profiles.s1002``,
-``exurail.geometry.tables.lut_kernel``, ``exurail.track.irregularities.generate`` and
-``exurail.scenarios.compare.run_sweep`` keep working for users, the README and the tests.
+``exurail.geometry.tables.lut_kernel``, ``exurail.track.irregularities.generate``,
+``exurail.scenarios.compare.run_sweep`` and ``exurail.mbs.contact.pre_step_hooks`` keep working
+for users, the README and the tests.
 """
 
 import ast
@@ -36,6 +37,9 @@ SPLITS = {
                              "exurail.mbs.reference_element", "exurail.mbs.reference_kernels",
                              "exurail.mbs.criteria", "exurail.mbs.initial_state",
                              "exurail.mbs.pre_step"),
+    "exurail.mbs.contact": ("exurail.mbs.contact_kernels", "exurail.mbs.connector_loads",
+                            "exurail.mbs.contact_flight", "exurail.mbs.compliant_contact",
+                            "exurail.mbs.pre_step"),
 }
 
 

@@ -1,9 +1,11 @@
-"""The pre-step of single wheelsets and the time of the state a pre-step sees.
+"""The pre-steps: of single wheelsets, of the element over N wheelsets, and the state they see.
 
 :func:`install_pre_step` installs one pre-step user function for the wheelsets of
-:func:`exurail.mbs.wheelset.add_wheelset` / ``add_reference_wheelset`` (the element over N
-wheelsets owns its own, :func:`exurail.mbs.contact.pre_step_hooks`); :func:`state_time` is the
-time of the state it judges. Re-exported by :mod:`exurail.mbs.wheelset`.
+:func:`exurail.mbs.wheelset.add_wheelset` / ``add_reference_wheelset``; the element over N
+wheelsets (:class:`~exurail.mbs.contact.WheelRailContact`) registers itself with the system's
+one dispatcher, :func:`pre_step_hooks`, which also runs the user hooks appended to it;
+:func:`state_time` is the time of the state a pre-step judges. Re-exported by
+:mod:`exurail.mbs.wheelset` and :mod:`exurail.mbs.contact`.
 """
 
 from __future__ import annotations
@@ -56,3 +58,47 @@ def state_time(mbs) -> float:
         time of the current state [s]
     """
     return float(mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep))
+
+
+
+# -------------------------------------------------------------------------------------------
+class _PreStep:
+    """The one pre-step user function of a system: every contact element's pre-step, then
+    the user hooks in the order appended."""
+
+    def __init__(self):
+        self.contacts = []
+        self.hooks = []
+
+    def __call__(self, mbs, t):
+        for c in self.contacts:
+            c.pre_step(mbs, t)
+        ok = True
+        for h in self.hooks:
+            if h(mbs, t) is False:
+                ok = False
+        return ok
+
+
+def pre_step_hooks(mbs) -> _PreStep:
+    """The pre-step dispatcher of ``mbs``, created and installed on first use.
+
+    Kept in ``mbs.variables["exurail_pre_step"]``: append user hooks ``f(mbs, t)`` to its
+    ``hooks`` list rather than calling ``mbs.SetPreStepUserFunction``, which would replace it.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system
+
+    Returns
+    -------
+    _PreStep
+        the dispatcher (``.contacts``, ``.hooks``)
+    """
+    d = mbs.variables.get("exurail_pre_step")
+    if not isinstance(d, _PreStep):
+        d = _PreStep()
+        mbs.variables["exurail_pre_step"] = d
+        mbs.SetPreStepUserFunction(d)
+    return d

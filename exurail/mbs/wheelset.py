@@ -40,7 +40,7 @@ split by concern and re-exported here, so every name stays importable from this 
 kernels), :mod:`~exurail.mbs.criteria` (lift-off and derailment criteria),
 :mod:`~exurail.mbs.initial_state` (the consistent t = 0 states; :func:`_create_wheelset` calls
 ``_initial_loads`` through this module's attribute) and :mod:`~exurail.mbs.pre_step`
-(:func:`install_pre_step`, :func:`state_time`).
+(:func:`install_pre_step`, :func:`pre_step_hooks`, :func:`state_time`).
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ from .element_kernels import (CLAMPED, HALF_PI, _constraint, _constraint_rows,  
                               _to_generalized, _track_state, _vertical_rows)
 from .initial_state import (_initial_loads, _initial_state,  # noqa: F401
                             _initial_track_state, _rigid_slopes)
-from .pre_step import install_pre_step, state_time  # noqa: F401
+from .pre_step import install_pre_step, pre_step_hooks, state_time  # noqa: F401
 from .reference_element import ReferenceContact, ReferenceTrackContact  # noqa: F401
 from .reference_kernels import (N_TRACK, _RAIL_DOF, _rails, _ref_generalized,  # noqa: F401
                                 _ref_generalized_velocity, _ref_jacobian, _reft_generalized,
@@ -82,7 +82,7 @@ from .wheelset_element import WheelsetContact  # noqa: F401
 __all__ = ["CLAMPED", "CLIMB_LIFT", "FLANGE_ANGLE", "HALF_PI", "LIFTOFF_MODES", "LINEAR_SOLVER",
            "NADAL_DISTANCE", "N_TRACK", "ReferenceContact", "ReferenceTrackContact", "TimeWindow",
            "WheelsetContact", "add_reference_wheelset", "add_wheelset", "install_pre_step",
-           "nadal_limit", "simulation_settings", "state_time", "steepest_flange",
+           "nadal_limit", "pre_step_hooks", "simulation_settings", "state_time", "steepest_flange",
            "steepest_flange_angle"]
 
 
