@@ -40,6 +40,8 @@ SPLITS = {
     "exurail.mbs.contact": ("exurail.mbs.contact_kernels", "exurail.mbs.connector_loads",
                             "exurail.mbs.contact_flight", "exurail.mbs.compliant_contact",
                             "exurail.mbs.pre_step"),
+    "exurail.mbs.curve": ("exurail.mbs.curve_frame", "exurail.mbs.fictitious_loads",
+                          "exurail.mbs.curve_kernels", "exurail.mbs.curved_reference"),
 }
 
 

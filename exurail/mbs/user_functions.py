@@ -85,7 +85,7 @@ def parameters_section(func, kind: str, coordinates: str | None = None) -> str:
 
 
 def exudyn_user_function(kind: str, coordinates: str | None = None):
-    """Decorator: insert the shared ``Parameters`` section into an Exudyn user function's docstring.
+    """Decorator: insert the shared ``Parameters`` section into a user function's docstring.
 
     The section (:func:`parameters_section`) goes before the docstring's first numpydoc section
     (its ``Returns``), or at its end; a docstring with a ``Parameters`` section of its own is
