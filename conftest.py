@@ -46,9 +46,25 @@ def ensemble_3_seeds(tmp_path_factory):
     return out, proc
 
 
+@pytest.fixture(scope="session")
+def scenario_run():
+    """validation/flange_contact/ensemble_completion.py's :func:`scenario_run` (the default
+    scenario's run of one seed, profile and method; ``keep=True`` keeps it in this process under
+    all its inputs): seed 1 of the completion check's three realisations is the default
+    scenario validation/wheelset_dynamics bounds, identical inputs (every model value, profile,
+    method), run once when both files share a worker (SHARED_SESSION_FIXTURES)."""
+    import sys
+    from pathlib import Path
+    here = str(Path(__file__).resolve().parent / "validation" / "flange_contact")
+    if here not in sys.path:
+        sys.path.insert(0, here)
+    from ensemble_completion import scenario_run as run
+    return run
+
+
 #: session fixtures too expensive to compute once per xdist worker: every file using one of them
 #: runs on the same worker (pytest_collection_modifyitems)
-SHARED_SESSION_FIXTURES = ("ensemble_3_seeds",)
+SHARED_SESSION_FIXTURES = ("ensemble_3_seeds", "scenario_run")
 
 
 @pytest.fixture(scope="module")

@@ -166,15 +166,17 @@ def test_multiplier_against_balance_on_the_tread():
     assert np.max(np.abs(m.data["N_left_N"] - b.data["N_left_N"])) > 5.0
 
 
-def test_three_realisations_complete():
+def test_three_realisations_complete(scenario_run):
     """Seeds 1-3 of the default spectrum (the CI-sized part of the twenty-seed check in
     ensemble_completion.py, whose committed completion.json holds all twenty): every
-    constraint-method run of 150 m completes on both profiles."""
-    import sys
-    from pathlib import Path
-    sys.path.insert(0, str(Path(__file__).parent))
-    from ensemble_completion import run
-    rows = run([1, 2, 3], progress=False)
+    constraint-method run of 150 m completes on both profiles. In this process (its runs are
+    the tool's ``case``); seed 1's runs are kept (``scenario_run``, the session fixture):
+    validation/wheelset_dynamics' boundedness on the default scenario reads the same runs."""
+    import ensemble_completion
+    assert ensemble_completion.scenario_run is scenario_run
+    rows = ensemble_completion.run([1], progress=False, processes=1, keep=True)
+    rows += ensemble_completion.run([2, 3], progress=False, processes=1)
+    assert len(rows) == 18
     bad = [r for r in rows if r["status"] != "complete"]
     assert not bad, bad
 

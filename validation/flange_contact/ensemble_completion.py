@@ -34,16 +34,34 @@ HERE = Path(__file__).resolve().parent
 _BUILT: dict = {}
 
 
-def case(params):
-    """One seed on one profile: the named methods' runs (plain data in, plain data out)."""
+#: this process's finished runs kept by :func:`scenario_run` (``keep=True``): the default
+#: scenario's runs that another check of the same session reads (validation/wheelset_dynamics'
+#: boundedness on seed 1), keyed by the model's values, the profile and the method
+_KEPT: dict = {}
+
+
+def scenario_run(seed, profile, method, sets=(), keep=False):
+    """One run of the completion check: the default model with ``irregularity_seed = seed`` and
+    ``sets`` on ``profile`` with ``method`` (the track and the built methods once per profile
+    and model in this process, not per seed: the seed is a scenario key; exurail's ensemble
+    reuses its built methods the same way). With ``keep`` the finished run is kept in this
+    process under all its inputs (every model value, the profile, the method) and a second call
+    with the same inputs returns the same object.
+
+    Returns
+    -------
+    tuple
+        ``(track, method, RunResult)``
+    """
+    import json as _json
+
     from exurail.mbs.simulate import simulate
-    from exurail.modelfile import load_model
+    from exurail.modelfile import SCHEMA, load_model
     from exurail.scenarios.run import build_method, build_track, irregularities_for
-    from exurail.modelfile import SCHEMA
-    seed, profile = int(params["seed"]), params["profile"]
-    model = load_model().set([f"irregularity_seed={seed}", *params.get("sets", ())])
-    # the track and the methods once per profile and model in this process, not per seed (the
-    # seed is a scenario key; exurail's ensemble reuses its built methods the same way)
+    model = load_model().set([f"irregularity_seed={int(seed)}", *sets])
+    rkey = (_json.dumps(model.values, sort_keys=True, default=str), profile, method)
+    if rkey in _KEPT:
+        return _KEPT[rkey]
     key = (profile,) + tuple((k, repr(model[k])) for k, spec in SCHEMA.items()
                              if spec[0] != "scenario")
     if key not in _BUILT:
@@ -51,11 +69,22 @@ def case(params):
             _BUILT.clear()
         _BUILT[key] = (build_track(model, profile), {})
     track, cache = _BUILT[key]
-    irr = irregularities_for(model)
+    meth = build_method(method, track, model, cache)
+    out = (track, meth, simulate(model, track, meth, irregularities_for(model), profile,
+                                 progress=False))
+    if keep:
+        _KEPT[rkey] = out
+    return out
+
+
+def case(params):
+    """One seed on one profile: the named methods' runs (plain data in, plain data out; with
+    ``keep`` true the runs are kept in this process: :func:`scenario_run`)."""
+    seed, profile = int(params["seed"]), params["profile"]
     out = []
     for m in params.get("methods", METHODS):
-        r = simulate(model, track, build_method(m, track, model, cache), irr, profile,
-                     progress=False)
+        r = scenario_run(seed, profile, m, params.get("sets", ()),
+                         keep=bool(params.get("keep", False)))[2]
         x = r.data["x_m"]
         out.append({"seed": seed, "profile": profile, "method": m, "status": r.status,
                     "message": r.message, "x_end_m": float(x[-1]) if x.size else 0.0})
@@ -68,8 +97,10 @@ def _describe(rows):
                               else f"stopped at {r['x_end_m']:.1f} m") for r in rows) + "]"
 
 
-def run(seeds, sets=(), processes=2, progress=True, methods=METHODS, profiles=PROFILES):
-    """The runs of ``seeds`` x ``profiles`` x ``methods``, live, on exurail's process executor.
+def run(seeds, sets=(), processes=2, progress=True, methods=METHODS, profiles=PROFILES,
+        keep=False):
+    """The runs of ``seeds`` x ``profiles`` x ``methods``, live, on exurail's process executor
+    (``processes <= 1``: in this process, the runs kept with ``keep``: :func:`scenario_run`).
 
     Returns
     -------
@@ -79,8 +110,8 @@ def run(seeds, sets=(), processes=2, progress=True, methods=METHODS, profiles=PR
     """
     from exurail.scenarios.ensemble import run_cases
     from exurail.scenarios.executors import make_executor
-    cases = [{"seed": s, "profile": p, "sets": tuple(sets), "methods": tuple(methods)}
-             for s in seeds for p in profiles]
+    cases = [{"seed": s, "profile": p, "sets": tuple(sets), "methods": tuple(methods),
+              "keep": bool(keep and processes <= 1)} for s in seeds for p in profiles]
     if processes <= 1:
         res = []
         for k, c in enumerate(cases, 1):

@@ -135,7 +135,7 @@ def test_spin_rate_settles_to_v_over_r():
         assert spin == pytest.approx(speed / r_centre, rel=1e-5)
 
 
-def test_bounded_on_the_scenario():
+def test_bounded_on_the_scenario(scenario_run):
     """The source study's scenario (150 m, 5 m/s, default irregularities): every run completes
     (multiplier normal forces hold through flange contact, issue 8) and keeps |yaw| < 10 mrad.
     The lateral bound is each
@@ -143,16 +143,19 @@ def test_bounded_on_the_scenario():
     the search's flange is steepest within that window; the fit follows it, 2026-12-17); the
     conicity method has no flange, only its range
     (+-15 mm, which a complete run respects). This does not rely on a realisation that keeps
-    the runs on the tread (the default seed is not selected)."""
+    the runs on the tread (the default seed is not selected). The runs are the default model's
+    (irregularity_seed 1 is its default: checked), through the session fixture ``scenario_run``
+    (validation/flange_contact/ensemble_completion.py), which keeps them: seed 1 of
+    check_flange_runs.py's three realisations is the same run (same model values, profile and
+    method), computed once when the two files share a worker (conftest.py groups them)."""
     model = load_model()
-    irr = irregularities_for(model)
+    assert model.values == load_model().set(["irregularity_seed=1"]).values
     for prof in PROFILES:
         # 2 mm past the search's flange contact (geometry/expfit.py, FIT_PAST_FLANGE)
-        flange_end = (_method("expfit", prof, model)[1].fit.left.flange_contact_u
+        flange_end = (scenario_run(1, prof, "expfit", keep=True)[1].fit.left.flange_contact_u
                       + FIT_PAST_FLANGE)
         for name in ("lut", "expfit", "conicity"):
-            track, meth = _method(name, prof, model)
-            r = simulate(model, track, meth, irr, prof, progress=False)
+            _track, _meth, r = scenario_run(1, prof, name, keep=True)
             assert r.status == "complete", r.message
             if name != "conicity":
                 assert np.max(np.abs(r.data["y_rel_m"])) < flange_end
