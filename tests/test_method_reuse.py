@@ -51,7 +51,8 @@ def test_reference_steepest_flange_reused_per_set_up(monkeypatch):
     """The reference element's flange criterion point (the contact search's steepest flange
     angle per side, ~3.5 s) is searched once per process per set-up: a second reference run on
     an equal set-up (a new track and method object) does not search again and gets the fresh
-    search's values; the worn set-up is searched anew."""
+    search's values; the worn set-up, and the new profiles at another gauge, are searched
+    anew."""
     import exurail.mbs.reference_element as RE
     from exurail.mbs.criteria import steepest_flange, steepest_flange_angle
     from exurail.mbs.simulate import simulate
@@ -64,18 +65,22 @@ def test_reference_steepest_flange_reused_per_set_up(monkeypatch):
 
     monkeypatch.setattr(RE, "steepest_flange", counted)
     m = load_model().set(["distance_m=0.1"])
+    wide = m.set(["gauge_m=1.437"])          # the same profiles, names and digests: gauge only
     C._BUILT.clear()
     steep = {}
-    for profile in ("new", "new", "worn"):
-        track = build_track(m, profile)
-        method = build_method("reference", track, m)
-        r = simulate(m, track, method, irregularities_for(m), profile, progress=False)
+    for case, model, profile in (("new", m, "new"), ("new", m, "new"), ("worn", m, "worn"),
+                                 ("wide", wide, "new")):
+        track = build_track(model, profile)
+        method = build_method("reference", track, model)
+        r = simulate(model, track, method, irregularities_for(model), profile, progress=False)
         assert r.status == "complete", r.message
-        steep.setdefault(profile, method._steepest_flange)
-        assert method._steepest_flange == steep[profile]
-    assert [c.track.describe()["wheel_left"] for c in calls] == [
-        build_track(m, "new").describe()["wheel_left"], build_track(m, "worn").describe()["wheel_left"]]
+        steep.setdefault(case, method._steepest_flange)
+        assert method._steepest_flange == steep[case]
+    assert [c.track.describe() for c in calls] == [
+        build_track(m, "new").describe(), build_track(m, "worn").describe(),
+        build_track(wide, "new").describe()]
     fresh = build_method("reference", build_track(m, "new"), m)
     s = steepest_flange(fresh)
-    assert steep["new"] == (s, steepest_flange_angle(fresh, s)) != steep["worn"]
+    assert steep["new"] == (s, steepest_flange_angle(fresh, s))
+    assert steep["new"] != steep["worn"] and steep["new"] != steep["wide"]
     C._BUILT.clear()

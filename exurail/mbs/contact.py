@@ -28,7 +28,7 @@ kernels: :func:`~exurail.mbs.wheelset._generalized`, ``_jacobian_work``,
 :class:`~exurail.mbs.wheelset.WheelsetContact`'s checks and messages apply unchanged
 (``contact.wheelsets[k]``).
 
-The element is split by concern; every name keeps its import path here (re-exported, listed
+The element is split by concern; every public name keeps its import path here (re-exported, listed
 in ``__all__``): :mod:`~exurail.mbs.contact_kernels` (the compiled loops over the wheelsets),
 :mod:`~exurail.mbs.connector_loads` (eq. 9's loads, ``balance``),
 :mod:`~exurail.mbs.contact_flight` (``liftoff = "flight"``), :mod:`~exurail.mbs.compliant_contact`
@@ -295,14 +295,17 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
 
     # -- Exudyn user functions ------------------------------------------------------------
     @exudyn_user_function("force", coordinates="the element's coordinates (displacements; per "
-                          "wheelset x, y, z [m], roll, yaw, spin [rad])")
+                          "wheelset x, y, z [m], roll, yaw, spin [rad]; with gap nodes "
+                          "(liftoff = flight, flange_compliance = hertz) then per wheelset "
+                          "the gaps s_L, s_R [m])")
     def force(self, mbs, t, itemNumber, q, q_t):
         """Exudyn force user function: the generalised contact forces on all wheelsets (one kernel call).
 
         Returns
         -------
         ndarray
-            generalised forces [N, N m], 6 per wheelset
+            generalised forces [N, N m], 6 per wheelset, then 2 per wheelset on its gap
+            coordinates [N] where the element has gap nodes
         """
         self.calls += 1
         # Exudyn hands lists: one numpy conversion each (numba would reflect a list)
@@ -339,7 +342,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         Returns
         -------
         ndarray
-            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N)
+            ``f_q df/dq + f_qt df/dq_t``, (6 N) x (6 N), (8 N) x (8 N) with gap nodes
+            (``f_q`` [s^2], ``f_qt`` [s]: entries in kg, kg m, kg m^2)
         """
         self.jacobian_calls += 1
         if self.compliant:

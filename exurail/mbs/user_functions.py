@@ -33,7 +33,8 @@ PARAMETERS = {
     "itemNumber": ("int", None),
     "q": ("array_like", None),
     "q_t": ("array_like", "their rates [m/s, rad/s]"),
-    "f_q": ("float", "factor of the stiffness part (d force / d q) [-]"),
+    "f_q": ("float", "factor of the stiffness part (d force / d q) [s^2] (Exudyn's "
+                     "generalized-alpha: of the order of h^2)"),
     "f_qt": ("float", "factor of the damping part (d force / d q_t) [s]"),
     "velocityLevel": ("bool", "Exudyn's flag for a velocity-level constraint (position level "
                               "here)"),

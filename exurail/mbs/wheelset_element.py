@@ -307,8 +307,9 @@ class WheelsetContact:
         Returns
         -------
         ndarray
-            ``f_q df/dq + f_qt df/dq_t``, 6 x 6 (12 x 12 on the moving-mass track) [N/m, N,
-            N s/m, ...]
+            ``f_q df/dq + f_qt df/dq_t``, 6 x 6 (12 x 12 on the moving-mass track); with
+            ``f_q`` [s^2] and ``f_qt`` [s] its entries are in kg (translation by
+            translation), kg m and kg m^2
         """
         self.jacobian_calls += 1
         qa = self._absolute(q)

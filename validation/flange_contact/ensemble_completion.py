@@ -46,7 +46,7 @@ def scenario_run(seed, profile, method, sets=(), keep=False):
     and model in this process, not per seed: the seed is a scenario key; exurail's ensemble
     reuses its built methods the same way). With ``keep`` the finished run is kept in this
     process under all its inputs (every model value, the profile, the method) and a second call
-    with the same inputs returns the same object.
+    with the same inputs returns the same object (its data arrays read-only).
 
     Returns
     -------
@@ -54,6 +54,8 @@ def scenario_run(seed, profile, method, sets=(), keep=False):
         ``(track, method, RunResult)``
     """
     import json as _json
+
+    import numpy as np
 
     from exurail.mbs.simulate import simulate
     from exurail.modelfile import SCHEMA, load_model
@@ -73,6 +75,11 @@ def scenario_run(seed, profile, method, sets=(), keep=False):
     out = (track, meth, simulate(model, track, meth, irregularities_for(model), profile,
                                  progress=False))
     if keep:
+        # kept runs are shared between checks: read-only, so that no check can change what
+        # another one reads (an in-place edit raises)
+        for v in out[2].data.values():
+            if isinstance(v, np.ndarray):
+                v.flags.writeable = False
         _KEPT[rkey] = out
     return out
 
