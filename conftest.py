@@ -37,13 +37,24 @@ def ensemble_3_seeds(tmp_path_factory):
     """The ensemble comparison's contract call (issue 9), run once per session:
     ``exurail compare --seeds 1 2 3 --profile new --set distance_m=60 --out DIR``;
     returns (DIR, the finished process with its stdout and stderr)."""
+    import os
+    import signal
     import subprocess
     import sys
     out = tmp_path_factory.mktemp("ensemble")
-    proc = subprocess.run([sys.executable, "-m", "exurail", "compare", "--seeds", "1", "2", "3",
-                           "--profile", "new", "--set", "distance_m=60", "--out", str(out)],
-                          capture_output=True, text=True, timeout=900)
-    return out, proc
+    cmd = [sys.executable, "-m", "exurail", "compare", "--seeds", "1", "2", "3",
+           "--profile", "new", "--set", "distance_m=60", "--out", str(out)]
+    # its own process group: on a timeout the whole group is killed, the command's process
+    # pool included (killing the command alone left its two pool workers running)
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          start_new_session=True) as p:
+        try:
+            stdout, stderr = p.communicate(timeout=1800)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            raise
+    return out, subprocess.CompletedProcess(cmd, p.returncode, stdout, stderr)
 
 
 @pytest.fixture(scope="session")
