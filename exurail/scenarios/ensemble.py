@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import sys
 import time
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, as_completed
 from pathlib import Path
 
 import numpy as np
 
 from ..modelfile import SCHEMA, Model
+from .executors import process_pool
 from .run import build_method, build_track, irregularities_for
 from ..mbs.simulate import simulate
 from ..methods.registry import method_names, method_spec
@@ -241,7 +242,7 @@ def run_cases(fn, cases, processes=2, executor=None, progress=True, label="compa
         the results, in case order
     """
     own = executor is None
-    ex = ProcessPoolExecutor(max_workers=max(1, int(processes))) if own else executor
+    ex = process_pool(max(1, int(processes))) if own else executor
     t0 = time.perf_counter()
     out = [None] * len(cases)
     try:

@@ -23,6 +23,9 @@ so workers that compile the kernels at the same moment are safe (``tests/test_pa
 
 from __future__ import annotations
 
+import os
+import threading
+import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 from ..errors import InputError
@@ -44,6 +47,58 @@ WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
 INSTALL_HINT = 'pip install "exurail[distributed]"'
 
 
+#: how often a pool worker looks whether the process that started it is still there [s]
+PARENT_POLL_S = 0.5
+
+
+def _watch_parent(parent_pid: int, poll_s: float) -> None:
+    while True:
+        time.sleep(poll_s)
+        if os.getppid() != parent_pid:
+            os._exit(1)
+
+
+def die_with_parent(parent_pid: int, poll_s: float = PARENT_POLL_S) -> None:
+    """Pool-worker initializer: the worker ends itself when the process that started it is gone.
+
+    A ``ProcessPoolExecutor``'s workers outlive a parent killed by ``SIGKILL`` (or by the
+    out-of-memory killer): nothing in the pool notices, and each goes on computing its case
+    (seen: two workers of a killed ``exurail compare`` ran on for about 34 min of CPU). A daemon
+    thread in the worker compares its parent's pid with ``parent_pid`` every ``poll_s`` and,
+    once the worker has been re-parented, leaves at once with ``os._exit(1)`` (no result can be
+    delivered any more). It works on every POSIX system (no ``prctl``) and costs one wake-up per
+    ``poll_s``.
+
+    Parameters
+    ----------
+    parent_pid : int
+        the pid of the process that creates the pool (``os.getpid()`` there)
+    poll_s : float
+        the polling interval [s]
+    """
+    if os.getppid() != parent_pid:      # already orphaned before the initializer ran
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent_pid, poll_s), daemon=True,
+                     name="exurail-parent-watch").start()
+
+
+def process_pool(max_workers: int) -> ProcessPoolExecutor:
+    """A :class:`ProcessExecutor` of ``max_workers`` processes that end with their parent.
+
+    Parameters
+    ----------
+    max_workers : int
+        the number of worker processes
+
+    Returns
+    -------
+    ProcessExecutor
+        the pool; its workers run :func:`die_with_parent`
+    """
+    return ProcessExecutor(max_workers=max_workers, initializer=die_with_parent,
+                           initargs=(os.getpid(),))
+
+
 def _import_distributed():
     try:
         import distributed
@@ -57,7 +112,8 @@ class ProcessExecutor(ProcessPoolExecutor):
     """A ``ProcessPoolExecutor`` that cancels the cases not yet started on an exception.
 
     Its ``with`` block, left by an exception (a failed case, Ctrl-C), cancels the cases not yet
-    started instead of running them first.
+    started instead of running them first. Made by :func:`process_pool`, its workers also end
+    when the parent process is killed (:func:`die_with_parent`).
     """
 
     def __exit__(self, exc_type, exc, tb):
@@ -208,7 +264,7 @@ def make_executor(kind: str = "process", workers=None, scheduler=None) -> Execut
         if scheduler:
             raise InputError(f"--scheduler {scheduler} needs --executor dask (the process "
                              "executor runs on this machine only)")
-        return ProcessExecutor(max_workers=int(workers or DEFAULT_WORKERS))
+        return process_pool(int(workers or DEFAULT_WORKERS))
     if scheduler and workers is not None:
         raise InputError(f"--workers {workers} with --scheduler {scheduler}: an existing "
                          "cluster runs the cases on its own workers (start more with `dask "
