@@ -1,7 +1,9 @@
 """Benchmark: real-time factor (simulated seconds per wall second of the solve) of each contact
 method and of the reference model on the source study's scenario (150 m at 5 m/s, default
-irregularities), beside two baselines in the same run: the engine floor (the same Exudyn model,
-constraints and callbacks with zero contact forces) and the cost of one contact evaluation.
+irregularities), beside baselines in the same run: the floor (the same model and run with the
+contact element's force and Jacobian returning zeros, exurail's pre-step and recorder kept), the
+engine (the same, without exurail's pre-step: Exudyn with the constraints and zero-returning
+callbacks), and the cost of one contact user-function call of the element the run builds.
 
     python benchmarks/bench_simulation.py [--repeats 3] [--profile new|worn]
 """
@@ -12,9 +14,61 @@ import time
 import numpy as np
 
 import exurail.mbs.wheelset as W
+from exurail.mbs.contact import create_wheel_rail_contact
 from exurail.modelfile import load_model
 from exurail.scenarios.run import build_method, build_track, irregularities_for
 from exurail.mbs.simulate import simulate
+
+
+def _zero_contact_run(model, track, irr, args, patch):
+    """The best of ``args.repeats`` conicity runs with the contact element's user functions in
+    ``patch`` replaced by zero-returning ones; with the patched calls counted per step."""
+    from exurail.mbs.contact import WheelRailContact
+    calls = {"force": 0, "jacobian": 0, "pre_step": 0}
+
+    def force(self, mbs, t, i, q, q_t):
+        calls["force"] += 1
+        return _zeros(self, "_zero_res", self._res.shape)
+
+    def jacobian(self, mbs, t, i, q, q_t, f_q, f_qt):
+        calls["jacobian"] += 1
+        return _zeros(self, "_zero_jac", self._jac.shape)
+
+    def pre_step(self, mbs, t):
+        calls["pre_step"] += 1
+        return True
+
+    repl = {"force": force, "jacobian": jacobian, "pre_step": pre_step}
+    saved = {k: getattr(WheelRailContact, k) for k in patch}
+    try:
+        for k in patch:
+            setattr(WheelRailContact, k, repl[k])
+        m = build_method("conicity", track, model)
+        best = None
+        for _ in range(args.repeats):
+            for k in calls:
+                calls[k] = 0
+            r = simulate(model, track, m, irr, args.profile, progress=False)
+            if best is None or r.wall_s < best[0].wall_s:
+                best = (r, dict(calls))
+    finally:
+        for k, f in saved.items():
+            setattr(WheelRailContact, k, f)
+    r, counted = best
+    steps = max(1, round(r.simulated_s / model["step_s"]))
+    if r.status != "complete" or counted["force"] < steps:
+        raise RuntimeError(f"the zero-force run did not reach the run's contact element or did "
+                           f"not complete ({r.status}; {counted['force']} patched force calls "
+                           f"in {steps} steps)")
+    return r, {k: v / steps for k, v in counted.items()}
+
+
+def _zeros(obj, name, shape):
+    z = getattr(obj, name, None)
+    if z is None:
+        z = np.zeros(shape)
+        setattr(obj, name, z)
+    return z
 
 
 def main():
@@ -43,8 +97,12 @@ def main():
         import exudyn as exu
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
-        add = W.add_reference_wheelset if name == "reference" else W.add_wheelset
-        c = add(mbs, m, irr, model["speed_mps"])
+        # the element the run builds: WheelRailContact for the constraint methods (one compiled
+        # call over its wheelsets, here one), the reference's own element
+        if name == "reference":
+            c = W.add_reference_wheelset(mbs, m, irr, model["speed_mps"])
+        else:
+            c = create_wheel_rail_contact(mbs, m, irr, model["speed_mps"], x0=[0.0])
         q = np.array([1.0, 0.001, -1.5e-5, 0.0, 0.001, 0.0])
         v = np.array([5.0, 0.0, 0.0, 0.0, 0.0, -10.87])
         n = 20000
@@ -53,23 +111,29 @@ def main():
             c.force(mbs, 0.2, 0, q, v)
         per_call = (time.perf_counter() - t0) / n
         rows.append((name, best.status, best.wall_s, best.rtf, per_call))
-    # engine floor: zero contact forces, same model otherwise
-    zero6, zero66 = np.zeros(6), np.zeros((6, 6))
-    force, jac = W.WheelsetContact.force, W.WheelsetContact.jacobian
-    W.WheelsetContact.force = lambda self, mbs, t, i, q, q_t: zero6
-    W.WheelsetContact.jacobian = lambda self, mbs, t, i, q, q_t, a, b: zero66
-    try:
-        m = build_method("conicity", track, model)
-        floor = min((simulate(model, track, m, irr, args.profile, progress=False)
-                     for _ in range(args.repeats)), key=lambda r: r.wall_s)
-    finally:
-        W.WheelsetContact.force, W.WheelsetContact.jacobian = force, jac
+    # the floors: the same model and run with zero contact forces. The constraint methods'
+    # element is exurail.mbs.contact.WheelRailContact (one compiled call for all wheelsets):
+    # its force and Jacobian user functions replaced by ones returning preallocated zeros.
+    # "floor" keeps exurail's pre-step (the converged state's contact evaluation, the checks,
+    # the recorder); "engine" replaces that too (Exudyn, the x and z/roll constraints and the
+    # zero-returning callbacks alone). Each is checked to have run: a patch that misses the
+    # element the run builds (as the WheelsetContact patch did after the single-wheelset path
+    # moved to WheelRailContact, 2026-12-16) would time the full contact instead.
+    floors = {}
+    for label, patch in (("floor", ("force", "jacobian")),
+                         ("engine", ("force", "jacobian", "pre_step"))):
+        floors[label] = _zero_contact_run(model, track, irr, args, patch)
     print(f"{'method':10s} {'status':10s} {'solve [s]':>10s} {'real-time factor':>17s} "
           f"{'contact call [us]':>18s}")
     for name, status, wall, rtf, per_call in rows:
         print(f"{name:10s} {status:10s} {wall:10.2f} {rtf:17.1f} {per_call * 1e6:18.2f}")
-    print(f"{'floor':10s} {'(zero contact forces)':21s} {floor.wall_s:.2f} s, real-time factor "
-          f"{floor.rtf:.1f}")
+    for label, (r, calls) in floors.items():
+        what = ("zero contact forces, exurail's pre-step kept" if label == "floor" else
+                "zero contact forces, no exurail pre-step")
+        counted = f"{calls['force']:.2f} force, {calls['jacobian']:.2f} Jacobian" + (
+            f", {calls['pre_step']:.2f} pre-step" if label == "engine" else "")
+        print(f"{label:10s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "
+              f"{counted} calls per step)")
 
 
 if __name__ == "__main__":
