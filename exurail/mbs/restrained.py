@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ExurailError, InputError
+from ..errors import InputError
 from ..modelfile import Model
 from ..vehicle.wheelset import WheelsetParameters
 
@@ -233,11 +233,9 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
     try:
         mbs.SolveDynamic(ss)
     except Exception as exc:                 # Exudyn wraps user-function errors in ModelError
-        cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
+        from .simulate import stop_message
         status = "incomplete"
-        message = str(cause) if isinstance(cause, ExurailError) else (
-            f"solver failure near t = {rows[-1][0] if rows else 0.0:.4f} s: "
-            f"{type(exc).__name__}")
+        message = stop_message(exc, rows[-1][0] if rows else 0.0)
     finally:
         exu.config.printToConsole = True
     if status == "complete":

@@ -37,7 +37,9 @@ def stop_message(exc: BaseException, t_last: float) -> str:
     """The message of a run the solver stopped.
 
     An :class:`~exurail.errors.ExurailError` raised inside a step (Exudyn wraps user-function
-    errors, the cause kept) as it is, any other failure as
+    errors, the cause kept) as it is; another error raised inside a user function (the cause
+    Exudyn keeps) as ``solver failure near t = ... s: ModelError in a user function: <its
+    type>: <its last line>``; any other failure as
     ``solver failure near t = ... s: <type>: <its last line>``.
 
     Parameters
@@ -55,8 +57,18 @@ def stop_message(exc: BaseException, t_last: float) -> str:
     cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
     if isinstance(cause, ExurailError):
         return str(cause)
-    return (f"solver failure near t = {t_last:.4f} s: "
-            f"{type(exc).__name__}: {str(exc).strip().splitlines()[-1] if str(exc).strip() else ''}")
+    if exc.__cause__ is not None:
+        # another error inside a user function: Exudyn's ModelError text ends with "; check
+        # your Python code! [...]", so name the error itself (type and message)
+        inner = exc.__cause__
+        return (f"solver failure near t = {t_last:.4f} s: {type(exc).__name__} in a user "
+                f"function: {type(inner).__name__}: {_last_line(inner)}")
+    return f"solver failure near t = {t_last:.4f} s: {type(exc).__name__}: {_last_line(exc)}"
+
+
+def _last_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[-1] if text else ""
 
 
 def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, profile: str = "",
