@@ -178,3 +178,47 @@ def test_reference_balance_normal_forces_refused_on_a_curve():
         create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design,
                               WheelsetParameters(), x0=[0.0], distance=50.0,
                               normal_forces="balance")
+
+
+@pytest.mark.parametrize("method", ["conicity", "reference"])
+def test_diverging_iterate_off_the_layout_grid(method):
+    """A Newton iterate whose contact leaves the layout's grid although every node's station
+    is inside it (a shared frame F, as a vehicle's: the foot of a wheelset thrown 10 km
+    sideways lies far along the centre line; seen in the R 300 m reference vehicle run at
+    t = 12.98 s, which the compiled look-up's ValueError stopped). The reference takes it as an
+    iterate its kernel cannot evaluate (no contact forces or Jacobian, counted; Exudyn goes on
+    or halves the step); the constraint methods stop with a SimulationError naming it."""
+    import exudyn as exu
+
+    from exurail.errors import SimulationError
+    from exurail.mbs.curve import create_curved_contact
+    from exurail.modelfile import load_model
+    from exurail.scenarios.run import build_method, build_track, irregularities_for
+    from exurail.track.design import TrackDesign
+    from exurail.vehicle.wheelset import WheelsetParameters
+    m = load_model().set(["irregularities=none", "distance_m=50"])
+    meth = build_method(method, build_track(m, "new"), m)
+    params = WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
+                                inertia_yaw=m["inertia_yaw_kgm2"],
+                                inertia_spin=m["inertia_spin_kgm2"],
+                                gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])
+    mbs = exu.SystemContainer().AddSystem()
+    design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
+    el = create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design, params,
+                               x0=[5.0, 2.5], distance=50.0, frame_offsets=[1.25, -1.25])
+    v1 = [10.0, 0, 0, 0, 0, -10.0 / 0.46]
+    q, v = np.zeros(12), np.array(v1 + v1)
+    q[0] = q[6] = 25.0                                            # both 25 m on, in the arc
+    el.force(mbs, 2.5, 0, q, v)                                   # inside: fine
+    q[1] = -1.0e4                                                 # wheelset 0 thrown 10 km
+    if method == "reference":
+        before = el.failed_iterates
+        assert np.all(el.force(mbs, 0.1, 0, q, v) == 0.0)
+        assert np.all(el.jacobian(mbs, 0.1, 0, q, v, 1.0, 0.0) == 0.0)
+        assert el.failed_iterates == before + 2
+    else:
+        with pytest.raises(SimulationError, match=r"Newton iterate .* outside the layout's "
+                                                   r"grid .* wheelset 0, y = -1e\+04 m"):
+            el.force(mbs, 0.1, 0, q, v)
+        with pytest.raises(SimulationError, match="outside the layout's grid"):
+            el.jacobian(mbs, 0.1, 0, q, v, 1.0, 0.0)

@@ -64,7 +64,7 @@ import numpy as np
 from .contact import WheelRailContact
 # the parts (re-exported: every import path of exurail.mbs.curve keeps working)
 from .curve_frame import (HALF_PI, N_ROT, _EMPTY, _NO_PLAN, RailFrames, _balance_refused,
-                          _curve_arguments, _frame_to_rail, _plan_at,
+                          _curve_arguments, _frame_to_rail, _plan_at, off_grid,
                           _reference_normal_forces_refused, _station_of, _to_rail, _track_at,
                           plan_arrays)
 from .fictitious_loads import (FrameLoads, _bodies_jacobian, _bodies_loads, _fictitious,
@@ -77,7 +77,7 @@ from .curved_reference import (_SOFT, CurvedReferenceContact, _ref_curve_forces,
 __all__ = ["CurvedReferenceContact", "CurvedWheelRailContact", "FrameLoads", "HALF_PI", "N_ROT",
            "RailFrames", "body_fictitious_loads", "create_curved_contact",
            "create_curved_reference", "fictitious_loads", "forces_to_frame", "jacobian_to_frame",
-           "plan_arrays"]
+           "off_grid", "plan_arrays"]
 
 
 class CurvedWheelRailContact(RailFrames, WheelRailContact):
@@ -138,13 +138,21 @@ class CurvedWheelRailContact(RailFrames, WheelRailContact):
 
     def _evaluate_constraints(self, t, q):
         self._check_stations(t, q, absolute=True)
-        st, k = _curve_constraints(*self._kargs, *self._irr, *self._vert, np.asarray(q, dtype=float),
+        try:
+            st, k = self._constraints_at(q)
+        except ValueError as exc:
+            if not off_grid(exc):
+                raise
+            self._iterate_off_grid(t, np.asarray(q, dtype=float), None)
+        if st != 0:
+            self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
+
+    def _constraints_at(self, q):
+        return _curve_constraints(*self._kargs, *self._irr, *self._vert, np.asarray(q, dtype=float),
                                    self._geo, self._c, self._cj, self._c2, self._cj2,
                                    self._last_q, self._key, self._cache, self.range_clamps,
                                    self.x_ref, self.z_ref, *self._track, self._qc, self._vc,
                                    self._rot, self._cj_c, *self._frame)
-        if st != 0:
-            self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
 
 
 def create_curved_contact(mbs, method, irregularities, speed, design, params, x0, distance,

@@ -199,6 +199,27 @@ def plan_arrays(design, s_start, s_end, step=0.25):
             np.ascontiguousarray(design.curvature(s)))
 
 
+def off_grid(exc: BaseException) -> bool:
+    """True for the compiled layout look-ups' error: a station outside the grid.
+
+    :func:`_track_at`, :func:`_plan_at` raise a ValueError (a numba kernel has no status to
+    return there).
+
+    Parameters
+    ----------
+    exc : BaseException
+        what a compiled call raised
+
+    Returns
+    -------
+    bool
+        whether it is the layout look-up's ``station outside`` error
+    """
+    text = str(exc)
+    return (isinstance(exc, ValueError) and text.startswith("exurail.mbs.curve._")
+            and "station outside" in text)
+
+
 class RailFrames:
     """The frame hook shared by the curved-track contact elements of every contact model.
 
@@ -244,6 +265,20 @@ class RailFrames:
             raise SimulationError(f"curved track: wheelset {k} at station {s[k]:.3f} m at t = "
                                   f"{t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}] m "
                                   "(the run's stations +-5 m); the layout is not extrapolated")
+
+    def _iterate_off_grid(self, t, q, result):
+        """A Newton iterate whose contact lies outside the layout's grid (:func:`off_grid`):
+        the constraint methods stop, naming it (the reference's element overrides this: no
+        contact forces at that iterate, counted, as any iterate its kernel cannot evaluate)."""
+        from ..errors import SimulationError
+        y = np.asarray(q, dtype=float)[1::6]
+        k = int(np.argmax(np.abs(y)))
+        lo, hi = self._s_grid
+        raise SimulationError(f"curved track: at t = {t:.4f} s a Newton iterate puts a "
+                              f"wheelset's contact outside the layout's grid [{lo:g}, {hi:g}] m "
+                              f"(its foot on the centre line; the iterate's largest lateral "
+                              f"position: wheelset {k}, y = {y[k]:.4g} m, a diverging "
+                              "iterate); the layout is not extrapolated")
 
     def rail_state(self, q, v):
         """The element's coordinates and rates in each wheelset's canted rail frame.
@@ -293,7 +328,13 @@ class RailFrames:
         self.calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         self._check_stations(t, q)
-        self._judge_frame_iterate(self._frame_forces(q, q_t), t)
+        try:
+            st = self._frame_forces(q, q_t)
+        except ValueError as exc:
+            if not off_grid(exc):
+                raise
+            return self._iterate_off_grid(t, q, self._res)
+        self._judge_frame_iterate(st, t)
         return self._res
 
     @exudyn_user_function("jacobian")
@@ -308,7 +349,13 @@ class RailFrames:
         self.jacobian_calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         self._check_stations(t, q)
-        self._judge_frame_iterate(self._frame_jacobian(q, q_t, f_q, f_qt), t)
+        try:
+            st = self._frame_jacobian(q, q_t, f_q, f_qt)
+        except ValueError as exc:
+            if not off_grid(exc):
+                raise
+            return self._iterate_off_grid(t, q, self._jac)
+        self._judge_frame_iterate(st, t)
         return self._jac
 
 

@@ -201,6 +201,16 @@ class CurvedReferenceContact(RailFrames):
         if st != 0:
             self.failed_iterates += 1
 
+    def _iterate_off_grid(self, t, q, result):
+        """A diverging Newton iterate whose contact lies outside the layout's grid: as an
+        iterate the kernel cannot evaluate, no contact forces (or Jacobian) and counted, so
+        that Exudyn goes on or halves the step (seen: the R 300 m vehicle at t = 12.98 s, the
+        leading wheelset's iterate at y = -10 km; it stopped the run with the look-up's
+        ValueError). A converged state outside the grid still stops (``_check_stations``)."""
+        result[:] = 0.0
+        self.failed_iterates += 1
+        return result
+
     @exudyn_user_function("pre_step")
     def pre_step(self, mbs, t):
         """Every wheelset at the converged state of the last step, in its rail frame.

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .user_functions import stop_message
 from ..modelfile import Model
 from ..vehicle.wheelset import WheelsetParameters
 
@@ -233,7 +234,6 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
     try:
         mbs.SolveDynamic(ss)
     except Exception as exc:                 # Exudyn wraps user-function errors in ModelError
-        from .simulate import stop_message
         status = "incomplete"
         message = stop_message(exc, rows[-1][0] if rows else 0.0)
     finally:

@@ -23,6 +23,7 @@ from ..mechanics.polach import creep_law_options
 from ..outputs.progress import Progress
 from ..outputs.results import _K, RunResult, _columns
 from ..geometry.placement import WheelsetTrack
+from .user_functions import stop_message   # re-exported: exurail.mbs.simulate.stop_message
 
 
 #: generalized-alpha spectral radius of the reference model (elastic contact, h = 0.5 ms)
@@ -31,44 +32,6 @@ REFERENCE_RHO = 0.8
 
 #: what the constraint methods report in the reference model's extra columns
 _CONSTRAINT_EXTRA = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0])
-
-
-def stop_message(exc: BaseException, t_last: float) -> str:
-    """The message of a run the solver stopped.
-
-    An :class:`~exurail.errors.ExurailError` raised inside a step (Exudyn wraps user-function
-    errors, the cause kept) as it is; another error raised inside a user function (the cause
-    Exudyn keeps) as ``solver failure near t = ... s: ModelError in a user function: <its
-    type>: <its last line>``; any other failure as
-    ``solver failure near t = ... s: <type>: <its last line>``.
-
-    Parameters
-    ----------
-    exc : BaseException
-        what ``SolveDynamic`` raised
-    t_last : float
-        the time of the last recorded row [s]
-
-    Returns
-    -------
-    str
-        the message
-    """
-    cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
-    if isinstance(cause, ExurailError):
-        return str(cause)
-    if exc.__cause__ is not None:
-        # another error inside a user function: Exudyn's ModelError text ends with "; check
-        # your Python code! [...]", so name the error itself (type and message)
-        inner = exc.__cause__
-        return (f"solver failure near t = {t_last:.4f} s: {type(exc).__name__} in a user "
-                f"function: {type(inner).__name__}: {_last_line(inner)}")
-    return f"solver failure near t = {t_last:.4f} s: {type(exc).__name__}: {_last_line(exc)}"
-
-
-def _last_line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    return text.splitlines()[-1] if text else ""
 
 
 def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, profile: str = "",

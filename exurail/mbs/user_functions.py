@@ -9,12 +9,17 @@ parameters mean the same everywhere; :func:`exudyn_user_function` writes their `
 section once, from the method's own signature, into its docstring. The method's docstring
 keeps its summary, its description and its ``Returns`` (what differs between the elements);
 ``help()``, ``inspect.getdoc`` and the docstring checks see the whole rendered text.
+
+:func:`stop_message` turns what a user function raised through ``SolveDynamic`` into the run's
+stop message (every run path: the wheelset, the vehicle, the restrained wheelset).
 """
 
 from __future__ import annotations
 
 import inspect
 import re
+
+from ..errors import ExurailError
 
 #: the user-function kinds and what their item number names
 KINDS = {"force": "the object's item number", "jacobian": "the object's item number",
@@ -126,3 +131,41 @@ def exudyn_user_function(kind: str, coordinates: str | None = None):
         func.__doc__ = doc
         return func
     return decorate
+
+
+def stop_message(exc: BaseException, t_last: float) -> str:
+    """The message of a run the solver stopped.
+
+    An :class:`~exurail.errors.ExurailError` raised inside a step (Exudyn wraps user-function
+    errors, the cause kept) as it is; another error raised inside a user function (the cause
+    Exudyn keeps) as ``solver failure near t = ... s: ModelError in a user function: <its
+    type>: <its last line>``; any other failure as
+    ``solver failure near t = ... s: <type>: <its last line>``.
+
+    Parameters
+    ----------
+    exc : BaseException
+        what ``SolveDynamic`` raised
+    t_last : float
+        the time of the last recorded row [s]
+
+    Returns
+    -------
+    str
+        the message
+    """
+    cause = exc.__cause__ if isinstance(exc.__cause__, ExurailError) else exc
+    if isinstance(cause, ExurailError):
+        return str(cause)
+    if exc.__cause__ is not None:
+        # another error inside a user function: Exudyn's ModelError text ends with "; check
+        # your Python code! [...]", so name the error itself (type and message)
+        inner = exc.__cause__
+        return (f"solver failure near t = {t_last:.4f} s: {type(exc).__name__} in a user "
+                f"function: {type(inner).__name__}: {_last_line(inner)}")
+    return f"solver failure near t = {t_last:.4f} s: {type(exc).__name__}: {_last_line(exc)}"
+
+
+def _last_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[-1] if text else ""
