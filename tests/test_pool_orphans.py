@@ -6,10 +6,13 @@ workers computing their cases (seen: two workers of a killed ``compare`` ran on 
 34 min of CPU). Both pools (``make_executor("process")`` and ``ensemble.run_cases``' own pool)
 are made by ``executors.process_pool``, whose workers watch their parent
 (``executors.die_with_parent``). Each test starts a parent process with two busy workers, kills
-the parent with ``SIGKILL`` and asserts the workers are gone within a few polling intervals.
+the parent with ``SIGKILL`` and asserts the workers are gone within 2 s (measured: 11-24 ms;
+the watcher waits on the parent's sentinel), under each start method (``forkserver``: the
+default from Python 3.14; there the workers' operating-system parent is the fork server).
 """
 
 import os
+import selectors
 import signal
 import subprocess
 import sys
@@ -17,8 +20,6 @@ import textwrap
 import time
 
 import pytest
-
-from exurail.scenarios.executors import PARENT_POLL_S
 
 pytestmark = pytest.mark.skipif(not os.path.isdir("/proc") or sys.platform != "linux",
                                 reason="reads process states from /proc (Linux)")
@@ -31,6 +32,24 @@ PARENT = {
         ex = make_executor("process", 2)
         futures = [ex.submit(time.sleep, 120) for _ in range(2)]
         time.sleep(1.0)
+        print(" ".join(str(p) for p in ex._processes), flush=True)
+        time.sleep(120)
+    """,
+    "process_pool forkserver": """
+        import multiprocessing, time
+        from exurail.scenarios.executors import process_pool
+        ex = process_pool(2, multiprocessing.get_context("forkserver"))
+        futures = [ex.submit(time.sleep, 120) for _ in range(2)]
+        time.sleep(1.5)
+        print(" ".join(str(p) for p in ex._processes), flush=True)
+        time.sleep(120)
+    """,
+    "process_pool spawn": """
+        import multiprocessing, time
+        from exurail.scenarios.executors import process_pool
+        ex = process_pool(2, multiprocessing.get_context("spawn"))
+        futures = [ex.submit(time.sleep, 120) for _ in range(2)]
+        time.sleep(3.0)
         print(" ".join(str(p) for p in ex._processes), flush=True)
         time.sleep(120)
     """,
@@ -62,18 +81,20 @@ def test_workers_end_when_the_parent_is_killed(pool):
                               stdout=subprocess.PIPE, text=True)
     workers = []
     try:
+        sel = selectors.DefaultSelector()
+        sel.register(parent.stdout, selectors.EVENT_READ)
+        assert sel.select(timeout=60), "the parent did not report its workers within 60 s"
         line = parent.stdout.readline()
         workers = [int(p) for p in line.split()]
         assert len(workers) == 2, f"the parent reported the workers {line!r}"
         assert all(_alive(p) for p in workers), "the workers did not start"
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait(timeout=10)
-        deadline = time.monotonic() + 10 * PARENT_POLL_S + 2.0
+        deadline = time.monotonic() + 2.0
         while time.monotonic() < deadline and any(_alive(p) for p in workers):
             time.sleep(0.1)
         left = [p for p in workers if _alive(p)]
-        assert not left, (f"pool workers {left} still run {10 * PARENT_POLL_S + 2.0:.0f} s "
-                          "after their parent was killed")
+        assert not left, f"pool workers {left} still run 2 s after their parent was killed"
     finally:
         if parent.poll() is None:
             parent.kill()

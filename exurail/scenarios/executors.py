@@ -23,9 +23,9 @@ so workers that compile the kernels at the same moment are safe (``tests/test_pa
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import threading
-import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 from ..errors import InputError
@@ -47,56 +47,51 @@ WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
 INSTALL_HINT = 'pip install "exurail[distributed]"'
 
 
-#: how often a pool worker looks whether the process that started it is still there [s]
-PARENT_POLL_S = 0.5
+def _watch_parent(sentinel) -> None:
+    from multiprocessing.connection import wait
+    wait([sentinel])                    # returns once the parent process has ended
+    os._exit(1)
 
 
-def _watch_parent(parent_pid: int, poll_s: float) -> None:
-    while True:
-        time.sleep(poll_s)
-        if os.getppid() != parent_pid:
-            os._exit(1)
-
-
-def die_with_parent(parent_pid: int, poll_s: float = PARENT_POLL_S) -> None:
+def die_with_parent() -> None:
     """Pool-worker initializer: the worker ends itself when the process that started it is gone.
 
     A ``ProcessPoolExecutor``'s workers outlive a parent killed by ``SIGKILL`` (or by the
     out-of-memory killer): nothing in the pool notices, and each goes on computing its case
     (seen: two workers of a killed ``exurail compare`` ran on for about 34 min of CPU). A daemon
-    thread in the worker compares its parent's pid with ``parent_pid`` every ``poll_s`` and,
-    once the worker has been re-parented, leaves at once with ``os._exit(1)`` (no result can be
-    delivered any more). It works on every POSIX system (no ``prctl``) and costs one wake-up per
-    ``poll_s``.
-
-    Parameters
-    ----------
-    parent_pid : int
-        the pid of the process that creates the pool (``os.getpid()`` there)
-    poll_s : float
-        the polling interval [s]
+    thread in the worker waits on ``multiprocessing.parent_process().sentinel`` (a pipe the
+    parent holds open; it is the pool's creator under every start method, ``fork``, ``spawn``
+    and ``forkserver``, whatever the operating system's parent pid) and leaves with
+    ``os._exit(1)`` once it closes: no result could be delivered any more. Consequences of
+    that exit: a file the case was writing atomically stays a temporary file (never a
+    half-written output), the resource tracker may warn about semaphores, and a worker inside a
+    long compiled call that holds the interpreter lock leaves when the call returns.
+    Outside a ``multiprocessing`` child it does nothing.
     """
-    if os.getppid() != parent_pid:      # already orphaned before the initializer ran
-        os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent_pid, poll_s), daemon=True,
+    parent = multiprocessing.parent_process()
+    if parent is None:
+        return
+    threading.Thread(target=_watch_parent, args=(parent.sentinel,), daemon=True,
                      name="exurail-parent-watch").start()
 
 
-def process_pool(max_workers: int) -> ProcessPoolExecutor:
+def process_pool(max_workers: int, mp_context=None) -> ProcessPoolExecutor:
     """A :class:`ProcessExecutor` of ``max_workers`` processes that end with their parent.
 
     Parameters
     ----------
     max_workers : int
         the number of worker processes
+    mp_context : multiprocessing context or None
+        the start method's context (None: the platform's default)
 
     Returns
     -------
     ProcessExecutor
         the pool; its workers run :func:`die_with_parent`
     """
-    return ProcessExecutor(max_workers=max_workers, initializer=die_with_parent,
-                           initargs=(os.getpid(),))
+    return ProcessExecutor(max_workers=max_workers, mp_context=mp_context,
+                           initializer=die_with_parent)
 
 
 def _import_distributed():
