@@ -1,9 +1,11 @@
 """Benchmark: real-time factor (simulated seconds per wall second of the solve) of each contact
 method and of the reference model on the source study's scenario (150 m at 5 m/s, default
 irregularities), beside baselines in the same run: the floor (the same model and run with the
-contact element's force and Jacobian returning zeros, exurail's pre-step and recorder kept), the
-engine (the same, without exurail's pre-step: Exudyn with the constraints and zero-returning
-callbacks), and the cost of one contact user-function call of the element the run builds.
+contact element's force and Jacobian returning zeros, its pre-step and the recorder kept), the
+engine (the same without the element's pre-step: Exudyn, the x and z/roll constraints with their
+user functions, the zero-returning callbacks and the recorder hook), both lower bounds (zero
+forces need fewer Newton iterations), and the cost of one contact user-function call of the
+element the run builds. Wall times: compare within one run.
 
     python benchmarks/bench_simulation.py [--repeats 3] [--profile new|worn]
 """
@@ -56,10 +58,11 @@ def _zero_contact_run(model, track, irr, args, patch):
             setattr(WheelRailContact, k, f)
     r, counted = best
     steps = max(1, round(r.simulated_s / model["step_s"]))
-    if r.status != "complete" or counted["force"] < steps:
+    need = {"force": steps, "jacobian": 1, "pre_step": steps}
+    short = {k: counted[k] for k in patch if counted[k] < need[k]}
+    if r.status != "complete" or short:
         raise RuntimeError(f"the zero-force run did not reach the run's contact element or did "
-                           f"not complete ({r.status}; {counted['force']} patched force calls "
-                           f"in {steps} steps)")
+                           f"not complete ({r.status}; patched calls {short} in {steps} steps)")
     return r, {k: v / steps for k, v in counted.items()}
 
 
@@ -114,11 +117,14 @@ def main():
     # the floors: the same model and run with zero contact forces. The constraint methods'
     # element is exurail.mbs.contact.WheelRailContact (one compiled call for all wheelsets):
     # its force and Jacobian user functions replaced by ones returning preallocated zeros.
-    # "floor" keeps exurail's pre-step (the converged state's contact evaluation, the checks,
-    # the recorder); "engine" replaces that too (Exudyn, the x and z/roll constraints and the
-    # zero-returning callbacks alone). Each is checked to have run: a patch that misses the
-    # element the run builds (as the WheelsetContact patch did after the single-wheelset path
-    # moved to WheelRailContact, 2026-12-16) would time the full contact instead.
+    # "floor" keeps exurail's pre-step (the converged state's contact evaluation, the checks)
+    # and the run's recorder; "engine" replaces the element's pre-step too (left: Exudyn, the
+    # x = V t constraint, the z/roll constraint's own user functions, the zero-returning
+    # callbacks and the recorder hook). Both are lower bounds of the structure's cost, not its
+    # cost in a run: with zero forces Newton needs 2 force evaluations per step, a contact run
+    # 4-5. Each is checked to have run: a patch that misses the element the run builds (as the
+    # WheelsetContact patch did after the single-wheelset path moved to WheelRailContact,
+    # 2026-12-16) would time the full contact instead.
     floors = {}
     for label, patch in (("floor", ("force", "jacobian")),
                          ("engine", ("force", "jacobian", "pre_step"))):
@@ -129,7 +135,7 @@ def main():
         print(f"{name:10s} {status:10s} {wall:10.2f} {rtf:17.1f} {per_call * 1e6:18.2f}")
     for label, (r, calls) in floors.items():
         what = ("zero contact forces, exurail's pre-step kept" if label == "floor" else
-                "zero contact forces, no exurail pre-step")
+                "zero contact forces, no element pre-step")
         counted = f"{calls['force']:.2f} force, {calls['jacobian']:.2f} Jacobian" + (
             f", {calls['pre_step']:.2f} pre-step" if label == "engine" else "")
         print(f"{label:10s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "

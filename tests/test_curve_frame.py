@@ -215,10 +215,38 @@ def test_diverging_iterate_off_the_layout_grid(method):
         before = el.failed_iterates
         assert np.all(el.force(mbs, 0.1, 0, q, v) == 0.0)
         assert np.all(el.jacobian(mbs, 0.1, 0, q, v, 1.0, 0.0) == 0.0)
-        assert el.failed_iterates == before + 2
+        q2 = q.copy()
+        q2[1], q2[0] = 0.0, 1.0e4                                 # a station off the grid
+        assert np.all(el.force(mbs, 0.1, 0, q2, v) == 0.0)
+        assert el.failed_iterates == before + 3 and el.off_grid_iterates == 3
+        # a converged state there stops (the pre-step's map into the rail frames)
+        with pytest.raises(SimulationError, match="outside the layout's grid"):
+            el.rail_state(q, v)
     else:
         with pytest.raises(SimulationError, match=r"Newton iterate .* outside the layout's "
                                                    r"grid .* wheelset 0, y = -1e\+04 m"):
             el.force(mbs, 0.1, 0, q, v)
         with pytest.raises(SimulationError, match="outside the layout's grid"):
             el.jacobian(mbs, 0.1, 0, q, v, 1.0, 0.0)
+        qa = q.copy()                       # the constraint's coordinates are absolute
+        qa[0::6] += el.x_ref
+        qa[2::6] += el.z_ref
+        with pytest.raises(SimulationError, match="outside the layout's grid"):
+            el.constraint(mbs, 0.1, 0, list(qa), list(v), False)
+
+
+def test_off_grid_matches_the_compiled_look_ups_error_only():
+    """``off_grid`` recognises the ValueError of both compiled layout look-ups and nothing
+    else (any other error of a compiled call is raised as it is)."""
+    from exurail.mbs.curve import _plan_at, _track_at, off_grid, plan_arrays
+    from exurail.track.design import TrackDesign
+    design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
+    s0, ds, ck, cph = design.arrays(-5.0, 55.0, 0.05)
+    p = plan_arrays(design, -5.0, 55.0)
+    for call in (lambda: _track_at(s0, ds, ck, cph, 99.0),
+                 lambda: _plan_at(p[0][0], p[0][1], p[1], p[2], p[3], p[4], 99.0)):
+        with pytest.raises(ValueError) as exc:
+            call()
+        assert off_grid(exc.value)
+    assert not off_grid(ValueError("math domain error"))
+    assert not off_grid(RuntimeError("exurail.mbs.curve._plan_at: station outside the plan"))

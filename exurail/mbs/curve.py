@@ -143,7 +143,7 @@ class CurvedWheelRailContact(RailFrames, WheelRailContact):
         except ValueError as exc:
             if not off_grid(exc):
                 raise
-            self._iterate_off_grid(t, np.asarray(q, dtype=float), None)
+            raise self._off_grid_error(t, q, absolute=True) from None
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
 

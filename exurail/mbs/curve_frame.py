@@ -253,32 +253,66 @@ class RailFrames:
         s0, ds, ck = self._track[0], self._track[1], self._track[2]
         self._s_grid = (float(s0), float(s0 + ds * (ck.size - 1)))
 
-    def _check_stations(self, t, q, absolute=False):
-        """Stop with a SimulationError when a wheelset's station lies outside the layout's grid
-        (the run's stations +-5 m): the layout is never extrapolated."""
+    def _stations_outside(self, q, absolute=False):
+        """The first wheelset whose station lies outside the layout's grid and that station
+        [m], or None."""
         s = np.asarray(q, dtype=float)[0::6] + (0.0 if absolute else self.x_ref)
         lo, hi = self._s_grid
         bad = np.nonzero((s < lo) | (s > hi))[0]
-        if bad.size:
+        return None if bad.size == 0 else (int(bad[0]), float(s[bad[0]]))
+
+    def _check_stations(self, t, q, absolute=False):
+        """Stop with a SimulationError when a wheelset's station lies outside the layout's grid
+        (the run's stations +-5 m): the layout is never extrapolated."""
+        bad = self._stations_outside(q, absolute)
+        if bad is not None:
             from ..errors import SimulationError
-            k = int(bad[0])
-            raise SimulationError(f"curved track: wheelset {k} at station {s[k]:.3f} m at t = "
+            k, s = bad
+            lo, hi = self._s_grid
+            raise SimulationError(f"curved track: wheelset {k} at station {s:.3f} m at t = "
                                   f"{t:.4f} s lies outside the layout's grid [{lo:g}, {hi:g}] m "
                                   "(the run's stations +-5 m); the layout is not extrapolated")
 
-    def _iterate_off_grid(self, t, q, result):
-        """A Newton iterate whose contact lies outside the layout's grid (:func:`off_grid`):
-        the constraint methods stop, naming it (the reference's element overrides this: no
-        contact forces at that iterate, counted, as any iterate its kernel cannot evaluate)."""
+    def _off_grid_error(self, t, q, absolute=False):
+        """The SimulationError of a state whose contact lies outside the layout's grid: a
+        wheelset's station (:meth:`_check_stations`' message) or, every station inside, the foot
+        of a wheelset's centre on the centre line (a shared frame F, :func:`_station_of`)."""
         from ..errors import SimulationError
+        try:
+            self._check_stations(t, q, absolute)
+        except SimulationError as exc:
+            return exc
         y = np.asarray(q, dtype=float)[1::6]
         k = int(np.argmax(np.abs(y)))
         lo, hi = self._s_grid
-        raise SimulationError(f"curved track: at t = {t:.4f} s a Newton iterate puts a "
-                              f"wheelset's contact outside the layout's grid [{lo:g}, {hi:g}] m "
-                              f"(its foot on the centre line; the iterate's largest lateral "
-                              f"position: wheelset {k}, y = {y[k]:.4g} m, a diverging "
-                              "iterate); the layout is not extrapolated")
+        return SimulationError(f"curved track: at t = {t:.4f} s a Newton iterate puts a "
+                               f"wheelset's contact outside the layout's grid [{lo:g}, {hi:g}] m "
+                               f"(its foot on the centre line; the iterate's largest lateral "
+                               f"position: wheelset {k}, y = {y[k]:.4g} m, a diverging "
+                               "iterate); the layout is not extrapolated")
+
+    def _iterate_off_grid(self, t, q, result):
+        """A Newton iterate whose contact lies outside the layout's grid (a station, or the
+        foot of a wheelset's centre: :func:`off_grid`): the constraint methods stop, naming it
+        (as on tangent track a hard status of an iterate stops them; their kernels clamp only
+        a lateral position outside the table, counted). The reference's element overrides
+        this: no contact forces there, counted, as any iterate its kernel cannot evaluate."""
+        raise self._off_grid_error(t, q)
+
+    def _in_grid(self, t, q, result, kernel):
+        """``result`` after the compiled ``kernel()`` (its status judged), or, for a state
+        whose contact lies outside the layout's grid (a station checked before the call, a
+        foot found by the call's look-ups), what :meth:`_iterate_off_grid` makes of it."""
+        if self._stations_outside(q) is None:
+            try:
+                st = kernel()
+            except ValueError as exc:
+                if not off_grid(exc):
+                    raise
+            else:
+                self._judge_frame_iterate(st, t)
+                return result
+        return self._iterate_off_grid(t, q, result)
 
     def rail_state(self, q, v):
         """The element's coordinates and rates in each wheelset's canted rail frame.
@@ -300,10 +334,15 @@ class RailFrames:
         qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
         self._check_stations(math.nan, q)
         f = self._frame
-        _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
-                       self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
-                       f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
-                       np.zeros((self.n, N_ROT)))
+        try:
+            _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
+                           self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
+                           f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
+                           np.zeros((self.n, N_ROT)))
+        except ValueError as exc:
+            if not off_grid(exc):
+                raise
+            raise self._off_grid_error(math.nan, q) from None
         return qc, vc
 
     def _kernel_state(self, q, v):
@@ -327,15 +366,7 @@ class RailFrames:
         """
         self.calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        try:
-            st = self._frame_forces(q, q_t)
-        except ValueError as exc:
-            if not off_grid(exc):
-                raise
-            return self._iterate_off_grid(t, q, self._res)
-        self._judge_frame_iterate(st, t)
-        return self._res
+        return self._in_grid(t, q, self._res, lambda: self._frame_forces(q, q_t))
 
     @exudyn_user_function("jacobian")
     def jacobian(self, mbs, t, itemNumber, q, q_t, f_q, f_qt):
@@ -348,15 +379,7 @@ class RailFrames:
         """
         self.jacobian_calls += 1
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
-        self._check_stations(t, q)
-        try:
-            st = self._frame_jacobian(q, q_t, f_q, f_qt)
-        except ValueError as exc:
-            if not off_grid(exc):
-                raise
-            return self._iterate_off_grid(t, q, self._jac)
-        self._judge_frame_iterate(st, t)
-        return self._jac
+        return self._in_grid(t, q, self._jac, lambda: self._frame_jacobian(q, q_t, f_q, f_qt))
 
 
 def _balance_refused(normal_forces):

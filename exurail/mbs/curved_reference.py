@@ -164,6 +164,8 @@ class CurvedReferenceContact(RailFrames):
         self.jacobian_calls = 0
         #: force and Jacobian calls at Newton iterates the kernel could not evaluate (_SOFT)
         self.failed_iterates = 0
+        #: of them, iterates whose contact lay outside the layout's grid (:meth:`_iterate_off_grid`)
+        self.off_grid_iterates = 0
         import exudyn as exu
         from exudyn.itemInterface import ObjectGenericODE2
         self.nodes = [c.node for c in self.wheelsets]
@@ -202,13 +204,18 @@ class CurvedReferenceContact(RailFrames):
             self.failed_iterates += 1
 
     def _iterate_off_grid(self, t, q, result):
-        """A diverging Newton iterate whose contact lies outside the layout's grid: as an
-        iterate the kernel cannot evaluate, no contact forces (or Jacobian) and counted, so
-        that Exudyn goes on or halves the step (seen: the R 300 m vehicle at t = 12.98 s, the
-        leading wheelset's iterate at y = -10 km; it stopped the run with the look-up's
-        ValueError). A converged state outside the grid still stops (``_check_stations``)."""
+        """A diverging Newton iterate whose contact lies outside the layout's grid (a station,
+        or the foot of a wheelset's centre on the centre line): as an iterate the kernel cannot
+        evaluate, counted (``failed_iterates`` and ``off_grid_iterates``), with no forces (or
+        Jacobian) of the element at all: unlike the kernel's own soft statuses, which zero one
+        wheelset's block and keep the others and F's fictitious loads, the compiled call was
+        abandoned by its look-up's error or not made, so no block of it is valid. Exudyn's
+        Newton goes on from there or halves the step (seen: the R 300 m vehicle at t = 12.98 s,
+        the leading wheelset's iterate at y = -10 km, whose look-up error had stopped the run).
+        A converged state outside the grid stops (the pre-step's ``rail_state``)."""
         result[:] = 0.0
         self.failed_iterates += 1
+        self.off_grid_iterates += 1
         return result
 
     @exudyn_user_function("pre_step")

@@ -1162,7 +1162,8 @@ def _outside(reason):
 #: measured 2026-12-17 on 068ffeb (EXURAIL_SLOW=1): with its flange spring (conicity_flange =
 #: spring, the default since that day) the conicity vehicle stays in range in both curves; in
 #: R 1200 m it passes (Y_1R 5914 / 5378 N, band 1538 N); expfit in R 300 m passes since the
-#: fitted domain end (58afc4e: Y_1R 30 728 / 30 046 N, band 4005 N; before: 21 719 N, strict xfail)
+#: fitted domain end (58afc4e: Y_1R 30 728 / 30 046 N, band 4005 N; before: 21 719 N, strict xfail;
+#: later on 2026-12-17, branch orphans: 33 027 / 29 876 N, band 3988 N; conicity 45 270 / 29 876 N)
 _CONICITY_R300 = _outside(
     "measured 2026-12-17 on 068ffeb: the conicity vehicle with its flange spring (lateral only, "
     "no vertical part: Cooperrider's model) stays in range in R 300 m, but its leading outer "
