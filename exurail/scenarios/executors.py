@@ -23,6 +23,9 @@ so workers that compile the kernels at the same moment are safe (``tests/test_pa
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+import threading
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 from ..errors import InputError
@@ -44,6 +47,53 @@ WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
 INSTALL_HINT = 'pip install "exurail[distributed]"'
 
 
+def _watch_parent(sentinel) -> None:
+    from multiprocessing.connection import wait
+    wait([sentinel])                    # returns once the parent process has ended
+    os._exit(1)
+
+
+def die_with_parent() -> None:
+    """Pool-worker initializer: the worker ends itself when the process that started it is gone.
+
+    A ``ProcessPoolExecutor``'s workers outlive a parent killed by ``SIGKILL`` (or by the
+    out-of-memory killer): nothing in the pool notices, and each goes on computing its case
+    (seen: two workers of a killed ``exurail compare`` ran on for about 34 min of CPU). A daemon
+    thread in the worker waits on ``multiprocessing.parent_process().sentinel`` (a pipe the
+    parent holds open; it is the pool's creator under every start method, ``fork``, ``spawn``
+    and ``forkserver``, whatever the operating system's parent pid) and leaves with
+    ``os._exit(1)`` once it closes: no result could be delivered any more. Consequences of
+    that exit: a file the case was writing atomically stays a temporary file (never a
+    half-written output), the resource tracker may warn about semaphores, and a worker inside a
+    long compiled call that holds the interpreter lock leaves when the call returns.
+    Outside a ``multiprocessing`` child it does nothing.
+    """
+    parent = multiprocessing.parent_process()
+    if parent is None:
+        return
+    threading.Thread(target=_watch_parent, args=(parent.sentinel,), daemon=True,
+                     name="exurail-parent-watch").start()
+
+
+def process_pool(max_workers: int, mp_context=None) -> ProcessPoolExecutor:
+    """A :class:`ProcessExecutor` of ``max_workers`` processes that end with their parent.
+
+    Parameters
+    ----------
+    max_workers : int
+        the number of worker processes
+    mp_context : multiprocessing context or None
+        the start method's context (None: the platform's default)
+
+    Returns
+    -------
+    ProcessExecutor
+        the pool; its workers run :func:`die_with_parent`
+    """
+    return ProcessExecutor(max_workers=max_workers, mp_context=mp_context,
+                           initializer=die_with_parent)
+
+
 def _import_distributed():
     try:
         import distributed
@@ -57,7 +107,8 @@ class ProcessExecutor(ProcessPoolExecutor):
     """A ``ProcessPoolExecutor`` that cancels the cases not yet started on an exception.
 
     Its ``with`` block, left by an exception (a failed case, Ctrl-C), cancels the cases not yet
-    started instead of running them first.
+    started instead of running them first. Made by :func:`process_pool`, its workers also end
+    when the parent process is killed (:func:`die_with_parent`).
     """
 
     def __exit__(self, exc_type, exc, tb):
@@ -208,7 +259,7 @@ def make_executor(kind: str = "process", workers=None, scheduler=None) -> Execut
         if scheduler:
             raise InputError(f"--scheduler {scheduler} needs --executor dask (the process "
                              "executor runs on this machine only)")
-        return ProcessExecutor(max_workers=int(workers or DEFAULT_WORKERS))
+        return process_pool(int(workers or DEFAULT_WORKERS))
     if scheduler and workers is not None:
         raise InputError(f"--workers {workers} with --scheduler {scheduler}: an existing "
                          "cluster runs the cases on its own workers (start more with `dask "
