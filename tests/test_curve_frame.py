@@ -107,13 +107,9 @@ def test_station_beyond_the_layout_grid_is_an_error():
     from exurail.modelfile import load_model
     from exurail.scenarios.run import build_method, build_track, irregularities_for
     from exurail.track.design import TrackDesign
-    from exurail.vehicle.wheelset import WheelsetParameters
     m = load_model().set(["irregularities=none", "distance_m=50"])
     meth = build_method("conicity", build_track(m, "new"), m)
-    params = WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
-                                inertia_yaw=m["inertia_yaw_kgm2"],
-                                inertia_spin=m["inertia_spin_kgm2"],
-                                gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])
+    params = _params(m)
     mbs = exu.SystemContainer().AddSystem()
     design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
     el = create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design, params, x0=[0.0],
@@ -195,13 +191,9 @@ def test_diverging_iterate_off_the_layout_grid(method):
     from exurail.modelfile import load_model
     from exurail.scenarios.run import build_method, build_track, irregularities_for
     from exurail.track.design import TrackDesign
-    from exurail.vehicle.wheelset import WheelsetParameters
     m = load_model().set(["irregularities=none", "distance_m=50"])
     meth = build_method(method, build_track(m, "new"), m)
-    params = WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
-                                inertia_yaw=m["inertia_yaw_kgm2"],
-                                inertia_spin=m["inertia_spin_kgm2"],
-                                gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])
+    params = _params(m)
     mbs = exu.SystemContainer().AddSystem()
     design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
     el = create_curved_contact(mbs, meth, irregularities_for(m), 10.0, design, params,
@@ -250,3 +242,12 @@ def test_off_grid_matches_the_compiled_look_ups_error_only():
         assert off_grid(exc.value)
     assert not off_grid(ValueError("math domain error"))
     assert not off_grid(RuntimeError("exurail.mbs.curve._plan_at: station outside the plan"))
+
+
+def _params(m):
+    """The wheelset's parameters of model ``m``."""
+    from exurail.vehicle.wheelset import WheelsetParameters
+    return WheelsetParameters(mass=m["mass_kg"], inertia_roll=m["inertia_roll_kgm2"],
+                              inertia_yaw=m["inertia_yaw_kgm2"],
+                              inertia_spin=m["inertia_spin_kgm2"],
+                              gravity=m["gravity_mps2"], axle_load=m["axle_load_N"])

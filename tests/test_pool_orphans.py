@@ -35,24 +35,6 @@ PARENT = {
         print(" ".join(str(p) for p in ex._processes), flush=True)
         time.sleep(120)
     """,
-    "process_pool forkserver": """
-        import multiprocessing, time
-        from exurail.scenarios.executors import process_pool
-        ex = process_pool(2, multiprocessing.get_context("forkserver"))
-        futures = [ex.submit(time.sleep, 120) for _ in range(2)]
-        time.sleep(1.5)
-        print(" ".join(str(p) for p in ex._processes), flush=True)
-        time.sleep(120)
-    """,
-    "process_pool spawn": """
-        import multiprocessing, time
-        from exurail.scenarios.executors import process_pool
-        ex = process_pool(2, multiprocessing.get_context("spawn"))
-        futures = [ex.submit(time.sleep, 120) for _ in range(2)]
-        time.sleep(3.0)
-        print(" ".join(str(p) for p in ex._processes), flush=True)
-        time.sleep(120)
-    """,
     "run_cases": """
         import threading, time, multiprocessing
         from exurail.scenarios.ensemble import run_cases
@@ -63,6 +45,20 @@ PARENT = {
         run_cases(time.sleep, [120, 120], processes=2, progress=False)
     """,
 }
+
+
+#: a pool of process_pool under a given start method (the workers start later under spawn)
+POOL = """
+    import multiprocessing, time
+    from exurail.scenarios.executors import process_pool
+    ex = process_pool(2, multiprocessing.get_context("{method}"))
+    futures = [ex.submit(time.sleep, 120) for _ in range(2)]
+    time.sleep({wait})
+    print(" ".join(str(p) for p in ex._processes), flush=True)
+    time.sleep(120)
+"""
+PARENT.update({f"process_pool {m}": POOL.format(method=m, wait=w)
+               for m, w in (("forkserver", 1.5), ("spawn", 3.0))})
 
 
 def _alive(pid: int) -> bool:
