@@ -113,8 +113,11 @@ SCHEMA = {
                 "constraint; flights reported as the reference's) or stop (the run stops "
                 "there, the default); vehicles, curved track and normal_forces = balance always stop"),
     "flange_compliance": ("contact", str, "off", None,
-                          "constraint methods lut and expfit on a single wheelset (exurail run, "
-                          "compare, sweep; multiplier normal forces, liftoff = stop): hertz "
+                          "constraint methods lut and expfit on a single wheelset on tangent "
+                          "track (exurail run --method lut|expfit; multiplier normal forces, "
+                          "liftoff = stop; refused with an error by every other path: the "
+                          "conicity method, the reference, curved track, vehicles, compare and "
+                          "sweep, critical-speed, modes): hertz "
                           "(experimental: both wheels' normal forces from a Hertz law with "
                           "Hunt-Crossley damping on the gap coordinates instead of the rigid "
                           "contact, README 'A compliant normal contact') or off (the rigid "
@@ -502,6 +505,40 @@ def load_model(path=None) -> Model:
     if vehicle_sections:
         m.vehicle = vehicle_from_sections(vehicle_sections, _wheelset_of(vals), name, str(p))
     return m.check()
+
+
+#: what accepts ``flange_compliance = hertz`` (:func:`refuse_flange_compliance`)
+FLANGE_COMPLIANCE_ACCEPTED = ("the lut and expfit methods on a single wheelset on tangent track "
+                              "(exurail run --method lut|expfit; normal_forces = multiplier, "
+                              "liftoff = stop)")
+
+
+def refuse_flange_compliance(model, path: str) -> None:
+    """Refuse ``flange_compliance = hertz`` on a path that has no compliant contact.
+
+    The key is read only by the contact element of a single wheelset with the lut or expfit
+    method on tangent track; every other path (the conicity method, the reference model, curved
+    track, vehicles, the critical-speed and modes analyses, ``exurail compare``) would ignore it.
+
+    Parameters
+    ----------
+    model : Model
+        the model (its :attr:`~Model.source` names the file)
+    path : str
+        what is being run, for the message
+
+    Raises
+    ------
+    ModelFileError
+        where the model sets ``flange_compliance`` to anything but ``off``
+    """
+    value = model["flange_compliance"]
+    if value == "off":
+        return
+    where = getattr(model, "source", "") or "model"
+    raise ModelFileError(f"{where}: flange_compliance = '{value}' is not available for {path} "
+                         f"(it would be ignored there): it is accepted only by "
+                         f"{FLANGE_COMPLIANCE_ACCEPTED}; set flange_compliance = off")
 
 
 def _wheelset_of(vals):

@@ -125,6 +125,9 @@ def cmd_critical_speed(args) -> int:
     import json
 
     model = load_model(args.model if args.model is not None else _default_model()).set(args.set)
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "exurail critical-speed" + (" --map" if args.map is not None
+                                                                else ""))
     track = build_track(model, args.profile)
     method = build_method(args.method, track, model)
     if args.map is not None:

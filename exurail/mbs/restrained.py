@@ -195,6 +195,9 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
     from .wheelset import simulation_settings, state_time
     from ..mechanics.polach import creep_law_options
 
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "the critical-speed search's constant-speed runs "
+                                    "(exurail.mbs.restrained.run_constant_speed)")
     for name, v in (("speed", speed), ("duration", duration), ("step", step)):
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"run_constant_speed: {name} = {v!r} must be positive")

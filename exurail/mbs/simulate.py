@@ -18,7 +18,7 @@ from ..methods.registry import spec_of
 from ..errors import ExurailError, SimulationError
 from ..track.irregularity_data import Irregularities
 from ..modelfile import Model
-from ..modelfile import start_position
+from ..modelfile import refuse_flange_compliance, start_position
 from ..mechanics.polach import creep_law_options
 from ..outputs.progress import Progress
 from ..outputs.results import _K, RunResult, _columns
@@ -104,6 +104,16 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
               young=model["young_Pa"], poisson=model["poisson"], polach=polach,
               liftoff_window=model["liftoff_window_s"])
     design = curve_design(model, irr)
+    # flange_compliance = hertz: only the contact element of lut and expfit on tangent track
+    if design is not None:
+        refuse_flange_compliance(model, f"curved track (curve_radius_m = "
+                                        f"{float(model['curve_radius_m']):g} m)")
+    elif not constrained:
+        refuse_flange_compliance(model, f"the {method.name} method (the reference model: an "
+                                        "elastic contact of its own)")
+    elif method.kind == CONICITY:
+        refuse_flange_compliance(model, f"the {method.name} method (its flange is a spring "
+                                        "already)")
     if design is not None:
         # curved track: the track-following frame and the canted rail frame (issue 12)
         from .curve import create_curved_contact
@@ -118,8 +128,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # a lift-off: a flight (the wheel's contact constraint released) or a stop (model
         # key liftoff; a flight needs the multipliers: eq. 9's balance stops)
         liftoff = model["liftoff"] if model["normal_forces"] == "multiplier" else "stop"
-        # flange_compliance: lut and expfit (the conicity method's flange is a spring already)
-        compliance = "off" if method.kind == CONICITY else model["flange_compliance"]
+        # flange_compliance: lut and expfit (the conicity method's is refused above)
+        compliance = model["flange_compliance"]
         element = create_wheel_rail_contact(mbs, method, irr, speed, params,
                                             x0=[start_position(model, irr)],
                                             normal_forces=model["normal_forces"],

@@ -617,6 +617,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
                            warn_liftoff_window)
     from .wheelset import simulation_settings, state_time
 
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "vehicles (exurail run of a vehicle model)")
     K = {k: i for i, k in enumerate(OUT_KEYS)}
     t_setup = time.perf_counter()
     polach, friction = creep_law_options(model["polach"], model["creep_law"], model["friction"])

@@ -90,6 +90,9 @@ def compare(model: Model, profiles, out_dir, seeds=DEFAULT_SEEDS, processes=2, e
     dict
         the summary written to ``comparison.json``
     """
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "exurail compare (it runs the conicity method and the "
+                                    "reference model too)")
     if model["irregularities"] != "default":
         raise InputError(f"compare --seeds needs generated irregularities (irregularities = "
                          f"'default'), the model has irregularities = '{model['irregularities']}'")

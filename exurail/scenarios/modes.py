@@ -95,6 +95,9 @@ def modes_of_model(model: Model, method, speed: float,
         vehicle ``primary``: the primary suspension's bending and shear stiffness
         (:func:`exurail.vehicle.modes.primary_bending_and_shear`)
     """
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "exurail modes (the contact linearised with the "
+                                    "equivalent conicity)")
     if model.vehicle is not None:
         lm = vehicle_contact_model(model, method, amplitude)
         lv = linear_vehicle(model.vehicle, lm)

@@ -145,7 +145,14 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
         one per (profile, method)
     """
     from ..outputs.figures import plot_irregularities
+    from ..modelfile import refuse_flange_compliance
 
+    # before any run: flange_compliance = hertz only with lut and expfit on tangent track
+    for name in methods:
+        if name not in ("lut", "expfit"):
+            refuse_flange_compliance(model, f"the {name} method (exurail run --method {name}"
+                                            + (", --method all runs it" if len(methods) > 1
+                                               else "") + ")")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     irr = irregularities_for(model)

@@ -423,6 +423,9 @@ def critical_speed_of_model(model: Model, method, linear_only: bool = False,
         ``nonlinear_null_reason``, ``nonlinear_confirmation`` and ``nonlinear_runs``; with ``out_dir`` ``figures`` (the paths written). Speeds [m/s],
         frequency [Hz].
     """
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "exurail critical-speed (the linearised contact and the "
+                                    "restrained wheelset's runs)")
     lin = linear_result(model, method, amplitude)
     lm = lin.pop("_model")
     doc = {"linear_mps": lin["linear_mps"], "frequency_Hz": lin["frequency_Hz"],

@@ -285,6 +285,8 @@ def run_vehicle(model: Model, methods, profiles, out_dir, progress: bool = True,
         one per (speed, profile, method), each with ``speed_mps``
     """
     import sys
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "vehicles (exurail run of a vehicle model)")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     speeds = [float(model["speed_mps"])] if speeds is None else [float(v) for v in speeds]

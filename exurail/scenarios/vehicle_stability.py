@@ -532,6 +532,8 @@ def vehicle_critical_speed(model: Model, track, method, amplitude: float, *,
     dict
         ``linear_mps``, ``frequency_Hz``, ``nonlinear_mps``, ``nonlinear_note`` and the details
     """
+    from ..modelfile import refuse_flange_compliance
+    refuse_flange_compliance(model, "exurail critical-speed of a vehicle model")
     doc, lm = vehicle_linear_document(model, method, amplitude, linear_method)
     if linear_only:
         doc["nonlinear_note"] = "not searched (--linear-only)"
