@@ -24,7 +24,13 @@ is elastic), LUT new S1002, ideal track, 5 m/s, the wheelset started at y0 = 6 m
 flange root), 1 s. Mechanical energy E = kinetic (translation and rotation of the rigid body,
 spin included) + m g z + sum over the wheels of 0.4 K_H (-s)^2.5 (= 0.4 N (-s) with alpha = 0)
 - the work of the x = V t constraint. Criterion E1: max |E(t) - E(0)| <= 2 % of the energy
-exchanged, max_t KE(t) - min_t KE(t), at h = 0.75 ms; reported at 3 ms too. The README says
+exchanged, max_t KE(t) - min_t KE(t), at h = 0.75 ms; reported at 3 ms too.
+Control (added 16:02 UTC, after E1's numbers were seen and before the control was run): the
+same run from y0 = 2 mm (the tread only, no flange contact): if its drift stays within the
+same 2 %, the energy bookkeeping is not what makes E1 fail. Diagnostic (added 16:06 UTC,
+after the control failed too, before it was run): the control with expfit (smooth geometry,
+no contact-point jumps): within the 2 % at 0.75 ms, the bookkeeping is exonerated and the
+LUT's drift belongs to its table's locus. The README says
 the model is not conservative (the rows' (dA/dy') s term is left out): a failure of E1 is a
 measured finding (by how much), not something to tune away.
 
@@ -127,8 +133,9 @@ def run_cell(case: dict) -> dict:
         out["peak_N_samples_N"] = [float(wheel[s].max()) for s in ("left", "right")]
         out["unloaded_share_samples"] = [float(np.mean(~(wheel[s] > 0.0)))
                                          for s in ("left", "right")]
-        if "N_left_max_N" in d:
-            out["peak_N_left_every_step_N"] = float(np.max(d["N_left_max_N"]))
+        if "N_left_max_N" in d:         # the reference: N + N2 over every solver step
+            out["peak_N_every_step_N"] = [float(np.max(d[f"N_{s}_max_N"]))
+                                          for s in ("left", "right")]
         out["max_delta_deg"] = float(np.degrees(max(d["delta_left_rad"].max(),
                                                     d["delta_right_rad"].max())))
     e = made[-1] if made else None
@@ -196,7 +203,7 @@ def run_energy(case: dict) -> dict:
     try:
         track = build_track(model, "new")
         irr = irregularities_for(model)
-        r = simulate(model, track, build_method("lut", track, model, {}), irr, "new",
+        r = simulate(model, track, build_method(case["method"], track, model, {}), irr, "new",
                      progress=False)
     finally:
         W.simulation_settings = orig_ss
@@ -271,11 +278,12 @@ def _cell(speed, scale, method="lut", hertz=True, step=None, distance=DISTANCE_M
             "distance": distance, "hertz": hertz, "step": step}
 
 
-def energy_cases(steps=STEPS, duration=1.0):
-    """The energy check's runs (the docstring's E1): ideal track, 5 m/s, y0 = 6 mm."""
-    return [{"kind": "energy", "method": "lut", "speed": 5.0, "scale": 0.0,
+def energy_cases(steps=STEPS, duration=1.0, y0=0.006, method="lut"):
+    """The energy check's runs (the docstring's E1): ideal track, 5 m/s, y0 = 6 mm (the
+    control: y0 = 2 mm; the diagnostic: expfit)."""
+    return [{"kind": "energy", "method": method, "speed": 5.0, "scale": 0.0,
              "distance": 5.0 * duration, "hertz": True, "step": h,
-             "sets": ["friction=0", "irregularities=none", "y0_m=0.006",
+             "sets": ["friction=0", "irregularities=none", f"y0_m={y0}",
                       f"output_step_s={max(h, 0.01)}"]} for h in steps]
 
 
@@ -286,8 +294,7 @@ def table_section(results):
         get = {(r["case"]["method"], r["case"]["hertz"]): r for r in results
                if (r["case"]["speed"], r["case"]["scale"]) == (speed, scale)}
         on, off, ref = get[("lut", True)], get[("lut", False)], get[("reference", False)]
-        ref_peak = [max(ref["peak_N_samples_N"][0], ref.get("peak_N_left_every_step_N", 0.0)),
-                    ref["peak_N_samples_N"][1]]
+        ref_peak = ref["peak_N_every_step_N"]
         rows.append({"cell": f"x{scale:g}", "off": off, "hertz": on, "reference": ref,
                      "expfit_hertz": get.get(("expfit", True)),
                      "reference_peak_N": ref_peak,
@@ -354,12 +361,22 @@ def step_section(results, steps):
 
 
 def energy_section(results):
-    rows = {f"{r['case']['step']:g}": r for r in results}
-    fine = rows.get(f"{7.5e-4:g}")
-    return {"bound": BOUND_ENERGY, "runs": rows,
-            "E1": bool(fine is not None and fine["status"] == "complete"
-                       and fine["drift_ratio"] is not None
-                       and fine["drift_ratio"] <= BOUND_ENERGY)}
+    def judged(rows):
+        fine = rows.get(f"{7.5e-4:g}")
+        return bool(fine is not None and fine["status"] == "complete"
+                    and fine["drift_ratio"] is not None and fine["drift_ratio"] <= BOUND_ENERGY)
+    y0 = [c for c in CONTROL_Y0]
+    lut = [r for r in results if r["case"]["method"] == "lut"]
+    rows = {f"{r['case']['step']:g}": r for r in lut if f"y0_m={y0[0]}" not in r["case"]["sets"]}
+    ctrl = {f"{r['case']['step']:g}": r for r in lut if f"y0_m={y0[0]}" in r["case"]["sets"]}
+    diag = {f"{r['case']['step']:g}": r for r in results if r["case"]["method"] == "expfit"}
+    return {"bound": BOUND_ENERGY, "runs": rows, "E1": judged(rows),
+            "control_y0_m": y0[0], "control_runs": ctrl, "control_holds": judged(ctrl),
+            "diagnostic_expfit_runs": diag, "diagnostic_expfit_holds": judged(diag)}
+
+
+#: the energy check's control (the docstring): the same run from the tread
+CONTROL_Y0 = (0.002,)
 
 
 def quick_case():
@@ -382,7 +399,7 @@ def main(argv=None):
     doc = json.loads(out_path.read_text()) if out_path.exists() else {}
     import subprocess
     try:
-        commit = subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+        commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"],
                                 capture_output=True, text=True).stdout.strip()
     except OSError:
         commit = ""
@@ -402,7 +419,9 @@ def main(argv=None):
                      for h in steps]
             sec = step_section(run_all(cases, a.processes), steps)
         elif name == "energy":
-            sec = energy_section(run_all(energy_cases(), a.processes))
+            sec = energy_section(run_all(energy_cases() + energy_cases(y0=CONTROL_Y0[0])
+                                         + energy_cases(y0=CONTROL_Y0[0], method="expfit"),
+                                         a.processes))
         else:
             sec = run_all([quick_case()], 1)[0]
         sec["run"] = {"started": t0, "commit": commit}
