@@ -148,8 +148,11 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
     from ..modelfile import refuse_flange_compliance
 
     # before any run: flange_compliance = hertz only with lut and expfit on tangent track
+    from ..methods.constrained import CONICITY
+    from ..methods.registry import method_spec
     for name in methods:
-        if name not in ("lut", "expfit"):
+        spec = method_spec(name)
+        if not spec.constrained or getattr(spec.cls, "kind", None) == CONICITY:
             refuse_flange_compliance(model, f"the {name} method (exurail run --method {name}"
                                             + (", --method all runs it" if len(methods) > 1
                                                else "") + ")")
