@@ -42,6 +42,11 @@ SPLITS = {
                             "exurail.mbs.pre_step"),
     "exurail.mbs.curve": ("exurail.mbs.curve_frame", "exurail.mbs.fictitious_loads",
                           "exurail.mbs.curve_kernels", "exurail.mbs.curved_reference"),
+    "exurail.methods.contact_forces": ("exurail.methods.contact_outputs",
+                                       "exurail.methods.creep_forces",
+                                       "exurail.methods.normal_balance",
+                                       "exurail.methods.two_point_contact",
+                                       "exurail.methods.joint_normal_creep"),
 }
 
 

@@ -18,7 +18,8 @@ from numba import njit
 
 from ..methods.constrained import geometry_kernel, longitudinal_curvature
 from ..methods.contact_forces import (I_LEFT, I_RIGHT, I_TAIL, N_OUT, N_TAIL, angular_velocity,
-                                      constraint_lateral_share, side_force, store_contact)
+                                      constraint_lateral_share, side_force, store_contact,
+                                      store_resultants)
 from ..mechanics.hertz import stiffness_kernel
 from ..track.irregularities import lookup_kernel
 from .contact_kernels import _forces_all, gap_matrix
@@ -131,15 +132,8 @@ def _compliant_at(kind, params, material, vy_rel, vga, vy, yaw, yaw_rate, spin_r
             out[tail + 5] = uy * fr_z - uz * fr_y
         out[tail] = (fr_y if nf > 0.0 else 0.0) + constraint_lateral_share(nf, nz_s, lever,
                                                                            geo[3], geo[2])
-    out[0] = fx_t
-    out[1] = fy_t
-    out[2] = fz_t
-    out[3] = mx_t
-    out[4] = my_t
-    out[5] = mz_t
-    for k in range(N_OUT):
-        if not math.isfinite(out[k]):
-            return 7
+    if not store_resultants(out, fx_t, fy_t, fz_t, mx_t, my_t, mz_t):
+        return 7
     _to_generalized(q, out, res)
     fy = out[I_LEFT + 10] + out[I_RIGHT + 10]
     fz = out[I_LEFT + 11] + out[I_RIGHT + 11]
