@@ -47,6 +47,9 @@ SPLITS = {
                                        "exurail.methods.normal_balance",
                                        "exurail.methods.two_point_contact",
                                        "exurail.methods.joint_normal_creep"),
+    "exurail.methods.reference": ("exurail.methods.online_search",
+                                  "exurail.methods.elastic_contact",
+                                  "exurail.methods.reference_track"),
 }
 
 
