@@ -50,6 +50,8 @@ SPLITS = {
     "exurail.methods.reference": ("exurail.methods.online_search",
                                   "exurail.methods.elastic_contact",
                                   "exurail.methods.reference_track"),
+    "exurail.methods.constrained": ("exurail.methods.method_geometry",
+                                    "exurail.methods.height_roll_table"),
 }
 
 

@@ -35,8 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .constrained import (CONICITY, I_SECOND, N_GEOMETRY, conicity_flange_force,
-                          geometry_kernel, longitudinal_curvature)
+from .method_geometry import (CONICITY, I_SECOND, N_GEOMETRY, conicity_flange_force,
+                              geometry_kernel, longitudinal_curvature)
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
 # point would let the wheelset tip onto it)
 from ..geometry.tables import SHARE_GAP_MAX

@@ -18,7 +18,7 @@ from ..mechanics.normal_force import contact_point_terms, share_load, share_load
 # a second contact point takes part in the load sharing below this normal gap [m] (a farther
 # point would let the wheelset tip onto it)
 from ..geometry.tables import SHARE_GAP_MAX
-from .constrained import I_SECOND
+from .method_geometry import I_SECOND
 from .contact_outputs import I_LEFT, I_RIGHT, I_TAIL, N_TAIL, store_contact, store_resultants
 from .creep_forces import creep_prepare, side_force_prepared
 from .normal_balance import BALANCE, MULTIPLIER, constraint_lateral_share
