@@ -52,6 +52,8 @@ SPLITS = {
                                   "exurail.methods.reference_track"),
     "exurail.methods.constrained": ("exurail.methods.method_geometry",
                                     "exurail.methods.height_roll_table"),
+    "exurail.mbs.vehicle": ("exurail.mbs.vehicle_assembly", "exurail.mbs.vehicle_records",
+                            "exurail.mbs.vehicle_layout"),
 }
 
 
