@@ -42,6 +42,18 @@ SPLITS = {
                             "exurail.mbs.pre_step"),
     "exurail.mbs.curve": ("exurail.mbs.curve_frame", "exurail.mbs.fictitious_loads",
                           "exurail.mbs.curve_kernels", "exurail.mbs.curved_reference"),
+    "exurail.methods.contact_forces": ("exurail.methods.contact_outputs",
+                                       "exurail.methods.creep_forces",
+                                       "exurail.methods.normal_balance",
+                                       "exurail.methods.two_point_contact",
+                                       "exurail.methods.joint_normal_creep"),
+    "exurail.methods.reference": ("exurail.methods.online_search",
+                                  "exurail.methods.elastic_contact",
+                                  "exurail.methods.reference_track"),
+    "exurail.methods.constrained": ("exurail.methods.method_geometry",
+                                    "exurail.methods.height_roll_table"),
+    "exurail.mbs.vehicle": ("exurail.mbs.vehicle_assembly", "exurail.mbs.vehicle_records",
+                            "exurail.mbs.vehicle_layout"),
 }
 
 
