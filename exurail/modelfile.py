@@ -117,7 +117,7 @@ SCHEMA = {
                           "track (exurail run --method lut|expfit; multiplier normal forces, "
                           "liftoff = stop; refused with an error by every other path: the "
                           "conicity method, the reference, curved track, vehicles, compare and "
-                          "sweep, critical-speed, modes): hertz "
+                          "the sweep's cases (library), critical-speed, modes): hertz "
                           "(experimental: both wheels' normal forces from a Hertz law with "
                           "Hunt-Crossley damping on the gap coordinates instead of the rigid "
                           "contact, README 'A compliant normal contact') or off (the rigid "

@@ -5,8 +5,10 @@ must raise a :class:`~exurail.errors.ModelFileError` naming the key, its value, 
 what accepts it — before any run (no output folder written where a command writes one).
 
 Checked red (2026-12-17): with :func:`exurail.modelfile.refuse_flange_compliance` returning at
-once every test of this file fails (the paths ran with the key ignored: the short runs
-completed, the CLI commands returned 0); details in the commit message."""
+once every refusal test of this file fails (the paths ran with the key ignored: the short runs
+completed, the CLI commands returned 0), 10 of the then 11 (the key-off control passes); details
+in the commit message. The accepted path (lut and expfit through ``exurail run`` with the key)
+is checked to run, so that a refusal that reaches too far goes red too."""
 
 from pathlib import Path
 
@@ -71,6 +73,36 @@ def test_run_refuses_before_any_run(tmp_path):
         run(model, METHOD_NAMES, ["new"], out, progress=False)
     _check(exc, "the conicity method (exurail run --method conicity, --method all runs it)")
     assert not out.exists()
+
+
+def test_run_refuses_curved_track_before_the_output_folder(tmp_path):
+    """``run`` on a curved model: refused before the folder (and its irregularity figure)."""
+    from exurail.scenarios.run import run
+    model = load_model().set([KEY, "curve_radius_m=300", "cant_m=0.05", "tangent_m=0.05",
+                              "transition_m=0.1", "arc_m=20", "irregularities=none",
+                              "distance_m=0.15"])
+    out = tmp_path / "out"
+    with pytest.raises(ModelFileError) as exc:
+        run(model, ["lut"], ["new"], out, progress=False)
+    _check(exc, "curved track (curve_radius_m = 300 m)")
+    assert not out.exists()
+
+
+def test_run_accepts_the_key_for_lut_and_expfit(tmp_path):
+    """The key's own path: ``exurail run --method lut`` and ``run`` of lut and expfit with the
+    key run and complete."""
+    import json
+
+    from exurail.scenarios.run import run
+    out = tmp_path / "ok"
+    rc = main(["run", "--method", "lut", "--profile", "new", "--set", KEY, "--set",
+               "distance_m=0.15", "--set", "irregularities=none", "--quiet", "--out", str(out)])
+    assert rc == 0
+    runs = json.loads((out / "summary.json").read_text())["runs"]
+    assert [(r["method"], r["status"]) for r in runs] == [("lut", "complete")]
+    model = load_model().set([KEY, "distance_m=0.15", "irregularities=none"])
+    res = run(model, ["lut", "expfit"], ["new"], tmp_path / "lib", progress=False)
+    assert [(r.method, r.status) for r in res] == [("lut", "complete"), ("expfit", "complete")]
 
 
 def test_cli_run_of_a_vehicle(tmp_path, capsys):

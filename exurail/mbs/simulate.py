@@ -11,7 +11,6 @@ import time
 
 import numpy as np
 
-from ..methods.constrained import CONICITY
 from ..methods.contact_forces import OUT_KEYS
 from ..methods.reference import EXTRA_KEYS
 from ..methods.registry import spec_of
@@ -83,12 +82,10 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if design is not None:
         refuse_flange_compliance(model, f"curved track (curve_radius_m = "
                                         f"{float(model['curve_radius_m']):g} m)")
-    elif not constrained:
-        refuse_flange_compliance(model, f"the {method.name} method (the reference model: an "
-                                        "elastic contact of its own)")
-    elif method.kind == CONICITY:
-        refuse_flange_compliance(model, f"the {method.name} method (its flange is a spring "
-                                        "already)")
+    elif not spec_of(method).compliant_normal:
+        refuse_flange_compliance(model, f"the {method.name} method (" + (
+            "its flange is a spring already" if constrained else
+            "the reference model: an elastic contact of its own") + ")")
     if design is not None:
         # curved track: the track-following frame and the canted rail frame (issue 12)
         from .curve import create_curved_contact

@@ -67,6 +67,10 @@ class MethodSpec:
         that range in words
     provenance : str
         where the method is specified (MODEL.md section, the source study's method number)
+    compliant_normal : bool
+        True if the model key ``flange_compliance = hertz`` applies to it (a Hertz normal law on
+        the gap coordinates of its z/roll rows, single wheelset on tangent track); every other
+        method refuses the key (:func:`exurail.modelfile.refuse_flange_compliance`)
     """
 
     name: str
@@ -76,6 +80,7 @@ class MethodSpec:
     y_range_m: tuple[float, float] | None
     range_note: str
     provenance: str
+    compliant_normal: bool = False
 
     @property
     def model_keys(self) -> tuple[str, ...]:
@@ -137,11 +142,11 @@ _SPECS: dict[str, MethodSpec] = {s.name: s for s in (
     MethodSpec("lut", LUTMethod, True, (), (-0.015, 0.015),
                "table over y' = -15 ... 15 mm, ga = -10 ... 10 mm (default grid)",
                "MODEL.md §1 method 1 and §5 (offline contact search); source study method 1 "
-               "(lookup tables)"),
+               "(lookup tables)", compliant_normal=True),
     MethodSpec("expfit", ExpFitMethod, True, (), (-0.015, 0.015),
                "|y' -+ ga/2| within -15 ... 15 mm (held at the fit's values beyond its domain)",
                "MODEL.md §6 (Keck et al., Mechatronics 73, 2021); source study method 2 "
-               "(exponential functions)"),
+               "(exponential functions)", compliant_normal=True),
     MethodSpec("conicity", ConicityMethod, True,
                (ModelOption("conicity", "conicity", auto=True),
                 ModelOption("contact_angle_rad", "contact_angle", auto=True),

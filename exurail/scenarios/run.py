@@ -147,18 +147,21 @@ def run(model: Model, methods, profiles, out_dir, progress: bool = True) -> list
     from ..outputs.figures import plot_irregularities
     from ..modelfile import refuse_flange_compliance
 
-    # before any run: flange_compliance = hertz only with lut and expfit on tangent track
-    from ..methods.constrained import CONICITY
+    # before any run (and before the output folder): flange_compliance = hertz only with the
+    # methods that take it (the registry's compliant_normal) on tangent track
     from ..methods.registry import method_spec
+    from ..mbs.simulate import curve_design
+    irr = irregularities_for(model)
+    if curve_design(model, irr) is not None:
+        refuse_flange_compliance(model, f"curved track (curve_radius_m = "
+                                        f"{float(model['curve_radius_m']):g} m)")
     for name in methods:
-        spec = method_spec(name)
-        if not spec.constrained or getattr(spec.cls, "kind", None) == CONICITY:
+        if not method_spec(name).compliant_normal:
             refuse_flange_compliance(model, f"the {name} method (exurail run --method {name}"
                                             + (", --method all runs it" if len(methods) > 1
                                                else "") + ")")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    irr = irregularities_for(model)
     plot_irregularities(irr, out / "irregularities.png",
                         x_max=start_position(model, irr) + model["distance_m"])
     results = []

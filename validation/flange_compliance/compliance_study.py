@@ -25,10 +25,12 @@ flange root), 1 s. Mechanical energy E = kinetic (translation and rotation of th
 spin included) + m g z + sum over the wheels of 0.4 K_H (-s)^2.5 (= 0.4 N (-s) with alpha = 0)
 - the work of the x = V t constraint. Criterion E1: max |E(t) - E(0)| <= 2 % of the energy
 exchanged, max_t KE(t) - min_t KE(t), at h = 0.75 ms; reported at 3 ms too.
-Control (added 16:02 UTC, after E1's numbers were seen and before the control was run): the
+Control (a diagnostic, not a criterion: written 16:02 UTC by its author's account, after E1's
+numbers were seen and before the control was run; first committed 16:08, so no commit shows it
+came first): the
 same run from y0 = 2 mm (the tread only, no flange contact): if its drift stays within the
-same 2 %, the energy bookkeeping is not what makes E1 fail. Diagnostic (added 16:06 UTC,
-after the control failed too, before it was run): the control with expfit (smooth geometry,
+same 2 %, the energy bookkeeping is not what makes E1 fail. Diagnostic (16:06 UTC by the
+same account, after the control failed too; likewise not backed by a commit): the control with expfit (smooth geometry,
 no contact-point jumps): within the 2 % at 0.75 ms, the bookkeeping is exonerated and the
 LUT's drift belongs to its table's locus. The README says
 the model is not conservative (the rows' (dA/dy') s term is left out): a failure of E1 is a
@@ -46,6 +48,7 @@ shows its progress on stderr. CPU per run (user + sys of its own process) is in 
 """
 
 import argparse
+import contextlib
 import json
 import multiprocessing as mp
 import resource
@@ -80,8 +83,10 @@ def _cpu():
     return r.ru_utime + r.ru_stime
 
 
+@contextlib.contextmanager
 def _watch_elements():
-    """Wrap WheelRailContact.__init__ so that the run's element can be read afterwards."""
+    """WheelRailContact.__init__ wrapped inside the block, so that the run's element can be
+    read afterwards (yields the list of elements made); restored on leaving."""
     from exurail.mbs import contact as C
     made = []
     orig = C.WheelRailContact.__init__
@@ -90,7 +95,10 @@ def _watch_elements():
         orig(self, *a, **k)
         made.append(self)
     C.WheelRailContact.__init__ = init
-    return made
+    try:
+        yield made
+    finally:
+        C.WheelRailContact.__init__ = orig
 
 
 def _model(case):
@@ -112,13 +120,13 @@ def run_cell(case: dict) -> dict:
     np.seterr(all="ignore")
     from exurail.mbs.simulate import simulate
     from exurail.scenarios.run import build_method, build_track, irregularities_for
-    made = _watch_elements()
     model = _model(case)
     track = build_track(model, "new")
     irr = irregularities_for(model)
     meth = build_method(case["method"], track, model, {})
     cpu1 = _cpu()
-    r = simulate(model, track, meth, irr, "new", progress=False)
+    with _watch_elements() as made:
+        r = simulate(model, track, meth, irr, "new", progress=False)
     cpu2 = _cpu()
     d = r.data
     out = {"case": case, "status": r.status, "message": r.message,
@@ -166,7 +174,6 @@ def run_energy(case: dict) -> dict:
     from exurail.mbs.contact_flight import GAP_MASS_SHARE
     from exurail.methods.contact_forces import I_LEFT, I_RIGHT
     from exurail.scenarios.run import build_method, build_track, irregularities_for
-    _watch_elements()
     model = _model(case)
     orig_ss = W.simulation_settings
 
