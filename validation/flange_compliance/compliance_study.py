@@ -17,6 +17,17 @@ Step study (``--only step``): the sweep's 30 m/s cells x0.5, x1, x2 and its 5 m/
 * S3 ("the sweep's step is adequate"): the same three bounds between h = 3 ms and 0.75 ms.
 * (0.375 ms, if run: S2's bounds between 0.75 and 0.375 ms, reported the same way.)
 
+Spectral radius (``--only rho``; criterion written 2026-12-17 17:22 UTC, before any of its
+runs): the step study's hypothesis, that generalized-alpha's numerical damping (spectral radius
+0, the constraint methods') and not the Hunt-Crossley term sets the compliant contact's peaks at
+coarse steps. The 5 m/s x1 and 30 m/s x1 cells, LUT with the key on, at h = 3 ms with spectral
+radius 0.5 and 1 (beside the step study's 3 ms run at 0), in the step study's measures. Per
+cell and wheel, with d0 = |peak N(h = 3 ms, rho 0) - peak N(h = 0.375 ms, rho 0)| and
+d1 = |peak N(3 ms, rho 1) - peak N(0.375 ms, rho 0)|: R1 "supported" where d1 <= d0 / 2 on both
+wheels, "refuted" where d1 >= d0 on both wheels, "undecided" otherwise. Judged on the 5 m/s
+cell (tread only, y RMS step-independent: its peaks 10.6 / 17.6 kN at 3 / 0.375 ms); the
+30 m/s cell (flank impacts, its trajectory step-sensitive) reported in the same terms.
+
 Energy check (``--only energy``): friction off (model key ``friction = 0``; no creep forces),
 generalized-alpha spectral radius 1 (no numerical damping; the script replaces the constraint
 methods' 0 for this run only), the Hunt-Crossley damping off (alpha = 0, so that the Hertz law
