@@ -53,7 +53,7 @@ key off against on: y RMS, the ``N_left_N`` mean and the wheel's ``N_left_N + N2
 mean).
 
 Run from the repository root: ``PYTHONPATH=. python validation/flange_compliance/
-compliance_study.py [--only table|crit3|step|energy|quick] [--steps 3e-3,1.5e-3,7.5e-4]``; it
+compliance_study.py [--only table|crit3|step|rho|energy|quick] [--steps 3e-3,1.5e-3,7.5e-4]``; it
 writes ``compliance_study.json`` next to itself (each section merged into what is there) and
 shows its progress on stderr. CPU per run (user + sys of its own process) is in the JSON.
 """
@@ -112,6 +112,23 @@ def _watch_elements():
         C.WheelRailContact.__init__ = orig
 
 
+@contextlib.contextmanager
+def _spectral_radius(rho):
+    """The constraint methods' generalized-alpha spectral radius ``rho`` inside the block (None:
+    unchanged, 0); the simulation settings restored on leaving."""
+    from exurail.mbs import wheelset as W
+    orig = W.simulation_settings
+    if rho is not None:
+        def settings(end_time, step=3e-3, **kw):
+            kw["spectral_radius"] = float(rho)
+            return orig(end_time, step, **kw)
+        W.simulation_settings = settings
+    try:
+        yield
+    finally:
+        W.simulation_settings = orig
+
+
 def _model(case):
     from exurail.modelfile import load_model
     sets = [f"speed_mps={case['speed']}", f"irregularity_scale={case['scale']}",
@@ -136,7 +153,7 @@ def run_cell(case: dict) -> dict:
     irr = irregularities_for(model)
     meth = build_method(case["method"], track, model, {})
     cpu1 = _cpu()
-    with _watch_elements() as made:
+    with _watch_elements() as made, _spectral_radius(case.get("rho")):
         r = simulate(model, track, meth, irr, "new", progress=False)
     cpu2 = _cpu()
     d = r.data
@@ -267,7 +284,8 @@ def _label(case):
         return f"energy h={case['step'] * 1e3:g} ms"
     return (f"{case['method']} {case['speed']:g} m/s x{case['scale']:g} "
             f"{'hertz' if case.get('hertz') else 'off'}"
-            + (f" h={case['step'] * 1e3:g} ms" if case.get("step") else ""))
+            + (f" h={case['step'] * 1e3:g} ms" if case.get("step") else "")
+            + (f" rho={case['rho']:g}" if case.get("rho") is not None else ""))
 
 
 def run_all(cases, processes=1):
@@ -378,6 +396,43 @@ def step_section(results, steps):
             "S3": all(c.get("S3", {}).get("holds", False) for c in cells)}
 
 
+#: the spectral radii of R1 (the docstring) beside the step study's 0
+RHOS = (0.5, 1.0)
+
+
+def rho_section(results, step_results):
+    """R1 (the docstring) from the runs at h = 3 ms with the spectral radii :data:`RHOS` and the
+    step study's runs of the same cells at 3 and 0.375 ms (spectral radius 0)."""
+    cells = []
+    for speed, scale in (CELL_5, CELLS_30[1]):
+        base = {r["case"]["step"]: r for r in step_results
+                if (r["case"]["speed"], r["case"]["scale"]) == (speed, scale)}
+        runs = {r["case"]["rho"]: r for r in results
+                if (r["case"]["speed"], r["case"]["scale"]) == (speed, scale)}
+        coarse, fine = base[3e-3], base[3.75e-4]
+        row = {"cell": f"{speed:g} m/s x{scale:g}",
+               "peak_N_N": {"h3ms_rho0": coarse["peak_N_N"], "h0.375ms_rho0": fine["peak_N_N"],
+                            **{f"h3ms_rho{r:g}": runs[r].get("peak_N_N") for r in RHOS}},
+               "unloaded_share_steps": {
+                   "h3ms_rho0": coarse["unloaded_share_steps"],
+                   "h0.375ms_rho0": fine["unloaded_share_steps"],
+                   **{f"h3ms_rho{r:g}": runs[r].get("unloaded_share_steps") for r in RHOS}},
+               "y_rms_mm": {"h3ms_rho0": coarse["y_rms_mm"], "h0.375ms_rho0": fine["y_rms_mm"],
+                            **{f"h3ms_rho{r:g}": runs[r].get("y_rms_mm") for r in RHOS}},
+               "status": {f"rho{r:g}": runs[r]["status"] for r in RHOS}}
+        one = runs[1.0]
+        if one["status"] == "complete":
+            d0 = [abs(a - b) for a, b in zip(coarse["peak_N_N"], fine["peak_N_N"])]
+            d1 = [abs(a - b) for a, b in zip(one["peak_N_N"], fine["peak_N_N"])]
+            row["d0_N"], row["d1_N"] = d0, d1
+            row["R1"] = ("supported" if all(x <= y / 2 for x, y in zip(d1, d0)) else
+                         "refuted" if all(x >= y for x, y in zip(d1, d0)) else "undecided")
+        else:
+            row["R1"] = "undecided (the rho = 1 run did not complete)"
+        cells.append(row)
+    return {"cells": cells, "R1": cells[0]["R1"], "step_run": "the step section's runs"}
+
+
 def energy_section(results):
     def judged(rows):
         fine = rows.get(f"{7.5e-4:g}")
@@ -405,7 +460,7 @@ def quick_case():
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--only", action="append",
-                   choices=("table", "crit3", "step", "energy", "quick"))
+                   choices=("table", "crit3", "step", "rho", "energy", "quick"))
     p.add_argument("--steps", default=",".join(f"{h:g}" for h in STEPS),
                    help="the step study's steps [s], comma-separated")
     p.add_argument("--processes", type=int, default=1)
@@ -436,6 +491,11 @@ def main(argv=None):
             cases = [_cell(v, s, "lut", True, h) for v, s in CELLS_30 + (CELL_5,)
                      for h in steps]
             sec = step_section(run_all(cases, a.processes), steps)
+        elif name == "rho":
+            cases = [dict(_cell(v, sc, "lut", True, 3e-3), rho=r)
+                     for v, sc in (CELL_5, CELLS_30[1]) for r in RHOS]
+            step_runs = [r for c in doc["step"]["cells"] for r in c["runs"].values()]
+            sec = rho_section(run_all(cases, a.processes), step_runs)
         elif name == "energy":
             sec = energy_section(run_all(energy_cases() + energy_cases(y0=CONTROL_Y0[0])
                                          + energy_cases(y0=CONTROL_Y0[0], method="expfit"),
@@ -444,7 +504,8 @@ def main(argv=None):
             sec = run_all([quick_case()], 1)[0]
         sec["run"] = {"started": t0, "commit": commit}
         doc[name] = sec
-        out_path.write_text(json.dumps(doc, indent=1, default=float))
+        from exurail.geometry.readers import atomic_write_text
+        atomic_write_text(out_path, json.dumps(doc, indent=1, default=float))
         print(f"   wrote {out_path}", file=sys.stderr, flush=True)
     return 0
 
