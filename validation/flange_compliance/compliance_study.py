@@ -419,7 +419,8 @@ def rho_section(results, step_results):
                    **{f"h3ms_rho{r:g}": runs[r].get("unloaded_share_steps") for r in RHOS}},
                "y_rms_mm": {"h3ms_rho0": coarse["y_rms_mm"], "h0.375ms_rho0": fine["y_rms_mm"],
                             **{f"h3ms_rho{r:g}": runs[r].get("y_rms_mm") for r in RHOS}},
-               "status": {f"rho{r:g}": runs[r]["status"] for r in RHOS}}
+               "status": {f"rho{r:g}": runs[r]["status"] for r in RHOS},
+               "runs": {f"rho{r:g}": runs[r] for r in RHOS}}
         one = runs[1.0]
         if one["status"] == "complete":
             d0 = [abs(a - b) for a, b in zip(coarse["peak_N_N"], fine["peak_N_N"])]
