@@ -4,7 +4,9 @@ irregularities), beside baselines in the same run: the floor (the same model and
 contact element's force and Jacobian returning zeros, its pre-step and the recorder kept), the
 engine (the same without the element's pre-step: Exudyn, the x and z/roll constraints with their
 user functions, the zero-returning callbacks and the recorder hook), both lower bounds (zero
-forces need fewer Newton iterations), and the cost of one contact user-function call of the
+forces need fewer Newton iterations), the machine's ceiling ("bare": Exudyn alone on the
+wheelset's rigid body with the run's settings, no user function; "bare+cb": the same with one
+Python force and Jacobian callback returning zeros), and the cost of one contact user-function call of the
 element the run builds. Wall times: compare within one run.
 
     python benchmarks/bench_simulation.py [--repeats 3] [--profile new|worn]
@@ -64,6 +66,62 @@ def _zero_contact_run(model, track, irr, args, patch):
         raise RuntimeError(f"the zero-force run did not reach the run's contact element or did "
                            f"not complete ({r.status}; patched calls {short} in {steps} steps)")
     return r, {k: v / steps for k, v in counted.items()}
+
+
+def _bare_run(model, args, callback):
+    """The best of ``args.repeats`` runs of Exudyn alone on the wheelset's rigid body: the run's
+    node, body, gravity and ``x`` constraint (``exurail.mbs.wheelset._add_body``), ``z`` and roll
+    held by Exudyn's own coordinate constraints, the run's solver settings and step, over the
+    run's simulated time; no exurail code in the step. With ``callback`` an
+    ``ObjectGenericODE2`` on the node adds one Python force and one Python Jacobian user
+    function returning preallocated zeros (the least a contact callback can cost). This is the
+    machine's ceiling for the single-wheelset scenario at this step, measured in the same run.
+
+    Returns
+    -------
+    (float, float)
+        solve wall time [s] and process CPU time [s] of the best run
+    """
+    import exudyn as exu
+    from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate,
+                                      NodePointGround, ObjectGenericODE2)
+    from exurail.vehicle.wheelset import WheelsetParameters
+    params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
+                                inertia_yaw=model["inertia_yaw_kgm2"],
+                                inertia_spin=model["inertia_spin_kgm2"],
+                                gravity=model["gravity_mps2"], axle_load=model["axle_load_N"])
+    end = model["distance_m"] / model["speed_mps"]
+    best = None
+    for _ in range(args.repeats):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        c = type("Bare", (), {})()
+        v = model["speed_mps"]
+        W._add_body(mbs, c, 0.0, params, v, 0.46, [0.0] * 6, v / 0.46,
+                    x_constraint="velocity")
+        g = mbs.AddNode(NodePointGround())
+        mg = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=0))
+        for k in (2, 3):
+            mk = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=c.node, coordinate=k))
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[mg, mk]))
+        if callback:
+            res, jac = np.zeros(6), np.zeros((6, 6))
+            mbs.AddObject(ObjectGenericODE2(
+                nodeNumbers=[c.node], massMatrix=exu.MatrixContainer(),
+                forceUserFunction=lambda mbs_, t, i, q, q_t: res,
+                jacobianUserFunction=lambda mbs_, t, i, q, q_t, fq, fqt: jac))
+        mbs.Assemble()
+        ss = W.simulation_settings(end, model["step_s"])
+        t0, c0 = time.perf_counter(), time.process_time()
+        exu.config.printToConsole = False
+        try:
+            mbs.SolveDynamic(ss)
+        finally:
+            exu.config.printToConsole = True
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        if best is None or wall < best[0]:
+            best = (wall, cpu)
+    return best
 
 
 def _zeros(obj, name, shape):
@@ -129,6 +187,8 @@ def main():
     for label, patch in (("floor", ("force", "jacobian")),
                          ("engine", ("force", "jacobian", "pre_step"))):
         floors[label] = _zero_contact_run(model, track, irr, args, patch)
+    bare = {label: _bare_run(model, args, cb) for label, cb in (("bare", False),
+                                                                 ("bare+cb", True))}
     print(f"{'method':10s} {'status':10s} {'solve [s]':>10s} {'real-time factor':>17s} "
           f"{'contact call [us]':>18s}")
     for name, status, wall, rtf, per_call in rows:
@@ -140,6 +200,12 @@ def main():
             f", {calls['pre_step']:.2f} pre-step" if label == "engine" else "")
         print(f"{label:10s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "
               f"{counted} calls per step)")
+    for label, (wall, cpu) in bare.items():
+        what = ("Exudyn alone: the wheelset's rigid body, x, z and roll held by Exudyn's own "
+                "constraints, no user function" if label == "bare" else
+                "the same with one Python force and Jacobian callback returning zeros")
+        print(f"{label:10s} {'complete':10s} {wall:10.2f} {simulated / wall:17.1f}   ({what}; "
+              f"{cpu / (simulated / model['step_s']) * 1e6:.1f} us CPU per step)")
 
 
 if __name__ == "__main__":
