@@ -530,12 +530,16 @@ def refuse_flange_compliance(model, path: str) -> None:
     Raises
     ------
     ModelFileError
-        where the model sets ``flange_compliance`` to anything but ``off``
+        where the model sets ``flange_compliance`` to anything but ``off`` (naming the model
+        file, and ``--set`` where the value came from the command line)
     """
     value = model["flange_compliance"]
     if value == "off":
         return
     where = getattr(model, "source", "") or "model"
+    if "flange_compliance" in getattr(model, "set_keys", ()):
+        # given on the command line: name that origin, not only the model file
+        where = f"--set flange_compliance={value} (model {where})"
     raise ModelFileError(f"{where}: flange_compliance = '{value}' is not available for {path} "
                          f"(it would be ignored there): it is accepted only by "
                          f"{FLANGE_COMPLIANCE_ACCEPTED}; set flange_compliance = off")

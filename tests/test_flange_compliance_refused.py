@@ -52,6 +52,24 @@ def test_simulate_refuses_other_methods(name, path):
         _simulate(model, name)
     _check(exc, path)
     assert model.source in str(exc.value)          # the file
+    assert f"--set {KEY} (model {model.source})" in str(exc.value)   # the value's origin
+
+
+def test_a_value_from_the_model_file_names_the_file_alone(tmp_path):
+    """The key set in a model file (not by ``--set``): the refusal names that file and no
+    ``--set``."""
+    src = Path(load_model().source).read_text()
+    assert 'normal_forces = "multiplier"' in src            # a key of the [contact] section
+    f = tmp_path / "model.toml"
+    f.write_text(src.replace('normal_forces = "multiplier"',
+                             'normal_forces = "multiplier"\nflange_compliance = "hertz"', 1))
+    model = load_model(f).set(["distance_m=0.15", "irregularities=none"])
+    assert model["flange_compliance"] == "hertz"
+    with pytest.raises(ModelFileError) as exc:
+        _simulate(model, "conicity")
+    _check(exc, "the conicity method (its flange is a spring already)")
+    assert str(exc.value).startswith(f"{f}: "), str(exc.value)
+    assert "--set" not in str(exc.value)
 
 
 def test_simulate_refuses_curved_track():
