@@ -4,9 +4,10 @@ irregularities), beside baselines in the same run: the floor (the same model and
 contact element's force and Jacobian returning zeros, its pre-step and the recorder kept), the
 engine (the same without the element's pre-step: Exudyn, the x and z/roll constraints with their
 user functions, the zero-returning callbacks and the recorder hook), both lower bounds (zero
-forces need fewer Newton iterations), the machine's ceiling ("bare": Exudyn alone on the
-wheelset's rigid body with the run's settings, no user function; "bare+cb": the same with one
-Python force and Jacobian callback returning zeros), and the cost of one contact user-function call of the
+forces need fewer Newton iterations), an upper bound of the machine's speed for this
+scenario ("bare": Exudyn alone on the wheelset's rigid body with the run's settings, no user
+function; "bare+cb": the same with one Python force and Jacobian callback returning zeros; both
+converge in one Newton iteration per step, so the bound is not tight), and the cost of one contact user-function call of the
 element the run builds. Wall times: compare within one run.
 
     python benchmarks/bench_simulation.py [--repeats 3] [--profile new|worn]
@@ -77,10 +78,15 @@ def _bare_run(model, args, callback):
     function returning preallocated zeros (the least a contact callback can cost). This is the
     machine's ceiling for the single-wheelset scenario at this step, measured in the same run.
 
+    An upper bound, not a tight one: with no contact force and z, roll held by linear
+    constraints Newton converges in one iteration per step (2 force and 1 Jacobian calls per
+    step with the callback), where a contact run needs 2-5 force evaluations.
+
     Returns
     -------
-    (float, float)
-        solve wall time [s] and process CPU time [s] of the best run
+    (float, float, bool)
+        solve wall time [s] and process CPU time [s] of the best run, and whether every run
+        completed
     """
     import exudyn as exu
     from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate,
@@ -91,7 +97,7 @@ def _bare_run(model, args, callback):
                                 inertia_spin=model["inertia_spin_kgm2"],
                                 gravity=model["gravity_mps2"], axle_load=model["axle_load_N"])
     end = model["distance_m"] / model["speed_mps"]
-    best = None
+    best, done = None, True
     for _ in range(args.repeats):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
@@ -115,13 +121,14 @@ def _bare_run(model, args, callback):
         t0, c0 = time.perf_counter(), time.process_time()
         exu.config.printToConsole = False
         try:
-            mbs.SolveDynamic(ss)
+            ok = bool(mbs.SolveDynamic(ss))
         finally:
             exu.config.printToConsole = True
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        done = done and ok
         if best is None or wall < best[0]:
             best = (wall, cpu)
-    return best
+    return (*best, done)
 
 
 def _zeros(obj, name, shape):
@@ -200,12 +207,15 @@ def main():
             f", {calls['pre_step']:.2f} pre-step" if label == "engine" else "")
         print(f"{label:10s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "
               f"{counted} calls per step)")
-    for label, (wall, cpu) in bare.items():
+    for label, (wall, cpu, done) in bare.items():
         what = ("Exudyn alone: the wheelset's rigid body, x, z and roll held by Exudyn's own "
                 "constraints, no user function" if label == "bare" else
                 "the same with one Python force and Jacobian callback returning zeros")
-        print(f"{label:10s} {'complete':10s} {wall:10.2f} {simulated / wall:17.1f}   ({what}; "
-              f"{cpu / (simulated / model['step_s']) * 1e6:.1f} us CPU per step)")
+        per_step = cpu / (simulated / model["step_s"])
+        print(f"{label:10s} {'complete' if done else 'failed':10s} {wall:10.2f} "
+              f"{simulated / wall:17.1f}   ({what}; an upper bound, one Newton iteration per "
+              f"step; {per_step * 1e6:.1f} us CPU per step = {model['step_s'] / per_step:.0f}x "
+              "by CPU)")
 
 
 if __name__ == "__main__":
