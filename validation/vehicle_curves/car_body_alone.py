@@ -6,7 +6,6 @@ expressed in F."""
 
 from __future__ import annotations
 
-
 import numpy as np
 
 
