@@ -60,8 +60,10 @@ REFERENCE_RHO = 0.8
 #: the constraint methods' Newton policy: the Jacobian renewed at the start of every step,
 #: modified Newton allowed to go on contracting by 0.95 per iteration (as the single
 #: wheelset's). Kept across steps and renewed below a contraction of 0.1 (False, 0.1) it costs
-#: about 20 % less CPU but moved the 60 m comparison beyond its stated tolerance (so did a
-#: tighter Newton tolerance with these settings): not adopted; README "The vehicle's speed"
+#: about 20-28 % less CPU but moved the 60 m comparison beyond its stated tolerance (so did a
+#: tighter Newton tolerance with these settings), and against a converged run (tolerance 1e-10)
+#: it is less accurate than this policy in every case tried (criterion N2, 2026-12-17): not
+#: adopted; docs/benchmarks.md
 JACOBIAN_EVERY_STEP = True
 NEWTON_CONTRACTIVITY = 0.95
 
