@@ -227,21 +227,38 @@ def test_diverging_iterate_off_the_layout_grid(method):
             el.constraint(mbs, 0.1, 0, list(qa), list(v), False)
 
 
-def test_off_grid_matches_the_compiled_look_ups_error_only():
-    """``off_grid`` recognises the ValueError of both compiled layout look-ups and nothing
-    else (any other error of a compiled call is raised as it is)."""
-    from exurail.mbs.curve import _plan_at, _track_at, off_grid, plan_arrays
+def test_off_grid_is_a_status_of_the_compiled_map_not_an_error():
+    """A state whose contact lies outside the layout's grid is a return value of the compiled
+    map into the rail frames (the first such wheelset; -1 inside), not an exception: a station
+    off the grid, and in a shared frame the foot of a wheelset's centre thrown far sideways
+    (every station inside). The raising look-ups ``_plan_at`` / ``_to_rail`` keep their
+    ValueError for direct callers."""
+    from exurail.mbs.curve import N_ROT, _frame_to_rail, _plan_at, _plan_ok, plan_arrays
     from exurail.track.design import TrackDesign
     design = TrackDesign.standard(300.0, 0.05, 10.0, 20.0, 30.0)
     s0, ds, ck, cph = design.arrays(-5.0, 55.0, 0.05)
     p = plan_arrays(design, -5.0, 55.0)
-    for call in (lambda: _track_at(s0, ds, ck, cph, 99.0),
-                 lambda: _plan_at(p[0][0], p[0][1], p[1], p[2], p[3], p[4], 99.0)):
-        with pytest.raises(ValueError) as exc:
-            call()
-        assert off_grid(exc.value)
-    assert not off_grid(ValueError("math domain error"))
-    assert not off_grid(RuntimeError("exurail.mbs.curve._plan_at: station outside the plan"))
+    assert _plan_ok(p[0][0], p[0][1], p[1], p[2], p[3], p[4], 99.0)[3] is False
+    assert _plan_ok(p[0][0], p[0][1], p[1], p[2], p[3], p[4], 20.0)[3] is True
+    with pytest.raises(ValueError, match="station outside the plan grid"):
+        _plan_at(p[0][0], p[0][1], p[1], p[2], p[3], p[4], 99.0)
+    x_ref, z_ref = np.array([5.0, 2.5]), np.array([0.46, 0.46])
+    v1 = [10.0, 0, 0, 0, 0, -10.0 / 0.46]
+    v = np.array(v1 + v1)
+
+    def first_off(q, shared):
+        qc, vc, rot = np.zeros(12), np.zeros(12), np.zeros((2, N_ROT))
+        return _frame_to_rail(q, v, x_ref, z_ref, False, s0, ds, ck, cph, shared, 1.25, 10.0,
+                              p[0][0], p[0][1], p[1], p[2], p[3], p[4], qc, vc, rot)
+
+    q = np.zeros(12)
+    q[0] = q[6] = 25.0
+    assert first_off(q, True) == -1 and first_off(q, False) == -1
+    q[7] = -1.0e4                          # wheelset 1 thrown 10 km: its foot leaves the plan
+    assert first_off(q, True) == 1
+    assert first_off(q, False) == -1       # own frames: no foot, the stations are inside
+    q[7], q[6] = 0.0, 1.0e4                # wheelset 1's station off the grid
+    assert first_off(q, False) == 1
 
 
 def _params(m):

@@ -63,8 +63,8 @@ import numpy as np
 
 from .contact import WheelRailContact
 # the parts (re-exported: every import path of exurail.mbs.curve keeps working)
-from .curve_frame import (HALF_PI, N_ROT, _EMPTY, _NO_PLAN, RailFrames, _balance_refused,
-                          _curve_arguments, _frame_to_rail, _plan_at, off_grid,
+from .curve_frame import (HALF_PI, N_ROT, OFF_GRID, _EMPTY, _NO_PLAN, RailFrames,
+                          _balance_refused, _curve_arguments, _frame_to_rail, _plan_at, _plan_ok,
                           _reference_normal_forces_refused, _station_of, _to_rail, _track_at,
                           plan_arrays)
 from .fictitious_loads import (FrameLoads, _bodies_jacobian, _bodies_loads, _fictitious,
@@ -75,9 +75,9 @@ from .curved_reference import (_SOFT, CurvedReferenceContact, _ref_curve_forces,
                                _ref_curve_jacobian, create_curved_reference)
 
 __all__ = ["CurvedReferenceContact", "CurvedWheelRailContact", "FrameLoads", "HALF_PI", "N_ROT",
-           "RailFrames", "body_fictitious_loads", "create_curved_contact",
+           "OFF_GRID", "RailFrames", "body_fictitious_loads", "create_curved_contact",
            "create_curved_reference", "fictitious_loads", "forces_to_frame", "jacobian_to_frame",
-           "off_grid", "plan_arrays"]
+           "plan_arrays"]
 
 
 class CurvedWheelRailContact(RailFrames, WheelRailContact):
@@ -138,12 +138,9 @@ class CurvedWheelRailContact(RailFrames, WheelRailContact):
 
     def _evaluate_constraints(self, t, q):
         self._check_stations(t, q, absolute=True)
-        try:
-            st, k = self._constraints_at(q)
-        except ValueError as exc:
-            if not off_grid(exc):
-                raise
-            raise self._off_grid_error(t, q, absolute=True) from None
+        st, k = self._constraints_at(q)
+        if st == OFF_GRID:
+            raise self._off_grid_error(t, q, absolute=True)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(self._qc[6 * k:6 * k + 6]))
 

@@ -36,16 +36,21 @@ def _track_at(cx0, cdx, ck, cphi, s):
     return k, phi, dk, dphi
 
 
+#: what the curved elements' compiled calls return (in place of a wheelset status) for a state
+#: whose contact lies outside the layout's grid: a station, or the foot of a wheelset's centre
+#: on the centre line (:func:`_frame_to_rail`); negative, so never a wheelset's status
+OFF_GRID = -2
+
+
 @njit(cache=True)
-def _plan_at(p0, pdx, px, py, th, kp, s):
-    """Centre-line plan position ``(X, Y)`` [m] and heading [rad] at station s: cubic Hermite on
-    the grid with the exact slopes ``(cos theta, sin theta)`` and ``kappa`` (error of order
-    ``h^4 kappa^3``); a station outside the grid raises ValueError (no extrapolation)."""
+def _plan_ok(p0, pdx, px, py, th, kp, s):
+    """Centre-line plan position ``(X, Y)`` [m] and heading [rad] at station s, and whether s
+    lies on the grid (False: zeros, no extrapolation): cubic Hermite on the grid with the exact
+    slopes ``(cos theta, sin theta)`` and ``kappa`` (error of order ``h^4 kappa^3``)."""
     t = (s - p0) / pdx
     i = int(math.floor(t))
     if i < 0 or i >= px.size - 1:
-        raise ValueError("exurail.mbs.curve._plan_at: station outside the plan grid "
-                         "(no extrapolation)")
+        return 0.0, 0.0, 0.0, False
     u = t - i
     h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u)
     h10 = u * (1.0 - u) * (1.0 - u) * pdx
@@ -55,6 +60,17 @@ def _plan_at(p0, pdx, px, py, th, kp, s):
     x = h00 * px[i] + h10 * math.cos(a) + h01 * px[i + 1] + h11 * math.cos(b)
     y = h00 * py[i] + h10 * math.sin(a) + h01 * py[i + 1] + h11 * math.sin(b)
     hd = h00 * a + h10 * kp[i] + h01 * b + h11 * kp[i + 1]
+    return x, y, hd, True
+
+
+@njit(cache=True)
+def _plan_at(p0, pdx, px, py, th, kp, s):
+    """:func:`_plan_ok`'s ``(X, Y, heading)``; a station outside the grid raises ValueError (no
+    extrapolation; the elements' calls use :func:`_plan_ok` and return :data:`OFF_GRID`)."""
+    x, y, hd, ok = _plan_ok(p0, pdx, px, py, th, kp, s)
+    if not ok:
+        raise ValueError("exurail.mbs.curve._plan_at: station outside the plan grid "
+                         "(no extrapolation)")
     return x, y, hd
 
 
@@ -63,14 +79,19 @@ def _station_of(s_f, big_x, big_y, p0, pdx, px, py, th, kp):
     """The local rail frame at the foot of a point ``(X, Y)`` of the frame F (F's origin at
     station ``s_f``): ``(s_i, dtheta, y_l)``, the foot's station, the local heading relative to
     F and the point's lateral offset from the local centre line (exact chord geometry: the
-    point's along-track offset from the foot is driven below 1e-9 m by fixed-point passes)."""
-    xf, yf, tf = _plan_at(p0, pdx, px, py, th, kp, s_f)
+    point's along-track offset from the foot is driven below 1e-9 m by fixed-point passes), and
+    whether every station it visited lay on the plan grid (False: the values are not valid)."""
+    xf, yf, tf, ok = _plan_ok(p0, pdx, px, py, th, kp, s_f)
+    if not ok:
+        return s_f, 0.0, big_y, False
     cf, sf = math.cos(tf), math.sin(tf)
     s_i = s_f + big_x
     d = 0.0
     y_l = big_y
     for _ in range(6):
-        xi, yi, ti = _plan_at(p0, pdx, px, py, th, kp, s_i)
+        xi, yi, ti, ok = _plan_ok(p0, pdx, px, py, th, kp, s_i)
+        if not ok:
+            return s_i, 0.0, big_y, False
         # the local centre-line point in F
         dx, dy = xi - xf, yi - yf
         pX = cf * dx + sf * dy
@@ -82,7 +103,7 @@ def _station_of(s_f, big_x, big_y, p0, pdx, px, py, th, kp):
         s_i += a
         if abs(a) < 1e-9:
             break
-    return s_i, d, y_l
+    return s_i, d, y_l, True
 
 
 @njit(cache=True)
@@ -96,7 +117,11 @@ def _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, shared, s
     the centre line (:func:`_station_of`). ``absolute`` False: ``q`` displacements (the force),
     True: reference + displacement (the constraint). ``rot[k] = (cos phi, sin phi, phi', kappa,
     kappa', z_c height, y_c, cos dtheta, sin dtheta, Omega, dOmega/dt, X, kappa_F,
-    kappa_F', V_F)`` with phi, kappa at the wheelset's station, Omega of F."""
+    kappa_F', V_F)`` with phi, kappa at the wheelset's station, Omega of F.
+
+    Returns the first wheelset whose contact lies outside the layout's grid (its station, F's
+    station, or the foot of its centre on the centre line; the layout is never extrapolated),
+    -1 if none; the rail-frame values are not valid then."""
     n = x_ref.size
     # the shared frame's station: wheelset 0's station less its offset ``s_c`` from F's
     # origin (every node's x moves at V: x = x0 + V t)
@@ -108,16 +133,20 @@ def _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, shared, s
         h = q[o + 2] + (0.0 if absolute else z_ref[k])      # axle height above rail-top level
         if shared:
             big_x = xa - s_f
-            kf, _pf, dkf, _dpf = _track_at(cx0, cdx, ck, cphi, s_f)
+            kf, _pf, dkf, _dpf, ok_f = lookup_kernel(cx0, cdx, ck, cphi, s_f)
             v = v_f
-            s_i, dth, y_l = _station_of(s_f, big_x, y, p0, pdx, px, py, th, kp)
-            kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, s_i)
+            s_i, dth, y_l, ok_p = _station_of(s_f, big_x, y, p0, pdx, px, py, th, kp)
+            if not (ok_f and ok_p):
+                return k
+            kap, phi, dkap, dphi, ok = lookup_kernel(cx0, cdx, ck, cphi, s_i)
         else:
             big_x = 0.0
-            kap, phi, dkap, dphi = _track_at(cx0, cdx, ck, cphi, xa)
+            kap, phi, dkap, dphi, ok = lookup_kernel(cx0, cdx, ck, cphi, xa)
             kf, dkf = kap, dkap
             v = q_t[o]                                     # station rate
             s_i, dth, y_l = xa, 0.0, y
+        if not ok:
+            return k
         c, sn = math.cos(phi), math.sin(phi)
         cd, sd = math.cos(dth), math.sin(dth)
         yc = c * y_l + sn * h
@@ -149,6 +178,7 @@ def _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, shared, s
         rot[k, 3], rot[k, 4], rot[k, 5], rot[k, 6] = kap, dkap, hc, yc
         rot[k, 7], rot[k, 8], rot[k, 9], rot[k, 10] = cd, sd, om, v * v * dkf
         rot[k, 11], rot[k, 12], rot[k, 13], rot[k, 14] = big_x, kf, dkf, v
+    return -1
 
 
 #: the columns of the rail-frame array ``rot`` (:func:`_frame_to_rail`)
@@ -164,8 +194,10 @@ def _to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, speed, qc, vc, 
     ``rot[k, :7]`` as there."""
     r = np.zeros((x_ref.size, N_ROT))
     e = np.zeros(2)
-    _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, False, 0.0, 0.0,
-                   0.0, 1.0, e, e, e, e, qc, vc, r)
+    if _frame_to_rail(q, q_t, x_ref, z_ref, absolute, cx0, cdx, ck, cphi, False, 0.0, 0.0,
+                      0.0, 1.0, e, e, e, e, qc, vc, r) >= 0:
+        raise ValueError("exurail.mbs.curve._to_rail: station outside the layout's grid "
+                         "(no extrapolation)")
     for k in range(x_ref.size):
         for i in range(min(rot.shape[1], N_ROT)):
             rot[k, i] = r[k, i]
@@ -197,27 +229,6 @@ def plan_arrays(design, s_start, s_end, step=0.25):
     return (np.array([float(s[0]), float(step)]), np.ascontiguousarray(p[:, 0]),
             np.ascontiguousarray(p[:, 1]), np.ascontiguousarray(design.heading(s)),
             np.ascontiguousarray(design.curvature(s)))
-
-
-def off_grid(exc: BaseException) -> bool:
-    """True for the compiled layout look-ups' error: a station outside the grid.
-
-    :func:`_track_at`, :func:`_plan_at` raise a ValueError (a numba kernel has no status to
-    return there).
-
-    Parameters
-    ----------
-    exc : BaseException
-        what a compiled call raised
-
-    Returns
-    -------
-    bool
-        whether it is the layout look-up's ``station outside`` error
-    """
-    text = str(exc)
-    return (isinstance(exc, ValueError) and text.startswith("exurail.mbs.curve._")
-            and "station outside" in text)
 
 
 class RailFrames:
@@ -293,7 +304,7 @@ class RailFrames:
 
     def _iterate_off_grid(self, t, q, result):
         """A Newton iterate whose contact lies outside the layout's grid (a station, or the
-        foot of a wheelset's centre: :func:`off_grid`): the constraint methods stop, naming it
+        foot of a wheelset's centre: :data:`OFF_GRID`): the constraint methods stop, naming it
         (as on tangent track a hard status of an iterate stops them; their kernels clamp only
         a lateral position outside the table, counted). The reference's element overrides
         this: no contact forces there, counted, as any iterate its kernel cannot evaluate."""
@@ -302,14 +313,11 @@ class RailFrames:
     def _in_grid(self, t, q, result, kernel):
         """``result`` after the compiled ``kernel()`` (its status judged), or, for a state
         whose contact lies outside the layout's grid (a station checked before the call, a
-        foot found by the call's look-ups), what :meth:`_iterate_off_grid` makes of it."""
+        foot found by the call's look-ups: the call returns :data:`OFF_GRID`), what
+        :meth:`_iterate_off_grid` makes of it."""
         if self._stations_outside(q) is None:
-            try:
-                st = kernel()
-            except ValueError as exc:
-                if not off_grid(exc):
-                    raise
-            else:
+            st = kernel()
+            if st != OFF_GRID:
                 self._judge_frame_iterate(st, t)
                 return result
         return self._iterate_off_grid(t, q, result)
@@ -334,15 +342,11 @@ class RailFrames:
         qc, vc = np.zeros(6 * self.n), np.zeros(6 * self.n)
         self._check_stations(math.nan, q)
         f = self._frame
-        try:
-            _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
-                           self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
-                           f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
-                           np.zeros((self.n, N_ROT)))
-        except ValueError as exc:
-            if not off_grid(exc):
-                raise
-            raise self._off_grid_error(math.nan, q) from None
+        if _frame_to_rail(np.asarray(q, dtype=float), np.asarray(v, dtype=float), self.x_ref,
+                          self.z_ref, False, *self._track, f[0], f[1], f[2], f[3][0][0],
+                          f[3][0][1], f[3][1], f[3][2], f[3][3], f[3][4], qc, vc,
+                          np.zeros((self.n, N_ROT))) >= 0:
+            raise self._off_grid_error(math.nan, q)
         return qc, vc
 
     def _kernel_state(self, q, v):

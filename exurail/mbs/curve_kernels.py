@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from .contact_kernels import _constraints_all, _forces_all, _jacobian_all
-from .curve_frame import _frame_to_rail
+from .curve_frame import OFF_GRID, _frame_to_rail
 from .fictitious_loads import _fictitious
 
 
@@ -47,8 +47,10 @@ def _curve_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
     """:func:`exurail.mbs.contact._forces_all` in each wheelset's canted rail frame, the forces
     carried back into F (``M^T`` of :func:`_to_frame_rows`; F's x component is the x
     constraint's) and F's fictitious loads added (``fict`` False: without them)."""
-    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
-                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
+    if _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                      plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc,
+                      rot) >= 0:
+        return OFF_GRID
     first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                         loads, prev, geo, out, res_c, qa, status, key, cache, clamp)
     forces_to_frame(res_c, res, rot, q, q_t, inertia, fict)
@@ -99,9 +101,12 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
                     rot, jac_c, shared, s_c, v_f, plan):
     """:func:`exurail.mbs.contact._jacobian_all` in the rail frames, ``M^T J_c M`` (M the
     position map of :func:`_to_frame_rows`, used for the rates too: an iteration matrix), plus
-    the fictitious loads' Jacobian by differences."""
-    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
-                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
+    the fictitious loads' Jacobian by differences; :data:`~exurail.mbs.curve_frame.OFF_GRID`
+    (nothing evaluated) where a wheelset's contact lies outside the layout's grid."""
+    if _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                      plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc,
+                      rot) >= 0:
+        return OFF_GRID
     first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, qc, vc,
                           loads, prev, geo, out, f_q, f_qt, jac_c, block, base, pert, pert2, qa,
                           qq, vv, status, geo_b, prev_w, key, cache,
@@ -178,9 +183,13 @@ def _curve_constraints(kind, table, params, ix0, idx, ial, iga, ivl, icl, q, geo
                        cj_c, shared, s_c, v_f, plan):
     """:func:`exurail.mbs.contact._constraints_all` in the rail frames: the residuals of the
     rail-frame coordinates and their Jacobian ``dc/dq_c dq_c/dq`` (the station column with the
-    cant rate's and the local heading's terms)."""
-    _frame_to_rail(q, q, x_ref, z_ref, True, cx0, cdx, ck, cphi, shared, s_c, v_f,
-                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
+    cant rate's and the local heading's terms); ``(OFF_GRID, k)`` (nothing evaluated) where
+    wheelset k's contact lies outside the layout's grid."""
+    k_off = _frame_to_rail(q, q, x_ref, z_ref, True, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                           plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc,
+                           rot)
+    if k_off >= 0:
+        return OFF_GRID, k_off
     # vc is not used (the constraint is on positions); the cache of _constraints_all compares
     # the rail-frame coordinates, which are a function of q (and of s_c: the shared frame's
     # station, which moves with q's stations)

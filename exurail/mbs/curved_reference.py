@@ -18,7 +18,7 @@ from .contact import WheelRailContact, pre_step_hooks
 from .reference_kernels import _ref_generalized, _ref_jacobian
 from .wheelset import add_reference_wheelset
 from .user_functions import exudyn_user_function
-from .curve_frame import (RailFrames, _curve_arguments, _frame_to_rail,
+from .curve_frame import (OFF_GRID, RailFrames, _curve_arguments, _frame_to_rail,
                           _reference_normal_forces_refused)
 from .curve_kernels import forces_to_frame, jacobian_to_frame
 
@@ -43,9 +43,12 @@ def _ref_curve_forces(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, idx,
     per wheelset the tangent-track reference kernel there (``_ref_generalized``), the forces
     back into F with F's fictitious loads (:func:`exurail.mbs.curve.forces_to_frame`).
     ``status[k]`` each wheelset's kernel status; returns the first status outside
-    :data:`_SOFT` (0: none)."""
-    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
-                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
+    :data:`_SOFT` (0: none), or :data:`~exurail.mbs.curve_frame.OFF_GRID` (nothing evaluated)
+    where a wheelset's contact lies outside the layout's grid."""
+    if _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                      plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc,
+                      rot) >= 0:
+        return OFF_GRID
     first = 0
     for k in range(x_ref.size):
         o = 6 * k
@@ -74,9 +77,13 @@ def _ref_curve_jacobian(wheel, nwheel, rail, nrail, sp, alpha, material, ix0, id
     """Jacobian ``-(f_q dQ/dq + f_qt dQ/dq_t)`` of :func:`_ref_curve_forces` (compiled): per
     wheelset the tangent-track reference Jacobian (``_ref_jacobian``, differences in the rail
     frame's coordinates) as a 6 x 6 block, then ``M^T J_c M`` and the fictitious loads'
-    Jacobian (:func:`exurail.mbs.curve.jacobian_to_frame`, an iteration matrix)."""
-    _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
-                   plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc, rot)
+    Jacobian (:func:`exurail.mbs.curve.jacobian_to_frame`, an iteration matrix);
+    :data:`~exurail.mbs.curve_frame.OFF_GRID` (nothing evaluated) where a wheelset's contact
+    lies outside the layout's grid."""
+    if _frame_to_rail(q, q_t, x_ref, z_ref, False, cx0, cdx, ck, cphi, shared, s_c, v_f,
+                      plan[0][0], plan[0][1], plan[1], plan[2], plan[3], plan[4], qc, vc,
+                      rot) >= 0:
+        return OFF_GRID
     n = x_ref.size
     for i in range(6 * n):
         for j in range(6 * n):
@@ -208,8 +215,10 @@ class CurvedReferenceContact(RailFrames):
         or the foot of a wheelset's centre on the centre line): as an iterate the kernel cannot
         evaluate, counted (``failed_iterates`` and ``off_grid_iterates``), with no forces (or
         Jacobian) of the element at all: unlike the kernel's own soft statuses, which zero one
-        wheelset's block and keep the others and F's fictitious loads, the compiled call was
-        abandoned by its look-up's error or not made, so no block of it is valid. Exudyn's
+        wheelset's block and keep the others and F's fictitious loads, the compiled call
+        returned :data:`~exurail.mbs.curve_frame.OFF_GRID` before evaluating any wheelset (the
+        rail frames, which F's fictitious loads need too, are not valid there) or was not
+        made, so no block of it is valid. Exudyn's
         Newton goes on from there or halves the step (seen: the R 300 m vehicle at t = 12.98 s,
         the leading wheelset's iterate at y = -10 km, whose look-up error had stopped the run).
         A converged state outside the grid stops (the pre-step's ``rail_state``)."""
