@@ -6,6 +6,7 @@ it recorded and reports the time, position and cause in its :class:`~exurail.out
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -61,7 +62,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     from ..vehicle.wheelset import WheelsetParameters
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .wheelset import add_wheelset, install_pre_step, simulation_settings, state_time
+    from .wheelset import add_wheelset, install_pre_step, simulation_settings
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -124,8 +125,6 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                       model["cpsi_Nmsprad"])
     rows = []
     dt_out = model["output_step_s"]
-    state = {"next": 0.0, "nmax": [-np.inf, -np.inf], "imp": 0.0, "nimp": [0.0, 0.0],
-             "t_prev": 0.0, "alg": None, "exu": None, "calls": 0}
     # generalized-alpha (Exudyn's CSolverImplicitSecondOrder.cpp, Arnold & Bruels): per accepted
     # step v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}] with the algorithmic acceleration
     # (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) q_tt_{n+1} + alpha_f q_tt_n, a_0 = q_tt_0
@@ -141,103 +140,133 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     w_nc = float(model["mass_kg"] * model["gravity_mps2"] + model["axle_load_N"])
     # the memory Exudyn scales is the acceleration's: for the vertical force the scaling acts on
     # Q - W (m z_tt of the node), the wheel loads have no coordinate of their own (scaled as they are)
-    offsets = np.array([w_nc, 0.0, 0.0])
+    offsets = (w_nc, 0.0, 0.0)
     rho = 0.0 if constrained else REFERENCE_RHO
     alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
     gamma = 0.5 + alpha_f - alpha_m
-    i_qz = (_K["force_Z_left"], _K["force_Z_right"])
-    i_load = ((_K["N_left"], _K["N2_left"]), (_K["N_right"], _K["N2_right"]))
+    # the recursion's coefficients (the same floats as the expressions in _impulse's docstring)
+    neg_am, one_af, den_am, one_g = -alpha_m, 1.0 - alpha_f, 1.0 - alpha_m, 1.0 - gamma
+    e_mem = alpha_f / (1.0 - alpha_m) / (1.0 + alpha_m / (1.0 - alpha_m))
+    iz_l, iz_r = _K["force_Z_left"], _K["force_Z_right"]
+    in_l, in2_l, in_r, in2_r = _K["N_left"], _K["N2_left"], _K["N_right"], _K["N2_right"]
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
     import exudyn as _exu
     coords, rates = _exu.OutputVariableType.Coordinates, _exu.OutputVariableType.Coordinates_t
+    start_of_step = _exu.ConfigurationType.StartOfStep
     x_irr, al_irr, ga_irr = irr.x, irr.al, irr.ga
+    node = c.node
+    extra_fixed = None if not constrained else tuple(_CONSTRAINT_EXTRA.tolist())
+    isfinite = math.isfinite
+    # the recorder's state: plain floats (a numpy operation on a 3-vector costs a microsecond;
+    # the recorder runs at every solver step)
+    next_out, t_prev, calls = 0.0, 0.0, 0
+    imp, nimp_l, nimp_r = 0.0, 0.0, 0.0          # impulses: vertical, left and right wheel load
+    peak_l = peak_r = -math.inf                   # the current output interval's load maxima
+    alg = prev = None     # generalized-alpha's memory a_n and the forces q_tt_n, (vertical, l, r)
+    exu_start = None      # Exudyn's memory at the start of a repeated step (memory_scale)
+    timed = [None, None]  # the system the time getter is bound to, the getter
 
-    def load_peaks():
-        """Fold this solver step's wheel loads (N + N2 of each wheel) into the maxima of the
-        current output interval."""
-        m = state["nmax"]
-        for k, (a, b) in enumerate(i_load):
-            m[k] = max(m[k], float(c.last[a] + c.last[b]))
-        return m
+    def loads_of(out):
+        """The vertical contact force on both rails and each wheel's load N + N2 of this state
+        (``out``: ``c.last`` as floats)."""
+        return out[iz_l] + out[iz_r], out[in_l] + out[in2_l], out[in_r] + out[in2_r]
 
-    def forces_now():
-        """The vertical contact force on both rails and each wheel's load N + N2 of this state."""
-        return np.array([c.last[i_qz[0]] + c.last[i_qz[1]],
-                         *(c.last[a] + c.last[b] for a, b in i_load)], dtype=float)
-
-    def add_impulses(dt, scale=1.0):
+    def impulse(dt, scale, fz, nl, nr):
         """Add this accepted step's impulses as the integrator applied them: the step's forces
         through generalized-alpha's algorithmic-acceleration recursion and velocity update
         (above; the constraint methods: the reported forces are m q_tt of every accepted step),
         the recursion's memory scaled by ``scale`` (:func:`memory_scale`: 1 unless the step was
         repeated after a rejected attempt). The reference (no initial-acceleration solve,
-        elastic forces): the step's end value times the step, as before."""
-        f = forces_now()
-        if constrained:
-            f_alg, f_prev = state["alg"]
-            if scale != 1.0:
-                # the memory the accepted attempt started from: s a_n + (1 - s) e q_tt_n
-                e = alpha_f / (1.0 - alpha_m) / (1.0 + alpha_m / (1.0 - alpha_m))
-                f_alg = offsets + scale * (f_alg - offsets) + (1.0 - scale) * e * (f_prev - offsets)
-            f_new = (-alpha_m * f_alg + alpha_f * f_prev + (1.0 - alpha_f) * f) / (1.0 - alpha_m)
-            inc = dt * ((1.0 - gamma) * f_alg + gamma * f_new)
-            state["alg"] = (f_new, f)
-        else:
-            inc = f * dt
-        state["imp"] += float(inc[0])
-        for k in range(2):
-            state["nimp"][k] += float(inc[1 + k])
+        elastic forces): the step's end value times the step, as before.
+
+        Per component, with the memory a, the previous forces p, the step's forces f and the
+        offset o (:data:`offsets`), in this order of operations:
+        a <- o + s (a - o) + ((1 - s) e) (p - o) where s != 1,
+        a' = (-alpha_m a + alpha_f p + (1 - alpha_f) f) / (1 - alpha_m),
+        impulse += dt ((1 - gamma) a + gamma a')."""
+        nonlocal alg, prev, imp, nimp_l, nimp_r
+        if not constrained:
+            imp += fz * dt
+            nimp_l += nl * dt
+            nimp_r += nr * dt
+            return
+        a0, a1, a2 = alg
+        p0, p1, p2 = prev
+        if scale != 1.0:
+            # the memory the accepted attempt started from: s a_n + (1 - s) e q_tt_n
+            s2 = (1.0 - scale) * e_mem
+            o0, o1, o2 = offsets
+            a0 = o0 + scale * (a0 - o0) + s2 * (p0 - o0)
+            a1 = o1 + scale * (a1 - o1) + s2 * (p1 - o1)
+            a2 = o2 + scale * (a2 - o2) + s2 * (p2 - o2)
+        n0 = (neg_am * a0 + alpha_f * p0 + one_af * fz) / den_am
+        n1 = (neg_am * a1 + alpha_f * p1 + one_af * nl) / den_am
+        n2 = (neg_am * a2 + alpha_f * p2 + one_af * nr) / den_am
+        imp += dt * (one_g * a0 + gamma * n0)
+        nimp_l += dt * (one_g * a1 + gamma * n1)
+        nimp_r += dt * (one_g * a2 + gamma * n2)
+        alg, prev = (n0, n1, n2), (fz, nl, nr)
 
     def step_scale(mbs_):
         """The memory scale of the step that ended in this state: 1 unless it was repeated
-        (then ``state["exu"]`` holds Exudyn's memory at its start), from Exudyn's algorithmic
+        (then ``exu_start`` holds Exudyn's memory at its start), from Exudyn's algorithmic
         accelerations (:func:`memory_scale`)."""
-        start, state["exu"] = state["exu"], None
+        nonlocal exu_start
+        start, exu_start = exu_start, None
         if not constrained or start is None:
             return 1.0
         now = integrator_memory(mbs_)
         return 1.0 if now is None else memory_scale(*start, *now, alpha_m, alpha_f)
 
-    def take_peaks():
-        """The current interval's maxima (this state included); starts the next interval."""
-        m = tuple(load_peaks())
-        state["nmax"] = [-np.inf, -np.inf]
-        return m
+    def row(t, mbs_, out):
+        """The output row of this state (the current interval's load maxima, this state
+        included, then a new interval); returns its coordinates and velocities as floats."""
+        nonlocal peak_l, peak_r
+        q = mbs_.GetNodeOutput(node, coords).tolist()
+        v = mbs_.GetNodeOutput(node, rates).tolist()
+        extra = extra_fixed if constrained else c.last_extra.tolist()
+        rows.append((t, *q, *v, *out, *extra, peak_l, peak_r, imp, nimp_l, nimp_r))
+        peak_l = peak_r = -math.inf
+        return q, v
 
     def record(mbs_, t_call):
+        nonlocal next_out, t_prev, calls, exu_start, peak_l, peak_r, alg, prev
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
-        # start; the state's own time is the start of the step. (Not the previous call's time:
-        # a step the solver repeats with a smaller size calls the pre-step again from the same
-        # state with a new, earlier end time.)
-        t = state_time(mbs_)
-        if state["alg"] is None:        # the initial state: a_0 = q_tt_0
-            state["alg"] = (forces_now(), forces_now())
-        # impulse of the vertical contact forces over every accepted solver step (add_impulses);
+        # start; the state's own time is the start of the step (state_time, its getter bound
+        # once). (Not the previous call's time: a step the solver repeats with a smaller size
+        # calls the pre-step again from the same state with a new, earlier end time.)
+        if timed[0] is not mbs_:
+            timed[0], timed[1] = mbs_, mbs_.systemData.GetTime
+        t = timed[1](start_of_step)
+        out = c.last.tolist()
+        fz, nl, nr = loads_of(out)
+        if alg is None:                 # the initial state: a_0 = q_tt_0
+            alg = prev = (fz, nl, nr)
+        # impulse of the vertical contact forces over every accepted solver step (impulse);
         # a repeated step starts from the same state and adds nothing, but keeps the memory the
         # step started from (the rejected attempt has changed Exudyn's: memory_scale)
-        if t > state["t_prev"]:
-            add_impulses(t - state["t_prev"], step_scale(mbs_))
-            state["t_prev"] = t
-        elif state["calls"] > 0 and state["exu"] is None:
-            state["exu"] = integrator_memory(mbs_, start_of_step=True)
-        state["calls"] += 1
-        if t + 1e-12 < state["next"]:
-            load_peaks()
+        if t > t_prev:
+            impulse(t - t_prev, 1.0 if exu_start is None else step_scale(mbs_), fz, nl, nr)
+            t_prev = t
+        elif constrained and calls > 0 and exu_start is None:
+            exu_start = integrator_memory(mbs_, start_of_step=True)
+        calls += 1
+        # this solver step's wheel loads (N + N2 of each wheel) into the interval's maxima
+        if nl > peak_l:
+            peak_l = nl
+        if nr > peak_r:
+            peak_r = nr
+        if t + 1e-12 < next_out:
             return True
-        state["next"] += dt_out
-        q = mbs_.GetNodeOutput(c.node, coords)
-        v = mbs_.GetNodeOutput(c.node, rates)
-        rows.append((t, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
-                     *state["nimp"]))
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
-            c.status = 7
-            raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the state "
-                                  "is not finite (NaN)")
+        next_out += dt_out
+        q, v = row(t, mbs_, out)
+        for x in q + v:
+            if not isfinite(x):
+                c.status = 7
+                raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the "
+                                      "state is not finite (NaN)")
         prog(t / end_time)
         return True
-
-    def extra_of(cc):
-        return _CONSTRAINT_EXTRA if constrained else cc.last_extra
 
     if constrained or design is not None:
         pre_step_hooks(mbs).hooks.append(record)     # after the element's own pre-step
@@ -261,12 +290,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # (flange_compliance = hertz: the element's, whose contact is the compliant one)
         (element if design is not None or getattr(element, "compliant", False)
          else c).pre_step(mbs, end_time)
-        if end_time > state["t_prev"]:
-            add_impulses(end_time - state["t_prev"], step_scale(mbs))
-        q = mbs.GetNodeOutput(c.node, coords)
-        v = mbs.GetNodeOutput(c.node, rates)
-        rows.append((end_time, *q, *v, *c.last, *extra_of(c), *take_peaks(), state["imp"],
-                     *state["nimp"]))
+        out = c.last.tolist()
+        fz, nl, nr = loads_of(out)
+        if end_time > t_prev:
+            impulse(end_time - t_prev, step_scale(mbs), fz, nl, nr)
+        peak_l, peak_r = max(peak_l, nl), max(peak_r, nr)
+        row(end_time, mbs, out)
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
         status = "incomplete"
         message = stop_message(exc, rows[-1][0] if rows else 0.0)
