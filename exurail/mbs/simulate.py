@@ -155,7 +155,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     start_of_step = _exu.ConfigurationType.StartOfStep
     x_irr, al_irr, ga_irr = irr.x, irr.al, irr.ga
     node = c.node
-    extra_fixed = None if not constrained else tuple(_CONSTRAINT_EXTRA.tolist())
+    extra_fixed = _CONSTRAINT_EXTRA if constrained else None     # never written to
     isfinite = math.isfinite
     # the recorder's state: plain floats (a numpy operation on a 3-vector costs a microsecond;
     # the recorder runs at every solver step)
@@ -164,11 +164,21 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     peak_l = peak_r = -math.inf                   # the current output interval's load maxima
     alg = prev = None     # generalized-alpha's memory a_n and the forces q_tt_n, (vertical, l, r)
     exu_start = None      # Exudyn's memory at the start of a repeated step (memory_scale)
-    timed = [None, None]  # the system the time getter is bound to, the getter
+    # bound once (the lookups cost more than the floats' arithmetic): the system the time
+    # getter is bound to and the getter; c.last and a memoryview of it (its items: floats)
+    timed_mbs = get_time = last_arr = last_mv = None
+
+    def outputs():
+        """``c.last`` (the contact outputs of this state) as a memoryview: its items are floats."""
+        nonlocal last_arr, last_mv
+        if c.last is not last_arr:
+            last_arr = c.last
+            last_mv = memoryview(last_arr)
+        return last_mv
 
     def loads_of(out):
         """The vertical contact force on both rails and each wheel's load N + N2 of this state
-        (``out``: ``c.last`` as floats)."""
+        (``out``: :func:`outputs`)."""
         return out[iz_l] + out[iz_r], out[in_l] + out[in2_l], out[in_r] + out[in2_r]
 
     def impulse(dt, scale, fz, nl, nr):
@@ -218,28 +228,33 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         now = integrator_memory(mbs_)
         return 1.0 if now is None else memory_scale(*start, *now, alpha_m, alpha_f)
 
-    def row(t, mbs_, out):
+    def row(t, mbs_):
         """The output row of this state (the current interval's load maxima, this state
-        included, then a new interval); returns its coordinates and velocities as floats."""
+        included, then a new interval), kept as its parts (:func:`_row_array` joins them);
+        returns the node's coordinates and velocities."""
         nonlocal peak_l, peak_r
-        q = mbs_.GetNodeOutput(node, coords).tolist()
-        v = mbs_.GetNodeOutput(node, rates).tolist()
-        extra = extra_fixed if constrained else c.last_extra.tolist()
-        rows.append((t, *q, *v, *out, *extra, peak_l, peak_r, imp, nimp_l, nimp_r))
+        q = mbs_.GetNodeOutput(node, coords)      # new arrays (Exudyn copies the state)
+        v = mbs_.GetNodeOutput(node, rates)
+        rows.append((t, q, v, c.last.copy(), extra_fixed if constrained else c.last_extra.copy(),
+                     (peak_l, peak_r, imp, nimp_l, nimp_r)))
         peak_l = peak_r = -math.inf
         return q, v
 
     def record(mbs_, t_call):
-        nonlocal next_out, t_prev, calls, exu_start, peak_l, peak_r, alg, prev
+        nonlocal next_out, t_prev, calls, exu_start, peak_l, peak_r, alg, prev, timed_mbs, \
+            get_time, last_arr, last_mv
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
         # start; the state's own time is the start of the step (state_time, its getter bound
         # once). (Not the previous call's time: a step the solver repeats with a smaller size
         # calls the pre-step again from the same state with a new, earlier end time.)
-        if timed[0] is not mbs_:
-            timed[0], timed[1] = mbs_, mbs_.systemData.GetTime
-        t = timed[1](start_of_step)
-        out = c.last.tolist()
-        fz, nl, nr = loads_of(out)
+        if mbs_ is not timed_mbs:
+            timed_mbs, get_time = mbs_, mbs_.systemData.GetTime
+        t = get_time(start_of_step)
+        if c.last is not last_arr:      # outputs() and loads_of(), inlined
+            last_arr = c.last
+            last_mv = memoryview(last_arr)
+        out = last_mv
+        fz, nl, nr = out[iz_l] + out[iz_r], out[in_l] + out[in2_l], out[in_r] + out[in2_r]
         if alg is None:                 # the initial state: a_0 = q_tt_0
             alg = prev = (fz, nl, nr)
         # impulse of the vertical contact forces over every accepted solver step (impulse);
@@ -259,8 +274,9 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         if t + 1e-12 < next_out:
             return True
         next_out += dt_out
-        q, v = row(t, mbs_, out)
-        for x in q + v:
+        q, v = row(t, mbs_)
+        q = q.tolist()
+        for x in q + v.tolist():
             if not isfinite(x):
                 c.status = 7
                 raise SimulationError(f"the run stopped at t = {t:.4f} s, x = {q[0]:.3f} m: the "
@@ -290,12 +306,12 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         # (flange_compliance = hertz: the element's, whose contact is the compliant one)
         (element if design is not None or getattr(element, "compliant", False)
          else c).pre_step(mbs, end_time)
-        out = c.last.tolist()
+        out = outputs()
         fz, nl, nr = loads_of(out)
         if end_time > t_prev:
             impulse(end_time - t_prev, step_scale(mbs), fz, nl, nr)
         peak_l, peak_r = max(peak_l, nl), max(peak_r, nr)
-        row(end_time, mbs, out)
+        row(end_time, mbs)
     except Exception as exc:  # Exudyn wraps user-function errors in ModelError
         status = "incomplete"
         message = stop_message(exc, rows[-1][0] if rows else 0.0)
@@ -308,7 +324,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         prog(1.0, clips.strip())
     elif progress:
         prog.stream.write(f"\n{prog.label}: stopped: {message}{clips}\n")
-    arr = np.array(rows) if rows else np.zeros((0, 18 + len(OUT_KEYS) + len(EXTRA_KEYS)))
+    arr = _row_array(rows)
     data = _columns(arr, x_irr, al_irr, ga_irr, c.x_ref, friction=model["friction"],
                     vl_irr=irr.vl, cl_irr=irr.cl)
     if design is not None and arr.size:
@@ -323,6 +339,21 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     return RunResult(profile, method.name, data, status, message, wall, simulated, setup_s,
                      failed_iterates=failed, flights=flights, jam_x_m=jams,
                      initial_status=initial_status)
+
+
+def _row_array(rows) -> np.ndarray:
+    """The recorder's rows as one array, a row per output state: t, the node's coordinates and
+    velocities, the contact outputs (``OUT_KEYS``), the reference's extra outputs
+    (``EXTRA_KEYS``), the interval's wheel-load maxima (left, right) and the impulses
+    (vertical, left, right wheel load)."""
+    n_cols = 18 + len(OUT_KEYS) + len(EXTRA_KEYS)
+    if not rows:
+        return np.zeros((0, n_cols))
+    parts = [np.array([r[k] for r in rows], dtype=float) for k in range(6)]
+    arr = np.hstack([parts[0][:, None]] + parts[1:])
+    if arr.shape[1] != n_cols:
+        raise SimulationError(f"the recorded rows have {arr.shape[1]} columns, not {n_cols}")
+    return arr
 
 
 def integrator_memory(mbs, start_of_step: bool = False):
