@@ -1,0 +1,50 @@
+"""The run's recorder stops a run whose state is not finite (NaN), with its message, the row of
+that state kept: ``exurail.mbs.simulate.simulate``'s check of the node's coordinates and
+velocities at every output row."""
+
+import math
+import re
+
+import exudyn as exu
+import numpy as np
+
+from exurail.modelfile import load_model
+from exurail.mbs.simulate import simulate
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+from pre_step_probe import record_pre_step
+
+
+def test_a_state_that_is_not_finite_stops_the_run_with_its_message(monkeypatch):
+    """LUT, new S1002, no irregularities, 0.3 m with the output at every step (3 ms): a probe in
+    the pre-step (before the recorder) sets the node's lateral velocity to NaN in the state at
+    30 ms; the run ends incomplete with ``the run stopped at t = 0.0300 s, x = ... m: the state
+    is not finite (NaN)``, its last row that state's (t = 30 ms, the NaN in it), every row before
+    finite. Passes on the recorder before its float rewrite too (2026-12-17). Seen red
+    (2026-12-17) with the recorder's check removed (a temporary edit of
+    exurail/mbs/simulate.py): the run went on from the NaN state and the contact element
+    stopped it at 33 ms (y = nan mm: non-Hertzian contact)."""
+    hit = []
+
+    def probe(mbs_, d):
+        t = mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep)
+        if not hit and t >= 0.03 - 1e-9:
+            c = d.contacts[0].wheelsets[0]
+            i = mbs_.GetNodeODE2Index(c.node) + 1
+            v = np.array(mbs_.systemData.GetODE2Coordinates_t())
+            v[i] = math.nan
+            mbs_.systemData.SetODE2Coordinates_t(v, exu.ConfigurationType.Current)
+            hit.append(t)
+        return t
+    record_pre_step(monkeypatch, probe)
+    model = load_model().set(["irregularities=none", "distance_m=0.3", "output_step_s=0.003"])
+    track = build_track(model, "new")
+    r = simulate(model, track, build_method("lut", track, model), irregularities_for(model),
+                 "new", progress=False)
+    assert hit, "the probe never set the NaN: the test does not test what it says"
+    assert r.status == "incomplete"
+    assert re.fullmatch(r"the run stopped at t = 0\.0300 s, x = -?\d+\.\d{3} m: the state is "
+                        r"not finite \(NaN\)", r.message), r.message
+    t = r.data["t_s"]
+    assert abs(t[-1] - hit[0]) < 1e-12, (t[-1], hit[0])
+    assert math.isnan(r.data["vy_mps"][-1])
+    assert np.all(np.isfinite(r.data["vy_mps"][:-1]))
