@@ -144,7 +144,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     rho = 0.0 if constrained else REFERENCE_RHO
     alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
     gamma = 0.5 + alpha_f - alpha_m
-    # the recursion's coefficients (the same floats as the expressions in _impulse's docstring)
+    # the recursion's coefficients (the same floats as the expressions in impulse's docstring)
     neg_am, one_af, den_am, one_g = -alpha_m, 1.0 - alpha_f, 1.0 - alpha_m, 1.0 - gamma
     e_mem = alpha_f / (1.0 - alpha_m) / (1.0 + alpha_m / (1.0 - alpha_m))
     iz_l, iz_r = _K["force_Z_left"], _K["force_Z_right"]
@@ -190,7 +190,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         elastic forces): the step's end value times the step, as before.
 
         Per component, with the memory a, the previous forces p, the step's forces f and the
-        offset o (:data:`offsets`), in this order of operations:
+        offset o (``offsets``), in this order of operations:
         a <- o + s (a - o) + ((1 - s) e) (p - o) where s != 1,
         a' = (-alpha_m a + alpha_f p + (1 - alpha_f) f) / (1 - alpha_m),
         impulse += dt ((1 - gamma) a + gamma a')."""
