@@ -43,7 +43,11 @@ def test_kernels_are_compiled_before_the_timed_solve():
         def spy(mbs, c, constrained):
             orig(mbs, c, constrained)
             if constrained:          # the contact element's kernels (exurail.mbs.contact)
-                mod, names = C, ("_forces_all", "_jacobian_all", "_constraints_all")
+                # (the user functions' and the pre-step's; _jacobian_all is called inside
+                # _jacobian_step only)
+                mod, names = C, ("_forces_all", "_forces_step", "_jacobian_step",
+                                 "_constraints_all", "_converged_forces", "_carry_friction",
+                                 "_carry_sharing")
             else:
                 mod, names = W, ("_ref_generalized", "_ref_jacobian")
             seen.update({n: len(getattr(mod, n).signatures) for n in names})

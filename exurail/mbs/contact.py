@@ -59,7 +59,9 @@ from .wheelset import CLAMPED, LIFTOFF_MODES, _create_wheelset
 from .user_functions import exudyn_user_function
 # the element's parts (re-exported: every import path of exurail.mbs.contact keeps working)
 from .contact_kernels import (GEOMETRIC_STIFFNESS_DY_M, _constraints_all, _forces_all,
-                              _gap_terms, _geometric_stiffness, _jacobian_all, gap_matrix)
+                              _carry_friction, _carry_sharing, _converged_forces,
+                              _forces_step, _gap_terms, _geometric_stiffness, _jacobian_all,
+                              _jacobian_step, direct_entry, gap_matrix)
 from .compliant_contact import (FLANGE_COMPLIANCE_MODES, GAP_SLOPE_DY_M, CompliantContact,
                                 _compliant_all, _compliant_at, _compliant_jacobian,
                                 _gap_slope_terms)
@@ -208,6 +210,11 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         self._base_out = np.zeros((n, N_OUT))
         self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
+        self._qs = np.zeros((n, 6))      # the pre-step's coordinates, absolute x, per wheelset
+        # the compiled overloads the user functions call directly once resolved (direct_entry)
+        self._force_call = None
+        self._jacobian_call = None
+        self._constraints_call = None
         self.calls = 0
         self.jacobian_calls = 0
         self.nodes = [c.node for c in wheelsets]
@@ -278,6 +285,25 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         pre_step_hooks(mbs).contacts.append(self)
         self._started = False
         self._ode2 = None
+        self._warm_kernels()
+
+    def _warm_kernels(self):
+        """Compile (or load from numba's cache) the kernels the pre-step calls, at the
+        element's construction: the run's warm-up calls the four Exudyn user functions only
+        (:func:`exurail.mbs.simulate._warm_up`), whose kernels call these inside compiled code,
+        so without this the first pre-step would compile them inside the timed solve. Evaluated
+        on copies of the element's arrays at its initial coordinates: its state is unchanged."""
+        n = self.n
+        q, v = np.zeros(6 * n), np.zeros(6 * n)
+        out, prev, status = self.out.copy(), self.prev.copy(), self.status.copy()
+        key, cache = self._key.copy(), self._cache.copy()
+        args = (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                self.loads.copy(), prev, self._geo.copy(), out, self._res.copy(),
+                self._qa.copy(), status, key, cache)
+        _forces_all(*args, False)
+        _converged_forces(*args, self._qs.copy())
+        _carry_friction(self.mode == MULTIPLIER, out, prev)
+        _carry_sharing(out, prev)
 
 
     def _count_clamped(self):
@@ -321,17 +347,26 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             return self._res
         if self.mode != MULTIPLIER and not self._loads_read:
             self._start_balance(mbs, qn, qn_t)   # before the first pre-step (t = 0); then lagged
-        st = _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, qn,
-                         qn_t, self.loads, self.prev, self._geo, self.out, self._res, self._qa,
-                         self.status, self._key, self._cache, True)
-        self._count_clamped()
+        # Exudyn's lists: the results are the base point of a Jacobian at the same state
+        # (Exudyn asks for one right after), kept by the kernel (_forces_step)
+        save = type(q) is list and type(q_t) is list
+        args = (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, qn, qn_t,
+                self.loads, self.prev, self._geo, self.out, self._res, self._qa, self.status,
+                self._key, self._cache, self.range_clamps, save, self._base_res,
+                self._base_out, self._base_status)
+        if save:
+            # the arguments' types are fixed (the element's arrays; float64 arrays of lists)
+            call = self._force_call
+            if call is None:
+                st = _forces_step(*args)
+                self._force_call = direct_entry(_forces_step, args)
+            else:
+                st = call(*args)
+        else:
+            st = _forces_step(*args)
         if st != 0:
             self._fail(t, qn, self.status)
-        # the base point of a Jacobian at the same state (Exudyn asks for one right after)
-        if type(q) is list and type(q_t) is list:
-            np.copyto(self._base_res, self._res)
-            np.copyto(self._base_out, self.out)
-            np.copyto(self._base_status, self.status)
+        if save:
             self._base_q = (list(q), list(q_t))
         return self._res
 
@@ -362,19 +397,26 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             return self._jac
         w = self._w
         b = self._base_q
+        lists = type(q) is list and type(q_t) is list
         given = b is not None and q == b[0] and q_t == b[1]
         q, q_t = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
         if self.mode != MULTIPLIER and not self._loads_read:
             self._start_balance(mbs, q, q_t)
-        st = _jacobian_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q,
-                           q_t, self.loads, self.prev, self._geo, self.out, float(f_q),
-                           float(f_qt), self._jac, self._block, w[0], w[1], w[2], w[3], w[4],
-                           w[5], self.status, self._geo_b, self._prev_w, self._key, self._cache,
-                           given, self._base_res, self._base_out, self._base_status)
-        if self.mode == MULTIPLIER and self.geometric_stiffness:
-            _geometric_stiffness(*self._kargs, *self._irr, self.x_ref, q, self.loads,
-                                 float(f_q), self._jac, self._geo_s)
-        self._count_clamped()
+        args = (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, q_t,
+                self.loads, self.prev, self._geo, self.out, float(f_q), float(f_qt), self._jac,
+                self._block, w[0], w[1], w[2], w[3], w[4], w[5], self.status, self._geo_b,
+                self._prev_w, self._key, self._cache, given, self._base_res, self._base_out,
+                self._base_status, self.mode == MULTIPLIER and self.geometric_stiffness,
+                self._geo_s, self.range_clamps)
+        if lists:
+            call = self._jacobian_call
+            if call is None:
+                st = _jacobian_step(*args)
+                self._jacobian_call = direct_entry(_jacobian_step, args)
+            else:
+                st = call(*args)
+        else:
+            st = _jacobian_step(*args)
         if st != 0:
             self._fail(t, q, self.status)
         return self._jac
@@ -385,14 +427,24 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         # Exudyn asks for the residuals and their Jacobian (the reaction forces of every
         # residual evaluation) at the same q several times per iteration: the same list
         # returns at once, without the kernel's dispatch (they depend on q only)
-        if type(q) is list and q == self._q_list:
+        listed = type(q) is list
+        if listed and q == self._q_list:
             return
         self._q_list = None
         qn = np.asarray(q, dtype=float)
-        st, k = _constraints_all(*self._kargs, *self._irr, *self._vert,
-                                 qn[:6 * self.n] if self.gapped else qn, self._geo,
-                                 self._c, self._cj, self._c2, self._cj2, self._last_q,
-                                 self._key, self._cache, self.range_clamps)
+        args = (*self._kargs, *self._irr, *self._vert, qn[:6 * self.n] if self.gapped else qn,
+                self._geo, self._c, self._cj, self._c2, self._cj2, self._last_q, self._key,
+                self._cache, self.range_clamps)
+        if listed:
+            # the arguments' types are fixed (the element's arrays, a float64 array of a list)
+            call = self._constraints_call
+            if call is None:
+                st, k = _constraints_all(*args)
+                self._constraints_call = direct_entry(_constraints_all, args)
+            else:
+                st, k = call(*args)
+        else:
+            st, k = _constraints_all(*args)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
         if self.gapped:
@@ -401,7 +453,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             if self.compliant and self.gap_slope:
                 _gap_slope_terms(*self._kargs, *self._irr, qn, self._cj_out, self._geo_s,
                                  GAP_SLOPE_DY_M)
-        if type(q) is list:
+        if listed:
             self._q_list = list(q)
 
     @exudyn_user_function("constraint")
@@ -490,19 +542,20 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             gaps, gap_rates = self._gap_state(mbs)
             self._flight_landings(mbs, ts, q, v, gaps, gap_rates)
             self._flight_loads(q, v)
-        _forces_all(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
-                    self.loads, self.prev, self._geo, self.out, self._res, self._qa,
-                    self.status, self._key, self._cache, False)
+        qs = self._qs
+        _converged_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                          self.loads, self.prev, self._geo, self.out, self._res, self._qa,
+                          self.status, self._key, self._cache, qs)
+        status = self.status.tolist()
         for k, c in enumerate(self.wheelsets):
-            qa = q[6 * k:6 * k + 6].copy()
-            qa[0] += c.x_ref
-            c._after_evaluation(t, qa, v[6 * k:6 * k + 6], int(self.status[k]))
+            # the friction passed on is set for all wheelsets below (_carry_friction)
+            c._after_evaluation(t, qs[k], v[6 * k:6 * k + 6], status[k], carry=False)
+        multiplier = self.mode == MULTIPLIER
+        _carry_friction(multiplier, self.out, self.prev)
         if self.flight:
             self._flight_releases(mbs, ts, q, v)
-        if self.mode == MULTIPLIER:
-            o = self.out
-            self.prev[:, 4] = o[:, I_LEFT + 11] + o[:, I_RIGHT + 11]
-            self.prev[:, 5] = o[:, I_TAIL + 5] + o[:, I_TAIL + N_TAIL + 5]
+        if multiplier:
+            _carry_sharing(self.out, self.prev)
         return True
 
 

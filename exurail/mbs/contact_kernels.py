@@ -16,8 +16,9 @@ import math
 from numba import njit
 
 from ..methods.constrained import geometry_kernel
+from ..methods.contact_forces import I_LEFT, I_RIGHT, I_TAIL, N_TAIL
 from ..track.irregularities import lookup_kernel
-from .wheelset import (_constraint_rows, _generalized_cached, _geometry_cached, _hard,
+from .wheelset import (CLAMPED, _constraint_rows, _generalized_cached, _geometry_cached, _hard,
                        _jacobian_work, _vertical_rows)
 
 
@@ -85,6 +86,107 @@ def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
             for j in range(6):
                 jac[o + i, o + j] = block[i, j]
     return first
+
+
+@njit(cache=True)
+def _forces_step(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t, loads,
+                 prev, geo, out, res, qa, status, key, cache, clamped, save, base_res, base_out,
+                 base_status):
+    """The force user function's call (:meth:`~exurail.mbs.contact.WheelRailContact.force`):
+    :func:`_forces_all` at a Newton iterate (``clamp``), then per wheelset its clamped
+    evaluations counted (``clamped[k]``, status :data:`~exurail.mbs.wheelset.CLAMPED`) and, with
+    ``save``, the results kept as the base point of a Jacobian at the same state (``res``,
+    ``out``, ``status`` copied into ``base_res``, ``base_out``, ``base_status``). Returns the
+    first hard status (0: none)."""
+    first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
+                        loads, prev, geo, out, res, qa, status, key, cache, True)
+    _count_clamped(status, clamped)
+    if save:
+        for i in range(res.size):
+            base_res[i] = res[i]
+        for k in range(out.shape[0]):
+            base_status[k] = status[k]
+            for i in range(out.shape[1]):
+                base_out[k, i] = out[k, i]
+    return first
+
+
+@njit(cache=True)
+def _jacobian_step(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
+                   loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
+                   status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status,
+                   stiffness, geo_s, clamped):
+    """The Jacobian user function's call (:meth:`~exurail.mbs.contact.WheelRailContact.jacobian`):
+    :func:`_jacobian_all`, with ``stiffness`` the constraint's geometric stiffness added
+    (:func:`_geometric_stiffness`), then the clamped evaluations counted as
+    :func:`_forces_step`. Returns the first hard status (0: none)."""
+    first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q,
+                          q_t, loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2,
+                          qa, qq, vv, status, geo_b, prev_w, key, cache, given, base_res,
+                          base_out, base_status)
+    if stiffness:
+        _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, loads, f_q, jac,
+                             geo_s)
+    _count_clamped(status, clamped)
+    return first
+
+
+@njit(cache=True)
+def _converged_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
+                      loads, prev, geo, out, res, qa, status, key, cache, qs):
+    """The pre-step's evaluation at the converged state
+    (:meth:`~exurail.mbs.contact.WheelRailContact.pre_step`): :func:`_forces_all` without
+    clamping, and per wheelset k its coordinates with the absolute x into ``qs[k]`` (N x 6)
+    for its checks. Returns the first hard status (0: none)."""
+    first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
+                        loads, prev, geo, out, res, qa, status, key, cache, False)
+    for k in range(x_ref.size):
+        for i in range(6):
+            qs[k, i] = q[6 * k + i]
+        qs[k, 0] += x_ref[k]
+    return first
+
+
+@njit(cache=True)
+def _carry_friction(multiplier, out, prev):
+    """What the converged state passes on to the next step's kernels, per wheelset k into
+    ``prev[k, :4]`` (as :meth:`~exurail.mbs.wheelset.WheelsetContact._after_evaluation` per
+    wheelset): with ``multiplier`` normal forces the friction forces per unit normal force
+    (0 where a wheel's normal force is not positive), else (``balance``) the friction forces
+    themselves."""
+    for k in range(out.shape[0]):
+        o = out[k]
+        if multiplier:
+            nf = o[I_LEFT]
+            prev[k, 0] = o[I_LEFT + 10] / nf if nf > 0 else 0.0
+            prev[k, 1] = o[I_LEFT + 11] / nf if nf > 0 else 0.0
+            nf = o[I_RIGHT]
+            prev[k, 2] = o[I_RIGHT + 10] / nf if nf > 0 else 0.0
+            prev[k, 3] = o[I_RIGHT + 11] / nf if nf > 0 else 0.0
+        else:
+            prev[k, 0] = o[I_LEFT + 10]
+            prev[k, 1] = o[I_LEFT + 11]
+            prev[k, 2] = o[I_RIGHT + 10]
+            prev[k, 3] = o[I_RIGHT + 11]
+
+
+@njit(cache=True)
+def _carry_sharing(out, prev):
+    """With ``multiplier`` normal forces: per wheelset k the converged friction forces'
+    vertical force and roll moment into ``prev[k, 4:6]`` (the start of the next step's
+    two-point sharing)."""
+    for k in range(out.shape[0]):
+        prev[k, 4] = out[k, I_LEFT + 11] + out[k, I_RIGHT + 11]
+        prev[k, 5] = out[k, I_TAIL + 5] + out[k, I_TAIL + N_TAIL + 5]
+
+
+@njit(cache=True)
+def _count_clamped(status, clamped):
+    """``clamped[k] += 1`` for each wheelset k whose status is
+    :data:`~exurail.mbs.wheelset.CLAMPED` (a Newton iterate evaluated at the range's edge)."""
+    for k in range(status.size):
+        if status[k] == CLAMPED:
+            clamped[k] += 1
 
 
 @njit(cache=True)
@@ -236,3 +338,39 @@ def _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, load
         zpp = (dz - geo[3]) / (2.0 * h)
         rpp = (dr - geo[2]) / (2.0 * h)
         jac[o + 1, o + 1] += f_q * (loads[k, 0] * zpp + loads[k, 1] * rpp)
+
+
+def direct_entry(dispatcher, args):
+    """The compiled overload of ``dispatcher`` for exactly the types of ``args``, to be called
+    without numba's dispatch, or ``dispatcher`` itself where it has none.
+
+    numba's dispatcher types every argument of every call to choose an overload (about 3 us
+    for the 20-40 arguments of the element's kernels); the overload's ``entry_point`` unboxes
+    them by its signature without checking them. So the caller must hand it arguments of the
+    same types on every call: the element does so only for arguments whose types are fixed
+    (its own arrays, float64 arrays converted from Exudyn's lists, Python floats and bools).
+    The overload is looked up by the types numba itself would give ``args``; an argument it
+    cannot type, or no overload of exactly those types (one compiled for convertible types),
+    gives the dispatcher (the call stays correct, only not faster). With a second overload
+    (another signature) each caller keeps its own. A cached overload (``cache=True``) has its
+    entry point as a compiled one.
+
+    Parameters
+    ----------
+    dispatcher : numba.core.registry.CPUDispatcher
+        an ``@njit`` function already called with ``args`` (so compiled or loaded for them)
+    args : tuple
+        the arguments of that call
+
+    Returns
+    -------
+    callable
+        the overload's entry point, or ``dispatcher``
+    """
+    try:
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+    except Exception:  # pragma: no cover - an argument numba cannot type
+        return dispatcher
+    cres = dispatcher.overloads.get(sig)
+    entry = getattr(cres, "entry_point", None)
+    return dispatcher if entry is None else entry

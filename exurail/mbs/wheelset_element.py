@@ -28,6 +28,11 @@ from .element_kernels import _constraint_vertical, _generalized, _jacobian
 from .user_functions import exudyn_user_function
 
 
+#: per side of the wheelset: index, the side's and its tail's offsets in the outputs, and the
+#: sign of its outward direction (:meth:`WheelsetContact._check_state`)
+_SIDES = ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0))
+
+
 @dataclass
 class WheelsetContact:
     """The contact element of one wheelset in an Exudyn system, and the items it created.
@@ -377,11 +382,14 @@ class WheelsetContact:
         self._after_evaluation(t, q, q_t, st)
         return True
 
-    def _after_evaluation(self, t, q, q_t, st):
+    def _after_evaluation(self, t, q, q_t, st, carry=True):
         """What the pre-step does with the contact evaluated at the converged state (in
         ``self._out``, status ``st``; ``q`` absolute): store the outputs, judge the status,
-        lift-off (``multiplier``), the lagged friction of the next step, derailment. Shared by
-        this adapter and the element over N wheelsets (:mod:`exurail.mbs.contact`)."""
+        lift-off (``multiplier``), the lagged friction of the next step (``carry`` False: the
+        caller sets it, as the element over N wheelsets does for all of them in one compiled
+        call, :func:`~exurail.mbs.contact_kernels._carry_friction`; nothing here reads it),
+        derailment. Shared by this adapter and the element over N wheelsets
+        (:mod:`exurail.mbs.contact`)."""
         o = self._out
         self.last[:] = o
         self._n_raw[0], self._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
@@ -390,6 +398,16 @@ class WheelsetContact:
         if self.mode == MULTIPLIER:
             self._unloading(t, q, st)
             self._jammed(t, q, st)
+        if carry:
+            self._carry_friction()
+        self._check_state(t, q, q_t)
+
+    def _carry_friction(self):
+        """The lagged friction of the next step from the outputs at the converged state
+        (``prev``): ``multiplier``, the friction forces per unit normal force; ``balance``,
+        the friction forces."""
+        o = self._out
+        if self.mode == MULTIPLIER:
             for k, base in ((0, I_LEFT), (2, I_RIGHT)):
                 nf = o[base]
                 self.prev[k] = o[base + 10] / nf if nf > 0 else 0.0
@@ -399,7 +417,6 @@ class WheelsetContact:
             self.prev[1] = o[I_LEFT + 11]
             self.prev[2] = o[I_RIGHT + 10]
             self.prev[3] = o[I_RIGHT + 11]
-        self._check_state(t, q, q_t)
 
     def _unloading(self, t, q, st):
         """Lift-off with ``multiplier`` normal forces. Where a wheel's normal force from the
@@ -590,40 +607,42 @@ class WheelsetContact:
         if dt <= 0.0:
             return
         o = self._out
-        mu = float(self.material[3])
         al, _ga, dal, _dga, _ok = lookup_kernel(*self._irr, float(q[0]))
         y_rel = float(q[1]) - al
         vy_rel = float(q_t[1]) - dal * float(q_t[0])
-        for side, base, tail, sgn in ((0, I_LEFT, I_TAIL, 1.0), (1, I_RIGHT, I_TAIL + N_TAIL, -1.0)):
-            name = "left" if side == 0 else "right"
+        for side, base, tail, sgn in _SIDES:
             # a wheel in the air (the reference's flights) has no contact to judge: the climb
             # is judged from its landing on (by the same criterion: a wheel moving inward or
             # lifted <= CLIMB_LIFT as it lands is not stopped), its Nadal distance held (neither run nor reset: Y/Q
             # is not defined without contact)
             touching = self._side_in_contact(side)
-            # flange climb by lift beyond the steepest flange angle
+            # flange climb by lift beyond the steepest flange angle (the lift only where the
+            # position and the motion call for it)
             ys, lift0 = self._steep[side]
-            lift = float(o[7]) + sgn * self.method.track.b0 * float(o[6]) - lift0
-            if (touching and sgn * y_rel > sgn * ys and sgn * vy_rel > 0.0
-                    and lift > CLIMB_LIFT):
-                self._stop(t, q, f"flange climb: the {name} wheel's contact is beyond the "
-                                 f"flange's steepest angle (y' = {ys * 1e3:.2f} mm), y' still "
-                                 f"increasing, and the wheel is lifted by {lift * 1e3:.2f} mm > "
-                                 f"{CLIMB_LIFT * 1e3:.0f} mm")
+            if touching and sgn * y_rel > sgn * ys and sgn * vy_rel > 0.0:
+                lift = float(o[7]) + sgn * self.method.track.b0 * float(o[6]) - lift0
+                if lift > CLIMB_LIFT:
+                    name = "left" if side == 0 else "right"
+                    self._stop(t, q, f"flange climb: the {name} wheel's contact is beyond the "
+                                     f"flange's steepest angle (y' = {ys * 1e3:.2f} mm), y' "
+                                     f"still increasing, and the wheel is lifted by "
+                                     f"{lift * 1e3:.2f} mm > {CLIMB_LIFT * 1e3:.0f} mm")
             if not touching:
                 continue
             # Y/Q against Nadal's limit for the actual contact angle
             qv = o[tail + 1]
-            yv = -sgn * o[tail]
             delta = o[base + 8]
             if qv > 0.0 and delta > FLANGE_ANGLE:
                 # Nadal's limit for the flange's steepest angle (the angle a climbing wheel must
                 # pass; at the flange root, delta ~ 0.6 rad, the limit of the actual angle would
                 # be 0.24 and call every flange-root contact a climb)
+                yv = -sgn * o[tail]
+                mu = float(self.material[3])
                 lim = nadal_limit(self._steep_angle[side], mu)
                 if yv / qv > lim:
                     self.nadal_m[side] += self.speed * dt
                     if self.nadal_m[side] > NADAL_DISTANCE:
+                        name = "left" if side == 0 else "right"
                         self._stop(t, q, f"flange climb: the {name} wheel's Y/Q = {yv / qv:.3f} "
                                          f"has been above Nadal's limit {lim:.3f} (flange angle "
                                          f"{self._steep_angle[side]:.3f} rad, friction {mu}; "
