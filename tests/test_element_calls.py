@@ -3,7 +3,8 @@ bookkeeping moved into the compiled kernels gives exactly what the per-wheelset 
 
 * the lagged friction the pre-step passes on (``prev``, :func:`_carry_friction`,
   :func:`_carry_sharing`) equals, bit for bit, the per-wheelset rule of
-  :meth:`WheelsetContact._carry_friction` on the same outputs (multiplier and balance);
+  :meth:`WheelsetContact._carry_friction` on the same outputs (multiplier and balance), and
+  the alignment look-up the pre-step's kernel hands ``_check_state`` its own;
 * an evaluation at an iterate beyond the table counts one clamp for that wheelset only;
 * the user functions called with Exudyn's lists (the kernels' entry points called directly,
   :func:`direct_entry`) return what the dispatcher returns for the same arrays;
@@ -21,7 +22,7 @@ from exurail.mbs.contact import create_wheel_rail_contact
 from exurail.mbs.contact_kernels import _count_clamped, _forces_step, direct_entry
 from exurail.modelfile import load_model
 from exurail.scenarios.run import build_method, build_track
-from exurail.track.irregularities import default
+from exurail.track.irregularities import default, lookup_kernel
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +61,10 @@ def test_carried_friction_is_the_per_wheelset_rule(method, normal_forces):
             o = e.out
             assert np.array_equal(got[:, 4], o[:, I_LEFT + 11] + o[:, I_RIGHT + 11])
             assert np.array_equal(got[:, 5], o[:, I_TAIL + 5] + o[:, I_TAIL + N_TAIL + 5])
+        for k, c in enumerate(e.wheelsets):
+            # the look-up _check_state is handed: its own, bit for bit
+            al, _ga, dal, _dga, _ok = lookup_kernel(*c._irr, float(e._qs[k, 0]))
+            assert e._trk[k].tolist() == [al, dal], (k, e._trk[k], al, dal)
         checked.append(np.all(got[:, :4] != 0.0))     # loaded wheels: friction carried
     _solved(method, normal_forces, hook=hook)
     assert len(checked) >= 19 and all(checked[1:]), checked

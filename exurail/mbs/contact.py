@@ -211,10 +211,17 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         self._base_status = np.zeros(n, dtype=np.int64)
         self._qa = np.zeros(6)
         self._qs = np.zeros((n, 6))      # the pre-step's coordinates, absolute x, per wheelset
+        self._trk = np.zeros((n, 2))     # and the alignment and its slope there
         # the compiled overloads the user functions call directly once resolved (direct_entry)
         self._force_call = None
         self._jacobian_call = None
         self._constraints_call = None
+        self._converged_call = None
+        #: the pre-step's coordinates are coordinates()'s (not a subclass's, as the curved
+        #: track's rail frames): their types are fixed, its kernel's entry point is called
+        cls = type(self)
+        self._plain_state = (cls._kernel_state is WheelRailContact._kernel_state
+                             and cls.coordinates is WheelRailContact.coordinates)
         self.calls = 0
         self.jacobian_calls = 0
         self.nodes = [c.node for c in wheelsets]
@@ -301,7 +308,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 self.loads.copy(), prev, self._geo.copy(), out, self._res.copy(),
                 self._qa.copy(), status, key, cache)
         _forces_all(*args, False)
-        _converged_forces(*args, self._qs.copy())
+        _converged_forces(*args, self._qs.copy(), self._trk.copy())
         _carry_friction(self.mode == MULTIPLIER, out, prev)
         _carry_sharing(out, prev)
 
@@ -465,7 +472,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         ndarray
             2 residuals per wheelset [m, rad]
         """
-        self._evaluate_constraints(t, q)
+        if not (type(q) is list and q == self._q_list):   # else: evaluated at this q
+            self._evaluate_constraints(t, q)
         return self._c_out if self.gapped else self._c
 
     @exudyn_user_function("constraint")
@@ -477,7 +485,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         ndarray
             (2 N) x (6 N) Jacobian of the residuals
         """
-        self._evaluate_constraints(t, q)
+        if not (type(q) is list and q == self._q_list):   # else: evaluated at this q
+            self._evaluate_constraints(t, q)
         return self._cj_out if self.gapped else self._cj
 
     def coordinates(self, mbs):
@@ -523,12 +532,13 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             # exactly zero multipliers are not a solved state (before the first solve, after a
             # repeated step): keep the last converged ones
             if self._started:
-                for k in range(self.n):
-                    if not (lam[k, 0] == 0.0 and lam[k, 1] == 0.0):
+                for k, (lz, lr) in enumerate(lam.tolist()):
+                    if not (lz == 0.0 and lr == 0.0):
                         self.lam[k] = lam[k]
-            self._started = True
-            for c in self.wheelsets:       # so that a wheelset's own pre_step reads them too
-                c._started = True
+            else:
+                self._started = True
+                for c in self.wheelsets:   # so that a wheelset's own pre_step reads them too
+                    c._started = True
         if self.mode != MULTIPLIER and not self._loads_read:
             self._start_balance(mbs, q, v)
         self._update_loads(mbs, t)
@@ -543,13 +553,25 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             self._flight_landings(mbs, ts, q, v, gaps, gap_rates)
             self._flight_loads(q, v)
         qs = self._qs
-        _converged_forces(self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
-                          self.loads, self.prev, self._geo, self.out, self._res, self._qa,
-                          self.status, self._key, self._cache, qs)
+        args = (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
+                self.loads, self.prev, self._geo, self.out, self._res, self._qa, self.status,
+                self._key, self._cache, qs, self._trk)
+        if self._plain_state:
+            # q, v of coordinates(): float64 arrays of one layout on every call
+            call = self._converged_call
+            if call is None:
+                _converged_forces(*args)
+                self._converged_call = direct_entry(_converged_forces, args)
+            else:
+                call(*args)
+        else:
+            _converged_forces(*args)
         status = self.status.tolist()
+        trk = self._trk.tolist()
         for k, c in enumerate(self.wheelsets):
             # the friction passed on is set for all wheelsets below (_carry_friction)
-            c._after_evaluation(t, qs[k], v[6 * k:6 * k + 6], status[k], carry=False)
+            c._after_evaluation(t, qs[k], v[6 * k:6 * k + 6], status[k], carry=False,
+                                track=trk[k])
         multiplier = self.mode == MULTIPLIER
         _carry_friction(multiplier, self.out, self.prev)
         if self.flight:

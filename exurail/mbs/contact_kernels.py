@@ -133,17 +133,22 @@ def _jacobian_step(mode, kind, table, params, material, ix0, idx, ial, iga, x_re
 
 @njit(cache=True)
 def _converged_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
-                      loads, prev, geo, out, res, qa, status, key, cache, qs):
+                      loads, prev, geo, out, res, qa, status, key, cache, qs, trk):
     """The pre-step's evaluation at the converged state
     (:meth:`~exurail.mbs.contact.WheelRailContact.pre_step`): :func:`_forces_all` without
-    clamping, and per wheelset k its coordinates with the absolute x into ``qs[k]`` (N x 6)
-    for its checks. Returns the first hard status (0: none)."""
+    clamping, and per wheelset k for its checks its coordinates with the absolute x into
+    ``qs[k]`` (N x 6) and the alignment and its slope there into ``trk[k]`` (N x 2; the
+    look-up :meth:`~exurail.mbs.wheelset.WheelsetContact._check_state` makes). Returns the
+    first hard status (0: none)."""
     first = _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
                         loads, prev, geo, out, res, qa, status, key, cache, False)
     for k in range(x_ref.size):
         for i in range(6):
             qs[k, i] = q[6 * k + i]
         qs[k, 0] += x_ref[k]
+        al, _ga, dal, _dga, _ok = lookup_kernel(ix0, idx, ial, iga, qs[k, 0])
+        trk[k, 0] = al
+        trk[k, 1] = dal
     return first
 
 

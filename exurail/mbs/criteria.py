@@ -54,10 +54,12 @@ class TimeWindow:
         """
         dt = t - self._t if self._t is not None else 0.0
         self._t = t
-        self.entries.append((dt, *values))
-        self.span += dt
-        while len(self.entries) > 1 and self.span - self.entries[0][0] >= length:
-            self.span -= self.entries.popleft()[0]
+        entries = self.entries
+        entries.append((dt, *values))
+        span = self.span + dt
+        while len(entries) > 1 and span - entries[0][0] >= length:
+            span -= entries.popleft()[0]
+        self.span = span
 
     def full(self, length: float) -> bool:
         """Whether the samples span the window.

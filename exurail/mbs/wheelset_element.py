@@ -382,13 +382,13 @@ class WheelsetContact:
         self._after_evaluation(t, q, q_t, st)
         return True
 
-    def _after_evaluation(self, t, q, q_t, st, carry=True):
+    def _after_evaluation(self, t, q, q_t, st, carry=True, track=None):
         """What the pre-step does with the contact evaluated at the converged state (in
         ``self._out``, status ``st``; ``q`` absolute): store the outputs, judge the status,
         lift-off (``multiplier``), the lagged friction of the next step (``carry`` False: the
         caller sets it, as the element over N wheelsets does for all of them in one compiled
         call, :func:`~exurail.mbs.contact_kernels._carry_friction`; nothing here reads it),
-        derailment. Shared by this adapter and the element over N wheelsets
+        derailment (``track``: as :meth:`_check_state`). Shared by this adapter and the element over N wheelsets
         (:mod:`exurail.mbs.contact`)."""
         o = self._out
         self.last[:] = o
@@ -400,7 +400,7 @@ class WheelsetContact:
             self._jammed(t, q, st)
         if carry:
             self._carry_friction()
-        self._check_state(t, q, q_t)
+        self._check_state(t, q, q_t, track)
 
     def _carry_friction(self):
         """The lagged friction of the next step from the outputs at the converged state
@@ -595,19 +595,26 @@ class WheelsetContact:
                              f"{100.0 * share:.0f} % of the last {w.span:.3f} s (the "
                              "lift-off window; the run stops at 50 %)")
 
-    def _check_state(self, t, q, q_t):
+    def _check_state(self, t, q, q_t, track=None):
         """Derailment criteria at a converged state (MODEL.md §18, issue 8):
 
         * flange climb: a contact beyond the flange's steepest angle with y' still increasing
           and the wheel lifted by more than :data:`CLIMB_LIFT` above its height at the steepest
           angle, or Y/Q above Nadal's limit (actual contact angle and friction) over
-          :data:`NADAL_DISTANCE` of travel."""
+          :data:`NADAL_DISTANCE` of travel.
+
+        ``track``: the alignment and its slope ``(al, dal)`` at ``q[0]`` where the caller has
+        looked them up already (:func:`~exurail.mbs.contact_kernels._converged_forces`, the
+        same kernel); None: looked up here."""
         dt = t - self._t_last if self._t_last is not None else 0.0
         self._t_last = t
         if dt <= 0.0:
             return
         o = self._out
-        al, _ga, dal, _dga, _ok = lookup_kernel(*self._irr, float(q[0]))
+        if track is None:
+            al, _ga, dal, _dga, _ok = lookup_kernel(*self._irr, float(q[0]))
+        else:
+            al, dal = track                  # the caller's look-up at q[0] (the same kernel)
         y_rel = float(q[1]) - al
         vy_rel = float(q_t[1]) - dal * float(q_t[0])
         for side, base, tail, sgn in _SIDES:
