@@ -346,10 +346,9 @@ def _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, load
 
 
 def direct_entry(dispatcher, args):
-    """The compiled overload of ``dispatcher`` for exactly the types of ``args``, to be called
-    without numba's dispatch, or ``dispatcher`` itself where it has none.
+    """The compiled overload of ``dispatcher`` for exactly the types of ``args``, or ``dispatcher``.
 
-    numba's dispatcher types every argument of every call to choose an overload (about 3 us
+    The overload's entry point is called without numba's dispatch. numba's dispatcher types every argument of every call to choose an overload (about 3 us
     for the 20-40 arguments of the element's kernels); the overload's ``entry_point`` unboxes
     them by its signature without checking them. So the caller must hand it arguments of the
     same types on every call: the element does so only for arguments whose types are fixed
