@@ -72,7 +72,7 @@ from .pre_step import _PreStep, install_pre_step, pre_step_hooks, state_time
 __all__ = ["BalanceLoads", "CompliantContact", "FLANGE_COMPLIANCE_MODES", "FLIGHT_DEN_MIN",
            "FlightGaps", "GAP_MASS_SHARE", "GAP_SLOPE_DY_M", "GEOMETRIC_STIFFNESS_DY_M",
            "START_PASSES", "START_TOL_N", "WheelRailContact", "create_wheel_rail_contact",
-           "gap_matrix", "install_pre_step", "pre_step_hooks", "state_time"]
+           "direct_entry", "gap_matrix", "install_pre_step", "pre_step_hooks", "state_time"]
 
 
 class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
@@ -413,7 +413,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 self.loads, self.prev, self._geo, self.out, float(f_q), float(f_qt), self._jac,
                 self._block, w[0], w[1], w[2], w[3], w[4], w[5], self.status, self._geo_b,
                 self._prev_w, self._key, self._cache, given, self._base_res, self._base_out,
-                self._base_status, self.mode == MULTIPLIER and self.geometric_stiffness,
+                self._base_status, bool(self.mode == MULTIPLIER and self.geometric_stiffness),
                 self._geo_s, self.range_clamps)
         if lists:
             call = self._jacobian_call
@@ -472,8 +472,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         ndarray
             2 residuals per wheelset [m, rad]
         """
-        if not (type(q) is list and q == self._q_list):   # else: evaluated at this q
-            self._evaluate_constraints(t, q)
+        self._evaluate_constraints(t, q)
         return self._c_out if self.gapped else self._c
 
     @exudyn_user_function("constraint")
@@ -485,8 +484,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         ndarray
             (2 N) x (6 N) Jacobian of the residuals
         """
-        if not (type(q) is list and q == self._q_list):   # else: evaluated at this q
-            self._evaluate_constraints(t, q)
+        self._evaluate_constraints(t, q)
         return self._cj_out if self.gapped else self._cj
 
     def coordinates(self, mbs):

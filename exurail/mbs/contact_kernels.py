@@ -348,9 +348,10 @@ def _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, load
 def direct_entry(dispatcher, args):
     """The compiled overload of ``dispatcher`` for exactly the types of ``args``, or ``dispatcher``.
 
-    The overload's entry point is called without numba's dispatch. numba's dispatcher types every argument of every call to choose an overload (about 3 us
-    for the 20-40 arguments of the element's kernels); the overload's ``entry_point`` unboxes
-    them by its signature without checking them. So the caller must hand it arguments of the
+    The overload's entry point is called without numba's dispatch: the dispatcher types every
+    argument of every call to choose an overload (about 3 us for the 20-40 arguments of the
+    element's kernels); the overload's ``entry_point`` unboxes them by its signature without
+    checking them. So the caller must hand it arguments of the
     same types on every call: the element does so only for arguments whose types are fixed
     (its own arrays, float64 arrays converted from Exudyn's lists, Python floats and bools).
     The overload is looked up by the types numba itself would give ``args``; an argument it

@@ -388,8 +388,8 @@ class WheelsetContact:
         lift-off (``multiplier``), the lagged friction of the next step (``carry`` False: the
         caller sets it, as the element over N wheelsets does for all of them in one compiled
         call, :func:`~exurail.mbs.contact_kernels._carry_friction`; nothing here reads it),
-        derailment (``track``: as :meth:`_check_state`). Shared by this adapter and the element over N wheelsets
-        (:mod:`exurail.mbs.contact`)."""
+        derailment (``track``: as :meth:`_check_state`). Shared by this adapter and the
+        element over N wheelsets (:mod:`exurail.mbs.contact`)."""
         o = self._out
         self.last[:] = o
         self._n_raw[0], self._n_raw[1] = o[I_TAIL + 4], o[I_TAIL + N_TAIL + 4]
