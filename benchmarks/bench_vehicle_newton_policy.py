@@ -74,13 +74,18 @@ def main():
         t = {p: np.round(np.asarray(d[p]["t_s"], dtype=float), 6) for p in d}
         common = np.intersect1d(np.intersect1d(t["C"], t["K"]), t["R"])
         idx = {p: np.searchsorted(t[p], common) for p in d}
-        rows = []
+        rows, skipped = [], []
         for k in d["R"]:
             try:
                 cols = {p: np.asarray(d[p][k], dtype=float)[idx[p]] for p in d}
             except (TypeError, ValueError, KeyError, IndexError):
+                skipped.append(k)
                 continue
-            if k == "t_s" or cols["R"].ndim != 1 or not np.all(np.isfinite(cols["R"])):
+            if k == "t_s" or cols["R"].ndim != 1:
+                continue
+            if not all(np.all(np.isfinite(cols[p])) for p in d):
+                # a non-finite value in any solve fails the column (never a silent pass)
+                rows.append((np.inf, k, np.nan, np.nan))
                 continue
             kr = float(np.max(np.abs(cols["K"] - cols["R"])))
             cr = float(np.max(np.abs(cols["C"] - cols["R"])))
@@ -90,6 +95,8 @@ def main():
         rows.sort(reverse=True)
         bad = [r_ for r_ in rows if r_[0] > 1.0]
         verdict_a = verdict_a and not bad
+        if skipped:
+            print(f"  not numeric, not compared: {', '.join(skipped)}")
         print(f"  {len(common)} shared samples of {len(t['C'])}; columns beyond (a): "
               f"{len(bad)} of {len(rows)}; largest |K-R| / allowed: " + "; ".join(
                   f"{k} {q:.2f} (|K-R| {kr:.3g}, |C-R| {cr:.3g})" for q, k, kr, cr in rows[:5]),
