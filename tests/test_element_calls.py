@@ -124,3 +124,39 @@ def test_direct_entry_falls_back_to_the_dispatcher():
     assert list(clamped) == [2, 0]
     # no overload of exactly these types (int32 status): the dispatcher itself
     assert direct_entry(_count_clamped, (status.astype(np.int32), clamped)) is _count_clamped
+
+
+@pytest.mark.parametrize("normal_forces", ["multiplier", "balance"])
+def test_direct_entry_arguments_keep_their_types_through_a_run(method, normal_forces,
+                                                                monkeypatch):
+    """An overload's entry point unboxes its arguments by its signature without checking them
+    (numba: a mismatching dtype "will still work and causes potential memory corruption"), so
+    every call of a resolved entry point during a solve must hand arguments of exactly the
+    types it was resolved for (the element rebinding one of its arrays to another dtype,
+    layout or dimension would break this silently). Every call through every entry point of a
+    two-wheelset solve is checked against the types it was resolved with."""
+    import exurail.mbs.contact as C
+    real = C.direct_entry
+    resolved, calls, bad = [], [0], []
+
+    def checking(dispatcher, args):
+        entry = real(dispatcher, args)
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+        resolved.append((dispatcher.__name__, entry is not dispatcher))
+
+        def call(*a):
+            calls[0] += 1
+            now = tuple(dispatcher.typeof_pyval(x) for x in a)
+            if now != sig:
+                bad.append((dispatcher.__name__, [(i, str(s), str(n)) for i, (s, n) in
+                                                  enumerate(zip(sig, now)) if s != n]))
+            return entry(*a)
+        return call
+
+    monkeypatch.setattr(C, "direct_entry", checking)
+    _solved(method, normal_forces, t_end=0.15)
+    names = {n for n, _ in resolved}
+    assert {"_forces_step", "_jacobian_step"} <= names, names
+    assert all(direct for _, direct in resolved), resolved      # real entry points, no fallback
+    assert calls[0] > 50, calls
+    assert not bad, bad[:3]

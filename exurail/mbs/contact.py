@@ -212,7 +212,11 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         self._qa = np.zeros(6)
         self._qs = np.zeros((n, 6))      # the pre-step's coordinates, absolute x, per wheelset
         self._trk = np.zeros((n, 2))     # and the alignment and its slope there
-        # the compiled overloads the user functions call directly once resolved (direct_entry)
+        # the compiled overloads the user functions call directly once resolved (direct_entry).
+        # Their entry points unbox the arguments without checking them: every array the
+        # element hands a kernel keeps the dtype, dimension and layout it had when resolved
+        # (never rebound after __init__; filled in place), else numba reads memory wrongly
+        # (tests/test_element_calls.py checks every call of a solve)
         self._force_call = None
         self._jacobian_call = None
         self._constraints_call = None
