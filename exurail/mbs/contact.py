@@ -330,6 +330,20 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 qa[0] += c.x_ref
                 c.fail(st, t, qa)
 
+    def _compiled(self, slot, kernel, args, fixed):
+        """``kernel(*args)``; where ``fixed`` (the arguments' types are those of every call:
+        the element's own arrays, float64 arrays of Exudyn's lists), through the overload's
+        entry point (:func:`direct_entry`), resolved at the first such call and kept in the
+        attribute ``slot``."""
+        if not fixed:
+            return kernel(*args)
+        call = getattr(self, slot)
+        if call is None:
+            out = kernel(*args)
+            setattr(self, slot, direct_entry(kernel, args))
+            return out
+        return call(*args)
+
     # -- Exudyn user functions ------------------------------------------------------------
     @exudyn_user_function("force", coordinates="the element's coordinates (displacements; per "
                           "wheelset x, y, z [m], roll, yaw, spin [rad]; with gap nodes "
@@ -365,16 +379,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 self.loads, self.prev, self._geo, self.out, self._res, self._qa, self.status,
                 self._key, self._cache, self.range_clamps, save, self._base_res,
                 self._base_out, self._base_status)
-        if save:
-            # the arguments' types are fixed (the element's arrays; float64 arrays of lists)
-            call = self._force_call
-            if call is None:
-                st = _forces_step(*args)
-                self._force_call = direct_entry(_forces_step, args)
-            else:
-                st = call(*args)
-        else:
-            st = _forces_step(*args)
+        # with lists the arguments' types are fixed (the element's arrays; float64 arrays)
+        st = self._compiled("_force_call", _forces_step, args, save)
         if st != 0:
             self._fail(t, qn, self.status)
         if save:
@@ -419,15 +425,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 self._prev_w, self._key, self._cache, given, self._base_res, self._base_out,
                 self._base_status, bool(self.mode == MULTIPLIER and self.geometric_stiffness),
                 self._geo_s, self.range_clamps)
-        if lists:
-            call = self._jacobian_call
-            if call is None:
-                st = _jacobian_step(*args)
-                self._jacobian_call = direct_entry(_jacobian_step, args)
-            else:
-                st = call(*args)
-        else:
-            st = _jacobian_step(*args)
+        st = self._compiled("_jacobian_call", _jacobian_step, args, lists)
         if st != 0:
             self._fail(t, q, self.status)
         return self._jac
@@ -446,16 +444,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         args = (*self._kargs, *self._irr, *self._vert, qn[:6 * self.n] if self.gapped else qn,
                 self._geo, self._c, self._cj, self._c2, self._cj2, self._last_q, self._key,
                 self._cache, self.range_clamps)
-        if listed:
-            # the arguments' types are fixed (the element's arrays, a float64 array of a list)
-            call = self._constraints_call
-            if call is None:
-                st, k = _constraints_all(*args)
-                self._constraints_call = direct_entry(_constraints_all, args)
-            else:
-                st, k = call(*args)
-        else:
-            st, k = _constraints_all(*args)
+        # with a list the arguments' types are fixed (the element's arrays, a float64 array)
+        st, k = self._compiled("_constraints_call", _constraints_all, args, listed)
         if st != 0:
             self.wheelsets[k].fail(st, t, np.asarray(q[6 * k:6 * k + 6]))
         if self.gapped:
@@ -558,16 +548,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         args = (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, q, v,
                 self.loads, self.prev, self._geo, self.out, self._res, self._qa, self.status,
                 self._key, self._cache, qs, self._trk)
-        if self._plain_state:
-            # q, v of coordinates(): float64 arrays of one layout on every call
-            call = self._converged_call
-            if call is None:
-                _converged_forces(*args)
-                self._converged_call = direct_entry(_converged_forces, args)
-            else:
-                call(*args)
-        else:
-            _converged_forces(*args)
+        # q, v of coordinates(): float64 arrays of one layout on every call
+        self._compiled("_converged_call", _converged_forces, args, self._plain_state)
         status = self.status.tolist()
         trk = self._trk.tolist()
         for k, c in enumerate(self.wheelsets):
