@@ -28,10 +28,16 @@ from exurail.scenarios.vehicle_run import vehicle_irregularities
 MODEL = Path(__file__).resolve().parents[1] / "models" / "manchester_vehicle"
 CASES = (("lut", "new"), ("lut", "worn"), ("expfit", "new"), ("conicity", "new"))
 POLICIES = {"C": (True, 0.95, 1e-6), "K": (False, 0.1, 1e-6), "R": (True, 0.95, 1e-10)}
+#: ``--candidate G`` (criterion N3): the current policy without the contact Jacobian's
+#: geometric stiffness of the z/roll constraint
+GEOMETRIC_OFF = {"G"}
 
 
 def _solve(model, track, meth, irr, profile, policy):
-    every, contractivity, tol = POLICIES[policy]
+    import exurail.mbs.contact as C
+    every, contractivity, tol = POLICIES["C" if policy == "G" else policy]
+    geo = C.WheelRailContact.geometric_stiffness
+    C.WheelRailContact.geometric_stiffness = policy not in GEOMETRIC_OFF
     # simulate_vehicle imports exurail.mbs.wheelset.simulation_settings when it runs
     saved = V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY, W.simulation_settings
     original = saved[2]
@@ -43,6 +49,7 @@ def _solve(model, track, meth, irr, profile, policy):
         return r, time.process_time() - c0
     finally:
         V.JACOBIAN_EVERY_STEP, V.NEWTON_CONTRACTIVITY, W.simulation_settings = saved
+        C.WheelRailContact.geometric_stiffness = geo
 
 
 def main():
@@ -50,7 +57,10 @@ def main():
     ap.add_argument("--distance", type=float, default=60.0)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--candidate", default="K", choices=("K", "G"),
+                    help="K: the Jacobian kept across steps (N2); G: no geometric stiffness (N3)")
     args = ap.parse_args()
+    cand = args.candidate
     model = load_model(MODEL).set(["speed_mps=30", f"distance_m={args.distance:g}"])
     irr = vehicle_irregularities(model)
     steps = args.distance / 30.0 / model["step_s"]
@@ -63,16 +73,16 @@ def main():
         V.simulate_vehicle(model.set(["distance_m=2"]), track, meth, irr, profile,
                            progress=False)
         runs = {}
-        for p in ("C", "K", "R"):
+        for p in ("C", cand, "R"):
             r, cpu = _solve(model, track, meth, irr, profile, p)
             runs[p] = r
             print(f"{meth_name}/{profile} {p}: {r.status} {r.message}, {cpu / steps * 1e6:.0f} "
                   f"us CPU per step", flush=True)
-        if runs["C"].status == "complete" and runs["K"].status != "complete":
+        if runs["C"].status == "complete" and runs[cand].status != "complete":
             verdict_b = False
         d = {p: runs[p].data for p in runs}
         t = {p: np.round(np.asarray(d[p]["t_s"], dtype=float), 6) for p in d}
-        common = np.intersect1d(np.intersect1d(t["C"], t["K"]), t["R"])
+        common = np.intersect1d(np.intersect1d(t["C"], t[cand]), t["R"])
         idx = {p: np.searchsorted(t[p], common) for p in d}
         rows, skipped = [], []
         for k in d["R"]:
@@ -87,7 +97,7 @@ def main():
                 # a non-finite value in any solve fails the column (never a silent pass)
                 rows.append((np.inf, k, np.nan, np.nan))
                 continue
-            kr = float(np.max(np.abs(cols["K"] - cols["R"])))
+            kr = float(np.max(np.abs(cols[cand] - cols["R"])))
             cr = float(np.max(np.abs(cols["C"] - cols["R"])))
             allowed = 1.5 * cr + 1e-6 * float(np.ptp(cols["R"]))
             rows.append((kr / allowed if allowed > 0 else (0.0 if kr == 0 else np.inf), k, kr,
@@ -104,16 +114,17 @@ def main():
         report[f"{meth_name}_{profile}"] = {"status": {p: runs[p].status for p in runs},
                                             "samples": int(len(common)), "columns": rows}
     track, meth = built[("lut", "new")]
-    best = {"C": np.inf, "K": np.inf}
+    best = {"C": np.inf, cand: np.inf}
     for _ in range(args.rounds):
-        for p in ("C", "K"):
+        for p in ("C", cand):
             _r, cpu = _solve(model, track, meth, irr, "new", p)
             best[p] = min(best[p], cpu / steps)
-    fall = 1.0 - best["K"] / best["C"]
+    fall = 1.0 - best[cand] / best["C"]
     print(f"vehicle LUT CPU per step, best of {args.rounds} alternating: C {best['C'] * 1e6:.0f} "
-          f"us, K {best['K'] * 1e6:.0f} us ({fall:+.1%} less with K)")
-    print(f"N2 (a) {'holds' if verdict_a else 'fails'}; (b) {'holds' if verdict_b else 'fails'};"
-          f" (c) {'holds' if fall >= 0.10 else 'fails'}; (d) the full suite, separately")
+          f"us, {cand} {best[cand] * 1e6:.0f} us ({fall:+.1%} less with {cand})")
+    name, need = ("N2", 0.10) if cand == "K" else ("N3", 0.05)
+    print(f"{name} (a) {'holds' if verdict_a else 'fails'}; (b) {'holds' if verdict_b else 'fails'};"
+          f" (c) {'holds' if fall >= need else 'fails'}; (d) the full suite, separately")
     if args.json:
         Path(args.json).write_text(json.dumps({"cases": report, "cpu_per_step_s": best},
                                               indent=1))
