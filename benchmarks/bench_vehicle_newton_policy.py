@@ -4,12 +4,15 @@ judged against a converged run (the current policy at Newton relative tolerance 
 
 Cases: the Manchester vehicle on tangent track, default irregularities, 30 m/s, ``--distance``
 (60 m): (lut, new), (lut, worn), (expfit, new), (conicity, new). Per case three solves: C
-(current, tol 1e-6), K (kept, tol 1e-6), R (current, tol 1e-10). Printed per case: every
+(current, tol 1e-6), K (kept, tol 1e-6), R (current, tol 1e-10); with ``--candidate G``
+(criterion N3) G, the current policy without the contact Jacobian's geometric stiffness, in
+K's place. Printed per case: every
 solve's status, process CPU per step; the columns where ``|K - R|`` is largest against
 ``1.5 |C - R| + 1e-6 range(R)`` (criterion (a)); then the LUT's CPU per step, C and K
 alternating (``--rounds``, best of each; criterion (c)).
 
-    python benchmarks/bench_vehicle_newton_policy.py [--distance 60] [--rounds 2] [--json F]
+    python benchmarks/bench_vehicle_newton_policy.py [--candidate K|G] [--distance 60]
+                                                     [--rounds 2] [--json F]
 """
 
 import argparse
@@ -108,8 +111,9 @@ def main():
         if skipped:
             print(f"  not numeric, not compared: {', '.join(skipped)}")
         print(f"  {len(common)} shared samples of {len(t['C'])}; columns beyond (a): "
-              f"{len(bad)} of {len(rows)}; largest |K-R| / allowed: " + "; ".join(
-                  f"{k} {q:.2f} (|K-R| {kr:.3g}, |C-R| {cr:.3g})" for q, k, kr, cr in rows[:5]),
+              f"{len(bad)} of {len(rows)}; largest |{cand}-R| / allowed: " + "; ".join(
+                  f"{k} {q:.2f} (|{cand}-R| {kr:.3g}, |C-R| {cr:.3g})"
+                  for q, k, kr, cr in rows[:5]),
               flush=True)
         report[f"{meth_name}_{profile}"] = {"status": {p: runs[p].status for p in runs},
                                             "samples": int(len(common)), "columns": rows}
