@@ -2,7 +2,9 @@
 
 Each wheelset is a node with its ``x = V t`` and z/roll constraints and its wheel-rail contact
 on ideal track (no irregularities), LUT method, S1002 new on 60E1 1/40, the main job's step
-(``step_s``, 3 ms) and Newton/Jacobian policy (:func:`exurail.mbs.wheelset.simulation_settings`).
+(``step_s``, 3 ms), Newton/Jacobian policy and linear solver by the system's size
+(:func:`exurail.mbs.wheelset.simulation_settings` with ``unknowns``: Eigen's sparse LU above
+``SPARSE_ABOVE`` = 100 unknowns, i.e. at 16 wheelsets, dense at 1 and 4).
 The wheelsets start 3 mm off the centre line (so that they move: on ideal track a centred
 wheelset would stay put), 3 m apart along the track; they are independent (no suspension).
 
@@ -118,7 +120,7 @@ def solve(n, structure, method, model, t_end, zero=False, counted=False):
         pre = None
     count = count_callbacks(mbs, pre) if counted else None
     mbs.Assemble()
-    ss = W.simulation_settings(t_end, model["step_s"])
+    ss = W.simulation_settings(t_end, model["step_s"], unknowns=W.system_unknowns(mbs))
     steps = ss.timeIntegration.numberOfSteps
     exu.config.printToConsole = False
     try:

@@ -62,7 +62,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     from ..vehicle.wheelset import WheelsetParameters
     from .contact import create_wheel_rail_contact, pre_step_hooks
-    from .wheelset import add_wheelset, install_pre_step, simulation_settings
+    from .wheelset import add_wheelset, install_pre_step, simulation_settings, system_unknowns
 
     t_setup = time.perf_counter()
     params = WheelsetParameters(mass=model["mass_kg"], inertia_roll=model["inertia_roll_kgm2"],
@@ -291,9 +291,10 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     mbs.Assemble()
     # the constraint methods integrate with spectral radius 0 (impulsive multipliers at contact
     # jumps, validation/flange_contact); the reference with elastic contacts keeps 0.8
-    ss = (simulation_settings(end_time, model["step_s"]) if constrained else
+    n = system_unknowns(mbs)
+    ss = (simulation_settings(end_time, model["step_s"], unknowns=n) if constrained else
           simulation_settings(end_time, model["reference_step_s"], spectral_radius=REFERENCE_RHO,
-                              initial_accelerations=False))
+                              initial_accelerations=False, unknowns=n))
     _warm_up(mbs, element, constrained=constrained)   # compile / load the kernels outside the timed solve
     setup_s = time.perf_counter() - t_setup
     status, message = "complete", ""

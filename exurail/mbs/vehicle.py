@@ -113,7 +113,7 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     from ..outputs.results import RunResult
     from .simulate import (_warm_up, flight_line, stop_message, warn_initial_status,
                            warn_liftoff_window)
-    from .wheelset import simulation_settings, state_time
+    from .wheelset import simulation_settings, state_time, system_unknowns
 
     from ..modelfile import refuse_flange_compliance
     refuse_flange_compliance(model, "vehicles (exurail run of a vehicle model)")
@@ -186,14 +186,16 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
 
     pre_step_hooks(mbs).hooks.append(record)
     mbs.Assemble()
+    n = system_unknowns(mbs)
     if constrained:
         ss = simulation_settings(end_time, model["step_s"],
                                  jacobian_every_step=JACOBIAN_EVERY_STEP,
-                                 contractivity=NEWTON_CONTRACTIVITY)
+                                 contractivity=NEWTON_CONTRACTIVITY, unknowns=n)
         _warm_up(mbs, veh.contact, constrained=True)
     else:
         ss = simulation_settings(end_time, model["reference_step_s"],
-                                 spectral_radius=REFERENCE_RHO, initial_accelerations=False)
+                                 spectral_radius=REFERENCE_RHO, initial_accelerations=False,
+                                 unknowns=n)
         for c in ws:
             _warm_up(mbs, c, constrained=False)
     setup_s = time.perf_counter() - t_setup

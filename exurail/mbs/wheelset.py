@@ -31,7 +31,8 @@ through the constraint reactions. With ``balance`` pass ``external_force_z`` /
 the wheelset (they enter eq. 9; ``multiplier`` refuses them).
 
 This module builds the wheelsets (:func:`add_wheelset`, :func:`add_reference_wheelset`) and
-holds the solver settings (:func:`simulation_settings`, :data:`LINEAR_SOLVER`); the parts are
+holds the solver settings (:func:`simulation_settings`, :data:`LINEAR_SOLVER`,
+:func:`system_unknowns`); the parts are
 split by concern and re-exported here, so every name stays importable from this module:
 :mod:`~exurail.mbs.wheelset_element` (:class:`WheelsetContact`),
 :mod:`~exurail.mbs.element_kernels` (its compiled forces, Jacobian and z/roll constraint),
@@ -80,10 +81,10 @@ from .reference_kernels import (N_TRACK, _RAIL_DOF, _rails, _ref_generalized,  #
 from .wheelset_element import WheelsetContact  # noqa: F401
 
 __all__ = ["CLAMPED", "CLIMB_LIFT", "FLANGE_ANGLE", "HALF_PI", "LIFTOFF_MODES", "LINEAR_SOLVER",
-           "NADAL_DISTANCE", "N_TRACK", "ReferenceContact", "ReferenceTrackContact", "TimeWindow",
+           "NADAL_DISTANCE", "N_TRACK", "SPARSE_ABOVE", "SPARSE_SOLVER", "ReferenceContact", "ReferenceTrackContact", "TimeWindow",
            "WheelsetContact", "add_reference_wheelset", "add_wheelset", "install_pre_step",
            "nadal_limit", "pre_step_hooks", "simulation_settings", "state_time", "steepest_flange",
-           "steepest_flange_angle"]
+           "steepest_flange_angle", "system_unknowns"]
 
 
 def _start(irr: Irregularities, x0):
@@ -297,14 +298,42 @@ def _create_wheelset(mbs, method, irregularities, speed, params, y0, yaw0, spin_
     return c, n_ground
 
 
-#: the linear solver of :func:`simulation_settings`
+#: the linear solver of :func:`simulation_settings` for systems of up to :data:`SPARSE_ABOVE`
+#: unknowns (the single wheelset: 9, the Manchester vehicle: 57)
 LINEAR_SOLVER = exu.LinearSolverType.EigenDense
+#: the linear solver above :data:`SPARSE_ABOVE` unknowns (trains, benchmarks/bench_scaling.py)
+SPARSE_SOLVER = exu.LinearSolverType.EigenSparse
+#: systems with more unknowns than this (ODE2 and algebraic coordinates) are solved with
+#: :data:`SPARSE_SOLVER`. Measured 2026-12-17 (docs/benchmarks.md, process CPU per step, best of
+#: 6 alternating rounds): wheelsets on ideal track in one contact element, 9 unknowns each, tie
+#: at 8 wheelsets (72 unknowns; engine floor 213 against 251 us, LUT 787 against 773 us) and
+#: sparse ahead at 16 (144; floor 470 against 699 us); the vehicle (57) is faster dense
+#: (docs/benchmarks.md, vspeed2: 233 against 286 us).
+SPARSE_ABOVE = 100
+
+
+def system_unknowns(mbs) -> int:
+    """The number of unknowns of an assembled system: its ODE2 and algebraic coordinates.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        the system, after ``mbs.Assemble()``
+
+    Returns
+    -------
+    int
+        the number of unknowns [-]
+    """
+    sd = mbs.systemData
+    return len(sd.GetODE2Coordinates()) + len(sd.GetAECoordinates())
 
 
 def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float = 1e-6,
                         initial_accelerations: bool = True,
                         spectral_radius: float = 0.0, verbose: int = 0,
-                        jacobian_every_step: bool = True, contractivity: float = 0.95):
+                        jacobian_every_step: bool = True, contractivity: float = 0.95,
+                        unknowns: int = 0):
     """Generalized-alpha settings suited to constraint-based contact.
 
     Fixed step (3 ms resolves the 1.8 s kinematic period at 5 m/s by 600 steps; the implicit
@@ -332,6 +361,10 @@ def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float =
     contractivity : float
         modified Newton renews the Jacobian where an iteration reduces the residual by less
         than this factor [-]
+    unknowns : int
+        the system's unknowns (:func:`system_unknowns`); above :data:`SPARSE_ABOVE` the linear
+        solver is :data:`SPARSE_SOLVER` (the same solution to round-off), else
+        :data:`LINEAR_SOLVER`; 0 (default) when not known: :data:`LINEAR_SOLVER`
 
     Returns
     -------
@@ -358,8 +391,9 @@ def simulation_settings(end_time: float, step: float = 3e-3, newton_tol: float =
     # forces the t = 0 normal forces come from this solve, not from an eq. 9 kick)
     ti.generalizedAlpha.computeInitialAccelerations = initial_accelerations
     # Eigen's dense LU: the same solution as Exudyn's own dense solver (the default) to
-    # round-off, its factorisation about 5x faster at the vehicle's 57 unknowns
-    ss.linearSolver.solverType = LINEAR_SOLVER
+    # round-off, its factorisation about 5x faster at the vehicle's 57 unknowns; Eigen's sparse
+    # LU above SPARSE_ABOVE unknowns (a train)
+    ss.linearSolver.solverType = SPARSE_SOLVER if unknowns > SPARSE_ABOVE else LINEAR_SOLVER
     ss.solution.file.write = False
     ss.show.computationTime = False
     ss.show.statistics = False
