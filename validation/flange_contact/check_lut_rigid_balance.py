@@ -11,8 +11,9 @@ term counted twice or left out, or a wrong inertia term in the constraint shows 
 Criterion (README.md of this folder): at a step of 0.1 ms, 1 ms means (10 steps) over
 0 < t <= 30 ms (y' from 7.5 to 6.86 mm new, 9.0 to 8.37 mm worn) agree within 1 % of the wheel
 load W = m g (178 N). The window was NOT fixed before measuring: the 30-45 ms window was measured
-first, its 1 ms means reach up to 1.4 kN at h = 0.1 ms (new and worn), and the check stops at
-30 ms because of that. So its verdict "no defect" covers 0-30 ms only (y' 7.5 -> 6.86 mm new);
+first, its 1 ms means reach up to 1.4 kN at h = 0.1 ms (new and worn; 3.4 kN new, 1.3 kN worn
+re-measured 2026-12-17 on integ 48f3e06, README (d)), and the check stops at 30 ms because of
+that. So its verdict "no defect" covers 0-30 ms only (y' 7.5 -> 6.86 mm new);
 30-45 ms is kept below as a strict xfail at the same 1 % of W (open, not explained). Budget
 (0-30 ms): the integrator's first-order lag of the
 multipliers, h dN/dt = 0.1 ms x 0.3 kN/ms = 30 N; the gyroscopic moment the rigid balance leaves
@@ -71,8 +72,11 @@ def test_lut_normal_forces_are_the_rigid_balance_along_its_own_trajectory(profil
 
 @pytest.mark.xfail(strict=True, reason="measured 2026-12-17: in 30-45 ms at h = 0.1 ms the 1 ms "
                    "means of LUT - rigid balance reach about 1.4 kN (new and worn), above 1 % of "
-                   "W; oscillations that follow the table's cell-wise curvature through the "
-                   "integrator, not resolved (README.md of this folder)")
+                   "W (re-measured 2026-12-17: +3418 N new, +1347 N worn); oscillations that follow "
+                   "the table's cell-wise curvature (its central-difference node slopes) through "
+                   "the integrator; closure slopes remove them but not the 43-45 ms excess at the "
+                   "flank-root joint and the friction clip, not resolved (README.md of this "
+                   "folder, (d))")
 @pytest.mark.parametrize("profile,y0", [("new", 0.0075), ("worn", 0.009)])
 def test_lut_normal_forces_30_to_45_ms(profile, y0, monkeypatch):
     _check_window(profile, y0, monkeypatch, 30, 45, 0.23)
