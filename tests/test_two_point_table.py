@@ -40,7 +40,7 @@ def test_second_point_columns_are_defined_everywhere(table, track):
     assert np.all(ref["g2_left_m"][m] <= ref["gap2_left_m"][m] + 1e-12)
     packed, cols = table.packed()
     assert np.all(np.isfinite(packed)) and cols == packed_layout()
-    assert packed.shape[2] == 48 and len(lut_output_keys()) == N_LUT_OUT == 42
+    assert packed.shape[2] == 46 and len(lut_output_keys()) == N_LUT_OUT == 42
 
 
 def test_quasi_elastic_z_only_in_the_two_point_band(table):

@@ -134,33 +134,6 @@ def hermite_monotone(v, i, t, h, n):
 
 
 @njit(cache=True)
-def hermite_slopes(v, m, i, t, h):
-    """``(value, derivative)`` of the cubic Hermite interpolant with given node slopes (compiled).
-
-    Parameters
-    ----------
-    v : ndarray
-        values on a uniform grid [any unit]
-    m : ndarray
-        their slopes at the nodes [unit of v per unit of x]
-    i : int
-        cell index (between nodes i and i + 1)
-    t : float
-        fraction of the cell, 0 ... 1 [-]
-    h : float
-        grid step [unit of x]
-
-    Returns
-    -------
-    value : float
-        interpolated value [unit of v]
-    derivative : float
-        its derivative [unit of v per unit of x]
-    """
-    return _cubic(v[i], v[i + 1], m[i] * h, m[i + 1] * h, t, h)
-
-
-@njit(cache=True)
 def hermite(v, i, t, h, n):
     """``(value, derivative)`` of the cubic Hermite interpolant in cell ``i`` (compiled).
 

@@ -13,11 +13,8 @@ Interpolation keeps contact jumps sharp on purpose:
   two neighbouring ``ga`` rows are read at the same ``u`` (not the same ``y'``) before blending,
   which keeps a jump where it belongs instead of smearing it over a ``ga`` step.
 
-Roll and vertical position are continuous: cubic Hermite along y' (C1; the rigid parts with the
-node slopes of the contact normals' closure, limited where they would overshoot:
-:func:`exurail.geometry.tables.rigid_slopes`, :func:`exurail.geometry.interpolation.hermite_slopes`;
-the quasi-elastic parts with central-difference node slopes so limited:
-:func:`exurail.geometry.interpolation.hermite_monotone`),
+Roll and vertical position are continuous: cubic Hermite along y' (C1, with central-difference node
+slopes limited where they would overshoot: :func:`exurail.geometry.interpolation.hermite_monotone`),
 linear between the two ga rows along the line of constant relative shift of the wheel on whose
 side y' lies (turning through constant y' near y' = 0; :func:`_rigid_roll_z`), so that the kink
 of the rigid geometry where that wheel's contact jumps to its flange stays where the jump is.
@@ -27,7 +24,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .interpolation import hermite_monotone, hermite_slopes
+from .interpolation import hermite_monotone
 
 
 @njit(cache=True)
@@ -77,8 +74,8 @@ def lut_kernel(T, y0, dy, ga0, dga, ns, y, ga, out):
 
     ``T[ga, y, k]`` (:func:`packed_layout`): ``ns`` left columns, ``ns`` right columns, rigid
     roll, rigid z, jump_left, jump_right, then ``n2`` left second-point columns, ``n2`` right
-    ones, jump2_left, jump2_right, the four quasi-elastic parts (roll, z; left, right) and the
-    rigid roll's and z's node slopes, with ``n2 = (T.shape[2] - 2 ns - 12) / 2`` (the last second-point column is the 0/1 marker
+    ones, jump2_left, jump2_right, and the four quasi-elastic parts (roll, z; left, right),
+    with ``n2 = (T.shape[2] - 2 ns - 10) / 2`` (the last second-point column is the 0/1 marker
     ``has2``). ``out`` (length ``2 ns + 6 + 2 n2``, :data:`N_LUT_OUT`): the ``2 ns`` side
     values, roll, z, droll_dy, dz_dy, droll_dga, dz_dga (quasi-elastic: rigid plus both sides'
     parts), then the ``2 n2`` second-point values.
@@ -106,7 +103,7 @@ def lut_kernel(T, y0, dy, ga0, dga, ns, y, ga, out):
         0, or 1 if y is outside the table, 2 if ga is
     """
     nga, ny = T.shape[0], T.shape[1]
-    n2 = (T.shape[2] - 2 * ns - 12) // 2
+    n2 = (T.shape[2] - 2 * ns - 10) // 2
     if y < y0 - 1e-12 or y > y0 + (ny - 1) * dy + 1e-12:
         return 1
     if nga > 1:
@@ -129,7 +126,7 @@ def lut_kernel(T, y0, dy, ga0, dga, ns, y, ga, out):
     _rigid_roll_z(T, j, j1, tg, y, ga, ga_j, ga_j1, y0, dy, dga, ny, nga, 2 * ns, out)
     # quasi-elastic parts of roll and z, per side at its relative shift (continuous: no jump
     # switching)
-    cq = T.shape[2] - 6
+    cq = T.shape[2] - 4
     for side in range(2):
         sgn = 1.0 if side == 0 else -1.0
         i0, t0 = _cell(y0, dy, ny, y + sgn * 0.5 * (ga_j - ga))
@@ -207,11 +204,10 @@ def _rigid_roll_z(T, j, j1, tg, y, ga, ga_j, ga_j1, y0, dy, dga, ny, nga, c0, ou
     e1 = 0.5 * (ga_j1 - ga)
     i0, t0 = _cell(y0, dy, ny, y + sl * e0)
     i1, t1 = _cell(y0, dy, ny, y + sl * e1)
-    cs = T.shape[2] - 2         # their node slopes (SLOPE_COLUMNS, the packed table's last two)
     for k in range(2):          # 0: roll, 1: z
         c = c0 + k
-        v0, d0 = hermite_slopes(T[j, :, c], T[j, :, cs + k], i0, t0, dy)
-        v1, d1 = hermite_slopes(T[j1, :, c], T[j1, :, cs + k], i1, t1, dy)
+        v0, d0 = _hermite(T, j, i0, c, t0, dy, ny)
+        v1, d1 = _hermite(T, j1, i1, c, t1, dy, ny)
         out[c0 + k] = v0 + tg * (v1 - v0)
         # the rows' read positions move with y' (through s) and with ga
         out[c0 + 2 + k] = d0 * (1.0 + dsl * e0) * (1.0 - tg) + d1 * (1.0 + dsl * e1) * tg

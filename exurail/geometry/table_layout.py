@@ -18,10 +18,6 @@ JUMP_THRESHOLD = 1.0e-3
 SIDE_COLUMNS = ("r_{s}_m", "delta_{s}_rad", "curv_wheel_{s}_1pm", "curv_rail_{s}_1pm",
                 "ywheel_{s}_m", "yrail_{s}_m", "cy_{s}_m", "cz_{s}_m")
 SMOOTH_COLUMNS = ("roll_rigid_rad", "z_rigid_m")
-#: Node slopes d/dy' of :data:`SMOOTH_COLUMNS` (in that order), from the contact normals
-#: (:func:`exurail.geometry.tables.rigid_slopes`); the cubic Hermite of the rigid roll and z uses
-#: them instead of differences of the values.
-SLOPE_COLUMNS = ("droll_dy_rigid_1pm", "dz_dy_rigid")
 #: Per-side parts of the quasi-elastic correction of roll and z (they add up to
 #: ``roll_rad - roll_rigid_rad`` and ``z_m - z_rigid_m``); interpolated at the side's relative
 #: shift like the side columns, but without jump switching (they are continuous).
@@ -59,10 +55,6 @@ TABLE_COLUMNS = {
     "droll_qe_right_rad": "the same, right",
     "dz_qe_left_m": "part of the quasi-elastic z correction attributed to the left wheel",
     "dz_qe_right_m": "the same, right",
-    "droll_dy_rigid_1pm": "droll_rigid/dy' [rad/m] from the two primary contacts' closure n_y + "
-                          "n_z dz/dy' + m droll/dy' = 0, limited against overshoot (Hyman) "
-                          "where the rigid geometry kinks",
-    "dz_dy_rigid": "dz_rigid/dy' [-], the same way",
 }
 #: The columns the contact-table CSV begins with (the interface of ``exurail geometry``).
 CSV_FIRST = ("y_m", "ga_m", "r_left_m", "r_right_m", "delta_left_rad", "delta_right_rad",
@@ -94,8 +86,7 @@ def packed_layout(side_columns=SIDE_COLUMNS, smooth_columns=SMOOTH_COLUMNS) -> l
             + ["jump_left", "jump_right"]
             + [c.format(s="left") for c in SECOND_COLUMNS]
             + [c.format(s="right") for c in SECOND_COLUMNS] + ["jump2_left", "jump2_right"]
-            + [c.format(s="left") for c in QE_COLUMNS] + [c.format(s="right") for c in QE_COLUMNS]
-            + list(SLOPE_COLUMNS))
+            + [c.format(s="left") for c in QE_COLUMNS] + [c.format(s="right") for c in QE_COLUMNS])
 
 
 def lut_output_keys() -> list:

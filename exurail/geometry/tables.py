@@ -26,23 +26,20 @@ import numpy as np
 
 from .. import __version__
 from .contact_search import COLUMNS, SAMPLE_STEP, TWO_POINT_TOL, contact_search
-from .interpolation import monotone_slope
 from ..errors import ExurailError, InputError, TableRangeError
 from .lut_interpolation import FOLLOW_FROM, _lut_vector, follow_line, lut_kernel
 from .placement import WheelsetTrack
 from .table_layout import (CSV_FIRST, GAP2_NONE, JUMP_THRESHOLD, N_LUT_OUT, QE_COLUMNS,
-                           SECOND_COLUMNS, SIDE_COLUMNS, SLOPE_COLUMNS, SMOOTH_COLUMNS,
-                           TABLE_COLUMNS,
+                           SECOND_COLUMNS, SIDE_COLUMNS, SMOOTH_COLUMNS, TABLE_COLUMNS,
                            _second_descriptions, lut_output_keys, packed_layout)
 from .two_point import (NOMINAL_WHEEL_LOAD, QE_STATUS, SHARE_GAP_MAX, _second_jump_flags,
                         lut_point_forces, quasi_elastic, second_point_columns)
 
 __all__ = ["CSV_FIRST", "FOLLOW_FROM", "GAP2_NONE", "JUMP_THRESHOLD", "NOMINAL_WHEEL_LOAD", "N_LUT_OUT",
            "QE_COLUMNS", "QE_STATUS", "SECOND_COLUMNS", "SHARE_GAP_MAX", "SIDE_COLUMNS",
-           "SLOPE_COLUMNS", "SMOOTH_COLUMNS", "TABLE_COLUMNS", "ContactTable", "follow_line", "lut_kernel",
+           "SMOOTH_COLUMNS", "TABLE_COLUMNS", "ContactTable", "follow_line", "lut_kernel",
            "lut_output_keys",
-           "lut_point_forces", "packed_layout", "quasi_elastic", "rigid_slopes",
-           "second_point_columns"]
+           "lut_point_forces", "packed_layout", "quasi_elastic", "second_point_columns"]
 
 
 def _grid(lo, hi, step, name):
@@ -143,7 +140,6 @@ class ContactTable:
         second_point_columns(res)
         _second_jump_flags(res)
         quasi_elastic(res, w_load, float(young), float(poisson))
-        rigid_slopes(res, float(y[1] - y[0]))
         meta = {
             "exurail_version": __version__,
             "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
@@ -429,92 +425,6 @@ class ContactTable:
         if columns is not None:
             res = {k: res[k] for k in columns}
         return res
-
-
-def rigid_slopes(res: dict, step_y: float) -> None:
-    """Node slopes ``droll_dy_rigid_1pm``, ``dz_dy_rigid`` of the rigid roll and z, in place.
-
-    At a node both primary contacts close (virtual work of the rigid constraint ``z(y')``,
-    ``roll(y')``: a motion along it keeps each contact point on its rail):
-    ``n_y + n_z dz/dy' + m droll/dy' = 0`` for the left and the right contact, with the normal
-    ``(n_y, n_z) = (-+sin delta, cos delta)`` (rail into wheel; left, right) and its roll lever
-    ``m = cy n_z - cz n_y`` about the axle centre: two equations for the two slopes, the exact
-    derivatives of the search's z and roll (envelope theorem; they agree with differences of
-    the search on a 2 um grid to 1e-4 at the flange of new S1002). The cubic Hermite of the LUT
-    used central differences of the values before (2026-12-17): on the 50 um grid they differed
-    from these by up to 1.1 (z) at the flange (new S1002, 6.25-6.45 mm), and the cubic's
-    curvature, which enters the multiplier normal forces through ``m z'' y'_t^2``, jumped from
-    cell to cell by up to 1e5 1/m where the search's own changes smoothly.
-
-    Where the rigid geometry kinks (a contact jump inside the next cell) the slope is limited
-    as :func:`~exurail.geometry.interpolation.monotone_slope` limits a difference (Hyman: within
-    3x the smaller adjacent secant where both have its sign), so the cubic does not overshoot
-    there (the 22 um well before the flange root of new S1002, issue 8).
-
-    Parameters
-    ----------
-    res : dict of ndarray
-        the table's columns, shape ``(n_ga, n_y)``, with ``z_rigid_m``, ``roll_rigid_rad``
-        (:func:`quasi_elastic`), ``delta_{s}_rad``, ``cy_{s}_m``, ``cz_{s}_m``; completed in place
-    step_y : float
-        the uniform y' step [m]
-
-    Raises
-    ------
-    ExurailError
-        where the closure cannot be solved (the two contacts' equations dependent or a value
-        not finite), naming the node
-    """
-    rows = []
-    for nm, sy in (("left", -1.0), ("right", 1.0)):
-        d = res[f"delta_{nm}_rad"]
-        ny, nz = sy * np.sin(d), np.cos(d)
-        rows.append((ny, nz, res[f"cy_{nm}_m"] * nz - res[f"cz_{nm}_m"] * ny))
-    (nyl, nzl, ml), (nyr, nzr, mr) = rows
-    det = nzl * mr - nzr * ml
-    scale = np.abs(nzl * mr) + np.abs(nzr * ml)
-    bad = ~(np.isfinite(det) & (np.abs(det) > 1e-9 * scale) & (scale > 0))
-    if np.any(bad):
-        j, i = np.unravel_index(int(np.argmax(bad)), bad.shape)
-        raise ExurailError(f"contact table: the rigid slopes at y' = "
-                           f"{res['y_m'][j, i] * 1e3:.3f} mm, ga = {res['ga_m'][j, i] * 1e3:.3f} "
-                           f"mm cannot be solved from the contact normals (determinant "
-                           f"{det[j, i]:.3g})")
-    slopes = {"dz_dy_rigid": (-nyl * mr + nyr * ml) / det,
-              "droll_dy_rigid_1pm": (-nzl * nyr + nzr * nyl) / det}
-    qe = np.zeros(det.shape, bool)
-    for c in ("droll_qe_left_rad", "droll_qe_right_rad", "dz_qe_left_m", "dz_qe_right_m"):
-        qe |= res[c] != 0.0
-    qe_near = qe.copy()
-    for k in (1, 2):
-        qe_near[..., k:] |= qe[..., :-k]
-        qe_near[..., :-k] |= qe[..., k:]
-    for col, vcol in (("dz_dy_rigid", "z_rigid_m"), ("droll_dy_rigid_1pm", "roll_rigid_rad")):
-        m = slopes[col]
-        sec = np.diff(res[vcol], axis=-1) / step_y
-        s0, s1 = sec[..., :-1], sec[..., 1:]
-        inner = m[..., 1:-1]
-        lim = 3.0 * np.minimum(np.abs(s0), np.abs(s1))
-        same = s0 * s1 > 0.0
-        up = np.where(s0 > 0.0, np.clip(inner, 0.0, lim), np.clip(inner, -lim, 0.0))
-        m[..., 1:-1] = np.where(same, up, inner)
-        # in and next to the two-point bands (a quasi-elastic part not zero within two nodes)
-        # the differences as before: there the quasi-elastic parts, whose node slopes are
-        # differences, cancel the rigid kink only against differenced rigid slopes
-        diff = _limited_differences(res[vcol], step_y)
-        m = np.where(qe_near, diff, m)
-        res[col] = m
-
-
-def _limited_differences(v, h):
-    """The node slopes of :func:`~exurail.geometry.interpolation.monotone_slope` along the last
-    axis of ``v`` (central differences, one-sided at the ends, Hyman-limited)."""
-    out = np.empty_like(v)
-    n = v.shape[-1]
-    for idx in np.ndindex(v.shape[:-1]):
-        row = np.ascontiguousarray(v[idx])
-        out[idx] = [monotone_slope(row, i, h, n) for i in range(n)]
-    return out
 
 
 def _atomic_write(path, payload: bytes) -> Path:
