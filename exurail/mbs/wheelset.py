@@ -81,8 +81,8 @@ from .reference_kernels import (N_TRACK, _RAIL_DOF, _rails, _ref_generalized,  #
 from .wheelset_element import WheelsetContact  # noqa: F401
 
 __all__ = ["CLAMPED", "CLIMB_LIFT", "FLANGE_ANGLE", "HALF_PI", "LIFTOFF_MODES", "LINEAR_SOLVER",
-           "NADAL_DISTANCE", "N_TRACK", "SPARSE_ABOVE", "SPARSE_SOLVER", "ReferenceContact", "ReferenceTrackContact", "TimeWindow",
-           "WheelsetContact", "add_reference_wheelset", "add_wheelset", "install_pre_step",
+           "NADAL_DISTANCE", "N_TRACK", "ReferenceContact", "ReferenceTrackContact",
+           "SPARSE_ABOVE", "SPARSE_SOLVER", "TimeWindow", "WheelsetContact", "add_reference_wheelset", "add_wheelset", "install_pre_step",
            "nadal_limit", "pre_step_hooks", "simulation_settings", "state_time", "steepest_flange",
            "steepest_flange_angle", "system_unknowns"]
 
@@ -314,6 +314,8 @@ SPARSE_ABOVE = 100
 
 def system_unknowns(mbs) -> int:
     """The number of unknowns of an assembled system: its ODE2 and algebraic coordinates.
+
+    ODE1 and data coordinates are not counted (exurail's models have none).
 
     Parameters
     ----------
