@@ -53,10 +53,11 @@ def test_sparse_and_dense_agree_on_a_train():
     assert np.max(np.abs(q_sparse[:, 1])) > 1e-4              # the wheelsets moved
 
 
-@pytest.mark.parametrize("vehicle", [False, True])
-def test_runs_pass_their_size(monkeypatch, vehicle):
-    """The single wheelset's and the vehicle's runs give simulation_settings their unknowns
-    (9 and 57: dense)."""
+@pytest.mark.parametrize("vehicle,method,size", [(False, "lut", 9), (False, "reference", 7),
+                                                 (True, "lut", 57), (True, "reference", 49)])
+def test_runs_pass_their_size(monkeypatch, vehicle, method, size):
+    """The single wheelset's and the vehicle's runs, constraint method and reference, give
+    simulation_settings their unknowns (9 / 7 and 57 / 49: dense)."""
     from exurail.mbs.simulate import simulate
     from exurail.mbs.vehicle import simulate_vehicle
     seen = []
@@ -73,6 +74,6 @@ def test_runs_pass_their_size(monkeypatch, vehicle):
     from exurail.scenarios.vehicle_run import vehicle_irregularities
     run = simulate_vehicle if vehicle else simulate
     irr = vehicle_irregularities(model) if vehicle else irregularities_for(model)
-    r = run(model, track, build_method("lut", track, model), irr, "new", progress=False)
+    r = run(model, track, build_method(method, track, model), irr, "new", progress=False)
     assert r.status == "complete", r.message
-    assert seen == [57 if vehicle else 9], seen
+    assert seen == [size], seen
