@@ -309,7 +309,15 @@ def test_lut_flange_impulse_against_the_reference(flange_runs, profile, y0):
     end value x step): new 101.7 / 90.1 N s, worn 59.6 / 159.5 N s; allowed
     292.9 / 305.7 N s. Seen red once: the LUT's wheel-load impulse scaled by 1.25 (a temporary
     edit of exurail/mbs/simulate.py) gives new 480.6 N s, a difference of 390.5 N s (worn
-    423.2 N s, 263.8 N s: still within its 305.7 N s)."""
+    423.2 N s, 263.8 N s: still within its 305.7 N s).
+    Known limitation (review 2026-12-17): "leaves the flange" is each run's first sample with a
+    contact angle below 0.5 rad, which for the reference is its first loss of contact on the
+    flange (44.5 / 42.0 ms, a hop; see test_lut_flange_episode_against_the_reference) and for
+    the LUT the move of its contact to the tread (60.0 / 57.0 ms), so the two windows end 15 ms
+    apart. With the move to the tread for both (the reference's 60.0 / 57.5 ms) the review's
+    probe gave reference 307.9 / 19.2 N s against the LUT's 92.1 / 44.5 N s, allowed 357 /
+    326 N s: within as well (not a committed check; that reading was looked at after the time
+    criterion had failed on the other)."""
     (_tl, il, _gl), (_tr, ir, gr) = _episodes(flange_runs, profile)
     assert abs(il - ir) <= 0.15 * gr, (il, ir, 0.15 * gr)
 
