@@ -156,7 +156,11 @@ def test_direct_entry_arguments_keep_their_types_through_a_run(method, normal_fo
     monkeypatch.setattr(C, "direct_entry", checking)
     _solved(method, normal_forces, t_end=0.15)
     names = {n for n, _ in resolved}
-    assert {"_forces_step", "_jacobian_step"} <= names, names
+    # the pre-step's carried friction (and, multiplier, its sharing start) too (vprestep)
+    want = {"_forces_step", "_jacobian_step", "_carry_friction"}
+    if normal_forces == "multiplier":
+        want.add("_carry_sharing")
+    assert want <= names, names
     assert all(direct for _, direct in resolved), resolved      # real entry points, no fallback
     assert calls[0] > 50, calls
     assert not bad, bad[:3]

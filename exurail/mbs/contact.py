@@ -221,6 +221,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         self._jacobian_call = None
         self._constraints_call = None
         self._converged_call = None
+        self._carry_call = None
+        self._sharing_call = None
         #: the pre-step's coordinates are coordinates()'s (not a subclass's, as the curved
         #: track's rail frames): their types are fixed, its kernel's entry point is called
         cls = type(self)
@@ -524,9 +526,11 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             # exactly zero multipliers are not a solved state (before the first solve, after a
             # repeated step): keep the last converged ones
             if self._started:
+                la = self.lam
                 for k, (lz, lr) in enumerate(lam.tolist()):
                     if not (lz == 0.0 and lr == 0.0):
-                        self.lam[k] = lam[k]
+                        la[k, 0] = lz
+                        la[k, 1] = lr
             else:
                 self._started = True
                 for c in self.wheelsets:   # so that a wheelset's own pre_step reads them too
@@ -557,11 +561,12 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
             c._after_evaluation(t, qs[k], v[6 * k:6 * k + 6], status[k], carry=False,
                                 track=trk[k])
         multiplier = self.mode == MULTIPLIER
-        _carry_friction(multiplier, self.out, self.prev)
+        # the element's own arrays and a bool: their types are fixed (direct entry points)
+        self._compiled("_carry_call", _carry_friction, (multiplier, self.out, self.prev), True)
         if self.flight:
             self._flight_releases(mbs, ts, q, v)
         if multiplier:
-            _carry_sharing(self.out, self.prev)
+            self._compiled("_sharing_call", _carry_sharing, (self.out, self.prev), True)
         return True
 
 

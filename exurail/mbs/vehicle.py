@@ -100,6 +100,7 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
         (:func:`exurail.scenarios.vehicle_run.vehicle_assessment` derives the CSV's others);
         its ``vehicle`` attribute holds the :class:`VehicleIndices`
     """
+    import math
     import time
 
     import numpy as np
@@ -149,26 +150,29 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     state = {"next": 0.0}
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
 
+    # per wheelset, the indices in its outputs of the recorded per-wheel quantities (RAW_SIDE,
+    # left then right), after Q left and right and Y left and right (sign changed below)
+    i_raw = [K[f"{k}_{side}"] for side in ("left", "right") for k, _f in RAW_SIDE]
+
     def row(mbs_, t):
-        r = [t, x_b + float(mbs_.GetNodeOutput(node_b, coords)[0])]
+        qb = mbs_.GetNodeOutput(node_b, coords).tolist()
+        r = [t, x_b + qb[0]]
         if design is not None:
             # in the canted local rail frames: y in the track plane relative to the local centre
             # line, the yaw relative to the local tangent (the angle of attack)
             qc = veh.contact.rail_state(*veh.contact.coordinates(mbs_))[0]
         for k, c in enumerate(ws):
-            q = mbs_.GetNodeOutput(c.node, coords)
             if design is not None:
-                q = [0.0, qc[6 * k + 1], 0.0, 0.0, qc[6 * k + 4]]
-            o = c.last
+                q = [0.0, float(qc[6 * k + 1]), 0.0, 0.0, float(qc[6 * k + 4])]
+            else:
+                q = mbs_.GetNodeOutput(c.node, coords).tolist()
+            o = c.last.tolist()          # Python floats: the values of float(c.last[i])
             # y relative to the design centre line (tangent track: y = 0); aoa the yaw
-            r += [float(q[1]), float(q[4]), float(o[i_q[0]]), float(o[i_q[1]]),
-                  -float(o[i_y[0]]), float(o[i_y[1]])]
-            for side in ("left", "right"):
-                r += [float(o[K[f"{k}_{side}"]]) for k, _f in RAW_SIDE]
-        a = mbs_.GetNodeOutput(node_b, acc)
-        qb = mbs_.GetNodeOutput(node_b, coords)
-        r += [float(a[1]), float(a[2]), float(qb[1]), float(qb[2])]
-        if not np.all(np.isfinite(r)):
+            r += [q[1], q[4], o[i_q[0]], o[i_q[1]], -o[i_y[0]], o[i_y[1]]]
+            r += [o[i] for i in i_raw]
+        a = mbs_.GetNodeOutput(node_b, acc).tolist()
+        r += [a[1], a[2], qb[1], qb[2]]
+        if not all(map(math.isfinite, r)):
             raise SimulationError(f"the run stopped at t = {t:.4f} s: the state is not finite "
                                   "(NaN)")
         return r
