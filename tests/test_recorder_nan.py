@@ -48,3 +48,44 @@ def test_a_state_that_is_not_finite_stops_the_run_with_its_message(monkeypatch):
     assert abs(t[-1] - hit[0]) < 1e-12, (t[-1], hit[0])
     assert math.isnan(r.data["vy_mps"][-1])
     assert np.all(np.isfinite(r.data["vy_mps"][:-1]))
+
+
+def test_a_vehicle_state_that_is_not_finite_stops_the_run_with_its_message(monkeypatch):
+    """The vehicle's recorder (``exurail.mbs.vehicle.simulate_vehicle``): LUT, new S1002, no
+    irregularities, 30 m/s over 0.9 m (10 steps of 3 ms), the output at every step; a probe in
+    the pre-step (after the element's own, before the recorder) sets the third wheelset's
+    lateral position to NaN in the state at 9 ms: the run ends incomplete with ``the run
+    stopped at t = 0.0090 s: the state is not finite (NaN)`` and every recorded row before it
+    finite. Seen red (2026-12-17) with the check replaced by an always-true one (a temporary
+    edit of exurail/mbs/vehicle.py): the run went on from the NaN state (review 2026-12-17: no
+    test covered the vehicle's check)."""
+    from pathlib import Path
+
+    from exurail.mbs.vehicle import simulate_vehicle
+    from exurail.scenarios.vehicle_run import vehicle_irregularities
+
+    hit = []
+
+    def probe(mbs_, d):
+        t = mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep)
+        if not hit and t >= 0.009 - 1e-9:
+            c = d.contacts[0].wheelsets[2]
+            i = mbs_.GetNodeODE2Index(c.node) + 1
+            q = np.array(mbs_.systemData.GetODE2Coordinates())
+            q[i] = math.nan
+            mbs_.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Current)
+            hit.append(t)
+        return t
+    record_pre_step(monkeypatch, probe)
+    root = Path(__file__).resolve().parents[1]
+    model = load_model(root / "models" / "manchester_vehicle").set(
+        ["irregularities=none", "speed_mps=30", "distance_m=0.9", "output_step_s=0.003"])
+    track = build_track(model, "new")
+    r = simulate_vehicle(model, track, build_method("lut", track, model),
+                         vehicle_irregularities(model), "new", progress=False)
+    assert hit, "the probe never set the NaN: the test does not test what it says"
+    assert r.status == "incomplete", r.status
+    assert r.message == "the run stopped at t = 0.0090 s: the state is not finite (NaN)", \
+        r.message
+    assert r.data["t_s"].size >= 3 and r.data["t_s"][-1] < hit[0]
+    assert np.all(np.isfinite(r.data["y_3_m"]))
