@@ -56,9 +56,9 @@ def test_a_vehicle_state_that_is_not_finite_stops_the_run_with_its_message(monke
     the pre-step (after the element's own, before the recorder) sets the third wheelset's
     lateral position to NaN in the state at 9 ms: the run ends incomplete with ``the run
     stopped at t = 0.0090 s: the state is not finite (NaN)`` and every recorded row before it
-    finite. Seen red (2026-12-17) with the check replaced by an always-true one (a temporary
-    edit of exurail/mbs/vehicle.py): the run went on from the NaN state (review 2026-12-17: no
-    test covered the vehicle's check)."""
+    finite. Seen red (2026-12-17) with the check disabled (a temporary edit of
+    exurail/mbs/vehicle.py): the status assertion failed (review 2026-12-17: no test covered
+    the vehicle's check)."""
     from pathlib import Path
 
     from exurail.mbs.vehicle import simulate_vehicle
