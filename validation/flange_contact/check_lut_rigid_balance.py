@@ -17,7 +17,7 @@ that. So its verdict "no defect" covers 0-30 ms only (y' 7.5 -> 6.86 mm new);
 30-45 ms is kept below as a strict xfail at the same 1 % of W (open, not explained). Budget
 (0-30 ms): the integrator's first-order lag of the
 multipliers, h dN/dt = 0.1 ms x 0.3 kN/ms = 30 N; the gyroscopic moment the rigid balance leaves
-out (no yaw here: about 0); the table's curvature on its 20 um grid, which jumps from cell to cell
+out (no yaw here: about 0); the table's curvature on its 50 um grid, which jumps from cell to cell
 (averaged by the 1 ms means, the wheelset crossing 0.3-1.6 cells per ms after 3 ms). The first
 sample (t = 0) is not in the windows: it is checked on its own by check_t0_multipliers.py (its
 multipliers were the frictionless release's until 2026-12-17, off by about -650 N; README)."""
@@ -70,12 +70,13 @@ def test_lut_normal_forces_are_the_rigid_balance_along_its_own_trajectory(profil
     _check_window(profile, y0, monkeypatch, 0, 30, 0.16)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-17: in 30-45 ms at h = 0.1 ms the 1 ms "
-                   "means of LUT - rigid balance reach about 1.4 kN (new and worn), above 1 % of "
-                   "W (re-measured 2026-12-17: +3418 N new, +1347 N worn); oscillations that follow "
-                   "the table's cell-wise curvature (its central-difference node slopes) through "
-                   "the integrator; closure slopes remove them but not the 43-45 ms excess at the "
-                   "flank-root joint and the friction clip, not resolved (README.md of this "
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-17 on 48f3e06: in 30-45 ms at h = 0.1 ms the "
+                   "largest 1 ms means of LUT - rigid balance are +3418 N new, +1347 N worn "
+                   "(about 1.4 kN both in the morning), above 1 % of W; a 2 ms sign-alternating "
+                   "part follows the table's cell-wise curvature (its central-difference node "
+                   "slopes) through the integrator; closure slopes remove that part but leave "
+                   "excesses beyond 178 N (worn from 40 ms, new 43-45 ms: the integrator's lag, "
+                   "the flank-root joint, the friction clip), not resolved (README.md of this "
                    "folder, (d))")
 @pytest.mark.parametrize("profile,y0", [("new", 0.0075), ("worn", 0.009)])
 def test_lut_normal_forces_30_to_45_ms(profile, y0, monkeypatch):
