@@ -151,7 +151,8 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     prog = Progress(f"run {profile}/{method.name}", enabled=progress)
 
     # per wheelset, the indices in its outputs of the recorded per-wheel quantities (RAW_SIDE,
-    # left then right), after Q left and right and Y left and right (sign changed below)
+    # left then right), after Q left and right and Y left and right (Y left's sign changed
+    # below: positive outward on both rails)
     i_raw = [K[f"{k}_{side}"] for side in ("left", "right") for k, _f in RAW_SIDE]
 
     def row(mbs_, t):

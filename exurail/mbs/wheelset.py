@@ -82,8 +82,9 @@ from .wheelset_element import WheelsetContact  # noqa: F401
 
 __all__ = ["CLAMPED", "CLIMB_LIFT", "FLANGE_ANGLE", "HALF_PI", "LIFTOFF_MODES", "LINEAR_SOLVER",
            "NADAL_DISTANCE", "N_TRACK", "ReferenceContact", "ReferenceTrackContact",
-           "SPARSE_ABOVE", "SPARSE_SOLVER", "TimeWindow", "WheelsetContact", "add_reference_wheelset", "add_wheelset", "install_pre_step",
-           "nadal_limit", "pre_step_hooks", "simulation_settings", "state_time", "steepest_flange",
+           "SPARSE_ABOVE", "SPARSE_SOLVER", "TimeWindow", "WheelsetContact",
+           "add_reference_wheelset", "add_wheelset", "install_pre_step", "nadal_limit",
+           "pre_step_hooks", "simulation_settings", "state_time", "steepest_flange",
            "steepest_flange_angle", "system_unknowns"]
 
 
