@@ -14,6 +14,28 @@ from exurail.scenarios.run import build_method, build_track, irregularities_for
 from pre_step_probe import record_pre_step
 
 
+def _nan_at(monkeypatch, t_nan, wheelset, velocity):
+    """A probe in the pre-step of the systems built from now on: at the first step starting at
+    or after ``t_nan`` [s] it sets the lateral velocity (``velocity``) or position of the
+    element's wheelset ``wheelset`` to NaN in the current state; returns the list that receives
+    that step's start time."""
+    hit = []
+    get, put = (("GetODE2Coordinates_t", "SetODE2Coordinates_t") if velocity else
+                ("GetODE2Coordinates", "SetODE2Coordinates"))
+
+    def probe(mbs_, d):
+        t = mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep)
+        if not hit and t >= t_nan - 1e-9:
+            i = mbs_.GetNodeODE2Index(d.contacts[0].wheelsets[wheelset].node) + 1
+            x = np.array(getattr(mbs_.systemData, get)())
+            x[i] = math.nan
+            getattr(mbs_.systemData, put)(x, exu.ConfigurationType.Current)
+            hit.append(t)
+        return t
+    record_pre_step(monkeypatch, probe)
+    return hit
+
+
 def test_a_state_that_is_not_finite_stops_the_run_with_its_message(monkeypatch):
     """LUT, new S1002, no irregularities, 0.3 m with the output at every step (3 ms): a probe in
     the pre-step (before the recorder) sets the node's lateral velocity to NaN in the state at
@@ -23,19 +45,7 @@ def test_a_state_that_is_not_finite_stops_the_run_with_its_message(monkeypatch):
     (2026-12-17) with the recorder's check removed (a temporary edit of
     exurail/mbs/simulate.py): the run went on from the NaN state and the contact element
     stopped it at 33 ms (y = nan mm: non-Hertzian contact)."""
-    hit = []
-
-    def probe(mbs_, d):
-        t = mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep)
-        if not hit and t >= 0.03 - 1e-9:
-            c = d.contacts[0].wheelsets[0]
-            i = mbs_.GetNodeODE2Index(c.node) + 1
-            v = np.array(mbs_.systemData.GetODE2Coordinates_t())
-            v[i] = math.nan
-            mbs_.systemData.SetODE2Coordinates_t(v, exu.ConfigurationType.Current)
-            hit.append(t)
-        return t
-    record_pre_step(monkeypatch, probe)
+    hit = _nan_at(monkeypatch, 0.03, wheelset=0, velocity=True)
     model = load_model().set(["irregularities=none", "distance_m=0.3", "output_step_s=0.003"])
     track = build_track(model, "new")
     r = simulate(model, track, build_method("lut", track, model), irregularities_for(model),
@@ -64,19 +74,7 @@ def test_a_vehicle_state_that_is_not_finite_stops_the_run_with_its_message(monke
     from exurail.mbs.vehicle import simulate_vehicle
     from exurail.scenarios.vehicle_run import vehicle_irregularities
 
-    hit = []
-
-    def probe(mbs_, d):
-        t = mbs_.systemData.GetTime(exu.ConfigurationType.StartOfStep)
-        if not hit and t >= 0.009 - 1e-9:
-            c = d.contacts[0].wheelsets[2]
-            i = mbs_.GetNodeODE2Index(c.node) + 1
-            q = np.array(mbs_.systemData.GetODE2Coordinates())
-            q[i] = math.nan
-            mbs_.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Current)
-            hit.append(t)
-        return t
-    record_pre_step(monkeypatch, probe)
+    hit = _nan_at(monkeypatch, 0.009, wheelset=2, velocity=False)
     root = Path(__file__).resolve().parents[1]
     model = load_model(root / "models" / "manchester_vehicle").set(
         ["irregularities=none", "speed_mps=30", "distance_m=0.9", "output_step_s=0.003"])
