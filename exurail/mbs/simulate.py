@@ -242,7 +242,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
 
     def record(mbs_, t_call):
         nonlocal next_out, t_prev, calls, exu_start, peak_l, peak_r, alg, prev, timed_mbs, \
-            get_time, last_arr, last_mv
+            get_time
         # Exudyn hands the pre-step the time at the end of the coming step but the state at its
         # start; the state's own time is the start of the step (state_time, its getter bound
         # once). (Not the previous call's time: a step the solver repeats with a smaller size
@@ -250,11 +250,7 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
         if mbs_ is not timed_mbs:
             timed_mbs, get_time = mbs_, mbs_.systemData.GetTime
         t = get_time(start_of_step)
-        if c.last is not last_arr:      # outputs() and loads_of(), inlined
-            last_arr = c.last
-            last_mv = memoryview(last_arr)
-        out = last_mv
-        fz, nl, nr = out[iz_l] + out[iz_r], out[in_l] + out[in2_l], out[in_r] + out[in2_r]
+        fz, nl, nr = loads_of(outputs())
         if alg is None:                 # the initial state: a_0 = q_tt_0
             alg = prev = (fz, nl, nr)
         # impulse of the vertical contact forces over every accepted solver step (impulse);
