@@ -8,12 +8,15 @@ forces need fewer Newton iterations), an upper bound of the machine's speed for 
 scenario ("bare": Exudyn alone on the wheelset's rigid body with the run's settings, no user
 function; "bare+cb": the same with one Python force and Jacobian callback returning zeros; both
 converge in one Newton iteration per step, so the bound is not tight), and the cost of one contact user-function call of the
-element the run builds. Wall times: compare within one run.
+element the run builds; the constraint methods also with ``integration = linear_implicit``
+("(li)": the forces and z/roll rows linearised once per step, no call from Exudyn into Python
+during the solve). Wall times: compare within one run.
 
     python benchmarks/bench_simulation.py [--repeats 3] [--profile new|worn]
 """
 
 import argparse
+import math
 import time
 
 import numpy as np
@@ -153,14 +156,26 @@ def main():
           f"(reference {model['reference_step_s']} s), "
           f"best of {args.repeats}")
     rows = []
-    for name in ("lut", "expfit", "conicity", "reference"):
-        m = build_method(name, track, model)
-        simulate(model.set(["distance_m=2"]), track, m, irr, args.profile, progress=False)
+    cases = [(n, "newton") for n in ("lut", "expfit", "conicity", "reference")] + [
+        (n, "linear_implicit") for n in ("lut", "expfit", "conicity")]
+    built = {}
+    for name, integration in cases:
+        if name not in built:
+            built[name] = build_method(name, track, model)
+        m = built[name]
+        mi = model.set([f"integration={integration}"])
+        simulate(mi.set(["distance_m=2"]), track, m, irr, args.profile, progress=False)
         best, _calls = None, 0
         for _ in range(args.repeats):
-            r = simulate(model, track, m, irr, args.profile, progress=False)
+            r = simulate(mi, track, m, irr, args.profile, progress=False)
             if best is None or r.wall_s < best.wall_s:
                 best = r
+        label = name if integration == "newton" else f"{name} (li)"
+        if integration != "newton":
+            # no contact call from Exudyn: one linearisation per step (WheelRailContact.
+            # _linearise) in the pre-step instead
+            rows.append((label, best.status, best.wall_s, best.rtf, math.nan))
+            continue
         # cost of one evaluation of the contact user function (Python callback + kernel)
         import exudyn as exu
         SC = exu.SystemContainer()
@@ -178,7 +193,7 @@ def main():
         for _ in range(n):
             c.force(mbs, 0.2, 0, q, v)
         per_call = (time.perf_counter() - t0) / n
-        rows.append((name, best.status, best.wall_s, best.rtf, per_call))
+        rows.append((label, best.status, best.wall_s, best.rtf, per_call))
     # the floors: the same model and run with zero contact forces. The constraint methods'
     # element is exurail.mbs.contact.WheelRailContact (one compiled call for all wheelsets):
     # its force and Jacobian user functions replaced by ones returning preallocated zeros.
@@ -196,23 +211,24 @@ def main():
         floors[label] = _zero_contact_run(model, track, irr, args, patch)
     bare = {label: _bare_run(model, args, cb) for label, cb in (("bare", False),
                                                                  ("bare+cb", True))}
-    print(f"{'method':10s} {'status':10s} {'solve [s]':>10s} {'real-time factor':>17s} "
+    print(f"{'method':14s} {'status':10s} {'solve [s]':>10s} {'real-time factor':>17s} "
           f"{'contact call [us]':>18s}")
     for name, status, wall, rtf, per_call in rows:
-        print(f"{name:10s} {status:10s} {wall:10.2f} {rtf:17.1f} {per_call * 1e6:18.2f}")
+        call = "-" if math.isnan(per_call) else f"{per_call * 1e6:.2f}"
+        print(f"{name:14s} {status:10s} {wall:10.2f} {rtf:17.1f} {call:>18s}")
     for label, (r, calls) in floors.items():
         what = ("zero contact forces, exurail's pre-step kept" if label == "floor" else
                 "zero contact forces, no element pre-step")
         counted = f"{calls['force']:.2f} force, {calls['jacobian']:.2f} Jacobian" + (
             f", {calls['pre_step']:.2f} pre-step" if label == "engine" else "")
-        print(f"{label:10s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "
+        print(f"{label:14s} {r.status:10s} {r.wall_s:10.2f} {r.rtf:17.1f}   ({what}; "
               f"{counted} calls per step)")
     for label, (wall, cpu, done) in bare.items():
         what = ("Exudyn alone: the wheelset's rigid body, x, z and roll held by Exudyn's own "
                 "constraints, no user function" if label == "bare" else
                 "the same with one Python force and Jacobian callback returning zeros")
         per_step = cpu / (simulated / model["step_s"])
-        print(f"{label:10s} {'complete' if done else 'failed':10s} {wall:10.2f} "
+        print(f"{label:14s} {'complete' if done else 'failed':10s} {wall:10.2f} "
               f"{simulated / wall:17.1f}   ({what}; an upper bound, one Newton iteration per "
               f"step; {per_step * 1e6:.1f} us CPU per step = {model['step_s'] / per_step:.0f}x "
               "by CPU)")

@@ -124,6 +124,14 @@ SCHEMA = {
                           "Hunt-Crossley damping on the gap coordinates instead of the rigid "
                           "contact, docs/normal_forces.md, 'A compliant normal contact') or off (the rigid "
                           "contact, the default)"),
+    "integration": ("scenario", str, "newton", None,
+                    "constraint methods (lut, expfit, conicity) on tangent track: newton (the "
+                    "contact forces and the z/roll constraint evaluated at every Newton "
+                    "iterate, the default) or linear_implicit (both linearised once per step "
+                    "at its start and Exudyn solving a linear step without Python calls: a "
+                    "fixed cost per step for real-time use, at the price of the forces' "
+                    "second-order change over a step; multiplier normal forces, liftoff = "
+                    "stop, flange_compliance = off; docs/run.md, 'Linear-implicit steps')"),
     "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
                                "the reference model's opt-in stop on a flight: a wheel without "
                                "any contact for this long stops the run; 0 (default): off, "
@@ -382,6 +390,16 @@ class Model:
             raise ModelFileError(f"{where('flange_compliance')}: flange_compliance = "
                                  f"'{v['flange_compliance']}': "
                                  "expected off or hertz")
+        if v["integration"] not in ("newton", "linear_implicit"):
+            raise ModelFileError(f"{where('integration')}: integration = "
+                                 f"'{v['integration']}': expected newton or linear_implicit")
+        if v["integration"] == "linear_implicit":
+            for key, ok in (("normal_forces", "multiplier"), ("liftoff", "stop"),
+                            ("flange_compliance", "off")):
+                if v[key] != ok:
+                    raise ModelFileError(
+                        f"{where('integration', key)}: integration = 'linear_implicit' needs "
+                        f"{key} = '{ok}', not '{v[key]}'")
         vert, irr = v["vertical_irregularities"], str(v["irregularities"])
         if vert not in VERTICAL_SOURCES:
             raise ModelFileError(f"{where('vertical_irregularities')}: vertical_irregularities = "
@@ -608,6 +626,31 @@ def load_model(path=None) -> Model:
     if vehicle_sections:
         m.vehicle = vehicle_from_sections(vehicle_sections, _wheelset_of(vals), name, str(p))
     return m.check()
+
+
+def refuse_linear_implicit(model, path: str) -> None:
+    """Refuse ``integration = linear_implicit`` on a path whose contact element has no
+    linearised step (the curved track's element in its moving frame).
+
+    Parameters
+    ----------
+    model : Model
+        the model
+    path : str
+        what refuses it, for the message
+
+    Raises
+    ------
+    ModelFileError
+        where the model sets ``integration`` to ``linear_implicit`` (naming the model file or
+        the ``--set`` that gave it)
+    """
+    if model["integration"] == "newton":
+        return
+    raise ModelFileError(f"{model.origin('integration')}: integration = "
+                         f"'{model['integration']}' is not available for {path}: it is the "
+                         "contact element's on tangent track (exurail run of a wheelset or a "
+                         "vehicle, compare, sweep, critical-speed); set integration = newton")
 
 
 #: what accepts ``flange_compliance = hertz`` (:func:`refuse_flange_compliance`)

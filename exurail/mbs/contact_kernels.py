@@ -50,15 +50,20 @@ def _forces_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, 
 @njit(cache=True)
 def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
                   loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
-                  status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status):
+                  status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status,
+                  jac_v, block_v):
     """Block-diagonal Jacobian ``-(f_q dQ/dq + f_qt dQ/dq_t)`` of all wheelsets into ``jac``
     (6N x 6N, zero outside the 6 x 6 blocks); work arrays passed in. With ``given`` the force
     kernel's results at this very state (``base_res``, ``base_out``, ``base_status``) are the
-    base point (:func:`~exurail.mbs.wheelset._jacobian_work`)."""
+    base point (:func:`~exurail.mbs.wheelset._jacobian_work`). ``jac_v``, ``block_v`` (6N x 6N
+    and 6 x 6; ``jac``, ``block`` themselves for the usual sum): the rate part
+    ``-f_qt dQ/dq_t`` goes into ``jac_v``, the coordinate part stays in ``jac``
+    (``integration = linear_implicit`` needs them apart)."""
     n = x_ref.size
     for i in range(6 * n):
         for j in range(6 * n):
             jac[i, j] = 0.0
+            jac_v[i, j] = 0.0
     first = 0
     for k in range(n):
         o = 6 * k
@@ -79,13 +84,14 @@ def _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref
         st = _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, qa,
                             q_t[o:o + 6], loads[k, 0], loads[k, 1], prev[k], geo, out[k],
                             f_q, f_qt, block, base, pert, pert2, qq, vv, geo_b, prev_w,
-                            key[k], cache[k], bool(True), g)
+                            key[k], cache[k], bool(True), g, block_v)
         status[k] = st
         if st != 0 and first == 0 and _hard(st):
             first = st
         for i in range(6):
             for j in range(6):
                 jac[o + i, o + j] = block[i, j]
+                jac_v[o + i, o + j] = block_v[i, j]
     return first
 
 
@@ -116,15 +122,16 @@ def _forces_step(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref,
 def _jacobian_step(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q, q_t,
                    loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2, qa, qq, vv,
                    status, geo_b, prev_w, key, cache, given, base_res, base_out, base_status,
-                   stiffness, geo_s, clamped):
+                   stiffness, geo_s, clamped, jac_v, block_v):
     """The Jacobian user function's call (:meth:`~exurail.mbs.contact.WheelRailContact.jacobian`):
     :func:`_jacobian_all`, with ``stiffness`` the constraint's geometric stiffness added
-    (:func:`_geometric_stiffness`), then the clamped evaluations counted as
-    :func:`_forces_step`. Returns the first hard status (0: none)."""
+    (:func:`_geometric_stiffness`, into ``jac``), then the clamped evaluations counted as
+    :func:`_forces_step`; ``jac_v``, ``block_v`` as :func:`_jacobian_all`'s (``jac``,
+    ``block`` for the sum Exudyn asks for). Returns the first hard status (0: none)."""
     first = _jacobian_all(mode, kind, table, params, material, ix0, idx, ial, iga, x_ref, q,
                           q_t, loads, prev, geo, out, f_q, f_qt, jac, block, base, pert, pert2,
                           qa, qq, vv, status, geo_b, prev_w, key, cache, given, base_res,
-                          base_out, base_status)
+                          base_out, base_status, jac_v, block_v)
     if stiffness:
         _geometric_stiffness(kind, table, params, ix0, idx, ial, iga, x_ref, q, loads, f_q, jac,
                              geo_s)
@@ -151,6 +158,28 @@ def _converged_forces(mode, kind, table, params, material, ix0, idx, ial, iga, x
         trk[k, 0] = al
         trk[k, 1] = dal
     return first
+
+
+@njit(cache=True)
+def _linear_step_parts(res, k, d, q, v, f, c, cj, qr, s, off):
+    """``integration = linear_implicit``'s affine parts
+    (:meth:`~exurail.mbs.contact.WheelRailContact._linearise`): the contact object's force
+    ``f = res + k q + d v`` (``res`` the forces at ``q``, ``v``; ``k``, ``d`` the stiffness and
+    damping, 6N x 6N) and the z/roll rows ``s = -cj``, ``off = cj qr - c`` (``c``, ``cj`` the
+    rows and their Jacobian at ``qr``, reference + displacement), so that ``s qr + off = -c``
+    at the state and ``s q + off = 0`` is the linearised ``c = 0``."""
+    n = q.size
+    for i in range(n):
+        acc = res[i]
+        for j in range(n):
+            acc += k[i, j] * q[j] + d[i, j] * v[j]
+        f[i] = acc
+    for i in range(c.size):
+        acc = 0.0
+        for j in range(qr.size):
+            s[i, j] = -cj[i, j]
+            acc += cj[i, j] * qr[j]
+        off[i] = acc - c[i]
 
 
 @njit(cache=True)

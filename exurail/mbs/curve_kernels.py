@@ -113,7 +113,7 @@ def _curve_jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, x_r
                           qq, vv, status, geo_b, prev_w, key, cache,
                           # never a reused base point: the curved element's residual is in the
                           # moving frame with the fictitious loads (the arrays are not read)
-                          bool(False), q, out, status)
+                          bool(False), q, out, status, jac_c, block)
     jacobian_to_frame(jac_c, jac, rot, q, q_t, inertia, f_q, f_qt)
     return first
 

@@ -227,13 +227,13 @@ def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, l
     return _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t,
                           load_z, load_mx, prev, geo, out, f_q, f_qt, jac, np.empty(6),
                           np.empty(6), np.empty(6), q.copy(), q_t.copy(), np.empty(geo.size),
-                          np.empty(6), np.zeros(3), np.empty(geo.size), bool(False))
+                          np.empty(6), np.zeros(3), np.empty(geo.size), bool(False), -1, jac)
 
 
 @njit(cache=True)
 def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, load_z,
                    load_mx, prev, geo, out, f_q, f_qt, jac, base, pert, pert2, qq, vv, geo_b,
-                   prev_w, key, cache, clamp, given=-1):
+                   prev_w, key, cache, clamp, given, jac_v):
     """:func:`_jacobian` with its work arrays passed in (no allocation): ``base, pert, pert2``
     of length 6, ``qq``, ``vv`` copies of ``q``, ``q_t``, ``geo_b`` of ``geo``'s length,
     ``prev_w`` of length 6, ``key`` (3) and ``cache`` (``geo``'s length) the geometry cache of
@@ -242,7 +242,9 @@ def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q
     status :data:`CLAMPED`), in the base point and the y' columns. ``given >= 0``: the caller
     has evaluated the base point at this very state (its forces in ``base``, its outputs in
     ``out``, ``given`` its status: the force user function's call just before), so it is not
-    evaluated again; only its geometry is taken (from the cache).
+    evaluated again; only its geometry is taken (from the cache). ``jac_v`` (6 x 6; ``jac``
+    itself for the usual sum): the rate columns ``-f_qt dQ/dq_t`` go there instead of into ``jac``
+    (``integration = linear_implicit`` needs the stiffness and damping parts apart).
 
     The geometry depends on y' and ga only: the yaw and rate columns reuse the base point's
     (``geo_b``, no look-up). With multiplier normal forces the perturbed evaluations start
@@ -275,9 +277,11 @@ def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q
         if out[I_RIGHT] > 0.0:
             prev_w[2] = out[I_RIGHT + 10] / out[I_RIGHT]
             prev_w[3] = out[I_RIGHT + 11] / out[I_RIGHT]
+    jv = jac_v
     for i in range(6):
         for j in range(6):
             jac[i, j] = 0.0
+            jv[i, j] = 0.0
     for j in range(6):
         if j != 0 and j != 2 and j != 3 and j != 5:      # forces do not depend on x, z, roll, spin
             h = 1e-7
@@ -333,7 +337,7 @@ def _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q
                     return s1
             vv[j] = q_t[j]
             for i in range(6):
-                jac[i, j] -= f_qt * sgn * (pert[i] - base[i]) / h
+                jv[i, j] -= f_qt * sgn * (pert[i] - base[i]) / h
     return 0
 
 

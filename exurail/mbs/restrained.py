@@ -211,7 +211,8 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
                                         yaw0=yaw0, friction=friction, young=model["young_Pa"],
                                         poisson=model["poisson"], polach=polach,
                                         normal_forces="multiplier",
-                                        liftoff_window=model["liftoff_window_s"])
+                                        liftoff_window=model["liftoff_window_s"],
+                                        integration=model["integration"])
     c = element.wheelsets[0]
     add_restraint(mbs, c.node, model["ky_Npm"], model["kpsi_Nmprad"], model["cy_Nspm"],
                   model["cpsi_Nmsprad"])

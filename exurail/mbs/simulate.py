@@ -18,7 +18,7 @@ from ..methods.registry import spec_of
 from ..errors import ExurailError, SimulationError
 from ..track.irregularity_data import Irregularities
 from ..modelfile import Model
-from ..modelfile import refuse_flange_compliance, start_position
+from ..modelfile import refuse_flange_compliance, refuse_linear_implicit, start_position
 from ..mechanics.polach import creep_law_options
 from ..outputs.progress import Progress
 from ..outputs.results import _K, RunResult, _columns
@@ -83,6 +83,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
     if design is not None:
         refuse_flange_compliance(model, f"curved track (curve_radius_m = "
                                         f"{float(model['curve_radius_m']):g} m)")
+        refuse_linear_implicit(model, f"curved track (curve_radius_m = "
+                                      f"{float(model['curve_radius_m']):g} m)")
     elif not spec_of(method).compliant_normal:
         refuse_flange_compliance(model, f"the {method.name} method (" + (
             "its flange is a spring already" if constrained else
@@ -107,7 +109,8 @@ def simulate(model: Model, track: WheelsetTrack, method, irr: Irregularities, pr
                                             x0=[start_position(model, irr)],
                                             normal_forces=model["normal_forces"],
                                             liftoff=liftoff,
-                                            flange_compliance=compliance, **kw)
+                                            flange_compliance=compliance,
+                                            integration=model["integration"], **kw)
         c = element.wheelsets[0]
     else:
         # z and roll free: add_wheelset hands it to add_reference_wheelset (its own pre-step)

@@ -128,12 +128,16 @@ def simulate_vehicle(model, track, method, irr, profile: str = "", progress: boo
     mbs = SC.AddSystem()
     constrained = spec_of(method).constrained
     design = vehicle_design(model, x0)
+    if design is not None:
+        from ..modelfile import refuse_linear_implicit
+        refuse_linear_implicit(model, f"a vehicle on curved track (curve_radius_m = "
+                                      f"{float(model['curve_radius_m']):g} m)")
     veh = create_vehicle(mbs, model.vehicle, method, irr, speed, x0, y0_m=model["y0_m"],
                          yaw0_rad=model["yaw0_rad"], friction=friction,
                          young=model["young_Pa"], poisson=model["poisson"], polach=polach,
                          normal_forces=model["normal_forces"] if constrained else "multiplier",
                          liftoff_window=model["liftoff_window_s"], design=design,
-                         distance_m=model["distance_m"])
+                         distance_m=model["distance_m"], integration=model["integration"])
     ws = veh.wheelsets
     label = f"run {profile}/{method.name}"
     initial_status = [int(getattr(c, "initial_status", 0)) for c in ws]

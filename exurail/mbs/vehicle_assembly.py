@@ -199,7 +199,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
                    polach: dict | None = None, normal_forces: str = "multiplier",
                    liftoff_window: float = 0.03, bump_stops: bool = True,
                    design=None, distance_m: float | None = None,
-                   corotating_suspension: bool | None = None) -> VehicleIndices:
+                   corotating_suspension: bool | None = None,
+                   integration: str = "newton") -> VehicleIndices:
     """Add the whole vehicle: car body, two bogie frames, four wheelsets and the suspension.
 
     The car body at station ``x0_m``, the bogies at ``vehicle.bogie_x_m`` and the wheelsets at
@@ -276,6 +277,9 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         and the Cartesian springs would carry the centripetal load by lateral deflection),
         ``False`` on tangent track (roll and yaw of milliradians; ``balance`` normal forces read
         the Cartesian connectors' global force outputs and refuse the co-rotating ones)
+    integration : str
+        ``"newton"`` (default) or ``"linear_implicit"``: the contact element's step
+        (:class:`exurail.mbs.contact.WheelRailContact`; tangent track, constraint methods)
 
     Returns
     -------
@@ -315,6 +319,10 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         from .curve import create_curved_contact
         if distance_m is None:
             raise InputError("create_vehicle: a curved layout needs distance_m")
+        if integration != "newton":
+            raise InputError(f"create_vehicle: integration = {integration!r} is not available "
+                             "on a curved layout (the curved contact element has no "
+                             "linearised step); use integration = 'newton'")
         contact = create_curved_contact(
             mbs, method, irregularities, speed_mps, design, ws, x0=xs, distance=distance_m,
             y0=y0_m, yaw0=yaw0_rad, spin_rate0=spins, friction=friction, young=young,
@@ -326,7 +334,8 @@ def create_vehicle(mbs, vehicle: Vehicle, method, irregularities, speed_mps: flo
         contact = create_wheel_rail_contact(
             mbs, method, irregularities, speed_mps, ws, x0=xs, y0=y0_m, yaw0=yaw0_rad,
             spin_rate0=spins, friction=friction, young=young, poisson=poisson, polach=polach,
-            normal_forces=normal_forces, liftoff_window=liftoff_window, static_load=static)
+            normal_forces=normal_forces, liftoff_window=liftoff_window, static_load=static,
+            integration=integration)
         wheelsets = list(contact.wheelsets)
     else:
         contact = None

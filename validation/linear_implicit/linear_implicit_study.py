@@ -1,0 +1,108 @@
+"""Criteria L1 and L2 of ``integration = linear_implicit`` (CRITERIA.md, written before the runs)
+against ``integration = newton``; writes ``study.json`` beside this file.
+
+L1: new S1002, no irregularities, y0 = 3 mm, 40 m at 5 m/s; per method the y(t) difference from
+``newton`` at h = 0.75 ms (RMS over the run, over the RMS of that reference's y) of
+``linear_implicit`` at h = 3 ms against ``newton`` at h = 3 ms: holds where it is at most
+``max(2 x newton's, 0.02)``. L2: the default scenario (150 m, 5 m/s, default irregularities),
+new and worn: ``linear_implicit`` completes where ``newton`` does, y RMS within 5 % and the mean of
+``N_left_N + N2_left_N`` within 0.5 % of ``newton``'s.
+
+    PYTHONPATH=. python validation/linear_implicit/linear_implicit_study.py [--only L1|L2]
+
+About a minute of CPU with the numba cache warm (progress on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from exurail.mbs.simulate import simulate
+from exurail.modelfile import load_model
+from exurail.scenarios.run import build_method, build_track, irregularities_for
+
+HERE = Path(__file__).resolve().parent
+METHODS = ("lut", "expfit", "conicity")
+#: L1's floor and factor, L2's tolerances (CRITERIA.md)
+L1_FLOOR, L1_FACTOR = 0.02, 2.0
+L2_Y_RMS, L2_N_MEAN = 0.05, 0.005
+
+
+def _run(model, meth, prof):
+    track = build_track(model, prof)
+    return simulate(model, track, build_method(meth, track, model), irregularities_for(model),
+                    prof, progress=False)
+
+
+def smooth_errors(meth: str) -> dict:
+    """L1 for one method: the two relative y errors and the verdict."""
+    base = load_model().set(["irregularities=none", "y0_m=0.003", "distance_m=40",
+                             "output_step_s=0.003"])
+    ref = _run(base.set(["step_s=0.00075"]), meth, "new")
+    runs = {"newton_3ms": _run(base, meth, "new"),
+            "linear_implicit_3ms": _run(base.set(["integration=linear_implicit"]), meth, "new")}
+    t, yr = ref.data["t_s"], ref.data["y_m"]
+    res = {"statuses": {"newton_0.75ms": ref.status,
+                        **{k: r.status for k, r in runs.items()}}}
+    for k, r in runs.items():
+        y = np.interp(t, r.data["t_s"], r.data["y_m"])
+        res[k] = float(np.sqrt(np.mean((y - yr) ** 2)) / np.sqrt(np.mean(yr ** 2)))
+    res["allowed"] = max(L1_FACTOR * res["newton_3ms"], L1_FLOOR)
+    res["holds"] = bool(all(s == "complete" for s in res["statuses"].values())
+                        and res["linear_implicit_3ms"] <= res["allowed"])
+    return res
+
+
+def main_job(prof: str, meth: str) -> dict:
+    """L2 for one profile and method."""
+    base = load_model()
+    d = {}
+    for name, model in (("newton", base), ("linear_implicit",
+                                           base.set(["integration=linear_implicit"]))):
+        r = _run(model, meth, prof)
+        y, n = r.data["y_m"], r.data["N_left_N"] + r.data["N2_left_N"]
+        d[name] = {"status": r.status, "message": r.message,
+                   "y_rms_mm": float(np.sqrt(np.mean(y ** 2)) * 1e3),
+                   "N_left_mean_N": float(np.mean(n)), "solve_s": float(r.wall_s)}
+    a, b = d["newton"], d["linear_implicit"]
+    ok = a["status"] != "complete" or b["status"] == "complete"
+    if a["status"] == b["status"] == "complete":
+        d["y_rms_change"] = b["y_rms_mm"] / a["y_rms_mm"] - 1.0
+        d["N_left_mean_change"] = b["N_left_mean_N"] / a["N_left_mean_N"] - 1.0
+        ok = ok and abs(d["y_rms_change"]) <= L2_Y_RMS and abs(
+            d["N_left_mean_change"]) <= L2_N_MEAN
+    d["holds"] = bool(ok)
+    return d
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", choices=("L1", "L2"), default=None)
+    args = ap.parse_args(argv)
+    path = HERE / "study.json"
+    out = json.loads(path.read_text()) if path.exists() else {}
+    if args.only in (None, "L1"):
+        out["L1"] = {}
+        for meth in METHODS:
+            print(f"L1 {meth} ...", file=sys.stderr, flush=True)
+            out["L1"][meth] = smooth_errors(meth)
+    if args.only in (None, "L2"):
+        out["L2"] = {}
+        for prof in ("new", "worn"):
+            for meth in METHODS:
+                print(f"L2 {prof} {meth} ...", file=sys.stderr, flush=True)
+                out["L2"][f"{prof}_{meth}"] = main_job(prof, meth)
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(out, indent=1) + "\n")
+    tmp.replace(path)
+    print(json.dumps({k: {c: v["holds"] for c, v in out[k].items()} for k in out}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
