@@ -16,6 +16,9 @@ slows all of them alike and the ratios hold):
   constraints and the suspension unchanged), same step and Newton settings;
 * ``single_wheelset_lut_rtf``: the source study's single wheelset (``models/single_wheelset``),
   LUT, over ``--wheelset-distance``;
+* ``vehicle_lut_linear_implicit_*``, ``single_wheelset_lut_linear_implicit_rtf``: the same two
+  LUT runs with ``integration = linear_implicit`` (the contact linearised once per step, no
+  Python call inside the solve; docs/run.md), in the same rounds;
 * ``contact_us_per_wheelset_evaluation``: the compiled contact kernel of the vehicle element
   (:func:`exurail.mbs.contact._forces_all`) timed at Newton iterates recorded from the run,
   per wheelset [us]; ``two_point_fraction``: the share of those evaluations with a second
@@ -357,8 +360,12 @@ def main(argv=None):
         V.simulate_vehicle(short, track, lut, vehicle_irregularities(short), "new",
                            progress=False)
     res = {k: [] for k in ("lut", "reference", "floor", "wheelset", "baseline_lut",
-                           "baseline_floor", "kept_lut")}
-    cpu = {"lut": [], "baseline_lut": [], "kept_lut": []}
+                           "baseline_floor", "kept_lut", "linear_lut", "linear_wheelset")}
+    cpu = {"lut": [], "baseline_lut": [], "kept_lut": [], "linear_lut": []}
+    lin_model = model.set(["integration=linear_implicit"])
+    lin_wmodel = wmodel.set(["integration=linear_implicit"])
+    V.simulate_vehicle(lin_model.set(["distance_m=0.6"]), track, lut, irr, "new",
+                       progress=False)
     status = {}
     for _ in range(args.repeats):
         r, c = lut_run(model, track, lut, irr)
@@ -377,9 +384,16 @@ def main(argv=None):
             res["kept_lut"].append(r.rtf)
             cpu["kept_lut"].append(c)
             status["kept_lut"] = r.status
+        r, c = lut_run(lin_model, track, lut, irr)
+        res["linear_lut"].append(r.rtf)
+        cpu["linear_lut"].append(c)
+        status["linear_lut"] = r.status
         r = simulate(wmodel, wtrack, wlut, wirr, "new", progress=False)
         res["wheelset"].append(r.rtf)
         status["wheelset"] = r.status
+        r = simulate(lin_wmodel, wtrack, wlut, wirr, "new", progress=False)
+        res["linear_wheelset"].append(r.rtf)
+        status["linear_wheelset"] = r.status
         r = V.simulate_vehicle(ref_model, track, ref, ref_irr, "new", progress=False)
         res["reference"].append(r.rtf)
         status["reference"] = r.status
@@ -397,6 +411,9 @@ def main(argv=None):
            "vehicle_reference_rtf": max(res["reference"]),
            "engine_floor_rtf": max(res["floor"]),
            "single_wheelset_lut_rtf": max(res["wheelset"]),
+           "vehicle_lut_linear_implicit_rtf": max(res["linear_lut"]),
+           "vehicle_lut_linear_implicit_cpu_us_per_step": min(cpu["linear_lut"]) / steps * 1e6,
+           "single_wheelset_lut_linear_implicit_rtf": max(res["linear_wheelset"]),
            "contact_us_per_wheelset_evaluation": us_eval,
            "two_point_fraction": two,
            "vehicle_lut_us_per_step": h / max(res["lut"]) * 1e6,
@@ -426,6 +443,10 @@ def main(argv=None):
           "[goal >= 3]")
     print(f"  single wheelset LUT real-time factor {out['single_wheelset_lut_rtf']:6.2f}  "
           "[goal >= 150]")
+    print(f"  integration = linear_implicit (opt-in; same rounds): vehicle LUT real-time factor "
+          f"{out['vehicle_lut_linear_implicit_rtf']:.2f} (process CPU "
+          f"{out['vehicle_lut_linear_implicit_cpu_us_per_step']:.0f} us/step), single "
+          f"wheelset LUT {out['single_wheelset_lut_linear_implicit_rtf']:.2f}")
     print(f"  contact kernel {us_eval:.1f} us per wheelset evaluation "
           f"({two * 100:.0f} % with a second contact point)")
     print("  counted run (per step): " + ", ".join(
