@@ -1,7 +1,7 @@
 """``integration = linear_implicit`` against ``newton``: criteria L1 (the smooth case's
-integration error) and L2 (the main job's statistics) of CRITERIA.md, each run live
+integration error), L2 (the main job's statistics) and V1 (the vehicle's) of CRITERIA.md, each run live
 (linear_implicit_study.py's functions). Where a criterion failed when measured (the LUT: L1
-0.0205 against 0.02, L2 worn a lift-off stop at 122.4 m), a strict xfail with the numbers:
+0.0205 against 0.02, L2 worn and V1 new a lift-off stop), a strict xfail with the numbers:
 README.md."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from linear_implicit_study import L1_FLOOR, main_job, smooth_errors  # noqa: E402
+from linear_implicit_study import L1_FLOOR, main_job, smooth_errors, vehicle_job  # noqa: E402
 
 L1_LUT = pytest.mark.xfail(strict=True, reason=(
     "measured 2026-12-18 (study.json): the LUT's y error 0.0205 against the allowed 0.02 "
@@ -38,5 +38,22 @@ def test_smooth_integration_error(meth):
     pytest.param("worn", "lut", marks=L2_WORN_LUT), ("worn", "expfit"), ("worn", "conicity")])
 def test_main_job_statistics(profile, meth):
     d = main_job(profile, meth)
+    print(profile, meth, {k: v for k, v in d.items() if k != "holds"})
+    assert d["holds"], d
+
+
+V1_NEW_LUT = pytest.mark.xfail(strict=True, reason=(
+    "measured 2026-12-18 (study.json): the vehicle's new LUT stops at 149.2 m (t = 4.34 s) by "
+    "a lift-off with wheelset 1 at y' = 11.3 mm (on its flange, -270 kN on the right wheel's "
+    "30 ms mean) where newton completes the 200 m; the cause not examined (presumably the "
+    "rows linearised about the step-end prediction miss the flange root's kink within a "
+    "step; README.md)"))
+
+
+@pytest.mark.parametrize("profile,meth", [
+    pytest.param("new", "lut", marks=V1_NEW_LUT), ("new", "expfit"), ("new", "conicity"),
+    ("worn", "lut"), ("worn", "expfit"), ("worn", "conicity")])
+def test_vehicle_statistics(profile, meth):
+    d = vehicle_job(profile, meth)
     print(profile, meth, {k: v for k, v in d.items() if k != "holds"})
     assert d["holds"], d

@@ -6,9 +6,11 @@ L1: new S1002, no irregularities, y0 = 3 mm, 40 m at 5 m/s; per method the y(t) 
 ``linear_implicit`` at h = 3 ms against ``newton`` at h = 3 ms: holds where it is at most
 ``max(2 x newton's, 0.02)``. L2: the default scenario (150 m, 5 m/s, default irregularities),
 new and worn: ``linear_implicit`` completes where ``newton`` does, y RMS within 5 % and the mean of
-``N_left_N + N2_left_N`` within 0.5 % of ``newton``'s.
+``N_left_N + N2_left_N`` within 0.5 % of ``newton``'s. V1: the Manchester vehicle, 30 m/s,
+default irregularities, 200 m, new and worn: completes where ``newton`` does, y_1 RMS within
+5 %, Y_1L RMS within 10 %, Q_1L mean within 0.5 %.
 
-    PYTHONPATH=. python validation/linear_implicit/linear_implicit_study.py [--only L1|L2]
+    PYTHONPATH=. python validation/linear_implicit/linear_implicit_study.py [--only L1|L2|V1]
 
 About a minute of CPU with the numba cache warm (progress on stderr).
 """
@@ -31,6 +33,8 @@ METHODS = ("lut", "expfit", "conicity")
 #: L1's floor and factor, L2's tolerances (CRITERIA.md)
 L1_FLOOR, L1_FACTOR = 0.02, 2.0
 L2_Y_RMS, L2_N_MEAN = 0.05, 0.005
+V1_Y_RMS, V1_YL_RMS, V1_Q_MEAN = 0.05, 0.10, 0.005
+VEHICLE = HERE.parents[1] / "models" / "manchester_vehicle"
 
 
 def _run(model, meth, prof):
@@ -80,9 +84,37 @@ def main_job(prof: str, meth: str) -> dict:
     return d
 
 
+def vehicle_job(prof: str, meth: str) -> dict:
+    """V1 for one profile and method."""
+    from exurail.mbs.vehicle import simulate_vehicle
+    from exurail.scenarios.vehicle_run import vehicle_irregularities
+    base = load_model(VEHICLE).set(["speed_mps=30", "distance_m=200"])
+    track = build_track(base, prof)
+    method = build_method(meth, track, base)
+    d = {}
+    for name, model in (("newton", base), ("linear_implicit",
+                                           base.set(["integration=linear_implicit"]))):
+        r = simulate_vehicle(model, track, method, vehicle_irregularities(model), prof,
+                             progress=False)
+        dd = r.data
+        d[name] = {"status": r.status, "message": r.message,
+                   "y_1_rms_mm": float(np.sqrt(np.mean(dd["y_1_m"] ** 2)) * 1e3),
+                   "Y_1L_rms_N": float(np.sqrt(np.mean(dd["Y_1L_N"] ** 2))),
+                   "Q_1L_mean_N": float(np.mean(dd["Q_1L_N"])), "solve_s": float(r.wall_s)}
+    a, b = d["newton"], d["linear_implicit"]
+    ok = a["status"] != "complete" or b["status"] == "complete"
+    if a["status"] == b["status"] == "complete":
+        d["changes"] = {k: b[k] / a[k] - 1.0 for k in ("y_1_rms_mm", "Y_1L_rms_N", "Q_1L_mean_N")}
+        c = d["changes"]
+        ok = ok and (abs(c["y_1_rms_mm"]) <= V1_Y_RMS and abs(c["Y_1L_rms_N"]) <= V1_YL_RMS
+                     and abs(c["Q_1L_mean_N"]) <= V1_Q_MEAN)
+    d["holds"] = bool(ok)
+    return d
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--only", choices=("L1", "L2"), default=None)
+    ap.add_argument("--only", choices=("L1", "L2", "V1"), default=None)
     args = ap.parse_args(argv)
     path = HERE / "study.json"
     out = json.loads(path.read_text()) if path.exists() else {}
@@ -97,6 +129,12 @@ def main(argv=None) -> int:
             for meth in METHODS:
                 print(f"L2 {prof} {meth} ...", file=sys.stderr, flush=True)
                 out["L2"][f"{prof}_{meth}"] = main_job(prof, meth)
+    if args.only in (None, "V1"):
+        out["V1"] = {}
+        for prof in ("new", "worn"):
+            for meth in METHODS:
+                print(f"V1 {prof} {meth} ...", file=sys.stderr, flush=True)
+                out["V1"][f"{prof}_{meth}"] = vehicle_job(prof, meth)
     tmp = path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(out, indent=1) + "\n")
     tmp.replace(path)
