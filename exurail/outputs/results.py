@@ -292,6 +292,24 @@ class RunResult:
         return out
 
 
+def linear_note(model) -> str:
+    """The run report's words for ``integration = linear_implicit`` (empty for ``newton``).
+
+    Parameters
+    ----------
+    model : Model
+        the run's model
+
+    Returns
+    -------
+    str
+        ``", integration linear_implicit (...)"`` or ``""``
+    """
+    if model["integration"] == "newton":
+        return ""
+    return (", integration linear_implicit (the constraint methods' contact forces and z/roll "
+            "constraint linearised once per step; docs/run.md)")
+
 def _columns(arr, x_irr, al_irr, ga_irr, x_ref=0.0, friction=None, vl_irr=None,
              cl_irr=None) -> dict:
     """Output columns from the recorded rows (node coordinates are displacements: the absolute
@@ -462,7 +480,8 @@ def summary_markdown(results, model: Model) -> str:
     lines = [f"# exurail run: {model.name}", "",
              f"V = {model['speed_mps']} m/s, distance {model['distance_m']} m, friction "
              f"{model['friction']}, Polach {model['polach']}, irregularities "
-             f"'{model['irregularities']}', generalized-alpha h = {model['step_s']} s.", "",
+             f"'{model['irregularities']}', generalized-alpha h = {model['step_s']} s"
+             f"{linear_note(model)}.", "",
              "| profile | method | status | y RMS / peak [mm] | yaw RMS / peak [mrad] | "
              "Fy_L mean, std / range [kN] | N_L mean, std / peak [kN] | solve [s] | "
              "real-time factor | friction-clip steps |",

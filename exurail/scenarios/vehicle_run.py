@@ -28,7 +28,7 @@ from ..errors import ExurailError, InputError
 from ..geometry.readers import atomic_write_text
 from ..mbs.vehicle import on_curve, simulate_vehicle, vehicle_columns, vehicle_start
 from ..modelfile import AUTO, Model, speeds_of
-from ..outputs.results import write_columns_csv
+from ..outputs.results import linear_note, write_columns_csv
 from ..outputs.assessment import (count_unloaded, delta_q_over_q0, en14363_sliding_mean,
                                   nadal_limit, prudhomme_limit_N, sum_y, t_gamma, y_over_q)
 from ..track.irregularities import Irregularities, from_spec
@@ -401,7 +401,7 @@ def vehicle_summary_markdown(results, model: Model) -> str:
              f"Distance {model['distance_m']:g} m per run, friction {model['friction']}, "
              f"irregularities '{model['irregularities']}' (vertical "
              f"'{model['vertical_irregularities']}'), generalized-alpha h = {model['step_s']} s "
-             f"(reference {model['reference_step_s']} s).", "",
+             f"(reference {model['reference_step_s']} s){linear_note(model)}.", "",
              "Y/Q and ΣY: EN 14363 2 m sliding means every 0.5 m after a 20 Hz low-pass over each "
              f"wheelset's {model['distance_m']:g} m section: the 99.85 % value (ΣY: the larger "
              "magnitude of the 0.15 / 99.85 % values), or the extreme when fewer than 700 "
