@@ -629,8 +629,9 @@ def load_model(path=None) -> Model:
 
 
 def refuse_linear_implicit(model, path: str) -> None:
-    """Refuse ``integration = linear_implicit`` on a path whose contact element has no
-    linearised step (the curved track's element in its moving frame).
+    """Refuse ``integration = linear_implicit`` on a path without a linearised step.
+
+    The curved track's contact element, in its moving frame, has none.
 
     Parameters
     ----------

@@ -227,7 +227,8 @@ def _jacobian(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t, l
     return _jacobian_work(mode, kind, table, params, material, ix0, idx, ial, iga, q, q_t,
                           load_z, load_mx, prev, geo, out, f_q, f_qt, jac, np.empty(6),
                           np.empty(6), np.empty(6), q.copy(), q_t.copy(), np.empty(geo.size),
-                          np.empty(6), np.zeros(3), np.empty(geo.size), bool(False), -1, jac)
+                          np.empty(6), np.zeros(3), np.empty(geo.size), bool(False), np.int64(-1),
+                          jac)
 
 
 @njit(cache=True)
