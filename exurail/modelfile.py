@@ -128,10 +128,13 @@ SCHEMA = {
                     "constraint methods (lut, expfit, conicity) on tangent track: newton (the "
                     "contact forces and the z/roll constraint evaluated at every Newton "
                     "iterate, the default) or linear_implicit (both linearised once per step "
-                    "at its start and Exudyn solving a linear step without Python calls: a "
-                    "fixed cost per step for real-time use, at the price of the forces' "
-                    "second-order change over a step; multiplier normal forces, liftoff = "
-                    "stop, flange_compliance = off; docs/run.md, 'Linear-implicit steps')"),
+                    "about the state predicted at the step's end and Exudyn solving a linear "
+                    "step without Python calls: a fixed cost per step for real-time use, at "
+                    "the price of force histories (expfit, LUT) and LUT displacements that "
+                    "differ from newton's; multiplier normal forces, liftoff = "
+                    "stop, flange_compliance = off; curved track, critical-speed and modes "
+                    "refuse linear_implicit; the reference model does not use it; docs/run.md, "
+                    "'Linear-implicit steps')"),
     "reference_max_flight_s": ("scenario", float, 0.0, (0.0, 1e9),
                                "the reference model's opt-in stop on a flight: a wheel without "
                                "any contact for this long stops the run; 0 (default): off, "
@@ -651,7 +654,7 @@ def refuse_linear_implicit(model, path: str) -> None:
     raise ModelFileError(f"{model.origin('integration')}: integration = "
                          f"'{model['integration']}' is not available for {path}: it is the "
                          "contact element's on tangent track (exurail run of a wheelset or a "
-                         "vehicle, compare, sweep, critical-speed); set integration = newton")
+                         "vehicle, compare, sweep); set integration = newton")
 
 
 #: what accepts ``flange_compliance = hertz`` (:func:`refuse_flange_compliance`)

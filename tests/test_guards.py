@@ -89,7 +89,7 @@ def _jacobian(e, q, q_t, stale=np.nan):
                           0.0, np.zeros(4), np.empty(N_GEOMETRY), np.zeros(N_OUT), 1.0, 0.0,
                           jac, np.empty(6), pert, pert2, q.copy(), q_t.copy(),
                           np.empty(N_GEOMETRY), np.empty(6), np.zeros(3),
-                          np.empty(N_GEOMETRY), False)
+                          np.empty(N_GEOMETRY), False, np.int64(-1), jac)
     return st, jac
 
 

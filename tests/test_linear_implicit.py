@@ -17,8 +17,9 @@ import pytest
 
 import exudyn as exu
 
+from exurail.cli import main
 from exurail.errors import ExurailError
-from exurail.mbs.contact import create_wheel_rail_contact
+from exurail.mbs.contact import create_wheel_rail_contact, pre_step_hooks, state_time
 from exurail.mbs.simulate import simulate
 from exurail.mbs.vehicle import simulate_vehicle
 from exurail.mbs.wheelset import simulation_settings
@@ -66,10 +67,10 @@ def test_smooth_run_follows_newton():
     assert err <= 0.01, err
 
 
-def _element(integration):
+def _element(integration, method="lut"):
     model = load_model()
     track = build_track(model, "new")
-    meth = build_method("lut", track, model)
+    meth = build_method(method, track, model)
     irr = irregularities_for(model)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -146,3 +147,80 @@ def test_curved_track_is_refused_by_name():
         _run([LIN, "curve_radius_m=1200", "tangent_m=5", "transition_m=5", "distance_m=20"], "lut")
     msg = str(e.value)
     assert "--set integration=linear_implicit" in msg and "curved track" in msg, msg
+
+
+def test_the_step_is_the_kernels_first_order_model_about_the_prediction():
+    """At a pre-step of a solve (conicity, y0 = 2 mm, default irregularities, the 40th step):
+    (a) the linearisation point is the step-end prediction q + h q_t; (b) the contact object's
+    stiffness and damping are the newton path's Jacobian user function at that point (the
+    geometric stiffness of the rows included); (c) its force model reproduces the kernel's
+    forces at the point moved by 1 um in y and by 1e-4 m/s in y_t to first order; (d) the
+    rows S q + offset give -c at the point (c the rows' kernel there). Seen red (2026-12-18):
+    (a) with the predictor off (h = 0); (b) with the geometric stiffness dropped from the
+    linear path; (c) with K q0 left out of the force vector."""
+    SC, mbs, el = _element("linear_implicit", "conicity")
+    seen = {}
+
+    def hook(mbs_, t):
+        seen["n"] = seen.get("n", 0) + 1
+        if seen["n"] != 40:
+            return True
+        q, v = el.coordinates(mbs_)
+        h = t - state_time(mbs_)
+        q0, v0 = el._q_lin.copy(), el._v_lin.copy()
+        seen["pred"] = (np.max(np.abs(q0 - (q + h * v))), h)
+        k, d, f = el._jac.copy(), el._jac_v.copy(), el._f_lin.copy()
+        s_lin, off, qr0 = el._s_lin.copy(), el._off_lin.copy(), el._qr_lin.copy()
+        el.force(mbs_, t, 0, list(q0), list(v0))
+        kn = el.jacobian(mbs_, t, 0, list(q0), list(v0), 1.0, 0.0).copy()
+        el.force(mbs_, t, 0, list(q0), list(v0))
+        dn = el.jacobian(mbs_, t, 0, list(q0), list(v0), 0.0, 1.0).copy()
+        seen["kd"] = (np.max(np.abs(k - kn)) / np.max(np.abs(kn)),
+                      np.max(np.abs(d - dn)) / np.max(np.abs(dn)))
+        f0 = np.array(el.force(mbs_, t, 0, q0.copy(), v0.copy()))
+        errs = []
+        for dq, dv in ((1e-6, 0.0), (0.0, 1e-4)):
+            qq, vv = q0.copy(), v0.copy()
+            qq[1] += dq
+            vv[1] += dv
+            fk = np.array(el.force(mbs_, t, 0, qq, vv))
+            fl = f - k @ qq - d @ vv
+            errs.append(np.max(np.abs(fl - fk)) / np.max(np.abs(fk - f0)))
+        seen["first_order"] = errs
+        el.constraint(mbs_, t, 0, qr0.copy(), v0, False)
+        seen["rows"] = np.max(np.abs(s_lin @ qr0 + off + el._c))
+        return True
+    pre_step_hooks(mbs).hooks.append(hook)
+    exu.config.printToConsole = False
+    try:
+        mbs.SolveDynamic(simulation_settings(0.15, unknowns=9))
+    finally:
+        exu.config.printToConsole = True
+    err, h = seen["pred"]
+    assert h > 1e-3 and err <= 1e-12, seen["pred"]
+    assert max(seen["kd"]) <= 1e-9, seen["kd"]
+    assert max(seen["first_order"]) <= 0.02, seen["first_order"]
+    assert seen["rows"] <= 1e-12, seen["rows"]
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["modes", "models/single_wheelset", "--json"], ["exurail modes", "eigenvalue"]),
+    (["critical-speed", "models/restrained_wheelset", "--json"],
+     ["exurail critical-speed", "validated with newton"]),
+])
+def test_analyses_without_a_linear_step_refuse_it(argv, words, capsys):
+    """modes (no time steps) and critical-speed (no criterion for it) refuse the key by name
+    (the review of 2026-12-18 found both accepting it without effect or check)."""
+    assert main(argv + ["--set", LIN]) == 1
+    err = capsys.readouterr().err
+    for w in ["--set integration=linear_implicit", "set integration = newton", *words]:
+        assert w in err, (w, err)
+
+
+def test_the_reference_says_it_does_not_use_it(tmp_path, capsys):
+    """The reference model integrates its own element with newton steps: a warning on stderr,
+    not a silent key."""
+    assert main(["run", "--method", "reference", "--profile", "new", "--set", LIN, "--set",
+                 "distance_m=0.5", "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "integration = linear_implicit is not used by the reference model" in err, err

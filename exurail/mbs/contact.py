@@ -661,8 +661,9 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         c0 + C (q - q0)``: ``scalingMarker0 = -C``, ``offset = C q0 - c0`` (the same rows; the
         sign keeps the multipliers' meaning). Exudyn then solves a
         linear step (one Newton iteration, no Python call inside it); what it leaves out is the
-        forces' and the rows' second-order change between ``q0`` and the step's end. A stop
-        found at ``q0`` (a hard kernel status) names the state's time."""
+        forces' and the rows' second-order change between ``q0`` and the step's end. A hard
+        kernel status at ``q0`` stops the run with the state's time and position (the
+        message's status says what the prediction met)."""
         lq, lv, lr = self._q_lin, self._v_lin, self._qr_lin
         np.multiply(v, h, out=lq)
         lr[:] = qr
@@ -689,15 +690,17 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                 (self._res, self._jac, self._jac_v, lq, lv, self._f_lin, self._c, self._cj, lr,
                  self._s_lin, self._off_lin))
         fa, ja, ca, pa = self._lin_args
+        # a hard status at the prediction stops the run with the state's time and position
+        # (the newton path's messages: _fail adds the absolute x; the rows' q is absolute)
         st = self._compiled("_lin_force_call", _forces_step, fa, True)
         if st != 0:
-            self._fail(t, lq, self._status_lin)
+            self._fail(t, q, self._status_lin)
         st = self._compiled("_lin_jacobian_call", _jacobian_step, ja, True)
         if st != 0:
-            self._fail(t, lq, self._status_lin)
+            self._fail(t, q, self._status_lin)
         st, k = self._compiled("_lin_constraints_call", _constraints_all, ca, True)
         if st != 0:
-            self.wheelsets[k].fail(st, t, lq[6 * k:6 * k + 6])
+            self.wheelsets[k].fail(st, t, np.asarray(qr[6 * k:6 * k + 6]))
         # written as -C q - (c0 - C q0) = 0: Exudyn's multipliers of a built-in coordinate
         # vector have the opposite sign of its user-function rows' (measured), so the rows'
         # multipliers keep the meaning the loads read from them have with newton

@@ -199,6 +199,10 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
     from ..modelfile import refuse_flange_compliance
     refuse_flange_compliance(model, "the critical-speed search's constant-speed runs "
                                     "(exurail.mbs.restrained.run_constant_speed)")
+    from ..modelfile import refuse_linear_implicit
+    refuse_linear_implicit(model, "the critical-speed search's constant-speed runs "
+                                  "(exurail.mbs.restrained.run_constant_speed; validated with "
+                                  "newton steps only)")
     for name, v in (("speed", speed), ("duration", duration), ("step", step)):
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"run_constant_speed: {name} = {v!r} must be positive")
@@ -211,8 +215,7 @@ def run_constant_speed(model: Model, method, speed: float, duration: float, y0: 
                                         yaw0=yaw0, friction=friction, young=model["young_Pa"],
                                         poisson=model["poisson"], polach=polach,
                                         normal_forces="multiplier",
-                                        liftoff_window=model["liftoff_window_s"],
-                                        integration=model["integration"])
+                                        liftoff_window=model["liftoff_window_s"])
     c = element.wheelsets[0]
     add_restraint(mbs, c.node, model["ky_Npm"], model["kpsi_Nmprad"], model["cy_Nspm"],
                   model["cpsi_Nmsprad"])

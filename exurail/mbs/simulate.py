@@ -451,9 +451,10 @@ def warn_initial_status(label: str, statuses, stream=None) -> None:
 
 
 def warn_liftoff_window(label: str, model: Model, stream=None) -> None:
-    """Warn on stderr where a reference run's model sets ``liftoff_window_s`` (not used by it).
+    """Warn on stderr where a reference run's model sets keys it does not use.
 
-    Set means given with ``--set`` or a value other than the key's default.
+    ``liftoff_window_s`` (set: given with ``--set`` or a value other than the key's default)
+    and ``integration`` other than ``newton``.
 
     Parameters
     ----------
@@ -470,6 +471,11 @@ def warn_liftoff_window(label: str, model: Model, stream=None) -> None:
         (stream or sys.stderr).write(f"warning: {label}: {key} = {model[key]:g} s is not used "
                                      "by the reference model (it flies and lands; its opt-in "
                                      "stop on a flight is reference_max_flight_s)\n")
+    if model["integration"] != "newton":
+        (stream or sys.stderr).write(f"warning: {label}: integration = "
+                                     f"{model['integration']} is not used by the reference "
+                                     "model (its own elastic element, integrated with newton "
+                                     "steps at reference_step_s)\n")
 
 
 def flight_line(flights) -> str:

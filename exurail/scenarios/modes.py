@@ -99,6 +99,9 @@ def modes_of_model(model: Model, method, speed: float,
     from ..modelfile import refuse_flange_compliance
     refuse_flange_compliance(model, "exurail modes (the contact linearised with the "
                                     "equivalent conicity)")
+    from ..modelfile import refuse_linear_implicit
+    refuse_linear_implicit(model, "exurail modes (an eigenvalue analysis: it takes no time "
+                                  "steps)")
     if model.vehicle is not None:
         lm = vehicle_contact_model(model, method, amplitude)
         lv = linear_vehicle(model.vehicle, lm)

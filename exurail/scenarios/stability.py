@@ -426,6 +426,9 @@ def critical_speed_of_model(model: Model, method, linear_only: bool = False,
     from ..modelfile import refuse_flange_compliance
     refuse_flange_compliance(model, "exurail critical-speed (the linearised contact and the "
                                     "restrained wheelset's runs)")
+    from ..modelfile import refuse_linear_implicit
+    refuse_linear_implicit(model, "exurail critical-speed (its runs are validated with newton "
+                                  "steps; no criterion covers linear_implicit there)")
     lin = linear_result(model, method, amplitude)
     lm = lin.pop("_model")
     doc = {"linear_mps": lin["linear_mps"], "frequency_Hz": lin["frequency_Hz"],
