@@ -123,18 +123,13 @@ def main(argv=None) -> int:
         for meth in METHODS:
             print(f"L1 {meth} ...", file=sys.stderr, flush=True)
             out["L1"][meth] = smooth_errors(meth)
-    if args.only in (None, "L2"):
-        out["L2"] = {}
-        for prof in ("new", "worn"):
-            for meth in METHODS:
-                print(f"L2 {prof} {meth} ...", file=sys.stderr, flush=True)
-                out["L2"][f"{prof}_{meth}"] = main_job(prof, meth)
-    if args.only in (None, "V1"):
-        out["V1"] = {}
-        for prof in ("new", "worn"):
-            for meth in METHODS:
-                print(f"V1 {prof} {meth} ...", file=sys.stderr, flush=True)
-                out["V1"][f"{prof}_{meth}"] = vehicle_job(prof, meth)
+    for key, job in (("L2", main_job), ("V1", vehicle_job)):
+        if args.only in (None, key):
+            out[key] = {}
+            for prof in ("new", "worn"):
+                for meth in METHODS:
+                    print(f"{key} {prof} {meth} ...", file=sys.stderr, flush=True)
+                    out[key][f"{prof}_{meth}"] = job(prof, meth)
     tmp = path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(out, indent=1) + "\n")
     tmp.replace(path)
