@@ -13,7 +13,7 @@ class _Model(dict):
 
 def test_summary_table_counts_clip_steps():
     model = _Model(speed_mps=20.0, distance_m=60.0, friction=0.4, polach=False,
-                   irregularities="none", step_s=0.003)
+                   irregularities="none", step_s=0.003, integration="newton")
     r = RunResult("new", "lut", {k: np.zeros(0) for k in (*SUMMARY_QUANTITIES, "t_s")}, "incomplete", "stopped", 1.0, 0.0,
                   jam_x_m=[10.0, 10.1, 10.2])
     text = summary_markdown([r], model)
