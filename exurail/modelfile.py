@@ -654,7 +654,8 @@ def refuse_linear_implicit(model, path: str) -> None:
     raise ModelFileError(f"{model.origin('integration')}: integration = "
                          f"'{model['integration']}' is not available for {path}: it is the "
                          "contact element's on tangent track (exurail run of a wheelset or a "
-                         "vehicle, compare, sweep); set integration = newton")
+                         "vehicle, exurail compare, the library's sweep_case with a model file); "
+                         "set integration = newton")
 
 
 #: what accepts ``flange_compliance = hertz`` (:func:`refuse_flange_compliance`)
