@@ -32,7 +32,8 @@ The element is split by concern; every public name keeps its import path here (r
 in ``__all__``): :mod:`~exurail.mbs.contact_kernels` (the compiled loops over the wheelsets),
 :mod:`~exurail.mbs.connector_loads` (eq. 9's loads, ``balance``),
 :mod:`~exurail.mbs.contact_flight` (``liftoff = "flight"``), :mod:`~exurail.mbs.compliant_contact`
-(``flange_compliance = "hertz"``), :mod:`~exurail.mbs.pre_step` (the system's pre-step
+(``flange_compliance = "hertz"``), :mod:`~exurail.mbs.linear_step` (``integration =
+"linear_implicit"``), :mod:`~exurail.mbs.pre_step` (the system's pre-step
 dispatcher). This module keeps
 the element itself (:class:`WheelRailContact`: its items, its Exudyn user functions, its
 pre-step) and :func:`create_wheel_rail_contact`.
@@ -61,28 +62,22 @@ from .user_functions import exudyn_user_function
 from .contact_kernels import (GEOMETRIC_STIFFNESS_DY_M, _constraints_all, _forces_all,
                               _carry_friction, _carry_sharing, _converged_forces,
                               _forces_step, _gap_terms, _geometric_stiffness, _jacobian_all,
-                              _jacobian_step, _linear_step_parts, direct_entry, gap_matrix)
+                              _jacobian_step, direct_entry, gap_matrix)
 from .compliant_contact import (FLANGE_COMPLIANCE_MODES, GAP_SLOPE_DY_M, CompliantContact,
                                 _compliant_all, _compliant_at, _compliant_jacobian,
                                 _gap_slope_terms)
 from .contact_flight import FLIGHT_DEN_MIN, GAP_MASS_SHARE, FlightGaps
+from .linear_step import INTEGRATION_MODES, LinearStep
 from .connector_loads import START_PASSES, START_TOL_N, BalanceLoads, _connector_loads
 from .pre_step import _PreStep, install_pre_step, pre_step_hooks, state_time
 
 __all__ = ["BalanceLoads", "CompliantContact", "FLANGE_COMPLIANCE_MODES", "FLIGHT_DEN_MIN",
-           "FlightGaps", "GAP_MASS_SHARE", "GAP_SLOPE_DY_M", "GEOMETRIC_STIFFNESS_DY_M",
+           "FlightGaps", "GAP_MASS_SHARE", "INTEGRATION_MODES", "LinearStep", "GAP_SLOPE_DY_M", "GEOMETRIC_STIFFNESS_DY_M",
            "START_PASSES", "START_TOL_N", "WheelRailContact", "create_wheel_rail_contact",
            "direct_entry", "gap_matrix", "install_pre_step", "pre_step_hooks", "state_time"]
 
 
-#: the words of the model key ``integration``: ``newton`` (the contact forces and the z/roll
-#: constraint evaluated at every Newton iterate through Exudyn's user functions) or
-#: ``linear_implicit`` (both linearised once per step at its start, in the pre-step; Exudyn
-#: then solves a linear step without any Python call: :meth:`WheelRailContact._linearise`)
-INTEGRATION_MODES = ("newton", "linear_implicit")
-
-
-class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
+class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact, LinearStep):
     """The contact element over N wheelsets and the items it created.
 
     ``wheelsets[k]`` is wheelset k's :class:`~exurail.mbs.wheelset.WheelsetContact` (node,
@@ -109,7 +104,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
     integration : str
         ``"newton"`` or ``"linear_implicit"`` (:data:`INTEGRATION_MODES`; the latter with
         multiplier normal forces, ``liftoff = "stop"`` and ``flange_compliance = "off"`` only:
-        :meth:`_linearise`)
+        :class:`~exurail.mbs.linear_step.LinearStep`)
     """
 
     #: add the z/roll constraint's geometric stiffness to the Jacobian (multiplier normal
@@ -289,30 +284,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
                     np.eye(2) * mu)))
                 self.gap_nodes.append(g)
         m_ground = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=grounds))
-        self._qref = None
         if self.linear:
-            # no user function: the stiffness, damping and force of the contact forces
-            # linearised at the step's start, and the z/roll rows S q + offset = 0 likewise,
-            # set by the pre-step (_linearise; here at the initial state, for the
-            # initial-acceleration solve)
-            self._jac_v = np.zeros((6 * n, 6 * n))
-            self._block_v = np.zeros((6, 6))
-            self._f_lin = np.zeros(6 * n)
-            self._off_lin = np.zeros(2 * n)
-            self._s_lin = np.zeros((2 * n, 6 * n))
-            self._q_lin, self._v_lin, self._qr_lin = np.zeros(6 * n), np.zeros(6 * n), np.zeros(6 * n)
-            self._lin_args = None
-            self._out_lin = np.zeros((n, N_OUT))
-            self._status_lin = np.zeros(n, dtype=np.int64)
-            self.contact_object = mbs.AddObject(ObjectGenericODE2(
-                nodeNumbers=self.nodes, massMatrix=exu.MatrixContainer(),
-                stiffnessMatrix=exu.MatrixContainer(np.zeros((6 * n, 6 * n))),
-                dampingMatrix=exu.MatrixContainer(np.zeros((6 * n, 6 * n))),
-                forceVector=np.zeros(6 * n)))
-            m_all = mbs.AddMarker(MarkerObjectODE2Coordinates(objectNumber=self.contact_object))
-            self.constraint_object = mbs.AddObject(ObjectConnectorCoordinateVector(
-                markerNumbers=[m_all, m_ground], scalingMarker0=np.zeros((2 * n, 6 * n)),
-                scalingMarker1=np.zeros((2 * n, 0)), offset=np.zeros(2 * n)))
+            self._linear_items(mbs, m_ground)
         else:
             self.contact_object = mbs.AddObject(ObjectGenericODE2(
                 nodeNumbers=self.nodes + self.gap_nodes, massMatrix=exu.MatrixContainer(),
@@ -356,11 +329,7 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         self._ode2 = None
         self._warm_kernels()
         if self.linear:
-            q0 = np.concatenate([mbs.GetNodeParameter(c.node, "initialCoordinates")
-                                 for c in wheelsets]).astype(float)
-            v0 = np.concatenate([mbs.GetNodeParameter(c.node, "initialVelocities")
-                                 for c in wheelsets]).astype(float)
-            self._linearise(mbs, 0.0, q0, v0, q0 + self._q_ref(mbs))
+            self._linearise_initial(mbs)
 
     def _warm_kernels(self):
         """Compile (or load from numba's cache) the kernels the pre-step calls, at the
@@ -630,91 +599,8 @@ class WheelRailContact(BalanceLoads, FlightGaps, CompliantContact):
         if multiplier:
             self._compiled("_sharing_call", _carry_sharing, (self.out, self.prev), True)
         if self.linear:
-            # about the state predicted at the step's end, q + h q_t (h: the coming step, the
-            # pre-step's t less the state's time), so that the step's forces see where the
-            # step goes (a LUT's jump in the geometry included) and x the step's end
-            ts = self.wheelsets[0]._t_state
-            h = 0.0 if ts is None else max(0.0, float(t) - ts)
-            self._linearise(mbs, t, q, v, q + self._q_ref(mbs), h)
+            self._linear_pre_step(mbs, t, q, v)
         return True
-
-    def _q_ref(self, mbs):
-        """The nodes' reference coordinates (6 per wheelset), read once."""
-        if self._qref is None:
-            self._qref = np.concatenate([mbs.GetNodeParameter(n, "referenceCoordinates")
-                                         for n in self.nodes]).astype(float)
-        return self._qref
-
-    def _linearise(self, mbs, t, q, v, qr, h=0.0):
-        """``integration = linear_implicit``: the contact forces and the z/roll rows linearised
-        about ``q0 = q + h v``, ``v0 = v`` (``q``, ``v`` the state's displacements and rates,
-        ``qr`` its reference + displacement, ``h`` [s] the coming step: ``q0`` the state
-        predicted at its end) for the coming step, into the contact object's stiffness, damping
-        and force and the z/roll constraint's ``S q + offset = 0``.
-
-        The forces ``F(q, v) ~ F0 - K (q - q0) - D (v - v0)`` with ``F0`` the kernel's forces at
-        ``q0``, ``v0`` with the loads and lagged friction the coming step uses (those a Newton
-        iterate of the step would use), ``K = -dF/dq`` (with the z/roll rows' geometric
-        stiffness at the lagged multipliers, the linearised change of their reaction), ``D =
-        -dF/dq_t`` (the Jacobian kernel's differences); Exudyn's ``ObjectGenericODE2`` applies
-        ``forceVector - K q - D q_t``, so ``forceVector = F0 + K q0 + D v0``. The rows ``c(q) ~
-        c0 + C (q - q0)``: ``scalingMarker0 = -C``, ``offset = C q0 - c0`` (the same rows; the
-        sign keeps the multipliers' meaning). Exudyn then solves a
-        linear step (one Newton iteration, no Python call inside it); what it leaves out is the
-        forces' and the rows' second-order change between ``q0`` and the step's end. A hard
-        kernel status at ``q0`` stops the run with the state's time and position (the
-        message's status says what the prediction met)."""
-        lq, lv, lr = self._q_lin, self._v_lin, self._qr_lin
-        np.multiply(v, h, out=lq)
-        lr[:] = qr
-        lr += lq
-        lq += q
-        lv[:] = v
-        if self._lin_args is None:
-            # the arguments once: the element's own arrays and the state's copies, filled in
-            # place (their types never change: the kernels' entry points are called)
-            out, status, w = self._out_lin, self._status_lin, self._w
-            self._lin_args = (
-                (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, lq, lv,
-                 self.loads, self.prev, self._geo, out, self._res, self._qa, status,
-                 self._key, self._cache, self.range_clamps, True, self._base_res,
-                 self._base_out, self._base_status),
-                (self.mode, *self._kargs, self.material, *self._irr, self.x_ref, lq, lv,
-                 self.loads, self.prev, self._geo, out, 1.0, 1.0, self._jac,
-                 self._block, w[0], w[1], w[2], w[3], w[4], w[5], status, self._geo_b,
-                 self._prev_w, self._key, self._cache, True, self._base_res, self._base_out,
-                 self._base_status, bool(self.geometric_stiffness), self._geo_s,
-                 self.range_clamps, self._jac_v, self._block_v),
-                (*self._kargs, *self._irr, *self._vert, lr, self._geo, self._c, self._cj,
-                 self._c2, self._cj2, self._last_q, self._key, self._cache, self.range_clamps),
-                (self._res, self._jac, self._jac_v, lq, lv, self._f_lin, self._c, self._cj, lr,
-                 self._s_lin, self._off_lin))
-        fa, ja, ca, pa = self._lin_args
-        # a hard status at the prediction stops the run with the state's time and position
-        # (the newton path's messages: _fail adds the absolute x; the rows' q is absolute)
-        st = self._compiled("_lin_force_call", _forces_step, fa, True)
-        if st != 0:
-            self._fail(t, q, self._status_lin)
-        st = self._compiled("_lin_jacobian_call", _jacobian_step, ja, True)
-        if st != 0:
-            self._fail(t, q, self._status_lin)
-        st, k = self._compiled("_lin_constraints_call", _constraints_all, ca, True)
-        if st != 0:
-            self.wheelsets[k].fail(st, t, np.asarray(qr[6 * k:6 * k + 6]))
-        # written as -C q - (c0 - C q0) = 0: Exudyn's multipliers of a built-in coordinate
-        # vector have the opposite sign of its user-function rows' (measured), so the rows'
-        # multipliers keep the meaning the loads read from them have with newton
-        self._compiled("_lin_parts_call", _linear_step_parts, pa, True)
-        obj = self.contact_object
-        # numpy arrays, not one MatrixContainer refilled: Exudyn 1.13.6 keeps a container's
-        # triplets, so SetWithDenseMatrix on a container set before adds the new matrix to
-        # the old one at every step (measured; a fresh container or an array is replaced)
-        mbs.SetObjectParameter(obj, "stiffnessMatrix", self._jac)
-        mbs.SetObjectParameter(obj, "dampingMatrix", self._jac_v)
-        mbs.SetObjectParameter(obj, "forceVector", self._f_lin)
-        mbs.SetObjectParameter(self.constraint_object, "scalingMarker0", self._s_lin)
-        mbs.SetObjectParameter(self.constraint_object, "offset", self._off_lin)
-
 
     def _eval_one(self):
         """The kernel at the current loads, into ``out`` (the pre-step's evaluation)."""
@@ -803,7 +689,7 @@ def create_wheel_rail_contact(mbs, method, irregularities, speed: float,
     integration : str
         ``"newton"`` (default: the forces and the z/roll rows evaluated at every Newton
         iterate) or ``"linear_implicit"`` (model key ``integration``: both linearised once per
-        step at its start, :meth:`WheelRailContact._linearise`; multiplier normal forces,
+        step about the step-end prediction, :meth:`LinearStep._linearise`; multiplier normal forces,
         ``liftoff = "stop"``, ``flange_compliance = "off"``)
 
     Returns
